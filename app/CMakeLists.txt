@@ -1,0 +1,15 @@
+# Two executables on the same engine: the GUI and the headless CLI.
+add_executable(uav-mapfusion-cli main_cli.cpp cli_commands.cpp cli_options.cpp)
+target_link_libraries(uav-mapfusion-cli PRIVATE umf_core)
+umf_project_target(uav-mapfusion-cli)
+install(TARGETS uav-mapfusion-cli RUNTIME DESTINATION bin)
+
+if(UMF_BUILD_GUI)
+  add_executable(uav-mapfusion main_gui.cpp)
+  target_link_libraries(uav-mapfusion PRIVATE umf_ui)
+  umf_project_target(uav-mapfusion)
+  install(TARGETS uav-mapfusion RUNTIME DESTINATION bin)
+  if(TARGET umf_translations)
+    add_dependencies(uav-mapfusion umf_translations)
+  endif()
+endif()

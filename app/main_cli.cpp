@@ -1,0 +1,24 @@
+// uav-mapfusion-cli: the headless front end of the same engine.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli_commands.h"
+#include "common/versions.h"
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    umf::cli::printUsage(stdout);
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::printf("uav-mapfusion-cli %s\n", umf::projectVersion().c_str());
+    for (const auto& [name, version] : umf::coreLibraryVersions())
+      std::printf("  %s %s\n", name.c_str(), version.c_str());
+    return 0;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  return umf::cli::runCommand(command, args);
+}

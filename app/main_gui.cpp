@@ -1,0 +1,72 @@
+// uav-mapfusion: the desktop application.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QLibraryInfo>
+#include <QLocale>
+#include <QSettings>
+#include <QTimer>
+#include <QTranslator>
+#include <cstdio>
+
+#include "common/versions.h"
+#include "ui/main_window.h"
+#include "widgets/point_cloud_viewport.h"
+
+namespace {
+
+void installTranslator(QApplication& app) {
+  const QString chosen = QSettings().value(QStringLiteral("ui/language")).toString();
+  const QLocale locale = chosen.isEmpty() ? QLocale::system() : QLocale(chosen);
+  auto* translator = new QTranslator(&app);
+  if (translator->load(locale, QStringLiteral("uav-mapfusion"), QStringLiteral("_"),
+                       QStringLiteral(":/i18n")))
+    app.installTranslator(translator);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // --version must work without a display (e.g. right after installing the .deb).
+  for (int i = 1; i < argc; ++i)
+    if (QByteArray(argv[i]) == "--version") {
+      std::printf("uav-mapfusion %s\n", umf::projectVersion().c_str());
+      return 0;
+    }
+  umf::widgets::setDefaultSurfaceFormatForVtk();
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("UAV-MapFusion"));
+  QApplication::setApplicationName(QStringLiteral("uav-mapfusion"));
+  QApplication::setApplicationVersion(QString::fromStdString(umf::projectVersion()));
+  installTranslator(app);
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      QApplication::translate("main", "Multi-session UAV LiDAR map fusion"));
+  parser.addHelpOption();
+  parser.addVersionOption();
+  QCommandLineOption demo(QStringLiteral("demo"),
+                          QApplication::translate("main", "Open the built-in demo project."));
+  QCommandLineOption screenshot(
+      QStringLiteral("screenshot"),
+      QApplication::translate("main", "Save a screenshot of the main window and quit."),
+      QStringLiteral("file.png"));
+  parser.addOption(demo);
+  parser.addOption(screenshot);
+  parser.process(app);
+
+  umf::ui::MainWindow window;
+  window.show();
+  if (parser.isSet(demo) || parser.isSet(screenshot)) window.loadDemo();
+  if (parser.isSet(screenshot)) {
+    const QString path = parser.value(screenshot);
+    QObject::connect(window.viewport(), &umf::widgets::PointCloudViewport::frameRendered,
+                     &window, [&window, path] {
+                       if (window.viewport()->pointCount() == 0) return;
+                       QTimer::singleShot(300, &window, [&window, path] {
+                         window.grab().save(path);
+                         QApplication::quit();
+                       });
+                     });
+  }
+  return app.exec();
+}

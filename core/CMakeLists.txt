@@ -1,0 +1,21 @@
+# umf_core: the engine. Plain C++20 on Eigen, PCL, Ceres, GeographicLib, OpenCV; never Qt.
+add_library(umf_core STATIC
+  common/error.cpp
+  common/point_cloud.cpp
+  common/pose.cpp
+  common/versions.cpp
+  pipeline/progress.cpp
+  sim/scene.cpp
+  sim/scene_sampler.cpp
+  sim/presets.cpp
+)
+target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")
+# Public: only what the widely included headers expose (std, Eigen, tl::expected).
+target_link_libraries(umf_core
+  PUBLIC Eigen3::Eigen tl::expected
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb Ceres::ceres ${PCL_LIBRARIES}
+          ${OpenCV_LIBS} PkgConfig::GEOGRAPHICLIB PkgConfig::LIBLZ4 BZip2::BZip2)
+target_include_directories(umf_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(umf_core PRIVATE ${PCL_DEFINITIONS})
+umf_project_target(umf_core)

@@ -1,0 +1,32 @@
+#pragma once
+// Progress and cancellation that every long stage polls (a QgsFeedback without QObject).
+// Thread-safe: a worker reports, any thread may cancel.
+#include <atomic>
+#include <functional>
+#include <string>
+
+namespace umf {
+
+class ProgressSink {
+ public:
+  using Callback = std::function<void(double fraction, const std::string& message)>;
+
+  ProgressSink() = default;
+  explicit ProgressSink(Callback callback) : callback_(std::move(callback)) {}
+
+  /// fraction in [0, 1] of the current stage; reports closer than 0.5 % are dropped.
+  void report(double fraction, const std::string& message);
+  void cancel() { cancelled_.store(true); }
+  bool cancelled() const { return cancelled_.load(); }
+  double lastFraction() const { return last_fraction_.load(); }
+
+ private:
+  Callback callback_;
+  std::atomic<bool> cancelled_{false};
+  std::atomic<double> last_fraction_{-1.0};
+};
+
+/// A sink that ignores everything, for callers that need no progress.
+ProgressSink& nullProgress();
+
+}  // namespace umf

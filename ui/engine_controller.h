@@ -1,0 +1,47 @@
+#pragma once
+// Runs core stages on one worker thread. A job gets a ProgressSink whose reports arrive on
+// the GUI thread as queued signals; its result is handed back to the GUI thread. Cancel sets
+// the sink's atomic flag, which every core stage polls.
+#include <QObject>
+#include <QString>
+#include <QThread>
+#include <functional>
+#include <memory>
+
+#include "pipeline/progress.h"
+
+namespace umf::ui {
+
+class EngineController : public QObject {
+  Q_OBJECT
+ public:
+  /// Runs on the worker; returns an error text (empty on success).
+  using Job = std::function<QString(ProgressSink&)>;
+  /// Runs on the GUI thread once the job has ended.
+  using Done = std::function<void(const QString& error)>;
+
+  explicit EngineController(QObject* parent = nullptr);
+  ~EngineController() override;
+
+  /// Starts `job` unless one is running (then returns false and changes nothing).
+  bool start(const QString& title, Job job, Done done = {});
+  bool busy() const { return busy_; }
+  QString currentTitle() const { return title_; }
+
+ public Q_SLOTS:
+  void cancel();
+
+ Q_SIGNALS:
+  void started(const QString& title);
+  void progress(double fraction, const QString& message);
+  void finished(const QString& title, const QString& error, bool cancelled);
+
+ private:
+  QThread worker_;
+  QObject* worker_context_ = nullptr;
+  std::shared_ptr<ProgressSink> sink_;
+  bool busy_ = false;
+  QString title_;
+};
+
+}  // namespace umf::ui

@@ -1,0 +1,272 @@
+#include "ui/main_window.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QSettings>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QToolButton>
+#include <memory>
+
+#include "sim/scene_sampler.h"
+#include "ui/about_dialog.h"
+#include "ui/engine_controller.h"
+#include "ui/preferences_dialog.h"
+#include "widgets/point_cloud_viewport.h"
+
+// Resources compiled into a static library must be registered by hand, at global scope.
+static void initUiResources() { Q_INIT_RESOURCE(resources); }
+
+namespace umf::ui {
+namespace {
+constexpr int kMaxRecent = 8;
+const char* kRecentKey = "project/recent";
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  initUiResources();
+  setObjectName(QStringLiteral("MainWindow"));
+  setWindowTitle(tr("UAV-MapFusion"));
+  setWindowIcon(QIcon(QStringLiteral(":/icons/uav-mapfusion.svg")));
+  viewport_ = new widgets::PointCloudViewport(this);
+  viewport_->setObjectName(QStringLiteral("viewport"));
+  setCentralWidget(viewport_);
+  engine_ = new EngineController(this);
+  createActions();
+  createDocks();
+  createStatusBar();
+  restoreSettings();
+  connect(viewport_, &widgets::PointCloudViewport::pointPicked, this,
+          &MainWindow::onPointPicked);
+  resize(1280, 800);
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::createActions() {
+  auto* file = menuBar()->addMenu(tr("&File"));
+  auto* demo = file->addAction(tr("Load &Demo Project"), this, &MainWindow::loadDemo);
+  demo->setObjectName(QStringLiteral("actionLoadDemo"));
+  recent_menu_ = file->addMenu(tr("Open &Recent"));
+  file->addSeparator();
+  auto* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  view_menu_ = menuBar()->addMenu(tr("&View"));
+  auto* toolbar = addToolBar(tr("View"));
+  toolbar->setObjectName(QStringLiteral("viewToolbar"));
+  auto add_view = [&](const QString& text, const QString& shortcut, auto slot) {
+    QAction* action = view_menu_->addAction(text, this, slot);
+    action->setShortcut(QKeySequence(shortcut));
+    toolbar->addAction(action);
+    return action;
+  };
+  add_view(tr("Fit &All"), QStringLiteral("F"), [this] { viewport_->fitAll(); });
+  add_view(tr("&Top"), QStringLiteral("7"),
+           [this] { viewport_->setView(widgets::ViewDirection::Top); });
+  add_view(tr("F&ront"), QStringLiteral("1"),
+           [this] { viewport_->setView(widgets::ViewDirection::Front); });
+  add_view(tr("&Side"), QStringLiteral("3"),
+           [this] { viewport_->setView(widgets::ViewDirection::Side); });
+  add_view(tr("&Iso"), QStringLiteral("5"),
+           [this] { viewport_->setView(widgets::ViewDirection::Iso); });
+  view_menu_->addSeparator();
+  toolbar->addSeparator();
+  color_combo_ = new QComboBox;
+  color_combo_->setObjectName(QStringLiteral("colorMode"));
+  color_combo_->addItem(tr("Height"), int(widgets::ColorMode::Height));
+  color_combo_->addItem(tr("RGB"), int(widgets::ColorMode::Rgb));
+  color_combo_->addItem(tr("Intensity"), int(widgets::ColorMode::Intensity));
+  color_combo_->addItem(tr("Session"), int(widgets::ColorMode::Session));
+  color_combo_->setToolTip(tr("Colour the points by this attribute"));
+  connect(color_combo_, &QComboBox::currentIndexChanged, this, [this](int) {
+    viewport_->setColorMode(widgets::ColorMode(color_combo_->currentData().toInt()));
+  });
+  toolbar->addWidget(new QLabel(tr(" Colour: ")));
+  toolbar->addWidget(color_combo_);
+  auto* bigger = view_menu_->addAction(tr("Larger Points"), this,
+                                       [this] { viewport_->setPointSize(viewport_->pointSize() + 1); });
+  bigger->setShortcut(QKeySequence(QStringLiteral("+")));
+  auto* smaller = view_menu_->addAction(tr("Smaller Points"), this,
+                                        [this] { viewport_->setPointSize(viewport_->pointSize() - 1); });
+  smaller->setShortcut(QKeySequence(QStringLiteral("-")));
+  edl_action_ = view_menu_->addAction(tr("&Eye-Dome Lighting"));
+  edl_action_->setCheckable(true);
+  connect(edl_action_, &QAction::toggled, viewport_, &widgets::PointCloudViewport::setEyeDomeLighting);
+  toolbar->addAction(edl_action_);
+  view_menu_->addSeparator();
+
+  auto* settings = menuBar()->addMenu(tr("&Settings"));
+  settings->addAction(tr("&Preferences…"), this, &MainWindow::showPreferences);
+  auto* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About UAV-MapFusion"), this, &MainWindow::showAbout);
+}
+
+void MainWindow::createDocks() {
+  log_ = new QPlainTextEdit;
+  log_->setObjectName(QStringLiteral("log"));
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(10000);
+  auto* log_dock = new QDockWidget(tr("Log"), this);
+  log_dock->setObjectName(QStringLiteral("logDock"));
+  log_dock->setWidget(log_);
+  addDockWidget(Qt::BottomDockWidgetArea, log_dock);
+  point_info_ = new QLabel(tr("Click a point to inspect it."));
+  point_info_->setObjectName(QStringLiteral("pointInfo"));
+  point_info_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  point_info_->setMargin(6);
+  point_info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  auto* info_dock = new QDockWidget(tr("Point"), this);
+  info_dock->setObjectName(QStringLiteral("pointDock"));
+  info_dock->setWidget(point_info_);
+  addDockWidget(Qt::RightDockWidgetArea, info_dock);
+  resizeDocks({log_dock}, {140}, Qt::Vertical);
+  resizeDocks({info_dock}, {220}, Qt::Horizontal);
+  view_menu_->addAction(log_dock->toggleViewAction());
+  view_menu_->addAction(info_dock->toggleViewAction());
+}
+
+void MainWindow::createStatusBar() {
+  status_text_ = new QLabel(tr("Ready"));
+  progress_ = new QProgressBar;
+  progress_->setObjectName(QStringLiteral("progress"));
+  progress_->setRange(0, 1000);
+  progress_->setMaximumWidth(220);
+  progress_->setVisible(false);
+  cancel_ = new QToolButton;
+  cancel_->setObjectName(QStringLiteral("cancel"));
+  cancel_->setText(tr("Cancel"));
+  cancel_->setToolTip(tr("Cancel the running step; results so far are kept"));
+  cancel_->setVisible(false);
+  statusBar()->addWidget(status_text_, 1);
+  statusBar()->addPermanentWidget(progress_);
+  statusBar()->addPermanentWidget(cancel_);
+  connect(cancel_, &QToolButton::clicked, engine_, &EngineController::cancel);
+  connect(engine_, &EngineController::started, this, [this](const QString& title) {
+    status_text_->setText(title);
+    progress_->setValue(0);
+    progress_->setVisible(true);
+    cancel_->setVisible(true);
+  });
+  connect(engine_, &EngineController::progress, this, [this](double fraction, const QString& message) {
+    progress_->setValue(int(fraction * 1000));
+    status_text_->setText(message);
+  });
+  connect(engine_, &EngineController::finished, this,
+          [this](const QString& title, const QString& error, bool cancelled) {
+            progress_->setVisible(false);
+            cancel_->setVisible(false);
+            if (cancelled)
+              status_text_->setText(tr("%1: cancelled").arg(title));
+            else if (!error.isEmpty())
+              logError(QStringLiteral("%1: %2").arg(title, error));
+            else
+              status_text_->setText(tr("%1: done").arg(title));
+          });
+}
+
+void MainWindow::loadDemo() {
+  auto cloud = std::make_shared<PointCloud>();
+  engine_->start(tr("Generating the demo scene"),
+                 [cloud](ProgressSink& progress) {
+                   *cloud = sim::demoCloud(300'000, progress);
+                   return QString();
+                 },
+                 [this, cloud](const QString& error) {
+                   if (error.isEmpty() && !cloud->empty())
+                     showCloud(*cloud, tr("demo scene"));
+                 });
+}
+
+void MainWindow::showCloud(const PointCloud& cloud, const QString& title) {
+  viewport_->setCloud(cloud);
+  viewport_->setColorMode(widgets::ColorMode(color_combo_->currentData().toInt()));
+  logMessage(tr("Showing %1: %2 points").arg(title).arg(cloud.size()));
+}
+
+void MainWindow::logMessage(const QString& text) {
+  log_->appendPlainText(QStringLiteral("%1  %2").arg(
+      QDateTime::currentDateTime().toString(QStringLiteral("HH:mm:ss")), text));
+}
+
+void MainWindow::logError(const QString& text) {
+  logMessage(tr("ERROR: %1").arg(text));
+  status_text_->setText(text);
+  if (!qEnvironmentVariableIsSet("UMF_NO_DIALOGS"))
+    QMessageBox::warning(this, tr("UAV-MapFusion"), text);
+}
+
+QString MainWindow::logText() const { return log_->toPlainText(); }
+
+void MainWindow::onPointPicked(const widgets::PickResult& r) {
+  QString text = tr("<b>Point %1</b><br>x %2 m<br>y %3 m<br>z %4 m<br>intensity %5")
+                     .arg(r.index)
+                     .arg(r.position.x(), 0, 'f', 3)
+                     .arg(r.position.y(), 0, 'f', 3)
+                     .arg(r.position.z(), 0, 'f', 3)
+                     .arg(r.intensity, 0, 'f', 1);
+  if (r.session_id) text += tr("<br>session %1").arg(r.session_id);
+  for (const auto& [name, value] : r.scalars) text += QStringLiteral("<br>%1 %2").arg(name).arg(value);
+  point_info_->setText(text);
+}
+
+void MainWindow::showAbout() { AboutDialog(this).exec(); }
+
+void MainWindow::showPreferences() { PreferencesDialog(this).exec(); }
+
+QStringList MainWindow::recentProjects() const {
+  return QSettings().value(QString::fromLatin1(kRecentKey)).toStringList();
+}
+
+void MainWindow::addRecentProject(const QString& path) {
+  QStringList recent = recentProjects();
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  recent.removeAll(absolute);
+  recent.prepend(absolute);
+  while (recent.size() > kMaxRecent) recent.removeLast();
+  QSettings().setValue(QString::fromLatin1(kRecentKey), recent);
+  updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+  recent_menu_->clear();
+  const QStringList recent = recentProjects();
+  for (const QString& path : recent) recent_menu_->addAction(QFileInfo(path).fileName())->setData(path);
+  recent_menu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::restoreSettings() {
+  QSettings settings;
+  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  viewport_->setPointSize(settings.value(QStringLiteral("view/pointSize"), 2.0).toFloat());
+  edl_action_->setChecked(settings.value(QStringLiteral("view/edl"), false).toBool());
+  updateRecentMenu();
+}
+
+void MainWindow::saveSettings() const {
+  QSettings settings;
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+  settings.setValue(QStringLiteral("view/pointSize"), viewport_->pointSize());
+  settings.setValue(QStringLiteral("view/edl"), edl_action_->isChecked());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  engine_->cancel();
+  saveSettings();
+  event->accept();
+}
+
+}  // namespace umf::ui

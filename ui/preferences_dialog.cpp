@@ -1,0 +1,33 @@
+#include "ui/preferences_dialog.h"
+
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QSettings>
+
+namespace umf::ui {
+
+PreferencesDialog::PreferencesDialog(QWidget* parent) : QDialog(parent) {
+  setWindowTitle(tr("Preferences"));
+  auto* layout = new QFormLayout(this);
+  language_ = new QComboBox;
+  language_->addItem(tr("System language"), QString());
+  language_->addItem(QStringLiteral("English"), QStringLiteral("en"));
+  language_->addItem(QStringLiteral("简体中文"), QStringLiteral("zh_CN"));
+  const QString current = QSettings().value(QStringLiteral("ui/language")).toString();
+  language_->setCurrentIndex(std::max(0, language_->findData(current)));
+  layout->addRow(tr("Language:"), language_);
+  layout->addRow(new QLabel(tr("A language change takes effect at the next start.")));
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  connect(buttons, &QDialogButtonBox::accepted, this, &PreferencesDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  layout->addRow(buttons);
+}
+
+void PreferencesDialog::accept() {
+  QSettings().setValue(QStringLiteral("ui/language"), language_->currentData().toString());
+  QDialog::accept();
+}
+
+}  // namespace umf::ui

@@ -1,0 +1,12 @@
+# umf_widgets: reusable Qt6 widgets (VTK viewport, plots, graph view). Knows nothing of ui/.
+add_library(umf_widgets STATIC
+  point_cloud_viewport.h point_cloud_viewport.cpp
+)
+set_target_properties(umf_widgets PROPERTIES AUTOMOC ON)
+target_include_directories(umf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(umf_widgets PUBLIC QT_NO_KEYWORDS)
+target_link_libraries(umf_widgets
+  PUBLIC umf_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
+  PRIVATE ${VTK_LIBRARIES})
+umf_project_target(umf_widgets)
+vtk_module_autoinit(TARGETS umf_widgets MODULES ${VTK_LIBRARIES})

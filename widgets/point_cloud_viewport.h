@@ -1,0 +1,99 @@
+#pragma once
+// A Qt6 QOpenGLWidget hosting a VTK renderer through vtkGenericOpenGLRenderWindow (Debian's
+// QVTKOpenGLNativeWidget is built for Qt5 and is never linked). Shows one point cloud with
+// several colour modes, orbit / pan / zoom camera control, picking, eye-dome lighting and a
+// level-of-detail subset drawn while the camera moves.
+// VTK stays behind a pimpl: including this header pulls in no VTK header.
+#include <QOpenGLWidget>
+#include <QString>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "common/point_cloud.h"
+
+namespace umf::widgets {
+
+enum class ColorMode { Rgb, Height, Intensity, Session, Scalar };
+enum class ViewDirection { Top, Front, Side, Iso };
+
+struct PickResult {
+  int64_t index = -1;           ///< index into the cloud given to setCloud()
+  Eigen::Vector3f position;     ///< the picked point, cloud frame
+  float intensity = 0.f;
+  uint32_t rgb = 0;
+  uint16_t session_id = 0;
+  std::map<QString, float> scalars;  ///< every scalar field's value at that point
+  double screen_distance_px = 0.0;
+};
+
+class PointCloudViewport : public QOpenGLWidget {
+  Q_OBJECT
+ public:
+  explicit PointCloudViewport(QWidget* parent = nullptr);
+  ~PointCloudViewport() override;
+
+  /// Replaces the shown cloud (copied into VTK arrays) and fits the camera to it.
+  void setCloud(const PointCloud& cloud);
+  /// Adds or replaces a named per-point scalar field (size must equal the cloud's).
+  bool setScalarField(const QString& name, const std::vector<float>& values);
+  QStringList scalarFieldNames() const;
+  size_t pointCount() const;
+
+  void setColorMode(ColorMode mode, const QString& scalar_name = {});
+  ColorMode colorMode() const;
+  /// Value range mapped onto the colour bar in the current scalar mode.
+  std::pair<double, double> colorRange() const;
+  void setPointSize(float pixels);
+  float pointSize() const;
+  void setEyeDomeLighting(bool enabled);
+  bool eyeDomeLighting() const;
+  void setBackground(const QColor& color);
+
+  /// Most points drawn while the camera moves; the whole cloud is drawn when it stops.
+  void setInteractivePointBudget(size_t points);
+  size_t lodPointCount() const;
+  void setInteracting(bool interacting);
+  bool interacting() const;
+
+  void fitAll();
+  void setView(ViewDirection direction);
+  void orbit(double degrees_azimuth, double degrees_elevation);
+  void pan(double dx_px, double dy_px);
+  void zoom(double factor);
+
+  /// Nearest cloud point to a widget position within `tolerance_px`, or nothing.
+  std::optional<PickResult> pick(const QPoint& widget_pos, double tolerance_px = 6.0) const;
+  /// Widget position of a cloud-frame point (for tests and overlays).
+  QPointF project(const Eigen::Vector3f& point) const;
+
+  /// Milliseconds of the last full render.
+  double lastFrameMs() const;
+
+ Q_SIGNALS:
+  void pointPicked(const umf::widgets::PickResult& result);
+  void frameRendered(double milliseconds);
+
+ protected:
+  void initializeGL() override;
+  void paintGL() override;
+  void resizeGL(int w, int h) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Sets the OpenGL 3.2 core default surface format VTK needs; call before QApplication.
+void setDefaultSurfaceFormatForVtk();
+
+/// VTK's version, for the About dialog.
+QString vtkVersionString();
+
+}  // namespace umf::widgets
