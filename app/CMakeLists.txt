@@ -9,7 +9,5 @@ if(UMF_BUILD_GUI)
   target_link_libraries(uav-mapfusion PRIVATE umf_ui)
   umf_project_target(uav-mapfusion)
   install(TARGETS uav-mapfusion RUNTIME DESTINATION bin)
-  if(TARGET umf_translations)
-    add_dependencies(uav-mapfusion umf_translations)
-  endif()
 endif()
+

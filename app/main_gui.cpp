@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
   if (parser.isSet(demo) || parser.isSet(screenshot)) window.loadDemo();
   if (parser.isSet(screenshot)) {
     const QString path = parser.value(screenshot);
-    QObject::connect(window.viewport(), &umf::widgets::PointCloudViewport::frameRendered,
-                     &window, [&window, path] {
+    QObject::connect(window.viewport(), &umf::widgets::PointCloudViewport::frameRendered, &window,
+                     [&window, path] {
                        if (window.viewport()->pointCount() == 0) return;
                        QTimer::singleShot(300, &window, [&window, path] {
                          window.grab().save(path);

@@ -1,0 +1,39 @@
+# Qt Test suites, one executable per concept, registered with CTest under labels
+# core / gui / slow / packaging so a developer can run a subset (ctest -L core).
+set(UMF_TEST_ARTIFACTS ${CMAKE_BINARY_DIR}/test-artifacts)
+file(MAKE_DIRECTORY ${UMF_TEST_ARTIFACTS})
+get_filename_component(UMF_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
+
+# umf_add_test(<name> SOURCES ... LIBS ... LABELS ... [TIMEOUT s])
+function(umf_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    UMF_TEST_ARTIFACTS="${UMF_TEST_ARTIFACTS}" UMF_SHARED_DIR="${UMF_SHARED_DIR}"
+    UMF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UMF_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    QT_NO_KEYWORDS)
+  umf_project_target(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+add_test(NAME layout_rules
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake)
+set_tests_properties(layout_rules PROPERTIES LABELS "core;packaging")
+
+add_subdirectory(core)
+if(UMF_BUILD_GUI)
+  add_subdirectory(gui)
+  add_test(NAME gui_has_no_qt5
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/check_no_qt5.sh $<TARGET_FILE:uav-mapfusion>)
+  set_tests_properties(gui_has_no_qt5 PROPERTIES LABELS "gui;packaging")
+endif()
+if(UMF_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

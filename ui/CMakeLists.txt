@@ -10,3 +10,16 @@ set_target_properties(umf_ui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(umf_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(umf_ui PUBLIC umf_widgets Qt6::Widgets Qt6::Concurrent Qt6::Svg)
 umf_project_target(umf_ui)
+
+# Translations: every visible string goes through tr(); the .qm files are compiled into the GUI
+# under :/i18n. `cmake --build . --target update_translations` refreshes the .ts from sources.
+if(UMF_BUILD_GUI)
+  file(GLOB UMF_TR_SOURCES ${PROJECT_SOURCE_DIR}/ui/*.cpp ${PROJECT_SOURCE_DIR}/ui/*.h
+       ${PROJECT_SOURCE_DIR}/widgets/*.cpp ${PROJECT_SOURCE_DIR}/widgets/*.h
+       ${PROJECT_SOURCE_DIR}/app/main_gui.cpp)
+  qt_add_translations(umf_ui
+    TS_FILES ${PROJECT_SOURCE_DIR}/translations/uav-mapfusion_zh_CN.ts
+    SOURCES ${UMF_TR_SOURCES}
+    RESOURCE_PREFIX /i18n
+    LUPDATE_OPTIONS -no-obsolete -locations none -I ${PROJECT_SOURCE_DIR} -I ${PROJECT_SOURCE_DIR}/core)
+endif()

@@ -8,7 +8,8 @@
 #include "common/versions.h"
 #include "widgets/point_cloud_viewport.h"
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 
 QStringList AboutDialog::versionLines() {
   QStringList lines;
@@ -16,17 +17,17 @@ QStringList AboutDialog::versionLines() {
   lines << QStringLiteral("VTK %1").arg(widgets::vtkVersionString());
   for (const auto& [name, version] : coreLibraryVersions())
     lines << QStringLiteral("%1 %2").arg(QString::fromStdString(name),
-                                          QString::fromStdString(version));
+                                         QString::fromStdString(version));
   return lines;
 }
 
 AboutDialog::AboutDialog(QWidget* parent) : QDialog(parent) {
   setWindowTitle(tr("About UAV-MapFusion"));
   auto* layout = new QVBoxLayout(this);
-  auto* title = new QLabel(
-      tr("<h2>UAV-MapFusion %1</h2><p>RTK-aligned, uncertainty-aware coarse-to-fine "
-         "multi-session UAV LiDAR mapping.</p>")
-          .arg(QString::fromStdString(projectVersion())));
+  auto* title =
+      new QLabel(tr("<h2>UAV-MapFusion %1</h2><p>RTK-aligned, uncertainty-aware coarse-to-fine "
+                    "multi-session UAV LiDAR mapping.</p>")
+                     .arg(QString::fromStdString(projectVersion())));
   title->setWordWrap(true);
   layout->addWidget(title);
   auto* versions = new QLabel(tr("<b>Built with</b><br>%1").arg(versionLines().join("<br>")));
@@ -38,4 +39,5 @@ AboutDialog::AboutDialog(QWidget* parent) : QDialog(parent) {
   layout->addWidget(buttons);
 }
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

@@ -1,7 +1,8 @@
 #pragma once
 #include <QDialog>
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 
 /// Lists the application's version and those of Qt, VTK and the engine's libraries.
 class AboutDialog : public QDialog {
@@ -12,4 +13,5 @@ class AboutDialog : public QDialog {
   static QStringList versionLines();
 };
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

@@ -4,7 +4,8 @@
 #include <QPointer>
 #include <exception>
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 
 EngineController::EngineController(QObject* parent) : QObject(parent) {
   worker_.setObjectName(QStringLiteral("umf-engine"));
@@ -36,26 +37,26 @@ bool EngineController::start(const QString& title, Job job, Done done) {
   });
   Q_EMIT started(title);
   auto sink = sink_;
-  QMetaObject::invokeMethod(worker_context_, [self, sink, job = std::move(job),
-                                              done = std::move(done), title] {
-    QString error;
-    try {
-      error = job(*sink);
-    } catch (const std::exception& e) {  // a bug in core must not take the app down
-      error = QStringLiteral("internal error: %1").arg(QString::fromUtf8(e.what()));
-    }
-    const bool cancelled = sink->cancelled();
-    QMetaObject::invokeMethod(
-        self.data(),
-        [self, done, error, cancelled, title] {
-          if (!self) return;
-          self->busy_ = false;
-          self->sink_.reset();
-          if (done) done(error);
-          Q_EMIT self->finished(title, error, cancelled);
-        },
-        Qt::QueuedConnection);
-  });
+  QMetaObject::invokeMethod(
+      worker_context_, [self, sink, job = std::move(job), done = std::move(done), title] {
+        QString error;
+        try {
+          error = job(*sink);
+        } catch (const std::exception& e) {  // a bug in core must not take the app down
+          error = QStringLiteral("internal error: %1").arg(QString::fromUtf8(e.what()));
+        }
+        const bool cancelled = sink->cancelled();
+        QMetaObject::invokeMethod(
+            self.data(),
+            [self, done, error, cancelled, title] {
+              if (!self) return;
+              self->busy_ = false;
+              self->sink_.reset();
+              if (done) done(error);
+              Q_EMIT self->finished(title, error, cancelled);
+            },
+            Qt::QueuedConnection);
+      });
   return true;
 }
 
@@ -63,4 +64,5 @@ void EngineController::cancel() {
   if (sink_) sink_->cancel();
 }
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

@@ -10,7 +10,8 @@
 
 #include "pipeline/progress.h"
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 
 class EngineController : public QObject {
   Q_OBJECT
@@ -44,4 +45,5 @@ class EngineController : public QObject {
   QString title_;
 };
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

@@ -15,6 +15,7 @@
 #include <QProgressBar>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <memory>
@@ -26,9 +27,12 @@
 #include "widgets/point_cloud_viewport.h"
 
 // Resources compiled into a static library must be registered by hand, at global scope.
-static void initUiResources() { Q_INIT_RESOURCE(resources); }
+static void initUiResources() {
+  Q_INIT_RESOURCE(resources);
+}
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 namespace {
 constexpr int kMaxRecent = 8;
 const char* kRecentKey = "project/recent";
@@ -47,8 +51,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   createDocks();
   createStatusBar();
   restoreSettings();
-  connect(viewport_, &widgets::PointCloudViewport::pointPicked, this,
-          &MainWindow::onPointPicked);
+  connect(viewport_, &widgets::PointCloudViewport::pointPicked, this, &MainWindow::onPointPicked);
   resize(1280, 800);
 }
 
@@ -95,15 +98,16 @@ void MainWindow::createActions() {
   });
   toolbar->addWidget(new QLabel(tr(" Colour: ")));
   toolbar->addWidget(color_combo_);
-  auto* bigger = view_menu_->addAction(tr("Larger Points"), this,
-                                       [this] { viewport_->setPointSize(viewport_->pointSize() + 1); });
+  auto* bigger = view_menu_->addAction(
+      tr("Larger Points"), this, [this] { viewport_->setPointSize(viewport_->pointSize() + 1); });
   bigger->setShortcut(QKeySequence(QStringLiteral("+")));
-  auto* smaller = view_menu_->addAction(tr("Smaller Points"), this,
-                                        [this] { viewport_->setPointSize(viewport_->pointSize() - 1); });
+  auto* smaller = view_menu_->addAction(
+      tr("Smaller Points"), this, [this] { viewport_->setPointSize(viewport_->pointSize() - 1); });
   smaller->setShortcut(QKeySequence(QStringLiteral("-")));
   edl_action_ = view_menu_->addAction(tr("&Eye-Dome Lighting"));
   edl_action_->setCheckable(true);
-  connect(edl_action_, &QAction::toggled, viewport_, &widgets::PointCloudViewport::setEyeDomeLighting);
+  connect(edl_action_, &QAction::toggled, viewport_,
+          &widgets::PointCloudViewport::setEyeDomeLighting);
   toolbar->addAction(edl_action_);
   view_menu_->addSeparator();
 
@@ -131,8 +135,12 @@ void MainWindow::createDocks() {
   info_dock->setObjectName(QStringLiteral("pointDock"));
   info_dock->setWidget(point_info_);
   addDockWidget(Qt::RightDockWidgetArea, info_dock);
-  resizeDocks({log_dock}, {140}, Qt::Vertical);
-  resizeDocks({info_dock}, {220}, Qt::Horizontal);
+  // Sensible first-start proportions; restoreSettings() overrides them with the saved state.
+  QTimer::singleShot(0, this, [this, log_dock, info_dock] {
+    if (QSettings().contains(QStringLiteral("window/state"))) return;
+    resizeDocks({log_dock}, {120}, Qt::Vertical);
+    resizeDocks({info_dock}, {220}, Qt::Horizontal);
+  });
   view_menu_->addAction(log_dock->toggleViewAction());
   view_menu_->addAction(info_dock->toggleViewAction());
 }
@@ -159,10 +167,11 @@ void MainWindow::createStatusBar() {
     progress_->setVisible(true);
     cancel_->setVisible(true);
   });
-  connect(engine_, &EngineController::progress, this, [this](double fraction, const QString& message) {
-    progress_->setValue(int(fraction * 1000));
-    status_text_->setText(message);
-  });
+  connect(engine_, &EngineController::progress, this,
+          [this](double fraction, const QString& message) {
+            progress_->setValue(int(fraction * 1000));
+            status_text_->setText(message);
+          });
   connect(engine_, &EngineController::finished, this,
           [this](const QString& title, const QString& error, bool cancelled) {
             progress_->setVisible(false);
@@ -178,15 +187,17 @@ void MainWindow::createStatusBar() {
 
 void MainWindow::loadDemo() {
   auto cloud = std::make_shared<PointCloud>();
-  engine_->start(tr("Generating the demo scene"),
-                 [cloud](ProgressSink& progress) {
-                   *cloud = sim::demoCloud(300'000, progress);
-                   return QString();
-                 },
-                 [this, cloud](const QString& error) {
-                   if (error.isEmpty() && !cloud->empty())
-                     showCloud(*cloud, tr("demo scene"));
-                 });
+  engine_->start(
+      tr("Generating the demo scene"),
+      [cloud](ProgressSink& progress) {
+        *cloud = sim::demoCloud(300'000, progress);
+        return QString();
+      },
+      [this, cloud](const QString& error) {
+        if (!error.isEmpty() || cloud->empty()) return;
+        showCloud(*cloud, tr("demo scene"));
+        viewport_->setView(widgets::ViewDirection::Iso);
+      });
 }
 
 void MainWindow::showCloud(const PointCloud& cloud, const QString& title) {
@@ -207,7 +218,9 @@ void MainWindow::logError(const QString& text) {
     QMessageBox::warning(this, tr("UAV-MapFusion"), text);
 }
 
-QString MainWindow::logText() const { return log_->toPlainText(); }
+QString MainWindow::logText() const {
+  return log_->toPlainText();
+}
 
 void MainWindow::onPointPicked(const widgets::PickResult& r) {
   QString text = tr("<b>Point %1</b><br>x %2 m<br>y %3 m<br>z %4 m<br>intensity %5")
@@ -217,13 +230,18 @@ void MainWindow::onPointPicked(const widgets::PickResult& r) {
                      .arg(r.position.z(), 0, 'f', 3)
                      .arg(r.intensity, 0, 'f', 1);
   if (r.session_id) text += tr("<br>session %1").arg(r.session_id);
-  for (const auto& [name, value] : r.scalars) text += QStringLiteral("<br>%1 %2").arg(name).arg(value);
+  for (const auto& [name, value] : r.scalars)
+    text += QStringLiteral("<br>%1 %2").arg(name).arg(value);
   point_info_->setText(text);
 }
 
-void MainWindow::showAbout() { AboutDialog(this).exec(); }
+void MainWindow::showAbout() {
+  AboutDialog(this).exec();
+}
 
-void MainWindow::showPreferences() { PreferencesDialog(this).exec(); }
+void MainWindow::showPreferences() {
+  PreferencesDialog(this).exec();
+}
 
 QStringList MainWindow::recentProjects() const {
   return QSettings().value(QString::fromLatin1(kRecentKey)).toStringList();
@@ -242,7 +260,8 @@ void MainWindow::addRecentProject(const QString& path) {
 void MainWindow::updateRecentMenu() {
   recent_menu_->clear();
   const QStringList recent = recentProjects();
-  for (const QString& path : recent) recent_menu_->addAction(QFileInfo(path).fileName())->setData(path);
+  for (const QString& path : recent)
+    recent_menu_->addAction(QFileInfo(path).fileName())->setData(path);
   recent_menu_->setEnabled(!recent.isEmpty());
 }
 
@@ -269,4 +288,5 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   event->accept();
 }
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

@@ -15,12 +15,15 @@ class QPlainTextEdit;
 class QProgressBar;
 class QToolButton;
 
-namespace umf::widgets {
+namespace umf {
+namespace widgets {
 class PointCloudViewport;
 struct PickResult;
-}  // namespace umf::widgets
+}  // namespace widgets
+}  // namespace umf
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 
 class EngineController;
 
@@ -71,4 +74,5 @@ class MainWindow : public QMainWindow {
   QAction* edl_action_ = nullptr;
 };
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

@@ -6,7 +6,8 @@
 #include <QLabel>
 #include <QSettings>
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 
 PreferencesDialog::PreferencesDialog(QWidget* parent) : QDialog(parent) {
   setWindowTitle(tr("Preferences"));
@@ -30,4 +31,5 @@ void PreferencesDialog::accept() {
   QDialog::accept();
 }
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

@@ -3,7 +3,8 @@
 
 class QComboBox;
 
-namespace umf::ui {
+namespace umf {
+namespace ui {
 
 /// Application settings: the UI language (system, English, Simplified Chinese).
 class PreferencesDialog : public QDialog {
@@ -17,4 +18,5 @@ class PreferencesDialog : public QDialog {
   QComboBox* language_ = nullptr;
 };
 
-}  // namespace umf::ui
+}  // namespace ui
+}  // namespace umf

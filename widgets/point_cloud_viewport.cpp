@@ -1,8 +1,8 @@
 #include "point_cloud_viewport.h"
 
 #include <vtkActor.h>
-#include <vtkCamera.h>
 #include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkEDLShading.h>
@@ -35,7 +35,8 @@
 #include <numeric>
 #include <unordered_map>
 
-namespace umf::widgets {
+namespace umf {
+namespace widgets {
 namespace {
 
 template <class T>
@@ -43,9 +44,8 @@ using Ptr = vtkSmartPointer<T>;
 
 // Distinct colours for sessions 1, 2, 3, ... (wraps after twelve).
 constexpr unsigned char kSessionPalette[12][3] = {
-    {230, 25, 75},  {60, 180, 75},  {0, 130, 200},  {245, 130, 48},
-    {145, 30, 180}, {70, 240, 240}, {240, 50, 230}, {210, 245, 60},
-    {250, 190, 212}, {0, 128, 128}, {170, 110, 40}, {128, 0, 0}};
+    {230, 25, 75},  {60, 180, 75},  {0, 130, 200},   {245, 130, 48}, {145, 30, 180}, {70, 240, 240},
+    {240, 50, 230}, {210, 245, 60}, {250, 190, 212}, {0, 128, 128},  {170, 110, 40}, {128, 0, 0}};
 
 // Indices of a spatially uniform subset of at most `budget` points: one point per voxel of a
 // grid whose cell grows until the subset fits.
@@ -116,7 +116,8 @@ struct PointCloudViewport::Impl {
   void updateVisibility();
 };
 
-Ptr<vtkPolyData> PointCloudViewport::Impl::makePolyData(const std::vector<vtkIdType>& subset) const {
+Ptr<vtkPolyData> PointCloudViewport::Impl::makePolyData(
+    const std::vector<vtkIdType>& subset) const {
   const vtkIdType n = subset.empty() ? vtkIdType(cloud.size()) : vtkIdType(subset.size());
   auto points = Ptr<vtkPoints>::New();
   points->SetDataTypeToFloat();
@@ -140,7 +141,8 @@ Ptr<vtkPolyData> PointCloudViewport::Impl::makePolyData(const std::vector<vtkIdT
   return data;
 }
 
-const std::vector<float>* PointCloudViewport::Impl::activeScalar(std::vector<float>& storage) const {
+const std::vector<float>* PointCloudViewport::Impl::activeScalar(
+    std::vector<float>& storage) const {
   switch (mode) {
     case ColorMode::Height:
       storage.resize(cloud.size());
@@ -291,7 +293,9 @@ QStringList PointCloudViewport::scalarFieldNames() const {
   return names;
 }
 
-size_t PointCloudViewport::pointCount() const { return impl_->cloud.size(); }
+size_t PointCloudViewport::pointCount() const {
+  return impl_->cloud.size();
+}
 
 void PointCloudViewport::setColorMode(ColorMode mode, const QString& scalar_name) {
   impl_->mode = mode;
@@ -300,8 +304,12 @@ void PointCloudViewport::setColorMode(ColorMode mode, const QString& scalar_name
   update();
 }
 
-ColorMode PointCloudViewport::colorMode() const { return impl_->mode; }
-std::pair<double, double> PointCloudViewport::colorRange() const { return impl_->range; }
+ColorMode PointCloudViewport::colorMode() const {
+  return impl_->mode;
+}
+std::pair<double, double> PointCloudViewport::colorRange() const {
+  return impl_->range;
+}
 
 void PointCloudViewport::setPointSize(float pixels) {
   impl_->point_size = std::clamp(pixels, 1.0f, 20.0f);
@@ -310,7 +318,9 @@ void PointCloudViewport::setPointSize(float pixels) {
   update();
 }
 
-float PointCloudViewport::pointSize() const { return impl_->point_size; }
+float PointCloudViewport::pointSize() const {
+  return impl_->point_size;
+}
 
 void PointCloudViewport::setEyeDomeLighting(bool enabled) {
   impl_->edl = enabled;
@@ -318,7 +328,9 @@ void PointCloudViewport::setEyeDomeLighting(bool enabled) {
   update();
 }
 
-bool PointCloudViewport::eyeDomeLighting() const { return impl_->edl; }
+bool PointCloudViewport::eyeDomeLighting() const {
+  return impl_->edl;
+}
 
 void PointCloudViewport::setBackground(const QColor& color) {
   impl_->background = color;
@@ -344,7 +356,9 @@ void PointCloudViewport::setInteracting(bool interacting) {
   update();
 }
 
-bool PointCloudViewport::interacting() const { return impl_->interacting; }
+bool PointCloudViewport::interacting() const {
+  return impl_->interacting;
+}
 
 void PointCloudViewport::fitAll() {
   impl_->renderer->ResetCamera();
@@ -356,10 +370,18 @@ void PointCloudViewport::setView(ViewDirection direction) {
   vtkCamera* camera = impl_->renderer->GetActiveCamera();
   camera->SetFocalPoint(0, 0, 0);
   switch (direction) {
-    case ViewDirection::Top: camera->SetPosition(0, 0, 1), camera->SetViewUp(0, 1, 0); break;
-    case ViewDirection::Front: camera->SetPosition(0, -1, 0), camera->SetViewUp(0, 0, 1); break;
-    case ViewDirection::Side: camera->SetPosition(1, 0, 0), camera->SetViewUp(0, 0, 1); break;
-    case ViewDirection::Iso: camera->SetPosition(1, -1, 1), camera->SetViewUp(0, 0, 1); break;
+    case ViewDirection::Top:
+      camera->SetPosition(0, 0, 1), camera->SetViewUp(0, 1, 0);
+      break;
+    case ViewDirection::Front:
+      camera->SetPosition(0, -1, 0), camera->SetViewUp(0, 0, 1);
+      break;
+    case ViewDirection::Side:
+      camera->SetPosition(1, 0, 0), camera->SetViewUp(0, 0, 1);
+      break;
+    case ViewDirection::Iso:
+      camera->SetPosition(1, -1, 1), camera->SetViewUp(0, 0, 1);
+      break;
   }
   fitAll();
 }
@@ -384,8 +406,7 @@ void PointCloudViewport::pan(double dx_px, double dy_px) {
   const Eigen::Vector3d right = forward.cross(u).normalized();
   const Eigen::Vector3d true_up = right.cross(forward);
   // World size of one pixel at the focal distance.
-  const double view_height =
-      2.0 * (f - p).norm() * std::tan(camera->GetViewAngle() * M_PI / 360.0);
+  const double view_height = 2.0 * (f - p).norm() * std::tan(camera->GetViewAngle() * M_PI / 360.0);
   const double metres_per_px = view_height / std::max(1, height());
   const Eigen::Vector3d shift = (-dx_px * right + dy_px * true_up) * metres_per_px;
   const Eigen::Vector3d nf = f + shift, np = p + shift;
@@ -450,7 +471,9 @@ std::optional<PickResult> PointCloudViewport::pick(const QPoint& widget_pos,
   return result;
 }
 
-double PointCloudViewport::lastFrameMs() const { return impl_->last_frame_ms; }
+double PointCloudViewport::lastFrameMs() const {
+  return impl_->last_frame_ms;
+}
 
 void PointCloudViewport::initializeGL() {
   auto& d = *impl_;
@@ -528,7 +551,9 @@ void PointCloudViewport::mouseReleaseEvent(QMouseEvent* event) {
   }
 }
 
-void PointCloudViewport::mouseDoubleClickEvent(QMouseEvent*) { fitAll(); }
+void PointCloudViewport::mouseDoubleClickEvent(QMouseEvent*) {
+  fitAll();
+}
 
 void PointCloudViewport::wheelEvent(QWheelEvent* event) {
   zoom(std::pow(1.1, event->angleDelta().y() / 120.0));
@@ -546,6 +571,9 @@ void setDefaultSurfaceFormatForVtk() {
   QSurfaceFormat::setDefaultFormat(format);
 }
 
-QString vtkVersionString() { return QString::fromLatin1(vtkVersion::GetVTKVersion()); }
+QString vtkVersionString() {
+  return QString::fromLatin1(vtkVersion::GetVTKVersion());
+}
 
-}  // namespace umf::widgets
+}  // namespace widgets
+}  // namespace umf

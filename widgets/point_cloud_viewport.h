@@ -13,14 +13,15 @@
 
 #include "common/point_cloud.h"
 
-namespace umf::widgets {
+namespace umf {
+namespace widgets {
 
 enum class ColorMode { Rgb, Height, Intensity, Session, Scalar };
 enum class ViewDirection { Top, Front, Side, Iso };
 
 struct PickResult {
-  int64_t index = -1;           ///< index into the cloud given to setCloud()
-  Eigen::Vector3f position;     ///< the picked point, cloud frame
+  int64_t index = -1;        ///< index into the cloud given to setCloud()
+  Eigen::Vector3f position;  ///< the picked point, cloud frame
   float intensity = 0.f;
   uint32_t rgb = 0;
   uint16_t session_id = 0;
@@ -96,4 +97,5 @@ void setDefaultSurfaceFormatForVtk();
 /// VTK's version, for the About dialog.
 QString vtkVersionString();
 
-}  // namespace umf::widgets
+}  // namespace widgets
+}  // namespace umf

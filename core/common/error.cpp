@@ -4,21 +4,36 @@ namespace umf {
 
 const char* toString(ErrorCode code) {
   switch (code) {
-    case ErrorCode::FileNotFound: return "file not found";
-    case ErrorCode::CannotOpen: return "cannot open";
-    case ErrorCode::BadHeader: return "bad header";
-    case ErrorCode::Truncated: return "truncated data";
-    case ErrorCode::NonFinite: return "non-finite value";
-    case ErrorCode::NonUnitQuaternion: return "non-unit quaternion";
-    case ErrorCode::NonIncreasingTime: return "non-increasing timestamps";
-    case ErrorCode::ScanPoseMismatch: return "scan/pose mismatch";
-    case ErrorCode::BadChecksum: return "bad checksum";
-    case ErrorCode::BadValue: return "bad value";
-    case ErrorCode::NoRtkFix: return "no RTK fix";
-    case ErrorCode::UnsupportedVersion: return "unsupported version";
-    case ErrorCode::WriteFailed: return "write failed";
-    case ErrorCode::Cancelled: return "cancelled";
-    case ErrorCode::InvalidArgument: return "invalid argument";
+    case ErrorCode::FileNotFound:
+      return "file not found";
+    case ErrorCode::CannotOpen:
+      return "cannot open";
+    case ErrorCode::BadHeader:
+      return "bad header";
+    case ErrorCode::Truncated:
+      return "truncated data";
+    case ErrorCode::NonFinite:
+      return "non-finite value";
+    case ErrorCode::NonUnitQuaternion:
+      return "non-unit quaternion";
+    case ErrorCode::NonIncreasingTime:
+      return "non-increasing timestamps";
+    case ErrorCode::ScanPoseMismatch:
+      return "scan/pose mismatch";
+    case ErrorCode::BadChecksum:
+      return "bad checksum";
+    case ErrorCode::BadValue:
+      return "bad value";
+    case ErrorCode::NoRtkFix:
+      return "no RTK fix";
+    case ErrorCode::UnsupportedVersion:
+      return "unsupported version";
+    case ErrorCode::WriteFailed:
+      return "write failed";
+    case ErrorCode::Cancelled:
+      return "cancelled";
+    case ErrorCode::InvalidArgument:
+      return "invalid argument";
   }
   return "error";
 }

@@ -29,9 +29,9 @@ const char* toString(ErrorCode code);
 
 struct Error {
   ErrorCode code = ErrorCode::InvalidArgument;
-  std::string message;  ///< what is wrong, in plain words
-  std::string path;     ///< the file or folder concerned, may be empty
-  int64_t line = -1;    ///< 1-based line, or -1 when not applicable
+  std::string message;       ///< what is wrong, in plain words
+  std::string path;          ///< the file or folder concerned, may be empty
+  int64_t line = -1;         ///< 1-based line, or -1 when not applicable
   int64_t byte_offset = -1;  ///< byte offset in binary files, or -1
 
   /// "path:line: message" (or "path: byte N: message"), the one-line form shown to users.

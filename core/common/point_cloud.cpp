@@ -23,9 +23,13 @@ bool sized(const std::vector<T>& attribute, size_t n) {
 
 }  // namespace
 
-void PointCloud::reserve(size_t n) { points.reserve(n); }
+void PointCloud::reserve(size_t n) {
+  points.reserve(n);
+}
 
-void PointCloud::clear() { *this = PointCloud{}; }
+void PointCloud::clear() {
+  *this = PointCloud{};
+}
 
 void PointCloud::append(const PointCloud& other) {
   const size_t n = size();

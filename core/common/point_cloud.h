@@ -10,10 +10,10 @@ namespace umf {
 
 struct PointCloud {
   std::vector<Eigen::Vector3f> points;
-  std::vector<float> intensity;       ///< reflectance, 0..255 for Livox-like sensors
-  std::vector<uint32_t> rgb;          ///< packed 0x00RRGGBB
-  std::vector<uint16_t> session_id;   ///< LAS point source id, set in merged maps
-  std::vector<double> time_s;         ///< per-point acquisition time, seconds
+  std::vector<float> intensity;      ///< reflectance, 0..255 for Livox-like sensors
+  std::vector<uint32_t> rgb;         ///< packed 0x00RRGGBB
+  std::vector<uint16_t> session_id;  ///< LAS point source id, set in merged maps
+  std::vector<double> time_s;        ///< per-point acquisition time, seconds
 
   size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }

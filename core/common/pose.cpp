@@ -12,9 +12,9 @@ Eigen::Isometry3d makePose(const Eigen::Vector3d& t, const Eigen::Quaterniond& q
 double pathLength(const Trajectory& trajectory) {
   double length = 0.0;
   for (size_t i = 1; i < trajectory.size(); ++i)
-    length += (trajectory[i].T_world_body.translation() -
-               trajectory[i - 1].T_world_body.translation())
-                  .norm();
+    length +=
+        (trajectory[i].T_world_body.translation() - trajectory[i - 1].T_world_body.translation())
+            .norm();
   return length;
 }
 

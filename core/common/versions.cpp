@@ -15,7 +15,9 @@
 
 namespace umf {
 
-std::string projectVersion() { return UMF_VERSION; }
+std::string projectVersion() {
+  return UMF_VERSION;
+}
 
 std::vector<std::pair<std::string, std::string>> coreLibraryVersions() {
   auto dotted = [](int a, int b, int c) {

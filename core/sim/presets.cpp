@@ -13,7 +13,8 @@ Preset base(const std::string& name, const std::string& character) {
 }  // namespace
 
 std::vector<std::string> scenePresetNames() {
-  return {"riverside", "forest", "factory", "farmland", "airfield", "island", "rural-town", "valley"};
+  return {"riverside", "forest", "factory",    "farmland",
+          "airfield",  "island", "rural-town", "valley"};
 }
 
 std::vector<std::string> presetNames() {

@@ -10,14 +10,14 @@
 namespace umf::sim {
 
 struct FlightConfig {
-  int sessions = 4;                ///< partially overlapping flight sessions
-  double altitude_m = 100.0;       ///< above the highest ground of the area
+  int sessions = 4;           ///< partially overlapping flight sessions
+  double altitude_m = 100.0;  ///< above the highest ground of the area
   double speed_mps = 10.0;
-  double strip_spacing_m = 60.0;   ///< lawn-mower line spacing
-  double block_m = 300.0;          ///< side of each session's square block
-  double block_overlap = 0.35;     ///< overlap fraction between neighbouring blocks
-  double hover_s = 3.0;            ///< hover before the start-up motion
-  double max_duration_s = 600.0;   ///< a session's flight is cut at this duration
+  double strip_spacing_m = 60.0;  ///< lawn-mower line spacing
+  double block_m = 300.0;         ///< side of each session's square block
+  double block_overlap = 0.35;    ///< overlap fraction between neighbouring blocks
+  double hover_s = 3.0;           ///< hover before the start-up motion
+  double max_duration_s = 600.0;  ///< a session's flight is cut at this duration
   double scan_rate_hz = 10.0;
   double points_per_second = 240000.0;  ///< Livox Avia: about 240 k points/s
   double rtk_rate_hz = 5.0;

@@ -50,26 +50,40 @@ Scene::ConvexSolid makeBlock(const Eigen::Vector2d& center, double yaw, double h
 
 float materialIntensity(Material m) {
   switch (m) {
-    case Material::Ground: return 45.f;
-    case Material::Road: return 18.f;
-    case Material::Roof: return 70.f;
-    case Material::Wall: return 55.f;
-    case Material::Vegetation: return 32.f;
-    case Material::Car: return 110.f;
-    case Material::Pole: return 90.f;
+    case Material::Ground:
+      return 45.f;
+    case Material::Road:
+      return 18.f;
+    case Material::Roof:
+      return 70.f;
+    case Material::Wall:
+      return 55.f;
+    case Material::Vegetation:
+      return 32.f;
+    case Material::Car:
+      return 110.f;
+    case Material::Pole:
+      return 90.f;
   }
   return 40.f;
 }
 
 uint32_t materialColor(Material m) {
   switch (m) {
-    case Material::Ground: return 0x9a8a6a;
-    case Material::Road: return 0x505055;
-    case Material::Roof: return 0xb04a3a;
-    case Material::Wall: return 0xd8d0c0;
-    case Material::Vegetation: return 0x3c7a32;
-    case Material::Car: return 0x2050c0;
-    case Material::Pole: return 0xa0a0a0;
+    case Material::Ground:
+      return 0x9a8a6a;
+    case Material::Road:
+      return 0x505055;
+    case Material::Roof:
+      return 0xb04a3a;
+    case Material::Wall:
+      return 0xd8d0c0;
+    case Material::Vegetation:
+      return 0x3c7a32;
+    case Material::Car:
+      return 0x2050c0;
+    case Material::Pole:
+      return 0xa0a0a0;
   }
   return 0x808080;
 }
@@ -202,7 +216,9 @@ double Scene::terrainRaw(double x, double y) const {
          fv * ((1 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));
 }
 
-double Scene::groundHeight(double x, double y) const { return terrainRaw(x, y); }
+double Scene::groundHeight(double x, double y) const {
+  return terrainRaw(x, y);
+}
 
 bool Scene::isWater(double x, double y) const {
   if (config_.island_radius_m > 0 && std::hypot(x, y) > config_.island_radius_m) return true;
@@ -237,9 +253,8 @@ void Scene::placeRoads(std::mt19937& rng) {
 void Scene::placeBuildings(std::mt19937& rng) {
   const double h = config_.half_extent_m;
   std::vector<std::pair<Eigen::Vector2d, double>> placed;  // centre, radius
-  for (int attempt = 0; attempt < config_.buildings * 30 &&
-                        int(buildings_.size()) < config_.buildings;
-       ++attempt) {
+  for (int attempt = 0;
+       attempt < config_.buildings * 30 && int(buildings_.size()) < config_.buildings; ++attempt) {
     const Eigen::Vector2d c(uniform(rng, -h, h), uniform(rng, -h, h));
     const double sx = uniform(rng, config_.building_min_m, config_.building_max_m) / 2;
     const double sy = uniform(rng, config_.building_min_m, config_.building_max_m) / 2;
@@ -258,12 +273,12 @@ void Scene::placeBuildings(std::mt19937& rng) {
     for (double dx : {-sx, sx})
       for (double dy : {-sy, sy}) base = std::min(base, groundHeight(c.x() + dx, c.y() + dy));
     base -= 0.5;
-    const double eave = base + uniform(rng, config_.building_height_min_m,
-                                       config_.building_height_max_m);
+    const double eave =
+        base + uniform(rng, config_.building_height_min_m, config_.building_height_max_m);
     const bool gable = uniform(rng, 0, 1) < config_.gable_fraction;
     const double ridge = gable ? eave + uniform(rng, 2.0, 5.0) : eave;
-    buildings_.push_back(makeBlock(c, yaw, sx, sy, base, eave, ridge, Material::Wall,
-                                   Material::Roof));
+    buildings_.push_back(
+        makeBlock(c, yaw, sx, sy, base, eave, ridge, Material::Wall, Material::Roof));
     placed.emplace_back(c, r);
     // Roof clutter on flat roofs: air-conditioning units, stair houses.
     if (!gable) {
@@ -315,8 +330,8 @@ void Scene::placeCarsAndPoles(std::mt19937& rng) {
   for (int k = 0; k < config_.cars; ++k) {
     const auto& road = roads_[size_t(k) % roads_.size()];
     const Eigen::Vector2d ab = road.b - road.a, dir = ab.normalized(), side(-dir.y(), dir.x());
-    const Eigen::Vector2d c = road.a + uniform(rng, 0.2, 0.8) * ab +
-                              side * uniform(rng, -0.5, 0.5) * road.half_width_m;
+    const Eigen::Vector2d c =
+        road.a + uniform(rng, 0.2, 0.8) * ab + side * uniform(rng, -0.5, 0.5) * road.half_width_m;
     if (std::abs(c.x()) > h || std::abs(c.y()) > h || isWater(c.x(), c.y())) continue;
     const double base = groundHeight(c.x(), c.y());
     buildings_.push_back(makeBlock(c, std::atan2(dir.y(), dir.x()), 2.3, 0.9, base - 0.2,
@@ -471,8 +486,8 @@ std::optional<Hit> Scene::castRay(const Eigen::Vector3d& o, const Eigen::Vector3
                       .normalized();
   }
   const double incidence = std::abs(best_normal.dot(d));
-  result.intensity = float(std::min(255.0, materialIntensity(best_material) *
-                                               (0.4 + 0.6 * std::sqrt(incidence))));
+  result.intensity =
+      float(std::min(255.0, materialIntensity(best_material) * (0.4 + 0.6 * std::sqrt(incidence))));
   result.rgb = materialColor(best_material);
   return result;
 }

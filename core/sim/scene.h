@@ -13,21 +13,21 @@ namespace umf::sim {
 enum class Material : uint8_t { Ground, Road, Roof, Wall, Vegetation, Car, Pole };
 
 struct SceneConfig {
-  double half_extent_m = 300.0;    ///< the area is [-h, h]² around the ENU origin
-  double relief_m = 8.0;           ///< peak-to-peak amplitude of the fractal terrain
+  double half_extent_m = 300.0;        ///< the area is [-h, h]² around the ENU origin
+  double relief_m = 8.0;               ///< peak-to-peak amplitude of the fractal terrain
   double relief_wavelength_m = 250.0;  ///< largest terrain feature
-  double roughness = 0.5;          ///< fractal persistence per octave (0.3 smooth .. 0.7 rough)
-  int buildings = 30;              ///< number of buildings
+  double roughness = 0.5;              ///< fractal persistence per octave (0.3 smooth .. 0.7 rough)
+  int buildings = 30;                  ///< number of buildings
   double building_min_m = 10.0, building_max_m = 40.0;  ///< footprint side range
   double building_height_min_m = 5.0, building_height_max_m = 25.0;
-  double gable_fraction = 0.4;     ///< share of buildings with a two-plane gable roof
-  int trees = 600;                 ///< number of trees (placed in clusters)
-  double tree_cluster_m = 40.0;    ///< radius of a tree cluster
-  int roads = 3;                   ///< straight road segments crossing the area
-  int cars = 40;                   ///< cars placed along roads
-  int poles = 30;                  ///< lamp posts / pylons along roads
-  double river_width_m = 0.0;      ///< 0: no river; else a meandering water band
-  double island_radius_m = 0.0;    ///< 0: no sea; else water beyond this radius
+  double gable_fraction = 0.4;   ///< share of buildings with a two-plane gable roof
+  int trees = 600;               ///< number of trees (placed in clusters)
+  double tree_cluster_m = 40.0;  ///< radius of a tree cluster
+  int roads = 3;                 ///< straight road segments crossing the area
+  int cars = 40;                 ///< cars placed along roads
+  int poles = 30;                ///< lamp posts / pylons along roads
+  double river_width_m = 0.0;    ///< 0: no river; else a meandering water band
+  double island_radius_m = 0.0;  ///< 0: no sea; else water beyond this radius
   uint32_t seed = 1;
 };
 
@@ -35,8 +35,8 @@ struct Hit {
   double range_m = 0.0;
   Eigen::Vector3d point;
   Material material = Material::Ground;
-  float intensity = 0.f;   ///< 0..255, by material and incidence
-  uint32_t rgb = 0;        ///< material colour
+  float intensity = 0.f;  ///< 0..255, by material and incidence
+  uint32_t rgb = 0;       ///< material colour
 };
 
 class Scene {
@@ -61,7 +61,7 @@ class Scene {
     double offset = 0.0;     ///< inside where normal·x <= offset
     Material material = Material::Wall;
   };
-  struct ConvexSolid {       ///< buildings, cars, roof clutter
+  struct ConvexSolid {  ///< buildings, cars, roof clutter
     std::vector<Plane> planes;
     Eigen::Vector2d min_xy, max_xy;
     double top_z = 0.0;

@@ -48,7 +48,8 @@ PointCloud demoCloud(size_t approx_points, ProgressSink& progress) {
   const Preset demo = *preset("demo");
   const Scene scene = Scene::generate(demo.scene);
   SamplerConfig sampler;
-  sampler.spacing_m = 2.0 * demo.scene.half_extent_m / std::sqrt(double(std::max<size_t>(approx_points, 100)));
+  sampler.spacing_m =
+      2.0 * demo.scene.half_extent_m / std::sqrt(double(std::max<size_t>(approx_points, 100)));
   return sampleScene(scene, sampler, progress);
 }
 

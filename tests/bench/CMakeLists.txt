@@ -1,0 +1,6 @@
+# Google Benchmark targets: built by default, never run by the test command.
+if(UMF_BUILD_GUI)
+  add_executable(bench_viewport bench_viewport.cpp)
+  target_link_libraries(bench_viewport PRIVATE umf_widgets benchmark::benchmark)
+  umf_project_target(bench_viewport)
+endif()

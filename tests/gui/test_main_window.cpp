@@ -1,0 +1,123 @@
+#include <QStandardPaths>
+#include <QtTest>
+#include <atomic>
+#include <thread>
+
+#include "support/screenshot.h"
+#include "ui/about_dialog.h"
+#include "ui/engine_controller.h"
+#include "ui/main_window.h"
+#include "widgets/point_cloud_viewport.h"
+
+using namespace umf;
+using namespace umf::ui;
+
+class TestMainWindow : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-Test"));
+    QCoreApplication::setApplicationName(QStringLiteral("test_main_window"));
+    QSettings().clear();
+    qputenv("UMF_NO_DIALOGS", "1");
+  }
+
+  void aboutListsEveryLibraryVersion() {
+    const QString text = AboutDialog::versionLines().join('\n');
+    for (const char* library :
+         {"Qt 6.", "VTK 9.", "PCL 1.13", "Ceres 2.1", "GeographicLib 2.", "OpenCV 4.", "Eigen 3.4"})
+      QVERIFY2(text.contains(QLatin1String(library)), library);
+  }
+
+  void eventLoopKeepsServingWhileAJobRuns() {
+    EngineController engine;
+    QSignalSpy finished(&engine, &EngineController::finished);
+    QSignalSpy progress(&engine, &EngineController::progress);
+    int ticks = 0;
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+    timer.start(10);
+    const bool started = engine.start(QStringLiteral("busy"), [](ProgressSink& sink) {
+      for (int i = 0; i < 40; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        sink.report(i / 40.0, "working");
+      }
+      return QString();
+    });
+    QVERIFY(started);
+    QVERIFY(engine.busy());
+    QVERIFY(!engine.start(QStringLiteral("second"), [](ProgressSink&) { return QString(); }));
+    QVERIFY(finished.wait(5000));
+    QVERIFY2(ticks >= 10, qPrintable(QStringLiteral("GUI thread ticked %1 times").arg(ticks)));
+    QVERIFY(progress.count() > 5);
+    QCOMPARE(finished.first().at(1).toString(), QString());
+    QCOMPARE(finished.first().at(2).toBool(), false);
+    QVERIFY(!engine.busy());
+  }
+
+  void cancelStopsTheJobAndErrorsAreReported() {
+    EngineController engine;
+    QSignalSpy finished(&engine, &EngineController::finished);
+    std::atomic<bool> saw_cancel{false};
+    engine.start(QStringLiteral("long"), [&](ProgressSink& sink) {
+      while (!sink.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      saw_cancel = true;
+      return QString();
+    });
+    QTimer::singleShot(50, &engine, &EngineController::cancel);
+    QVERIFY(finished.wait(5000));
+    QVERIFY(saw_cancel);
+    QCOMPARE(finished.first().at(2).toBool(), true);
+    engine.start(QStringLiteral("failing"),
+                 [](ProgressSink&) -> QString { throw std::runtime_error("boom"); });
+    QVERIFY(finished.wait(5000));
+    QVERIFY(finished.last().at(1).toString().contains(QStringLiteral("boom")));
+  }
+
+  void demoLoadsIntoTheViewport() {
+    MainWindow window;
+    window.resize(1200, 800);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    window.loadDemo();
+    QTRY_VERIFY_WITH_TIMEOUT(window.viewport()->pointCount() > 100'000, 60000);
+    QTest::qWait(200);
+    const QImage shot = test::grabAndSave(&window, QStringLiteral("main_window_demo"));
+    const QImage view =
+        test::grabAndSave(window.viewport(), QStringLiteral("main_window_viewport"));
+    QVERIFY(test::countNonBackground(view, QColor(25, 28, 34)) > view.width() * view.height() / 10);
+    QVERIFY(window.logText().contains(QStringLiteral("demo scene")));
+    QVERIFY(!shot.isNull());
+  }
+
+  void recentProjectsAreKeptNewestFirstAndBounded() {
+    MainWindow window;
+    for (int i = 0; i < 12; ++i)
+      window.addRecentProject(QStringLiteral("/tmp/p%1.umf.json").arg(i));
+    window.addRecentProject(QStringLiteral("/tmp/p5.umf.json"));
+    const QStringList recent = window.recentProjects();
+    QCOMPARE(recent.size(), 8);
+    QCOMPARE(recent.first(), QStringLiteral("/tmp/p5.umf.json"));
+    QCOMPARE(recent.count(QStringLiteral("/tmp/p5.umf.json")), 1);
+  }
+
+  void viewSettingsPersistAcrossSessions() {
+    {
+      MainWindow window;
+      window.show();
+      window.viewport()->setPointSize(5);
+      window.close();
+    }
+    MainWindow again;
+    QCOMPARE(again.viewport()->pointSize(), 5.f);
+  }
+};
+
+int main(int argc, char** argv) {
+  umf::widgets::setDefaultSurfaceFormatForVtk();
+  QApplication app(argc, argv);
+  TestMainWindow test;
+  return QTest::qExec(&test, argc, argv);
+}
+#include "test_main_window.moc"
