@@ -8,6 +8,15 @@ add_library(umf_core STATIC
   sim/scene.cpp
   sim/scene_sampler.cpp
   sim/presets.cpp
+  sim/flight.cpp
+  sim/livox.cpp
+  sim/survey.cpp
+  io/tum.cpp
+  io/pcd.cpp
+  io/geo.cpp
+  io/rtk.cpp
+  io/nmea.cpp
+  io/session.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

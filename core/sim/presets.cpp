@@ -30,8 +30,9 @@ Expected<Preset> preset(const std::string& name) {
   if (name == "small") {
     p.character = "tiny mixed scene that simulates in seconds, for unit tests";
     s.half_extent_m = 160, s.buildings = 12, s.trees = 150, s.roads = 2, s.cars = 10, s.poles = 8;
-    f.altitude_m = 80, f.block_m = 150, f.strip_spacing_m = 50, f.max_duration_s = 40;
+    f.altitude_m = 80, f.block_m = 120, f.strip_spacing_m = 60, f.max_duration_s = 60;
     f.points_per_second = 40000, f.speed_mps = 8;
+    p.rtk.dropouts = 1;
   } else if (name == "demo") {
     p.character = "small town by a river: the README's built-in demo project";
     s.half_extent_m = 250, s.buildings = 25, s.trees = 400, s.river_width_m = 25;
@@ -71,6 +72,9 @@ Expected<Preset> preset(const std::string& name) {
     for (const auto& n : presetNames()) known.append(known.empty() ? "" : ", ").append(n);
     return fail(ErrorCode::InvalidArgument, "unknown preset '" + name + "' (known: " + known + ")");
   }
+  if (name != "small" && name != "demo")  // scene presets: 12 k points per scan, 150 s
+    f.points_per_second = 120000, f.max_duration_s = 150;
+  if (name == "forest" || name == "valley") p.rtk.mean_fixed_s = 30, p.rtk.mean_float_s = 12;
   return p;
 }
 

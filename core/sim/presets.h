@@ -23,11 +23,34 @@ struct FlightConfig {
   double rtk_rate_hz = 5.0;
 };
 
+/// How the front-end odometry drifts (LIO-like: grows with distance and time).
+struct DriftConfig {
+  double yaw_bias_walk = 6e-5;         ///< yaw-rate bias random walk, rad/s per sqrt(s)
+  double scale_sigma = 0.006;          ///< 1-sigma odometry scale error
+  double xy_walk_m = 0.02;             ///< horizontal position random walk, m per sqrt(m)
+  double z_walk_m = 0.015;             ///< vertical position random walk, m per sqrt(m)
+  double tilt_amplitude_rad = 0.0015;  ///< slow roll / pitch error amplitude
+};
+
+/// The RTK receiver: rate, fix episodes, dropouts and the clock offset.
+struct RtkSimConfig {
+  double rate_hz = 5.0;
+  double mean_fixed_s = 60.0, mean_float_s = 8.0, mean_single_s = 3.0;
+  double single_share = 0.2;  ///< share of losses of fix that fall to single
+  int dropouts = 2;           ///< gaps inside the flight (plus one at each end)
+  double dropout_min_s = 3.0, dropout_max_s = 10.0;
+  double offset_min_s = 0.05, offset_max_s = 0.5;  ///< constant clock offset range
+  double epoch_shift_s = 18.0;                     ///< GNSS clock epoch minus the LiDAR clock epoch
+};
+
 struct Preset {
   std::string name;
   std::string character;  ///< one line on what makes this scene hard
   SceneConfig scene;
   FlightConfig flight;
+  DriftConfig drift;
+  RtkSimConfig rtk;
+  double origin_lat_deg = 22.5431, origin_lon_deg = 113.9365, origin_alt_m = 35.0;
 };
 
 /// Every preset name, in the order the ablation reports them.
