@@ -189,26 +189,30 @@ Expected<void> writePcd(const std::string& path, const PointCloud& cloud, PcdEnc
   pcl::PointCloud<pcl::PointXYZRGB> xyzrgb;
   int status = 0;
   pcl::PCDWriter writer;
-  if (cloud.hasRgb()) {
-    xyzrgb.resize(cloud.size());
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      auto& q = xyzrgb[i];
-      q.x = cloud.points[i].x(), q.y = cloud.points[i].y(), q.z = cloud.points[i].z();
-      q.rgba = 0xff000000u | cloud.rgb[i];
+  try {
+    if (cloud.hasRgb()) {
+      xyzrgb.resize(cloud.size());
+      for (size_t i = 0; i < cloud.size(); ++i) {
+        auto& q = xyzrgb[i];
+        q.x = cloud.points[i].x(), q.y = cloud.points[i].y(), q.z = cloud.points[i].z();
+        q.rgba = 0xff000000u | cloud.rgb[i];
+      }
+      status = encoding == PcdEncoding::Ascii    ? writer.writeASCII(path, xyzrgb)
+               : encoding == PcdEncoding::Binary ? writer.writeBinary(path, xyzrgb)
+                                                 : writer.writeBinaryCompressed(path, xyzrgb);
+    } else {
+      xyzi.resize(cloud.size());
+      for (size_t i = 0; i < cloud.size(); ++i) {
+        auto& q = xyzi[i];
+        q.x = cloud.points[i].x(), q.y = cloud.points[i].y(), q.z = cloud.points[i].z();
+        q.intensity = cloud.hasIntensity() ? cloud.intensity[i] : 0.f;
+      }
+      status = encoding == PcdEncoding::Ascii    ? writer.writeASCII(path, xyzi)
+               : encoding == PcdEncoding::Binary ? writer.writeBinary(path, xyzi)
+                                                 : writer.writeBinaryCompressed(path, xyzi);
     }
-    status = encoding == PcdEncoding::Ascii    ? writer.writeASCII(path, xyzrgb)
-             : encoding == PcdEncoding::Binary ? writer.writeBinary(path, xyzrgb)
-                                               : writer.writeBinaryCompressed(path, xyzrgb);
-  } else {
-    xyzi.resize(cloud.size());
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      auto& q = xyzi[i];
-      q.x = cloud.points[i].x(), q.y = cloud.points[i].y(), q.z = cloud.points[i].z();
-      q.intensity = cloud.hasIntensity() ? cloud.intensity[i] : 0.f;
-    }
-    status = encoding == PcdEncoding::Ascii    ? writer.writeASCII(path, xyzi)
-             : encoding == PcdEncoding::Binary ? writer.writeBinary(path, xyzi)
-                                               : writer.writeBinaryCompressed(path, xyzi);
+  } catch (const std::exception& e) {  // PCL throws pcl::IOException when it cannot open
+    return fail(ErrorCode::WriteFailed, std::string("cannot write: ") + e.what(), path);
   }
   if (status != 0) return fail(ErrorCode::WriteFailed, "PCL could not write the PCD file", path);
   return {};

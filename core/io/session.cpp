@@ -150,16 +150,15 @@ Expected<Session> loadSession(const std::string& folder_text, const ImportOption
     s.layout = SessionLayout::FastLivo2Log;
     poses_path = folder / "Log" / "pcd" / "lidar_poses.txt", scans_dir = folder / "Log" / "pcd";
   } else {
-    for (const auto& entry : fs::directory_iterator(folder))
-      if (entry.path().extension() == ".txt" &&
-          std::all_of(entry.path().stem().string().begin(), entry.path().stem().string().end(),
-                      ::isdigit)) {
-        s.layout = SessionLayout::Lamm;
-        poses_path = entry.path();
-        scans_dir =
-            fs::is_directory(folder / entry.path().stem()) ? folder / entry.path().stem() : folder;
-        break;
-      }
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      const std::string stem = entry.path().stem().string();
+      const bool numbered = !stem.empty() && std::all_of(stem.begin(), stem.end(), ::isdigit);
+      if (entry.path().extension() != ".txt" || !numbered) continue;
+      s.layout = SessionLayout::Lamm;
+      poses_path = entry.path();
+      scans_dir = fs::is_directory(folder / stem) ? folder / stem : folder;
+      break;
+    }
     if (poses_path.empty())
       return fail(ErrorCode::FileNotFound,
                   "no poses.txt, Log/pcd/lidar_poses.txt or <seq>.txt: not a session folder",
