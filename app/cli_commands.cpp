@@ -1,10 +1,16 @@
 #include "cli_commands.h"
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <cstdlib>
 #include <map>
 
 #include "cli_options.h"
+#include "export/map_export.h"
+#include "io/session.h"
+#include "io/tum.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
 
@@ -18,6 +24,9 @@ void printUsage(std::FILE* out) {
                "  presets                          list the simulator presets\n"
                "  simulate --preset NAME [--seed N] [--sessions K] --out DIR\n"
                "                                   write a simulated multi-session survey\n"
+               "  export <session folders...> --out DIR [--poses truth|odometry] [--crs utm|enu]\n"
+               "         [--stride N] [--per-session] [--no-ply] [--no-las]\n"
+               "                                   write the map placed with the given poses\n"
                "  --version                        versions of the engine's libraries\n");
 }
 
@@ -66,12 +75,94 @@ int simulate(const Options& options) {
   return 0;
 }
 
+// Loads the session folders, assigning ids in order where session.json gives none.
+tl::expected<std::vector<io::Session>, std::string> loadSessions(const std::vector<std::string>& folders) {
+  std::vector<io::Session> sessions;
+  for (const auto& folder : folders) {
+    auto s = io::loadSession(folder);
+    if (!s) return tl::unexpected(s.error().describe());
+    if (s->info.id == 0) s->info.id = int(sessions.size()) + 1;
+    for (const auto& w : s->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    sessions.push_back(std::move(*s));
+  }
+  return sessions;
+}
+
+int exportMapCommand(const Options& options) {
+  const auto out = options.value("out");
+  if (!out || options.positional.empty()) {
+    std::fprintf(stderr, "export: session folders and --out DIR are required\n");
+    return 2;
+  }
+  auto sessions = loadSessions(options.positional);
+  if (!sessions) {
+    std::fprintf(stderr, "export: %s\n", sessions.error().c_str());
+    return 1;
+  }
+  const bool truth = options.valueOr("poses", "truth") == "truth";
+  std::optional<io::Geodetic> origin;
+  std::vector<exporter::SessionMapInput> inputs;
+  for (const auto& s : *sessions) {
+    exporter::SessionMapInput in;
+    in.session = &s;
+    if (truth) {
+      auto poses = io::readTum(s.folder + "/ground_truth/poses.txt");
+      if (!poses) {
+        std::fprintf(stderr, "export: %s\n", poses.error().describe().c_str());
+        return 1;
+      }
+      in.poses_enu = std::move(*poses);
+      std::ifstream truth_file(s.folder + "/ground_truth/truth.json");
+      try {
+        const auto j = nlohmann::json::parse(truth_file);
+        origin = io::Geodetic{j.at("enu_origin")[0], j.at("enu_origin")[1], j.at("enu_origin")[2]};
+        in.time_offset_s = j.at("rtk_time_offset_s");
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "export: %s/ground_truth/truth.json: %s\n", s.folder.c_str(), e.what());
+        return 1;
+      }
+    } else {
+      in.poses_enu = s.poses;
+    }
+    inputs.push_back(std::move(in));
+  }
+  if (!origin) origin = io::defaultProjectOrigin(*sessions);
+  if (!origin) {
+    std::fprintf(stderr, "export: no RTK and no enu_origin: cannot georeference\n");
+    return 1;
+  }
+  exporter::MapExportOptions mo;
+  mo.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu : exporter::CrsChoice::Utm;
+  mo.per_session = options.has("per-session");
+  mo.write_ply = !options.has("no-ply");
+  mo.write_las = !options.has("no-las");
+  mo.scan_stride = std::stoi(options.valueOr("stride", "1"));
+  std::filesystem::create_directories(*out);
+  const bool quiet = options.has("quiet");
+  ProgressSink progress([quiet](double fraction, const std::string& message) {
+    if (!quiet) std::fprintf(stderr, "\r[%3d%%] %-50s", int(fraction * 100), message.c_str());
+  });
+  const auto started = std::chrono::steady_clock::now();
+  auto result = exporter::exportMap(inputs, io::EnuFrame(*origin), mo, *out + "/map", progress);
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (!result) {
+    std::fprintf(stderr, "export: %s\n", result.error().describe().c_str());
+    return 1;
+  }
+  std::printf("exported %llu points in %.1f s, CRS %s\n", (unsigned long long)result->points,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+              result->crs_name.c_str());
+  for (const auto& f : result->files) std::printf("  %s\n", f.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int runCommand(const std::string& command, const std::vector<std::string>& args) {
   const std::map<std::string, int (*)(const Options&)> commands = {
       {"presets", &listPresets},
       {"simulate", &simulate},
+      {"export", &exportMapCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

@@ -17,6 +17,10 @@ add_library(umf_core STATIC
   io/rtk.cpp
   io/nmea.cpp
   io/session.cpp
+  io/ply_reader.cpp
+  export/las.cpp
+  export/ply.cpp
+  export/map_export.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

@@ -210,3 +210,18 @@ Expected<void> writeSessionInfo(const std::string& path, const SessionInfo& info
 }
 
 }  // namespace umf::io
+
+namespace umf::io {
+
+std::optional<Geodetic> defaultProjectOrigin(const std::vector<Session>& sessions) {
+  const Session* root = nullptr;
+  for (const auto& s : sessions)
+    if (!root || s.info.id < root->info.id) root = &s;
+  if (!root) return std::nullopt;
+  for (const auto& r : root->rtk)
+    if (r.fix == FixType::RtkFixed) return r.position;
+  if (!root->rtk.empty()) return root->rtk.front().position;
+  return root->info.enu_origin;
+}
+
+}  // namespace umf::io

@@ -61,3 +61,10 @@ Expected<PointCloud> loadScan(const Session& session, size_t index);
 Expected<void> writeSessionInfo(const std::string& path, const SessionInfo& info);
 
 }  // namespace umf::io
+
+namespace umf::io {
+/// The project ENU origin by default: the first RTK-fixed sample of the session with the
+/// smallest id (the root); else that session's first sample of any fix; else its
+/// session.json enu_origin; else nothing.
+std::optional<Geodetic> defaultProjectOrigin(const std::vector<Session>& sessions);
+}  // namespace umf::io

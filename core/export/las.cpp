@@ -1,0 +1,284 @@
+#include "export/las.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+#include "common/versions.h"
+
+namespace umf::exporter {
+namespace {
+
+constexpr uint16_t kHeaderSize = 375;
+constexpr uint16_t kVlrHeaderSize = 54;
+constexpr uint16_t kGlobalEncodingAdjustedGps = 1u << 0;
+constexpr uint16_t kGlobalEncodingWkt = 1u << 4;
+
+template <class T>
+void put(std::vector<uint8_t>& out, T value) {
+  const size_t at = out.size();  // little-endian host (x86-64), as LAS wants
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &value, sizeof(T));
+}
+
+void putText(std::vector<uint8_t>& out, const std::string& text, size_t width) {
+  for (size_t i = 0; i < width; ++i) out.push_back(i < text.size() ? uint8_t(text[i]) : 0);
+}
+
+template <class T>
+T get(const uint8_t* p) {
+  T value;
+  std::memcpy(&value, p, sizeof(T));
+  return value;
+}
+
+std::string getText(const uint8_t* p, size_t width) {
+  std::string s(reinterpret_cast<const char*>(p), width);
+  return s.substr(0, s.find('\0'));
+}
+
+std::vector<uint8_t> vlr(const std::string& user_id, uint16_t record_id,
+                         const std::string& description, const std::vector<uint8_t>& payload) {
+  std::vector<uint8_t> out;
+  put<uint16_t>(out, 0);
+  putText(out, user_id, 16);
+  put<uint16_t>(out, record_id);
+  put<uint16_t>(out, uint16_t(payload.size()));
+  putText(out, description, 32);
+  out.insert(out.end(), payload.begin(), payload.end());
+  return out;
+}
+
+// One Extra Bytes descriptor (LAS 1.4 R15, 192 bytes): a float32 "residual" in metres.
+std::vector<uint8_t> residualDescriptor() {
+  std::vector<uint8_t> d;
+  put<uint16_t>(d, 0);  // reserved
+  d.push_back(9);       // data type 9 = float
+  d.push_back(0);       // options: no no_data / min / max / scale / offset
+  putText(d, "residual", 32);
+  d.insert(d.end(), 4, 0);       // unused
+  d.insert(d.end(), 24 * 5, 0);  // no_data, min, max, scale, offset
+  putText(d, "point-to-plane residual (m)", 32);
+  return d;
+}
+
+}  // namespace
+
+double unixToAdjustedGps(double unix_seconds) {
+  constexpr double kGpsEpochUnix = 315964800.0, kLeapSeconds = 18.0;
+  return unix_seconds - kGpsEpochUnix + kLeapSeconds - 1e9;
+}
+
+Expected<std::unique_ptr<LasWriter>> LasWriter::open(const std::string& path,
+                                                     const LasOptions& options) {
+  std::unique_ptr<LasWriter> w(new LasWriter);
+  w->path_ = path;
+  w->options_ = options;
+  if (!(options.scale > 0))
+    return fail(ErrorCode::InvalidArgument, "LAS scale must be positive", path);
+  w->file_ = std::fopen(path.c_str(), "wb");
+  if (!w->file_) return fail(ErrorCode::WriteFailed, "cannot open for writing", path);
+  w->record_length_ = uint16_t(36 + (options.residual_extra_bytes ? 4 : 0));
+  w->min_ = Eigen::Vector3d::Constant(INFINITY);
+  w->max_ = Eigen::Vector3d::Constant(-INFINITY);
+  std::vector<uint8_t> vlrs;
+  if (!options.wkt.empty()) {
+    std::vector<uint8_t> wkt(options.wkt.begin(), options.wkt.end());
+    wkt.push_back(0);
+    const auto v = vlr("LASF_Projection", 2112, "OGC WKT coordinate system", wkt);
+    vlrs.insert(vlrs.end(), v.begin(), v.end());
+    ++w->vlr_count_;
+  }
+  if (options.residual_extra_bytes) {
+    const auto v = vlr("LASF_Spec", 4, "Extra Bytes", residualDescriptor());
+    vlrs.insert(vlrs.end(), v.begin(), v.end());
+    ++w->vlr_count_;
+  }
+  w->point_offset_ = uint32_t(kHeaderSize + vlrs.size());
+  if (auto ok = w->writeHeader(); !ok) return tl::unexpected(ok.error());
+  if (std::fwrite(vlrs.data(), 1, vlrs.size(), w->file_) != vlrs.size())
+    return fail(ErrorCode::WriteFailed, "cannot write the VLRs", path);
+  return w;
+}
+
+LasWriter::~LasWriter() {
+  if (file_) std::fclose(file_);
+}
+
+Expected<void> LasWriter::writeHeader() {
+  std::vector<uint8_t> h;
+  h.reserve(kHeaderSize);
+  putText(h, "LASF", 4);
+  put<uint16_t>(h, options_.file_source_id);
+  put<uint16_t>(
+      h, uint16_t(kGlobalEncodingAdjustedGps | (options_.wkt.empty() ? 0 : kGlobalEncodingWkt)));
+  h.insert(h.end(), 16, 0);  // project GUID
+  h.push_back(1), h.push_back(4);
+  putText(h, options_.system_identifier, 32);
+  putText(h, "UAV-MapFusion " + projectVersion(), 32);
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  put<uint16_t>(h, uint16_t(utc.tm_yday + 1));
+  put<uint16_t>(h, uint16_t(utc.tm_year + 1900));
+  put<uint16_t>(h, kHeaderSize);
+  put<uint32_t>(h, point_offset_);
+  put<uint32_t>(h, vlr_count_);
+  h.push_back(7);
+  put<uint16_t>(h, record_length_);
+  put<uint32_t>(h, 0);                              // legacy point count: 0 for format 7
+  for (int k = 0; k < 5; ++k) put<uint32_t>(h, 0);  // legacy counts by return
+  for (int k = 0; k < 3; ++k) put<double>(h, options_.scale);
+  for (int k = 0; k < 3; ++k) put<double>(h, options_.offset[k]);
+  const bool any = count_ > 0;
+  for (int k = 0; k < 3; ++k) {
+    put<double>(h, any ? max_[k] : 0.0);
+    put<double>(h, any ? min_[k] : 0.0);
+  }
+  put<uint64_t>(h, 0);  // waveform data
+  put<uint64_t>(h, 0);  // first EVLR
+  put<uint32_t>(h, 0);  // EVLR count
+  put<uint64_t>(h, count_);
+  for (uint64_t n : by_return_) put<uint64_t>(h, n);
+  if (std::fseek(file_, 0, SEEK_SET) != 0 || std::fwrite(h.data(), 1, h.size(), file_) != h.size())
+    return fail(ErrorCode::WriteFailed, "cannot write the LAS header", path_);
+  return {};
+}
+
+Expected<void> LasWriter::write(const LasPoint& p) {
+  if (!file_) return fail(ErrorCode::WriteFailed, "writer is closed", path_);
+  if (!p.xyz.allFinite())
+    return fail(ErrorCode::NonFinite, "point " + std::to_string(count_) + " is not finite", path_);
+  int32_t q[3];
+  for (int k = 0; k < 3; ++k) {
+    const double steps = std::round((p.xyz[k] - options_.offset[k]) / options_.scale);
+    if (std::abs(steps) > 2147483647.0)
+      return fail(ErrorCode::BadValue, "coordinate outside the int32 range of scale/offset", path_);
+    q[k] = int32_t(steps);
+    // Header bounds from the quantised coordinates, as readers will see them.
+    const double stored = options_.offset[k] + q[k] * options_.scale;
+    min_[k] = std::min(min_[k], stored);
+    max_[k] = std::max(max_[k], stored);
+  }
+  buffer_.clear();
+  for (int32_t v : q) put<int32_t>(buffer_, v);
+  put<uint16_t>(buffer_, p.intensity);
+  buffer_.push_back(uint8_t(1 | (1 << 4)));          // return 1 of 1
+  buffer_.push_back(uint8_t(p.overlap ? 0x08 : 0));  // classification flags: overlap bit
+  buffer_.push_back(p.classification);
+  buffer_.push_back(0);      // user data
+  put<int16_t>(buffer_, 0);  // scan angle
+  put<uint16_t>(buffer_, p.source_id);
+  put<double>(buffer_, p.gps_time);
+  put<uint16_t>(buffer_, p.red);
+  put<uint16_t>(buffer_, p.green);
+  put<uint16_t>(buffer_, p.blue);
+  if (options_.residual_extra_bytes) put<float>(buffer_, p.residual);
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+    return fail(ErrorCode::WriteFailed,
+                "write error after " + std::to_string(count_) + " points (disk full?)", path_);
+  ++count_;
+  ++by_return_[0];
+  return {};
+}
+
+Expected<void> LasWriter::write(const std::vector<LasPoint>& points) {
+  for (const auto& p : points)
+    if (auto ok = write(p); !ok) return ok;
+  return {};
+}
+
+Expected<void> LasWriter::close() {
+  if (!file_) return {};
+  auto ok = writeHeader();
+  const bool flushed = std::fflush(file_) == 0;
+  std::fclose(file_);
+  file_ = nullptr;
+  if (!ok) return ok;
+  if (!flushed) return fail(ErrorCode::WriteFailed, "cannot flush", path_);
+  return {};
+}
+
+Expected<LasData> readLas(const std::string& path) {
+  if (!std::filesystem::exists(path)) return fail(ErrorCode::FileNotFound, "no such file", path);
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+  if (bytes.size() < 227 || std::memcmp(bytes.data(), "LASF", 4) != 0)
+    return fail(ErrorCode::BadHeader, "not a LAS file (no LASF signature)", path);
+  LasData data;
+  auto& h = data.header;
+  const uint8_t* b = bytes.data();
+  h.file_source_id = get<uint16_t>(b + 4);
+  h.global_encoding = get<uint16_t>(b + 6);
+  h.version_major = b[24], h.version_minor = b[25];
+  h.system_identifier = getText(b + 26, 32);
+  h.generating_software = getText(b + 58, 32);
+  const uint16_t header_size = get<uint16_t>(b + 94);
+  const uint32_t point_offset = get<uint32_t>(b + 96);
+  const uint32_t vlr_count = get<uint32_t>(b + 100);
+  const uint8_t raw_format = b[104];
+  if (raw_format & 0xC0)
+    return fail(ErrorCode::BadHeader, "LAZ-compressed points are not supported; decompress first",
+                path);
+  h.point_format = raw_format & 0x3f;
+  h.record_length = get<uint16_t>(b + 105);
+  h.point_count = get<uint32_t>(b + 107);
+  for (int k = 0; k < 3; ++k) {
+    h.scale[k] = get<double>(b + 131 + 8 * k);
+    h.offset[k] = get<double>(b + 155 + 8 * k);
+    h.max[k] = get<double>(b + 179 + 16 * k);
+    h.min[k] = get<double>(b + 187 + 16 * k);
+  }
+  if (h.version_minor >= 4 && header_size >= 375) h.point_count = get<uint64_t>(b + 247);
+  if (h.point_format > 10)
+    return fail(ErrorCode::BadHeader, "unknown point format " + std::to_string(h.point_format),
+                path);
+  size_t at = header_size;
+  for (uint32_t v = 0; v < vlr_count && at + kVlrHeaderSize <= bytes.size(); ++v) {
+    const std::string user = getText(b + at + 2, 16);
+    const uint16_t record = get<uint16_t>(b + at + 18), length = get<uint16_t>(b + at + 20);
+    if (user == "LASF_Projection" && record == 2112 && at + kVlrHeaderSize + length <= bytes.size())
+      h.wkt = getText(b + at + kVlrHeaderSize, length);
+    at += kVlrHeaderSize + length;
+  }
+  const bool extended = h.point_format >= 6;
+  const bool has_time = extended || h.point_format == 1 || h.point_format == 3 ||
+                        h.point_format == 4 || h.point_format == 5;
+  const bool has_rgb = h.point_format == 2 || h.point_format == 3 || h.point_format == 5 ||
+                       h.point_format == 7 || h.point_format == 8 || h.point_format == 10;
+  if (uint64_t(point_offset) + h.point_count * h.record_length > bytes.size())
+    return fail(ErrorCode::Truncated,
+                "point data truncated: " + std::to_string(h.point_count) + " records announced",
+                path, -1, int64_t(bytes.size()));
+  data.points.resize(h.point_count);
+  for (uint64_t i = 0; i < h.point_count; ++i) {
+    const uint8_t* p = b + point_offset + i * h.record_length;
+    LasPoint& out = data.points[i];
+    for (int k = 0; k < 3; ++k) out.xyz[k] = h.offset[k] + get<int32_t>(p + 4 * k) * h.scale[k];
+    out.intensity = get<uint16_t>(p + 12);
+    if (extended) {
+      out.overlap = (p[15] & 0x08) != 0;
+      out.classification = p[16];
+      out.source_id = get<uint16_t>(p + 20);
+      out.gps_time = get<double>(p + 22);
+      if (has_rgb)
+        out.red = get<uint16_t>(p + 30), out.green = get<uint16_t>(p + 32),
+        out.blue = get<uint16_t>(p + 34);
+    } else {
+      out.classification = p[15] & 0x1f;
+      out.source_id = get<uint16_t>(p + 18);
+      if (has_time) out.gps_time = get<double>(p + 20);
+      const int rgb_at = has_time ? 28 : 20;
+      if (has_rgb)
+        out.red = get<uint16_t>(p + rgb_at), out.green = get<uint16_t>(p + rgb_at + 2),
+        out.blue = get<uint16_t>(p + rgb_at + 4);
+    }
+  }
+  return data;
+}
+
+}  // namespace umf::exporter

@@ -1,0 +1,81 @@
+#pragma once
+// LAS 1.4, point data record format 7 (16-bit RGB, GPS time), written streaming: points go to
+// disk as they come, and the header (counts, bounds) is completed on close(). A reader for
+// uncompressed LAS 1.2–1.4 (formats 0–10) is here too, for round trips and real data.
+#include <Eigen/Core>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+
+namespace umf::exporter {
+
+struct LasPoint {
+  Eigen::Vector3d xyz;         ///< in the file's CRS (UTM metres, or local ENU)
+  uint16_t intensity = 0;
+  uint16_t red = 0, green = 0, blue = 0;
+  uint16_t source_id = 1;      ///< session id, >= 1
+  double gps_time = 0.0;       ///< Adjusted Standard GPS time (GPS seconds − 1e9)
+  uint8_t classification = 0;
+  bool overlap = false;
+  float residual = 0.f;        ///< written only when the residual Extra Bytes field is on
+};
+
+struct LasOptions {
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< the data minimum, for precision
+  double scale = 0.001;               ///< metres per integer step
+  std::string wkt;                    ///< OGC WKT of the CRS; empty: no CRS VLR
+  uint16_t file_source_id = 0;        ///< 0 for merged files
+  std::string system_identifier = "MERGE";
+  bool residual_extra_bytes = false;  ///< per-point float "residual" (metres)
+};
+
+class LasWriter {
+ public:
+  static Expected<std::unique_ptr<LasWriter>> open(const std::string& path, const LasOptions& options);
+  ~LasWriter();
+  Expected<void> write(const LasPoint& point);
+  Expected<void> write(const std::vector<LasPoint>& points);
+  /// Writes the final header (counts, bounds from the quantised coordinates) and closes.
+  Expected<void> close();
+  uint64_t count() const { return count_; }
+
+ private:
+  LasWriter() = default;
+  Expected<void> writeHeader();
+  std::string path_;
+  LasOptions options_;
+  std::FILE* file_ = nullptr;
+  uint32_t point_offset_ = 0, vlr_count_ = 0;
+  uint16_t record_length_ = 36;
+  uint64_t count_ = 0;
+  uint64_t by_return_[15] = {};
+  Eigen::Vector3d min_, max_;
+  std::vector<uint8_t> buffer_;
+};
+
+/// Converts Unix UTC seconds to Adjusted Standard GPS time (leap seconds of 2017 onwards: 18).
+double unixToAdjustedGps(double unix_seconds);
+
+struct LasHeaderInfo {
+  int version_major = 0, version_minor = 0;
+  int point_format = 0, record_length = 0;
+  uint16_t global_encoding = 0, file_source_id = 0;
+  std::string system_identifier, generating_software;
+  uint64_t point_count = 0;
+  Eigen::Vector3d scale, offset, min, max;
+  std::string wkt;  ///< from an OGC WKT VLR (2112), if any
+};
+
+struct LasData {
+  LasHeaderInfo header;
+  std::vector<LasPoint> points;
+};
+
+/// Reads an uncompressed LAS file (LAZ is refused with a clear message).
+Expected<LasData> readLas(const std::string& path);
+
+}  // namespace umf::exporter

@@ -1,0 +1,48 @@
+#pragma once
+// The deliverable: every session's scans placed with its poses into one map, written
+// streaming (one scan resident at a time) as LAS 1.4 and / or PLY, merged or per session, in
+// UTM (the zone of the project ENU origin) or in the local project ENU frame.
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "common/pose.h"
+#include "io/geo.h"
+#include "io/session.h"
+#include "pipeline/progress.h"
+
+namespace umf::exporter {
+
+enum class CrsChoice { Utm, LocalEnu };
+
+struct MapExportOptions {
+  CrsChoice crs = CrsChoice::Utm;
+  bool write_las = true;
+  bool write_ply = true;
+  bool per_session = false;     ///< one file per session instead of one merged file
+  double min_range_m = 1.0;     ///< drop returns closer than this (the platform itself)
+  int scan_stride = 1;          ///< export every n-th scan (1: all)
+};
+
+struct SessionMapInput {
+  const io::Session* session = nullptr;
+  Trajectory poses_enu;         ///< one pose per scan, project ENU frame
+  double time_offset_s = 0.0;   ///< t_rtk + offset = t_odometry; GPS time = t_odom − offset
+};
+
+struct MapExportResult {
+  std::vector<std::string> files;
+  uint64_t points = 0;
+  std::string crs_wkt;          ///< empty for local ENU
+  std::string crs_name;         ///< "EPSG:32650" or "local ENU"
+};
+
+Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
+                                    const io::EnuFrame& project_frame,
+                                    const MapExportOptions& options, const std::string& out_stem,
+                                    ProgressSink& progress = nullProgress());
+
+/// OGC WKT of the local ENU frame (a local engineering CRS named after its origin).
+std::string localEnuWkt(const io::Geodetic& origin);
+
+}  // namespace umf::exporter

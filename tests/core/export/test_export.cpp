@@ -1,0 +1,230 @@
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "export/las.h"
+#include "export/map_export.h"
+#include "export/ply.h"
+#include "io/geo.h"
+#include "io/ply_reader.h"
+#include "io/session.h"
+#include "io/tum.h"
+#include "sim/survey.h"
+
+using namespace umf;
+using namespace umf::exporter;
+
+class TestExport : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  std::string dir() const { return tmp_.path().toStdString(); }
+  std::string real_ = std::string(UMF_SHARED_DIR) + "/data/real/";
+
+  // Runs the independent npm LAS reader; fails the test with its output on a mismatch.
+  void validateWithCopc(const std::string& las, const nlohmann::json& expected) {
+    const QString validators = QStringLiteral(UMF_SOURCE_DIR "/tests/validators");
+    if (!QFile::exists(validators + "/node_modules/copc/package.json")) {
+      if (qEnvironmentVariableIsSet("CI"))
+        QFAIL("npm package copc missing: run scripts/install-deps.sh");
+      QSKIP("npm package copc not installed (scripts/install-deps.sh installs it)");
+    }
+    const std::string expected_path = las + ".expected.json";
+    std::ofstream(expected_path) << expected.dump();
+    QProcess node;
+    node.setProcessChannelMode(QProcess::MergedChannels);
+    node.start(QStringLiteral("node"), {validators + "/check_las.mjs", QString::fromStdString(las),
+                                        QString::fromStdString(expected_path)});
+    QVERIFY(node.waitForFinished(120000));
+    const QString output = QString::fromUtf8(node.readAll());
+    qInfo().noquote() << "copc:" << output.trimmed();
+    QVERIFY2(node.exitCode() == 0, qPrintable(output));
+  }
+
+ private Q_SLOTS:
+  void lasRoundTripThroughOurReader() {
+    LasOptions options;
+    options.offset = {500000.0, 2490000.0, 10.0};
+    options.wkt = io::UtmZone{50, true}.wkt();
+    options.residual_extra_bytes = true;
+    auto writer = LasWriter::open(dir() + "/rt.las", options);
+    QVERIFY(writer);
+    std::vector<LasPoint> points(100);
+    for (int i = 0; i < 100; ++i) {
+      auto& p = points[size_t(i)];
+      p.xyz = {500000.0 + i * 1.2345, 2490000.0 + i * 0.5, 10.0 + 0.01 * i};
+      p.intensity = uint16_t(i * 100), p.red = uint16_t(i * 600), p.source_id = uint16_t(1 + i % 3);
+      p.gps_time = 4.2e8 + i * 0.1, p.overlap = i % 2, p.residual = 0.001f * i;
+    }
+    QVERIFY((*writer)->write(points));
+    QVERIFY((*writer)->close());
+    auto back = readLas(dir() + "/rt.las");
+    QVERIFY2(back, back ? "" : back.error().describe().c_str());
+    QCOMPARE(back->header.version_minor, 4);
+    QCOMPARE(back->header.point_format, 7);
+    QCOMPARE(back->header.record_length, 40);  // 36 + the float residual extra byte
+    QCOMPARE(back->header.point_count, uint64_t(100));
+    QCOMPARE(back->header.global_encoding, uint16_t(0x11));
+    QCOMPARE(back->header.system_identifier, std::string("MERGE"));
+    QVERIFY(back->header.wkt.find("UTM zone 50N") != std::string::npos);
+    QVERIFY(std::abs(back->header.max.x() - points.back().xyz.x()) < 0.0006);
+    for (size_t i = 0; i < points.size(); ++i) {
+      QVERIFY((back->points[i].xyz - points[i].xyz).cwiseAbs().maxCoeff() <= 0.0005 + 1e-9);
+      QCOMPARE(back->points[i].source_id, points[i].source_id);
+      QCOMPARE(back->points[i].gps_time, points[i].gps_time);
+      QCOMPARE(back->points[i].red, points[i].red);
+      QCOMPARE(back->points[i].overlap, points[i].overlap);
+    }
+  }
+
+  void lasRejectsNonFiniteAndOutOfRange() {
+    auto writer = LasWriter::open(dir() + "/bad.las", {});
+    QVERIFY(writer);
+    LasPoint p;
+    p.xyz = {NAN, 0, 0};
+    QCOMPARE((*writer)->write(p).error().code, ErrorCode::NonFinite);
+    p.xyz = {1e8, 0, 0};
+    QVERIFY(QString::fromStdString((*writer)->write(p).error().message).contains("int32 range"));
+    QVERIFY(!LasWriter::open("/nonexistent-dir/x.las", {}));
+  }
+
+  void gpsTimeIsAdjustedStandard() {
+    // 2024-04-05 19:14:38 UTC = GPS week 2308; adjusted GPS = GPS seconds − 1e9.
+    QCOMPARE(unixToAdjustedGps(1712344478.0), 1712344478.0 - 315964800.0 + 18.0 - 1e9);
+  }
+
+  void realLasFilesReadAndAgree() {
+    if (!std::filesystem::exists(real_)) QSKIP("shared real data absent");
+    auto las14 = readLas(real_ + "pdal/las/autzen_trim_7.las");
+    QVERIFY2(las14, las14 ? "" : las14.error().describe().c_str());
+    QCOMPARE(las14->header.point_format, 7);
+    QCOMPARE(las14->points.size(), size_t(110000));
+    auto las12 = readLas(real_ + "pdal/las/autzen_trim.las");
+    QVERIFY(las12);
+    QCOMPARE(las12->header.point_format, 3);
+    QCOMPARE(las12->points.size(), size_t(110000));
+    for (size_t i = 0; i < 110000; i += 997) {
+      QVERIFY((las14->points[i].xyz - las12->points[i].xyz).norm() < 0.011);
+      QCOMPARE(las14->points[i].gps_time, las12->points[i].gps_time);
+    }
+    auto laz = readLas(real_ + "pdal/laz/autzen_trim.laz");
+    QVERIFY(!laz);
+    QVERIFY(QString::fromStdString(laz.error().message).contains("LAZ"));
+    auto strips = readLas(real_ + "pdal/autzen/autzen-thin.las");
+    QVERIFY(strips);
+    std::set<uint16_t> sources;
+    for (const auto& p : strips->points) sources.insert(p.source_id);
+    QCOMPARE(sources.size(), size_t(9));  // flight strips 7326–7334
+  }
+
+  void demoExportPassesTheIndependentReaderAndPlyReadsBackInPcl() {
+    auto sim = sim::simulateSurvey(*sim::preset("demo"),
+                                   {.seed = 2, .sessions = 2, .write_reference_map = false},
+                                   dir() + "/demo");
+    QVERIFY2(sim, sim ? "" : sim.error().describe().c_str());
+    std::vector<io::Session> sessions;
+    std::vector<SessionMapInput> inputs;
+    for (const auto& s : sim->sessions) sessions.push_back(*io::loadSession(s.folder));
+    std::ifstream truth_file(sessions[0].folder + "/ground_truth/truth.json");
+    const auto truth = nlohmann::json::parse(truth_file);
+    const io::Geodetic origin{truth["enu_origin"][0], truth["enu_origin"][1],
+                              truth["enu_origin"][2]};
+    for (const auto& s : sessions) {
+      std::ifstream tf(s.folder + "/ground_truth/truth.json");
+      SessionMapInput in;
+      in.session = &s;
+      in.poses_enu = *io::readTum(s.folder + "/ground_truth/poses.txt");
+      in.time_offset_s = nlohmann::json::parse(tf)["rtk_time_offset_s"];
+      inputs.push_back(std::move(in));
+    }
+    MapExportOptions options;
+    options.scan_stride = 10;
+    const io::EnuFrame frame(origin);
+    auto result = exportMap(inputs, frame, options, dir() + "/map");
+    QVERIFY2(result, result ? "" : result.error().describe().c_str());
+    QVERIFY(result->points > 100000);
+
+    // Expected values computed independently of the writer: scan 0 of session 1 placed with its
+    // true pose, converted to UTM by GeographicLib, first returns beyond the 1 m minimum range.
+    const io::UtmZone zone = io::utmZoneOf(origin);
+    auto scan = io::loadScan(sessions[0], 0);
+    nlohmann::json expected;
+    expected["point_count"] = result->points;
+    expected["point_format"] = 7;
+    expected["system_identifier"] = "MERGE";
+    expected["file_source_id"] = 0;
+    expected["wkt_contains"] = "UTM zone " + std::to_string(zone.zone) + (zone.north ? "N" : "S");
+    const double gps0 = unixToAdjustedGps(inputs[0].poses_enu[0].t_s - inputs[0].time_offset_s);
+    int index = 0;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (size_t k = 0; k < scan->size() && index < 20; ++k) {
+      if (scan->points[k].norm() < 1.0f) continue;
+      const Eigen::Vector3d utm = io::toUtm(
+          frame.toGeodetic(inputs[0].poses_enu[0].T_world_body * scan->points[k].cast<double>()),
+          zone);
+      expected["points"].push_back({{"index", index},
+                                    {"x", utm.x()},
+                                    {"y", utm.y()},
+                                    {"z", utm.z()},
+                                    {"source_id", 1},
+                                    {"gps_time", gps0},
+                                    {"red", 0}});
+      ++index;
+    }
+    // Bounds from our own PLY (read by PCL), which must agree with the LAS header.
+    auto ply = io::readPly(dir() + "/map.ply");
+    QVERIFY2(ply, ply ? "" : ply.error().describe().c_str());
+    QCOMPARE(uint64_t(ply->xyz.size()), result->points);
+    for (const auto& p : ply->xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    expected["min"] = {lo.x(), lo.y(), lo.z()};
+    expected["max"] = {hi.x(), hi.y(), hi.z()};
+    for (const auto& p : expected["points"]) {
+      const auto& q = ply->xyz[size_t(p["index"])];
+      QVERIFY((q - Eigen::Vector3d(p["x"], p["y"], p["z"])).norm() < 1e-6);
+    }
+    // The last point is session 2's: its source id.
+    expected["points"].push_back(
+        {{"index", result->points - 1},
+         {"x", ply->xyz.back().x()},
+         {"y", ply->xyz.back().y()},
+         {"z", ply->xyz.back().z()},
+         {"source_id", 2},
+         {"gps_time",
+          unixToAdjustedGps(inputs[1].poses_enu[(inputs[1].poses_enu.size() - 1) / 10 * 10].t_s -
+                            inputs[1].time_offset_s)}});
+    validateWithCopc(dir() + "/map.las", expected);
+  }
+
+  void plyWriterStreamsAndPatchesTheCount() {
+    PlyOptions options;
+    options.scalar_names = {"residual"};
+    auto writer = PlyWriter::open(dir() + "/s.ply", options);
+    QVERIFY(writer);
+    for (int i = 0; i < 1234; ++i)
+      QVERIFY((*writer)->write({i * 0.5, 1e6 + i, -3.25}, 0x102030u, float(i), {0.5f}));
+    QVERIFY(!(*writer)->write({0, 0, 0}, 0, 0.f, {}));
+    QVERIFY((*writer)->close());
+    auto back = io::readPly(dir() + "/s.ply");
+    QVERIFY2(back, back ? "" : back.error().describe().c_str());
+    QCOMPARE(back->xyz.size(), size_t(1234));
+    QCOMPARE(back->xyz[1000], Eigen::Vector3d(500.0, 1e6 + 1000, -3.25));
+    QCOMPARE(back->rgb.size(), size_t(1234));
+    QCOMPARE(back->intensity.size(), size_t(1234));
+    QCOMPARE(back->rgb[5], 0x102030u);
+    QCOMPARE(back->intensity[7], 7.f);
+  }
+
+  void realPlyReads() {
+    if (!std::filesystem::exists(real_)) QSKIP("shared real data absent");
+    auto target = io::readPly(real_ + "small_gicp/target.ply");
+    QVERIFY2(target, target ? "" : target.error().describe().c_str());
+    QCOMPARE(target->xyz.size(), size_t(69088));
+    QVERIFY(!target->intensity.empty());
+  }
+};
+
+QTEST_GUILESS_MAIN(TestExport)
+#include "test_export.moc"
