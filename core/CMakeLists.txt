@@ -21,6 +21,7 @@ add_library(umf_core STATIC
   export/las.cpp
   export/ply.cpp
   export/map_export.cpp
+  project/project.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

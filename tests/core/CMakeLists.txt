@@ -5,3 +5,4 @@ umf_add_test(test_survey SOURCES sim/test_survey.cpp LIBS umf_core nlohmann_json
 umf_add_test(test_import SOURCES io/test_import.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core)
 umf_add_test(test_real_data SOURCES io/test_real_data.cpp LIBS umf_core LABELS core)
 umf_add_test(test_export SOURCES export/test_export.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core TIMEOUT 600)
+umf_add_test(test_project SOURCES project/test_project.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core)
