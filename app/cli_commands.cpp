@@ -1,33 +1,39 @@
 #include "cli_commands.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
-#include <cstdlib>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "cli_options.h"
 #include "export/map_export.h"
 #include "io/session.h"
 #include "io/tum.h"
+#include "rtk/time_alignment.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
 
 namespace umf::cli {
 
 void printUsage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: uav-mapfusion-cli <command> [options]\n"
-               "\n"
-               "commands:\n"
-               "  presets                          list the simulator presets\n"
-               "  simulate --preset NAME [--seed N] [--sessions K] --out DIR\n"
-               "                                   write a simulated multi-session survey\n"
-               "  export <session folders...> --out DIR [--poses truth|odometry] [--crs utm|enu]\n"
-               "         [--stride N] [--per-session] [--no-ply] [--no-las]\n"
-               "                                   write the map placed with the given poses\n"
-               "  --version                        versions of the engine's libraries\n");
+  std::fprintf(
+      out,
+      "usage: uav-mapfusion-cli <command> [options]\n"
+      "\n"
+      "commands:\n"
+      "  presets                          list the simulator presets\n"
+      "  simulate --preset NAME [--seed N] [--sessions K] --out DIR\n"
+      "                                   write a simulated multi-session survey\n"
+      "  export <session folders...> --out DIR [--poses truth|odometry] [--crs utm|enu]\n"
+      "         [--stride N] [--per-session] [--no-ply] [--no-las]\n"
+      "                                   write the map placed with the given poses\n"
+      "  rtk-align <session folders...> [--no-time-alignment] [--json]\n"
+      "                                   RTK time offset, GP and RTK-to-scene transform per\n"
+      "                                   session (each in its own odometry frame); compares\n"
+      "                                   with ground_truth/ when present\n"
+      "  --version                        versions of the engine's libraries\n");
 }
 
 namespace {
@@ -76,7 +82,8 @@ int simulate(const Options& options) {
 }
 
 // Loads the session folders, assigning ids in order where session.json gives none.
-tl::expected<std::vector<io::Session>, std::string> loadSessions(const std::vector<std::string>& folders) {
+tl::expected<std::vector<io::Session>, std::string> loadSessions(
+    const std::vector<std::string>& folders) {
   std::vector<io::Session> sessions;
   for (const auto& folder : folders) {
     auto s = io::loadSession(folder);
@@ -118,7 +125,8 @@ int exportMapCommand(const Options& options) {
         origin = io::Geodetic{j.at("enu_origin")[0], j.at("enu_origin")[1], j.at("enu_origin")[2]};
         in.time_offset_s = j.at("rtk_time_offset_s");
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "export: %s/ground_truth/truth.json: %s\n", s.folder.c_str(), e.what());
+        std::fprintf(stderr, "export: %s/ground_truth/truth.json: %s\n", s.folder.c_str(),
+                     e.what());
         return 1;
       }
     } else {
@@ -132,7 +140,8 @@ int exportMapCommand(const Options& options) {
     return 1;
   }
   exporter::MapExportOptions mo;
-  mo.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu : exporter::CrsChoice::Utm;
+  mo.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu
+                                                  : exporter::CrsChoice::Utm;
   mo.per_session = options.has("per-session");
   mo.write_ply = !options.has("no-ply");
   mo.write_las = !options.has("no-las");
@@ -156,6 +165,104 @@ int exportMapCommand(const Options& options) {
   return 0;
 }
 
+struct Truth {
+  bool present = false;
+  double offset_s = 0.0;
+  io::Geodetic origin;
+  Trajectory poses;
+};
+
+Truth readTruth(const std::string& folder) {
+  Truth t;
+  std::ifstream in(folder + "/ground_truth/truth.json");
+  if (!in) return t;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    t.offset_s = j.at("rtk_time_offset_s");
+    t.origin = {j.at("enu_origin")[0], j.at("enu_origin")[1], j.at("enu_origin")[2]};
+    auto poses = io::readTum(folder + "/ground_truth/poses.txt");
+    if (!poses) return t;
+    t.poses = std::move(*poses);
+    t.present = true;
+  } catch (const std::exception&) {
+  }
+  return t;
+}
+
+int rtkAlignCommand(const Options& options) {
+  auto sessions = loadSessions(options.positional);
+  if (!sessions) {
+    std::fprintf(stderr, "rtk-align: %s\n", sessions.error().c_str());
+    return 1;
+  }
+  const auto origin = io::defaultProjectOrigin(*sessions);
+  if (!origin) {
+    std::fprintf(stderr, "rtk-align: no RTK in the root session: nothing to align\n");
+    return 1;
+  }
+  const io::EnuFrame frame(*origin);
+  rtk::TimeAlignmentConfig config;
+  config.estimate_offset = !options.has("no-time-alignment");
+  nlohmann::json report = nlohmann::json::array();
+  std::printf("%-10s %9s %12s %12s %12s %9s %9s %8s %8s %9s %9s %8s\n", "session", "samples",
+              "offset_dtw", "offset_ref", "truth", "dtw_err_ms", "ref_err_ms", "rmse_m", "fixed_m",
+              "cover_2s", "var_gap", "var_ok");
+  for (const auto& s : *sessions) {
+    const auto started = std::chrono::steady_clock::now();
+    auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame, config);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (!r.ok) {
+      std::printf("%-10s %s\n", s.info.name.c_str(), r.message.c_str());
+      continue;
+    }
+    const Truth truth = readTruth(s.folder);
+    double coverage = NAN, var_gap = 0, var_ok = 0;
+    int n_gap = 0, n_ok = 0;
+    if (truth.present && truth.poses.size() == r.predictions.size()) {
+      // Truth positions expressed in the project ENU frame, compared with the GP's 2σ band.
+      const io::EnuFrame truth_frame(truth.origin);
+      int inside = 0;
+      for (size_t i = 0; i < r.predictions.size(); ++i) {
+        const auto& p = r.predictions[i];
+        const Eigen::Vector3d t =
+            frame.toEnu(truth_frame.toGeodetic(truth.poses[i].T_world_body.translation()));
+        const Eigen::Vector3d z = (t - p.mean).cwiseQuotient(p.variance.cwiseSqrt());
+        for (int a = 0; a < 3; ++a) inside += std::abs(z[a]) <= 2.0 ? 1 : 0;
+        const double v = p.variance.head<2>().mean();
+        if (p.in_gap)
+          var_gap += v, ++n_gap;
+        else
+          var_ok += v, ++n_ok;
+      }
+      coverage = double(inside) / double(3 * r.predictions.size());
+    }
+    std::printf("%-10s %9zu %12.4f %12.4f %12.4f %9.1f %9.1f %8.3f %8.3f %9.3f %9.4f %8.5f\n",
+                s.info.name.c_str(), r.samples_used, r.offset_dtw_s, r.offset_refined_s,
+                truth.present ? truth.offset_s : NAN,
+                truth.present ? 1000 * std::abs(r.offset_dtw_s - truth.offset_s) : NAN,
+                truth.present ? 1000 * std::abs(r.offset_refined_s - truth.offset_s) : NAN,
+                r.residual_rmse_m, r.residual_fixed_rmse_m, coverage, n_gap ? var_gap / n_gap : NAN,
+                n_ok ? var_ok / n_ok : NAN);
+    report.push_back({{"name", s.info.name},
+                      {"time_offset_dtw_s", r.offset_dtw_s},
+                      {"time_offset_s", r.offset_s},
+                      {"truth_offset_s", truth.present ? truth.offset_s : NAN},
+                      {"gp",
+                       {{"length_s", r.gp.hyper.length_s},
+                        {"sigma_f_m", r.gp.hyper.sigma_f_m},
+                        {"lambda", r.gp.hyper.lambda},
+                        {"log_likelihood", r.gp.log_likelihood}}},
+                      {"rtk_to_scene_rmse_m", r.residual_rmse_m},
+                      {"rtk_to_scene_fixed_rmse_m", r.residual_fixed_rmse_m},
+                      {"yaw_only", r.yaw_only},
+                      {"coverage_2sigma", coverage},
+                      {"seconds", seconds}});
+  }
+  if (options.has("json")) std::printf("%s\n", report.dump(2).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int runCommand(const std::string& command, const std::vector<std::string>& args) {
@@ -163,6 +270,7 @@ int runCommand(const std::string& command, const std::vector<std::string>& args)
       {"presets", &listPresets},
       {"simulate", &simulate},
       {"export", &exportMapCommand},
+      {"rtk-align", &rtkAlignCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

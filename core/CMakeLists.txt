@@ -22,6 +22,11 @@ add_library(umf_core STATIC
   export/ply.cpp
   export/map_export.cpp
   project/project.cpp
+  rtk/motion_window.cpp
+  rtk/dtw.cpp
+  rtk/local_gp.cpp
+  rtk/rigid_align.cpp
+  rtk/time_alignment.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

@@ -25,10 +25,11 @@ struct FlightConfig {
 
 /// How the front-end odometry drifts (LIO-like: grows with distance and time).
 struct DriftConfig {
-  double yaw_bias_walk = 6e-5;         ///< yaw-rate bias random walk, rad/s per sqrt(s)
-  double scale_sigma = 0.006;          ///< 1-sigma odometry scale error
-  double xy_walk_m = 0.02;             ///< horizontal position random walk, m per sqrt(m)
-  double z_walk_m = 0.015;             ///< vertical position random walk, m per sqrt(m)
+  double yaw_bias_walk = 5e-5;   ///< yaw-rate bias random walk, rad/s per sqrt(s), while moving
+  double scale_sigma = 0.002;    ///< 1-sigma odometry scale error
+  double xy_bias_walk = 1.5e-4;  ///< horizontal velocity-bias random walk, (m/m) per sqrt(m)
+  double z_bias_walk = 1e-4;     ///< vertical velocity-bias random walk, (m/m) per sqrt(m)
+  double jitter_m = 0.005;       ///< per-scan registration noise that does not accumulate
   double tilt_amplitude_rad = 0.0015;  ///< slow roll / pitch error amplitude
 };
 

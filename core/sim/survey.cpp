@@ -223,22 +223,28 @@ Trajectory driftOdometry(const Trajectory& truth, const DriftConfig& drift, uint
   const double tilt_phase_a = 6.283 * std::uniform_real_distribution<double>(0, 1)(rng);
   const double tilt_phase_b = 6.283 * std::uniform_real_distribution<double>(0, 1)(rng);
   Trajectory estimate(truth.size());
+  // LIO drift is smooth: a yaw-rate bias and a velocity bias that random-walk, integrated
+  // along the path, plus a small registration jitter that does not accumulate.
   double yaw_error = 0.0, yaw_rate_bias = 0.0;
-  Eigen::Vector3d position = truth.front().T_world_body.translation();
+  Eigen::Vector3d velocity_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d integrated = truth.front().T_world_body.translation();
   for (size_t i = 0; i < truth.size(); ++i) {
     const auto& T = truth[i].T_world_body;
     if (i > 0) {
       const double dt = truth[i].t_s - truth[i - 1].t_s;
       const Eigen::Vector3d step = T.translation() - truth[i - 1].T_world_body.translation();
       const double travelled = step.norm();
-      yaw_rate_bias += drift.yaw_bias_walk * std::sqrt(dt) * normal(rng);
-      yaw_error +=
-          yaw_rate_bias * dt * std::min(1.0, travelled / (dt * 2.0));  // drifts while moving
-      const Eigen::Vector3d noise(drift.xy_walk_m * normal(rng), drift.xy_walk_m * normal(rng),
-                                  drift.z_walk_m * normal(rng));
-      position += Eigen::AngleAxisd(yaw_error, Eigen::Vector3d::UnitZ()) * (scale * step) +
-                  std::sqrt(travelled) * noise;
+      const double moving = std::min(1.0, travelled / (dt * 2.0));  // hovering does not drift
+      yaw_rate_bias += drift.yaw_bias_walk * std::sqrt(dt) * moving * normal(rng);
+      yaw_error += yaw_rate_bias * dt * moving;
+      velocity_bias += std::sqrt(travelled) * Eigen::Vector3d(drift.xy_bias_walk * normal(rng),
+                                                              drift.xy_bias_walk * normal(rng),
+                                                              drift.z_bias_walk * normal(rng));
+      integrated += Eigen::AngleAxisd(yaw_error, Eigen::Vector3d::UnitZ()) * (scale * step) +
+                    velocity_bias * travelled;
     }
+    const Eigen::Vector3d position =
+        integrated + drift.jitter_m * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
     const double t = truth[i].t_s - truth.front().t_s;
     const Eigen::Matrix3d tilt =
         (Eigen::AngleAxisd(drift.tilt_amplitude_rad * std::sin(t / 40.0 + tilt_phase_a),

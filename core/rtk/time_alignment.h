@@ -1,0 +1,65 @@
+#pragma once
+// The RTK spatiotemporal alignment stage for one session: DTW clock offset on the
+// motion-excitation windows (optionally refined to sub-sample precision), the local GP's
+// RTK mean and covariance at every scan time, and the rigid RTK-to-scene transform.
+//
+// Sign convention (the report's and truth.json's): t_rtk + offset = t_odometry. DTW pairs
+// odometry sample i with RTK sample j at the same instant, so offset = mean(t_odom_i − t_rtk_j)
+// over the warping path, and the RTK time of a scan is t_scan − offset. (The paper writes
+// Δt = mean(t_r − t_s) and then t_aligned = t_r + Δt, which moves RTK time the wrong way.)
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "common/pose.h"
+#include "io/geo.h"
+#include "io/rtk.h"
+#include "pipeline/progress.h"
+#include "rtk/dtw.h"
+#include "rtk/local_gp.h"
+#include "rtk/motion_window.h"
+#include "rtk/rigid_align.h"
+
+namespace umf::rtk {
+
+struct TimeAlignmentConfig {
+  MotionWindowConfig window;  ///< start-up window for the refinement and the SVD
+  /// DTW uses the first seconds of motion only: displacement magnitudes carry the odometry's
+  /// scale error, which biases the offset by scale × time since the start.
+  double dtw_window_s = 8.0;
+  DtwConfig dtw;
+  GpConfig gp;
+  bool estimate_offset = true;  ///< false: RTK used with its raw timestamps (offset 0)
+  bool refine = true;           ///< sub-sample refinement of the DTW offset
+  double refine_half_range_s = 0.12;
+  double hover_lead_s = 3.0;  ///< samples before the motion start in the refinement / SVD
+  AlignMode align_mode = AlignMode::Auto;
+};
+
+struct SessionRtkInput {
+  std::string name;
+  Trajectory poses;                ///< scan poses in the root (scene) frame, odometry clock
+  std::vector<io::RtkSample> rtk;  ///< GNSS clock
+};
+
+struct SessionRtkResult {
+  bool ok = false;
+  std::string message;                                                ///< why it failed, or notes
+  double offset_dtw_s = 0.0, offset_refined_s = 0.0, offset_s = 0.0;  ///< offset_s: used
+  MotionWindow odometry_window, rtk_window;
+  DtwResult dtw;
+  GpFit gp;
+  std::vector<GpPrediction> predictions;  ///< per scan, ENU, at t_scan − offset
+  Eigen::Isometry3d T_root_enu = Eigen::Isometry3d::Identity();
+  bool yaw_only = false;
+  std::vector<Eigen::Vector3d> mean_root;  ///< per scan, RTK mean in the root frame
+  std::vector<Eigen::Matrix3d> cov_root;   ///< per scan, RTK covariance in the root frame
+  double residual_rmse_m = 0.0, residual_max_m = 0.0, residual_fixed_rmse_m = 0.0;
+  size_t samples_used = 0, pairs_used = 0;
+};
+
+SessionRtkResult alignSessionRtk(const SessionRtkInput& input, const io::EnuFrame& project_frame,
+                                 const TimeAlignmentConfig& config = {},
+                                 ProgressSink& progress = nullProgress());
+
+}  // namespace umf::rtk
