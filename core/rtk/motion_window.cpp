@@ -23,20 +23,24 @@ Expected<MotionWindow> motionWindow(const TimedPositions& x, const MotionWindowC
                   config.speed_threshold_mps);
     return fail(ErrorCode::BadValue, text);
   }
-  // The crossing instant and position are interpolated inside the crossing interval (never
-  // across a gap), so two timelines sampled at different rates share the reference point to
-  // within their noise, not to within a sampling interval.
-  const double dt = x.t_s[start + 1] - x.t_s[start];
-  const double v0 = start > 0 && x.t_s[start] - x.t_s[start - 1] <= config.max_gap_s
-                        ? (x.p[start] - x.p[start - 1]).norm() / (x.t_s[start] - x.t_s[start - 1])
-                        : 0.0;
-  const double v1 = (x.p[start + 1] - x.p[start]).norm() / dt;
-  const double fraction =
-      v1 > v0 ? std::clamp((config.speed_threshold_mps - v0) / (v1 - v0), 0.0, 1.0) : 0.0;
+  // The crossing instant and position are interpolated, never across a gap: a difference
+  // quotient is the speed at its interval's midpoint, so the crossing lies between two
+  // midpoints; the position there is read off the samples. Two timelines sampled at
+  // different rates then share the reference point to within their noise.
+  auto mid = [&](size_t k) { return 0.5 * (x.t_s[k] + x.t_s[k + 1]); };
+  auto speed = [&](size_t k) { return (x.p[k + 1] - x.p[k]).norm() / (x.t_s[k + 1] - x.t_s[k]); };
+  double t_cross = x.t_s[start];
+  if (start > 0 && x.t_s[start] - x.t_s[start - 1] <= config.max_gap_s) {
+    const double v0 = speed(start - 1), v1 = speed(start);
+    const double f = v1 > v0 ? std::clamp((config.speed_threshold_mps - v0) / (v1 - v0), 0.0, 1.0) : 0.0;
+    t_cross = mid(start - 1) + f * (mid(start) - mid(start - 1));
+  }
+  const size_t k = t_cross < x.t_s[start] ? start - 1 : start;  // t_cross in [t_k, t_k+1]
+  const double f = (t_cross - x.t_s[k]) / (x.t_s[k + 1] - x.t_s[k]);
   MotionWindow w;
-  w.t_start_s = x.t_s[start] + fraction * dt;
-  w.p_start = x.p[start] + fraction * (x.p[start + 1] - x.p[start]);
-  w.begin = start + 1;
+  w.t_start_s = t_cross;
+  w.p_start = x.p[k] + f * (x.p[k + 1] - x.p[k]);
+  w.begin = k + 1;
   w.end = w.begin;
   while (w.end < n && x.t_s[w.end] <= w.t_start_s + config.window_s) ++w.end;
   if (w.end - w.begin < 5)

@@ -6,3 +6,6 @@ umf_add_test(test_import SOURCES io/test_import.cpp LIBS umf_core nlohmann_json:
 umf_add_test(test_real_data SOURCES io/test_real_data.cpp LIBS umf_core LABELS core)
 umf_add_test(test_export SOURCES export/test_export.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core TIMEOUT 600)
 umf_add_test(test_project SOURCES project/test_project.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core)
+umf_add_test(test_dtw SOURCES rtk/test_dtw.cpp LIBS umf_core LABELS core)
+umf_add_test(test_local_gp SOURCES rtk/test_local_gp.cpp LIBS umf_core LABELS core)
+umf_add_test(test_time_alignment SOURCES rtk/test_time_alignment.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core TIMEOUT 600)

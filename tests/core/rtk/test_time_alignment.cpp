@@ -1,0 +1,93 @@
+#include <QTemporaryDir>
+#include <QtTest>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "io/session.h"
+#include "io/tum.h"
+#include "rtk/rigid_align.h"
+#include "rtk/time_alignment.h"
+#include "sim/survey.h"
+
+using namespace umf;
+
+// The whole stage on the `small` preset against the simulator's truth.
+class TestTimeAlignment : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  sim::SurveyResult survey_;
+
+ private Q_SLOTS:
+  void initTestCase() {
+    auto r = sim::simulateSurvey(*sim::preset("small"), {.seed = 5, .write_reference_map = false},
+                                 dir_.path().toStdString());
+    QVERIFY(r);
+    survey_ = *r;
+  }
+
+  void rigidAlignRecoversAKnownTransform() {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1).normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(10, -4, 2);
+    std::vector<Eigen::Vector3d> src, dst;
+    for (int i = 0; i < 30; ++i) {
+      src.emplace_back(i, std::sin(i * 0.3) * 5, 0.1 * i);
+      dst.push_back(T * src.back());
+    }
+    auto fit = rtk::rigidAlign(src, dst);
+    QVERIFY(!fit.yaw_only);
+    QVERIFY(fit.T_dst_src.isApprox(T, 1e-9));
+    QVERIFY(fit.rmse_m < 1e-9);
+    // Collinear points: yaw only, still exact for a pure yaw + translation.
+    Eigen::Isometry3d yaw = Eigen::Isometry3d::Identity();
+    yaw.linear() = Eigen::AngleAxisd(-1.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    yaw.translation() = Eigen::Vector3d(3, 2, 1);
+    src.clear(), dst.clear();
+    for (int i = 0; i < 30; ++i) src.emplace_back(i, 0.5 * i, 0), dst.push_back(yaw * src.back());
+    fit = rtk::rigidAlign(src, dst);
+    QVERIFY(fit.yaw_only);
+    QVERIFY(fit.T_dst_src.isApprox(yaw, 1e-9));
+  }
+
+  void offsetsAreWithinToleranceOfTheTruth() {
+    std::vector<io::Session> sessions;
+    for (const auto& s : survey_.sessions) sessions.push_back(*io::loadSession(s.folder));
+    const io::EnuFrame frame(*io::defaultProjectOrigin(sessions));
+    for (size_t k = 0; k < sessions.size(); ++k) {
+      const auto& s = sessions[k];
+      const auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame);
+      QVERIFY2(r.ok, r.message.c_str());
+      const double truth = survey_.sessions[k].rtk_time_offset_s;
+      const double dtw_ms = 1000 * std::abs(r.offset_dtw_s - truth);
+      const double refined_ms = 1000 * std::abs(r.offset_refined_s - truth);
+      qInfo("%s: DTW error %.1f ms, refined %.1f ms, RTK-to-scene RMSE %.3f m (fixed %.3f m)", s.info.name.c_str(),
+            dtw_ms, refined_ms, r.residual_rmse_m, r.residual_fixed_rmse_m);
+      QVERIFY2(dtw_ms < 25.0, qPrintable(QString::number(dtw_ms)));
+      QVERIFY2(refined_ms < 5.0, qPrintable(QString::number(refined_ms)));
+      QVERIFY(r.residual_fixed_rmse_m < 0.12);
+      QCOMPARE(r.predictions.size(), s.poses.size());
+      QCOMPARE(r.cov_root.size(), s.poses.size());
+      QVERIFY(r.gp.hyper.length_s > 0);
+    }
+  }
+
+  void rawTimestampsAreKeptWhenAskedTo() {
+    const auto s = *io::loadSession(survey_.sessions[0].folder);
+    rtk::TimeAlignmentConfig config;
+    config.estimate_offset = false;
+    const auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, io::EnuFrame(s.rtk.front().position), config);
+    QVERIFY(r.ok);
+    QCOMPARE(r.offset_s, 0.0);
+    // With an 18 s clock error the RTK-to-scene fit is far worse.
+    QVERIFY(r.residual_rmse_m > 1.0);
+  }
+
+  void noRtkIsAReportedResultNotACrash() {
+    const auto r = rtk::alignSessionRtk({"empty", {}, {}}, io::EnuFrame(io::Geodetic{}));
+    QVERIFY(!r.ok);
+    QVERIFY(QString::fromStdString(r.message).contains("LiDAR-only"));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestTimeAlignment)
+#include "test_time_alignment.moc"
