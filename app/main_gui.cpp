@@ -52,11 +52,16 @@ int main(int argc, char** argv) {
       QStringLiteral("file.png"));
   parser.addOption(demo);
   parser.addOption(screenshot);
+  parser.addPositionalArgument(QStringLiteral("project"),
+                               QApplication::translate("main", "A project file to open."));
   parser.process(app);
 
   umf::ui::MainWindow window;
   window.show();
-  if (parser.isSet(demo) || parser.isSet(screenshot)) window.loadDemo();
+  if (!parser.positionalArguments().isEmpty())
+    window.openProject(parser.positionalArguments().first());
+  else if (parser.isSet(demo) || parser.isSet(screenshot))
+    window.loadDemo();
   if (parser.isSet(screenshot)) {
     const QString path = parser.value(screenshot);
     QObject::connect(window.viewport(), &umf::widgets::PointCloudViewport::frameRendered, &window,

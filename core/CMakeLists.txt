@@ -5,6 +5,7 @@ add_library(umf_core STATIC
   common/pose.cpp
   common/versions.cpp
   pipeline/progress.cpp
+  pipeline/workspace.cpp
   sim/scene.cpp
   sim/scene_sampler.cpp
   sim/presets.cpp

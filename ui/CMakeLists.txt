@@ -4,6 +4,8 @@ add_library(umf_ui STATIC
   engine_controller.h engine_controller.cpp
   about_dialog.h about_dialog.cpp
   preferences_dialog.h preferences_dialog.cpp
+  sessions_panel.h sessions_panel.cpp
+  rtk_panel.h rtk_panel.cpp
   ${PROJECT_SOURCE_DIR}/resources/resources.qrc
 )
 set_target_properties(umf_ui PROPERTIES AUTOMOC ON AUTORCC ON)

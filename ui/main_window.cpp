@@ -6,7 +6,9 @@
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDateTime>
+#include <QDir>
 #include <QDockWidget>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
@@ -14,16 +16,19 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <memory>
 
-#include "sim/scene_sampler.h"
+#include "pipeline/workspace.h"
 #include "ui/about_dialog.h"
 #include "ui/engine_controller.h"
 #include "ui/preferences_dialog.h"
+#include "ui/rtk_panel.h"
+#include "ui/sessions_panel.h"
 #include "widgets/point_cloud_viewport.h"
 
 // Resources compiled into a static library must be registered by hand, at global scope.
@@ -59,6 +64,8 @@ MainWindow::~MainWindow() = default;
 
 void MainWindow::createActions() {
   auto* file = menuBar()->addMenu(tr("&File"));
+  auto* open = file->addAction(tr("&Open Project…"), this, &MainWindow::openProjectDialog);
+  open->setShortcut(QKeySequence::Open);
   auto* demo = file->addAction(tr("Load &Demo Project"), this, &MainWindow::loadDemo);
   demo->setObjectName(QStringLiteral("actionLoadDemo"));
   recent_menu_ = file->addMenu(tr("Open &Recent"));
@@ -139,10 +146,23 @@ void MainWindow::createDocks() {
   QTimer::singleShot(0, this, [this, log_dock, info_dock] {
     if (QSettings().contains(QStringLiteral("window/state"))) return;
     resizeDocks({log_dock}, {120}, Qt::Vertical);
-    resizeDocks({info_dock}, {220}, Qt::Horizontal);
+    resizeDocks({info_dock}, {420}, Qt::Horizontal);
   });
+  sessions_ = new SessionsPanel;
+  auto* sessions_dock = new QDockWidget(tr("Sessions"), this);
+  sessions_dock->setObjectName(QStringLiteral("sessionsDock"));
+  sessions_dock->setWidget(sessions_);
+  addDockWidget(Qt::BottomDockWidgetArea, sessions_dock);
+  tabifyDockWidget(log_dock, sessions_dock);
+  rtk_ = new RtkPanel;
+  auto* rtk_dock = new QDockWidget(tr("RTK alignment"), this);
+  rtk_dock->setObjectName(QStringLiteral("rtkDock"));
+  rtk_dock->setWidget(rtk_);
+  addDockWidget(Qt::RightDockWidgetArea, rtk_dock);
   view_menu_->addAction(log_dock->toggleViewAction());
   view_menu_->addAction(info_dock->toggleViewAction());
+  view_menu_->addAction(sessions_dock->toggleViewAction());
+  view_menu_->addAction(rtk_dock->toggleViewAction());
 }
 
 void MainWindow::createStatusBar() {
@@ -185,19 +205,63 @@ void MainWindow::createStatusBar() {
           });
 }
 
+QString MainWindow::demoFolder() {
+  return QStandardPaths::writableLocation(QStandardPaths::CacheLocation) +
+         QStringLiteral("/demo-project");
+}
+
 void MainWindow::loadDemo() {
-  auto cloud = std::make_shared<PointCloud>();
+  const QString folder = demoFolder();
+  auto path = std::make_shared<std::string>();
   engine_->start(
-      tr("Generating the demo scene"),
-      [cloud](ProgressSink& progress) {
-        *cloud = sim::demoCloud(300'000, progress);
+      tr("Preparing the demo project"),
+      [folder, path](ProgressSink& progress) {
+        QDir().mkpath(folder);
+        auto result = pipeline::ensureDemoProject(folder.toStdString(), progress);
+        if (!result) return QString::fromStdString(result.error().describe());
+        *path = *result;
         return QString();
       },
-      [this, cloud](const QString& error) {
-        if (!error.isEmpty() || cloud->empty()) return;
-        showCloud(*cloud, tr("demo scene"));
-        viewport_->setView(widgets::ViewDirection::Iso);
+      [this, path](const QString& error) {
+        if (error.isEmpty()) openProject(QString::fromStdString(*path));
       });
+}
+
+void MainWindow::openProjectDialog() {
+  const QString path = QFileDialog::getOpenFileName(
+      this, tr("Open Project"), QString(), tr("UAV-MapFusion projects (*.umf.json *.json)"));
+  if (!path.isEmpty()) openProject(path);
+}
+
+void MainWindow::openProject(const QString& path) {
+  auto workspace = std::make_shared<pipeline::Workspace>();
+  const bool started = engine_->start(
+      tr("Opening %1").arg(QFileInfo(path).fileName()),
+      [path, workspace](ProgressSink& progress) {
+        auto opened = pipeline::openWorkspace(path.toStdString(), {}, progress);
+        if (!opened) return QString::fromStdString(opened.error().describe());
+        *workspace = std::move(*opened);
+        return QString();
+      },
+      [this, workspace](const QString& error) {
+        if (error.isEmpty()) showWorkspace(workspace);
+      });
+  if (!started) logError(tr("Busy: %1 is still running").arg(engine_->currentTitle()));
+}
+
+void MainWindow::showWorkspace(std::shared_ptr<pipeline::Workspace> workspace) {
+  workspace_ = workspace;
+  for (const auto& e : workspace->errors) logError(QString::fromStdString(e));
+  for (const auto& s : workspace->summaries)
+    for (const auto& w : s.warnings) logMessage(tr("warning: %1").arg(QString::fromStdString(w)));
+  sessions_->setSessions(workspace->summaries);
+  rtk_->setWorkspace(workspace);
+  color_combo_->setCurrentIndex(color_combo_->findData(int(widgets::ColorMode::Session)));
+  showCloud(workspace->preview, QString::fromStdString(workspace->project.name));
+  viewport_->setColorMode(widgets::ColorMode::Session);
+  viewport_->setView(widgets::ViewDirection::Iso);
+  setWindowTitle(tr("%1 — UAV-MapFusion").arg(QString::fromStdString(workspace->project.name)));
+  addRecentProject(QString::fromStdString(workspace->project_path));
 }
 
 void MainWindow::showCloud(const PointCloud& cloud, const QString& title) {

@@ -4,6 +4,7 @@
 // this class only wires them.
 #include <QMainWindow>
 #include <QStringList>
+#include <memory>
 
 #include "common/point_cloud.h"
 
@@ -16,6 +17,9 @@ class QProgressBar;
 class QToolButton;
 
 namespace umf {
+namespace pipeline {
+struct Workspace;
+}
 namespace widgets {
 class PointCloudViewport;
 struct PickResult;
@@ -26,6 +30,8 @@ namespace umf {
 namespace ui {
 
 class EngineController;
+class RtkPanel;
+class SessionsPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -38,10 +44,18 @@ class MainWindow : public QMainWindow {
   QStringList recentProjects() const;
   void addRecentProject(const QString& path);
   QString logText() const;
+  std::shared_ptr<const pipeline::Workspace> workspace() const { return workspace_; }
+  SessionsPanel* sessionsPanel() const { return sessions_; }
+  RtkPanel* rtkPanel() const { return rtk_; }
+  /// Where the demo project is simulated and kept.
+  static QString demoFolder();
 
  public Q_SLOTS:
-  /// Generates the built-in demo scene on the worker thread and shows it.
+  /// Opens the built-in demo project (simulated on first use, then cached) on the worker.
   void loadDemo();
+  /// Opens a project file on the worker thread: sessions, RTK alignment, preview cloud.
+  void openProject(const QString& path);
+  void openProjectDialog();
   void showCloud(const umf::PointCloud& cloud, const QString& title);
   void logMessage(const QString& text);
   void logError(const QString& text);
@@ -60,6 +74,7 @@ class MainWindow : public QMainWindow {
   void saveSettings() const;
   void updateRecentMenu();
   void onPointPicked(const widgets::PickResult& result);
+  void showWorkspace(std::shared_ptr<pipeline::Workspace> workspace);
 
   widgets::PointCloudViewport* viewport_ = nullptr;
   EngineController* engine_ = nullptr;
@@ -72,6 +87,9 @@ class MainWindow : public QMainWindow {
   QMenu* recent_menu_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QAction* edl_action_ = nullptr;
+  SessionsPanel* sessions_ = nullptr;
+  RtkPanel* rtk_ = nullptr;
+  std::shared_ptr<const pipeline::Workspace> workspace_;
 };
 
 }  // namespace ui

@@ -1,6 +1,7 @@
 # umf_widgets: reusable Qt6 widgets (VTK viewport, plots, graph view). Knows nothing of ui/.
 add_library(umf_widgets STATIC
   point_cloud_viewport.h point_cloud_viewport.cpp
+  series_plot.h series_plot.cpp
 )
 set_target_properties(umf_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(umf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

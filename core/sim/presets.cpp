@@ -36,8 +36,8 @@ Expected<Preset> preset(const std::string& name) {
   } else if (name == "demo") {
     p.character = "small town by a river: the README's built-in demo project";
     s.half_extent_m = 250, s.buildings = 25, s.trees = 400, s.river_width_m = 25;
-    f.altitude_m = 90, f.block_m = 240, f.strip_spacing_m = 55, f.max_duration_s = 90;
-    f.points_per_second = 80000;
+    f.altitude_m = 90, f.block_m = 200, f.strip_spacing_m = 60, f.max_duration_s = 70;
+    f.points_per_second = 60000;
   } else if (name == "riverside") {
     p.character = "a wide river with no returns splits the area; embankment buildings";
     s.river_width_m = 60, s.buildings = 25, s.trees = 500;

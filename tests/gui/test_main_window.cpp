@@ -1,13 +1,19 @@
 #include <QStandardPaths>
+#include <QTemporaryDir>
 #include <QtTest>
 #include <atomic>
+#include <set>
 #include <thread>
 
+#include "pipeline/workspace.h"
 #include "support/screenshot.h"
 #include "ui/about_dialog.h"
 #include "ui/engine_controller.h"
 #include "ui/main_window.h"
+#include "ui/rtk_panel.h"
+#include "ui/sessions_panel.h"
 #include "widgets/point_cloud_viewport.h"
+#include "widgets/series_plot.h"
 
 using namespace umf;
 using namespace umf::ui;
@@ -75,20 +81,60 @@ class TestMainWindow : public QObject {
     QVERIFY(finished.last().at(1).toString().contains(QStringLiteral("boom")));
   }
 
-  void demoLoadsIntoTheViewport() {
+  void demoProjectOpensWithSessionsAndRtkPlots() {
     MainWindow window;
-    window.resize(1200, 800);
+    window.resize(1500, 950);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
+    int ticks = 0;  // the GUI thread keeps serving while the demo is simulated and opened
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+    timer.start(50);
     window.loadDemo();
-    QTRY_VERIFY_WITH_TIMEOUT(window.viewport()->pointCount() > 100'000, 60000);
-    QTest::qWait(200);
-    const QImage shot = test::grabAndSave(&window, QStringLiteral("main_window_demo"));
+    QTRY_VERIFY_WITH_TIMEOUT(window.workspace() != nullptr, 240000);
+    QVERIFY(ticks > 10);
+    const auto ws = window.workspace();
+    QCOMPARE(ws->sessions.size(), size_t(4));
+    QVERIFY(ws->errors.empty());
+    for (const auto& r : ws->rtk) QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(window.sessionsPanel()->rowCount(), 4);
+    QVERIFY(window.viewport()->pointCount() > 100'000);
+    QCOMPARE(window.viewport()->colorMode(), widgets::ColorMode::Session);
+    // The DTW plot holds raw, aligned and odometry series; the GP plot band, mean, samples.
+    QCOMPARE(window.rtkPanel()->alignmentPlot()->seriesCount(), 3);
+    QVERIFY(window.rtkPanel()->gpPlot()->seriesCount() >= 4);
+    QTest::qWait(300);
+    test::grabAndSave(&window, QStringLiteral("main_window_demo_project"));
     const QImage view =
-        test::grabAndSave(window.viewport(), QStringLiteral("main_window_viewport"));
+        test::grabAndSave(window.viewport(), QStringLiteral("main_window_viewport_sessions"));
     QVERIFY(test::countNonBackground(view, QColor(25, 28, 34)) > view.width() * view.height() / 10);
-    QVERIFY(window.logText().contains(QStringLiteral("demo scene")));
-    QVERIFY(!shot.isNull());
+    // Session colours: at least three distinct palette colours are on screen.
+    std::set<QRgb> colours;
+    for (int y = 0; y < view.height(); y += 4)
+      for (int x = 0; x < view.width(); x += 4) {
+        const QColor c = view.pixelColor(x, y);
+        if (!test::near(c, QColor(25, 28, 34), 40) && c.saturation() > 120)
+          colours.insert(c.rgb() & 0xe0e0e0);
+      }
+    QVERIFY2(colours.size() >= 3, qPrintable(QString::number(colours.size())));
+    test::grabAndSave(window.rtkPanel(), QStringLiteral("rtk_panel"));
+    QVERIFY(window.windowTitle().contains(QStringLiteral("demo")));
+    QCOMPARE(window.recentProjects().first(), QString::fromStdString(ws->project_path));
+  }
+
+  void badProjectIsReportedAndTheAppKeepsRunning() {
+    MainWindow window;
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("broken.umf.json"));
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("{ not json");
+    f.close();
+    QSignalSpy finished(window.engine(), &EngineController::finished);
+    window.openProject(path);
+    QVERIFY(finished.wait(10000));
+    QVERIFY(window.logText().contains(QStringLiteral("broken.umf.json: invalid JSON")));
+    QVERIFY(window.workspace() == nullptr);
   }
 
   void recentProjectsAreKeptNewestFirstAndBounded() {

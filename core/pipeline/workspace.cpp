@@ -1,0 +1,127 @@
+#include "pipeline/workspace.h"
+
+#include <cmath>
+#include <filesystem>
+#include <unordered_map>
+
+#include "sim/survey.h"
+
+namespace fs = std::filesystem;
+
+namespace umf::pipeline {
+namespace {
+
+SessionSummary summarise(const io::Session& s, const rtk::SessionRtkResult& r) {
+  SessionSummary m;
+  m.name = s.info.name, m.folder = s.folder, m.id = s.info.id;
+  m.scans = s.scanCount(), m.rtk_samples = s.rtk.size();
+  m.duration_s = s.durationS(), m.length_m = pathLength(s.poses);
+  for (const auto& x : s.rtk) {
+    m.fixed_share += x.fix == io::FixType::RtkFixed;
+    m.float_share += x.fix == io::FixType::RtkFloat;
+    m.single_share += x.fix == io::FixType::Single || x.fix == io::FixType::Dgnss;
+  }
+  if (!s.rtk.empty()) {
+    m.fixed_share /= double(s.rtk.size()), m.float_share /= double(s.rtk.size());
+    m.single_share /= double(s.rtk.size());
+  }
+  m.rtk_aligned = r.ok;
+  m.time_offset_s = r.offset_s, m.time_offset_dtw_s = r.offset_dtw_s,
+  m.rtk_rmse_m = r.residual_rmse_m;
+  m.warnings = s.warnings;
+  if (!r.ok && !r.message.empty()) m.warnings.push_back(r.message);
+  return m;
+}
+
+}  // namespace
+
+PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
+                          const PreviewConfig& config, ProgressSink& progress) {
+  std::unordered_map<int64_t, size_t> occupied;
+  PointCloud out;
+  const size_t n = std::min(poses.size(), session.scan_paths.size());
+  const uint16_t id = uint16_t(std::max(1, session.info.id));
+  const float inv = float(1.0 / config.voxel_m);
+  for (size_t i = 0; i < n; i += size_t(std::max(1, config.scan_stride))) {
+    if (progress.cancelled()) break;
+    if (session.scan_paths[i].empty()) continue;
+    auto scan = io::loadScan(session, i);
+    if (!scan) continue;  // reported by the importer's own checks; the preview skips it
+    const Eigen::Isometry3f T = poses[i].T_world_body.cast<float>();
+    for (size_t k = 0; k < scan->size(); ++k) {
+      const Eigen::Vector3f p = T * scan->points[k];
+      const int64_t key = (int64_t(std::floor(p.x() * inv)) & 0x1fffff) << 42 |
+                          (int64_t(std::floor(p.y() * inv)) & 0x1fffff) << 21 |
+                          (int64_t(std::floor(p.z() * inv)) & 0x1fffff);
+      if (!occupied.emplace(key, out.size()).second) continue;
+      out.points.push_back(p);
+      out.intensity.push_back(scan->hasIntensity() ? scan->intensity[k] : 0.f);
+      out.session_id.push_back(id);
+    }
+    progress.report(double(i) / double(n), "preview of " + session.info.name);
+  }
+  return out;
+}
+
+Expected<Workspace> openWorkspace(const std::string& path, const PreviewConfig& preview,
+                                  ProgressSink& progress) {
+  auto project = project::loadProject(path);
+  if (!project) return tl::unexpected(project.error());
+  Workspace w;
+  w.project_path = path;
+  w.project = std::move(*project);
+  const size_t count = w.project.sessions.size();
+  for (size_t k = 0; k < count; ++k) {
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "opening cancelled", path);
+    const auto& entry = w.project.sessions[k];
+    progress.report(0.3 * double(k) / double(count), "importing " + entry.path);
+    auto s = io::loadSession(entry.path);
+    if (!s) {
+      w.errors.push_back(s.error().describe());
+      continue;
+    }
+    s->info.id = entry.id;
+    w.sessions.push_back(std::move(*s));
+  }
+  w.origin = w.project.enu_origin ? w.project.enu_origin : io::defaultProjectOrigin(w.sessions);
+  const io::EnuFrame frame(w.origin.value_or(io::Geodetic{}));
+  for (size_t k = 0; k < w.sessions.size(); ++k) {
+    const auto& s = w.sessions[k];
+    progress.report(0.3 + 0.3 * double(k) / double(w.sessions.size()),
+                    "aligning RTK of " + s.info.name);
+    auto r = w.origin ? rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame)
+                      : rtk::SessionRtkResult{};
+    Trajectory enu = s.poses;
+    if (r.ok) {
+      const Eigen::Isometry3d T_enu_odom = r.T_root_enu.inverse();
+      for (auto& p : enu) p.T_world_body = T_enu_odom * p.T_world_body;
+    }
+    w.summaries.push_back(summarise(s, r));
+    w.rtk.push_back(std::move(r));
+    w.poses_enu.push_back(std::move(enu));
+  }
+  for (size_t k = 0; k < w.sessions.size(); ++k) {
+    progress.report(0.6 + 0.4 * double(k) / double(w.sessions.size()),
+                    "preview of " + w.sessions[k].info.name);
+    w.preview.append(sessionPreview(w.sessions[k], w.poses_enu[k], preview));
+  }
+  progress.report(1.0, "project open");
+  return w;
+}
+
+Expected<std::string> ensureDemoProject(const std::string& folder, ProgressSink& progress) {
+  const fs::path project_path = fs::path(folder) / "demo.umf.json";
+  if (fs::exists(project_path)) return project_path.string();
+  auto preset = sim::preset("demo");
+  auto survey =
+      sim::simulateSurvey(*preset, {.seed = 1, .write_reference_map = true}, folder, progress);
+  if (!survey) return tl::unexpected(survey.error());
+  project::Project p;
+  p.name = "UAV-MapFusion demo (simulated riverside town, 4 flights)";
+  for (const auto& s : survey->sessions) p.sessions.push_back({s.folder, s.id, true, 0, false, ""});
+  if (auto ok = project::saveProject(p, project_path.string()); !ok)
+    return tl::unexpected(ok.error());
+  return project_path.string();
+}
+
+}  // namespace umf::pipeline

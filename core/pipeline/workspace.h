@@ -1,0 +1,62 @@
+#pragma once
+// Opening a project for the workspace: its sessions imported, each session's RTK aligned
+// (clock offset, GP, RTK-to-scene transform in its own odometry frame: the RTK-only
+// georeference that the scene graph and the optimiser later refine) and a voxel-thinned
+// preview cloud of all sessions in the project ENU frame. Bad sessions are reported and
+// skipped; the rest still opens.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "common/point_cloud.h"
+#include "common/pose.h"
+#include "io/session.h"
+#include "pipeline/progress.h"
+#include "project/project.h"
+#include "rtk/time_alignment.h"
+
+namespace umf::pipeline {
+
+struct SessionSummary {
+  std::string name, folder;
+  int id = 0;
+  size_t scans = 0, rtk_samples = 0;
+  double duration_s = 0.0, length_m = 0.0;
+  double fixed_share = 0.0, float_share = 0.0, single_share = 0.0;
+  bool rtk_aligned = false;
+  double time_offset_s = 0.0, time_offset_dtw_s = 0.0, rtk_rmse_m = 0.0;
+  std::vector<std::string> warnings;
+};
+
+struct PreviewConfig {
+  int scan_stride = 10;  ///< every n-th scan goes into the preview
+  double voxel_m = 0.5;  ///< preview voxel
+};
+
+struct Workspace {
+  std::string project_path;
+  project::Project project;
+  std::vector<io::Session> sessions;
+  std::optional<io::Geodetic> origin;
+  std::vector<rtk::SessionRtkResult> rtk;  ///< per session
+  std::vector<Trajectory> poses_enu;       ///< per session, RTK-only georeference (or odometry)
+  std::vector<SessionSummary> summaries;
+  PointCloud preview;               ///< all sessions, project ENU, session_id set
+  std::vector<std::string> errors;  ///< sessions that could not be opened, and why
+};
+
+Expected<Workspace> openWorkspace(const std::string& project_path,
+                                  const PreviewConfig& preview = {},
+                                  ProgressSink& progress = nullProgress());
+
+/// Points of one session's scans placed with `poses`, voxel-thinned, with session ids.
+PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
+                          const PreviewConfig& config, ProgressSink& progress = nullProgress());
+
+/// Simulates the `demo` preset into `folder` (unless it is already there) and writes its
+/// project file; returns the project file's path.
+Expected<std::string> ensureDemoProject(const std::string& folder,
+                                        ProgressSink& progress = nullProgress());
+
+}  // namespace umf::pipeline
