@@ -24,7 +24,7 @@ void printUsage(std::FILE* out) {
       "\n"
       "commands:\n"
       "  presets                          list the simulator presets\n"
-      "  simulate --preset NAME [--seed N] [--sessions K] --out DIR\n"
+      "  simulate --preset NAME [--seed N] [--sessions K] [--no-reference-map] --out DIR\n"
       "                                   write a simulated multi-session survey\n"
       "  export <session folders...> --out DIR [--poses truth|odometry] [--crs utm|enu]\n"
       "         [--stride N] [--per-session] [--no-ply] [--no-las]\n"
@@ -60,6 +60,7 @@ int simulate(const Options& options) {
   sim::SurveyOptions survey;
   survey.seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
   survey.sessions = std::stoi(options.valueOr("sessions", "0"));
+  survey.write_reference_map = !options.has("no-reference-map");
   const bool quiet = options.has("quiet");
   ProgressSink progress([quiet](double fraction, const std::string& message) {
     if (!quiet) std::fprintf(stderr, "\r[%3d%%] %-60s", int(fraction * 100), message.c_str());

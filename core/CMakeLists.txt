@@ -17,6 +17,7 @@ add_library(umf_core STATIC
   io/geo.cpp
   io/rtk.cpp
   io/nmea.cpp
+  io/rosbag.cpp
   io/session.cpp
   io/ply_reader.cpp
   export/las.cpp

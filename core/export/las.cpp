@@ -99,7 +99,7 @@ Expected<std::unique_ptr<LasWriter>> LasWriter::open(const std::string& path,
   }
   w->point_offset_ = uint32_t(kHeaderSize + vlrs.size());
   if (auto ok = w->writeHeader(); !ok) return tl::unexpected(ok.error());
-  if (std::fwrite(vlrs.data(), 1, vlrs.size(), w->file_) != vlrs.size())
+  if (!vlrs.empty() && std::fwrite(vlrs.data(), 1, vlrs.size(), w->file_) != vlrs.size())
     return fail(ErrorCode::WriteFailed, "cannot write the VLRs", path);
   return w;
 }

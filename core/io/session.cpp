@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/pcd.h"
+#include "io/rosbag.h"
 #include "io/tum.h"
 
 namespace fs = std::filesystem;
@@ -115,8 +116,16 @@ Expected<void> loadRtk(Session& s, const fs::path& folder, const ImportOptions& 
   } else if (fs::exists(folder / "rtk.nmea")) {
     s.rtk_path = (folder / "rtk.nmea").string();
     read = readNmea(s.rtk_path, options.sigma_table);
+  } else if (fs::exists(folder / "rtk.bag")) {
+    s.rtk_path = (folder / "rtk.bag").string();
+    RosbagRtkOptions bag = options.rosbag;
+    bag.sigma_table = options.sigma_table;
+    auto r = readRosbagRtk(s.rtk_path, bag);
+    if (!r) return tl::unexpected(r.error());
+    read = std::move(r->rtk);
   } else {
-    s.warnings.push_back(folder.string() + ": no rtk.csv or rtk.nmea: the session runs LiDAR-only");
+    s.warnings.push_back(folder.string() +
+                         ": no rtk.csv, rtk.nmea or rtk.bag: the session runs LiDAR-only");
     return {};
   }
   if (!read) return tl::unexpected(read.error());

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "common/point_cloud.h"
 #include "common/pose.h"
+#include "io/rosbag.h"
 #include "io/rtk.h"
 
 namespace umf::io {
@@ -33,6 +34,8 @@ struct ImportOptions {
   RtkSigmaTable sigma_table;
   /// FAST-LIVO2 pcd_save type: 0 = world-frame scans (converted to body), 1 = body frame.
   int fastlivo2_pcd_type = 0;
+  /// rtk.bag: topics and the height reference (DJI: mean sea level plus a declared separation).
+  RosbagRtkOptions rosbag;
 };
 
 struct Session {
