@@ -9,6 +9,7 @@
 
 #include "cli_options.h"
 #include "export/map_export.h"
+#include "export/trajectory_export.h"
 #include "io/session.h"
 #include "io/tum.h"
 #include "rtk/time_alignment.h"
@@ -159,10 +160,19 @@ int exportMapCommand(const Options& options) {
     std::fprintf(stderr, "export: %s\n", result.error().describe().c_str());
     return 1;
   }
+  std::filesystem::create_directories(*out + "/poses");
+  for (const auto& in : inputs)
+    if (auto ok = exporter::exportTrajectory(in.poses_enu, io::EnuFrame(*origin),
+                                             *out + "/poses/" + in.session->info.name);
+        !ok) {
+      std::fprintf(stderr, "export: %s\n", ok.error().describe().c_str());
+      return 1;
+    }
   std::printf("exported %llu points in %.1f s, CRS %s\n", (unsigned long long)result->points,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
               result->crs_name.c_str());
   for (const auto& f : result->files) std::printf("  %s\n", f.c_str());
+  std::printf("  %s/poses/<session>.txt|.csv\n", out->c_str());
   return 0;
 }
 

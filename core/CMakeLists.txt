@@ -6,6 +6,7 @@ add_library(umf_core STATIC
   common/versions.cpp
   pipeline/progress.cpp
   pipeline/workspace.cpp
+  pipeline/rtk_cache.cpp
   sim/scene.cpp
   sim/scene_sampler.cpp
   sim/presets.cpp
@@ -23,6 +24,7 @@ add_library(umf_core STATIC
   export/las.cpp
   export/ply.cpp
   export/map_export.cpp
+  export/trajectory_export.cpp
   project/project.cpp
   rtk/motion_window.cpp
   rtk/dtw.cpp

@@ -14,28 +14,29 @@
 namespace umf::exporter {
 
 struct LasPoint {
-  Eigen::Vector3d xyz;         ///< in the file's CRS (UTM metres, or local ENU)
+  Eigen::Vector3d xyz;  ///< in the file's CRS (UTM metres, or local ENU)
   uint16_t intensity = 0;
   uint16_t red = 0, green = 0, blue = 0;
-  uint16_t source_id = 1;      ///< session id, >= 1
-  double gps_time = 0.0;       ///< Adjusted Standard GPS time (GPS seconds − 1e9)
+  uint16_t source_id = 1;  ///< session id, >= 1
+  double gps_time = 0.0;   ///< Adjusted Standard GPS time (GPS seconds − 1e9)
   uint8_t classification = 0;
   bool overlap = false;
-  float residual = 0.f;        ///< written only when the residual Extra Bytes field is on
+  float residual = 0.f;  ///< written only when the residual Extra Bytes field is on
 };
 
 struct LasOptions {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< the data minimum, for precision
-  double scale = 0.001;               ///< metres per integer step
-  std::string wkt;                    ///< OGC WKT of the CRS; empty: no CRS VLR
-  uint16_t file_source_id = 0;        ///< 0 for merged files
+  double scale = 0.001;                              ///< metres per integer step
+  std::string wkt;                                   ///< OGC WKT of the CRS; empty: no CRS VLR
+  uint16_t file_source_id = 0;                       ///< 0 for merged files
   std::string system_identifier = "MERGE";
   bool residual_extra_bytes = false;  ///< per-point float "residual" (metres)
 };
 
 class LasWriter {
  public:
-  static Expected<std::unique_ptr<LasWriter>> open(const std::string& path, const LasOptions& options);
+  static Expected<std::unique_ptr<LasWriter>> open(const std::string& path,
+                                                   const LasOptions& options);
   ~LasWriter();
   Expected<void> write(const LasPoint& point);
   Expected<void> write(const std::vector<LasPoint>& points);

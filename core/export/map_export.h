@@ -19,22 +19,22 @@ struct MapExportOptions {
   CrsChoice crs = CrsChoice::Utm;
   bool write_las = true;
   bool write_ply = true;
-  bool per_session = false;     ///< one file per session instead of one merged file
-  double min_range_m = 1.0;     ///< drop returns closer than this (the platform itself)
-  int scan_stride = 1;          ///< export every n-th scan (1: all)
+  bool per_session = false;  ///< one file per session instead of one merged file
+  double min_range_m = 1.0;  ///< drop returns closer than this (the platform itself)
+  int scan_stride = 1;       ///< export every n-th scan (1: all)
 };
 
 struct SessionMapInput {
   const io::Session* session = nullptr;
-  Trajectory poses_enu;         ///< one pose per scan, project ENU frame
-  double time_offset_s = 0.0;   ///< t_rtk + offset = t_odometry; GPS time = t_odom − offset
+  Trajectory poses_enu;        ///< one pose per scan, project ENU frame
+  double time_offset_s = 0.0;  ///< t_rtk + offset = t_odometry; GPS time = t_odom − offset
 };
 
 struct MapExportResult {
   std::vector<std::string> files;
   uint64_t points = 0;
-  std::string crs_wkt;          ///< empty for local ENU
-  std::string crs_name;         ///< "EPSG:32650" or "local ENU"
+  std::string crs_wkt;   ///< empty for local ENU
+  std::string crs_name;  ///< "EPSG:32650" or "local ENU"
 };
 
 Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,

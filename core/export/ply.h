@@ -20,7 +20,8 @@ struct PlyOptions {
 
 class PlyWriter {
  public:
-  static Expected<std::unique_ptr<PlyWriter>> open(const std::string& path, const PlyOptions& options);
+  static Expected<std::unique_ptr<PlyWriter>> open(const std::string& path,
+                                                   const PlyOptions& options);
   ~PlyWriter();
   /// `scalars` must hold one value per scalar name.
   Expected<void> write(const Eigen::Vector3d& xyz, uint32_t rgb, float intensity,

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <unordered_map>
 
+#include "pipeline/rtk_cache.h"
 #include "sim/survey.h"
 
 namespace fs = std::filesystem;
@@ -89,8 +90,22 @@ Expected<Workspace> openWorkspace(const std::string& path, const PreviewConfig& 
     const auto& s = w.sessions[k];
     progress.report(0.3 + 0.3 * double(k) / double(w.sessions.size()),
                     "aligning RTK of " + s.info.name);
-    auto r = w.origin ? rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame)
-                      : rtk::SessionRtkResult{};
+    const rtk::TimeAlignmentConfig config;
+    rtk::SessionRtkResult r;
+    bool cached = false;
+    if (w.origin) {
+      const std::string key = rtkCacheKey(s, *w.origin, config);
+      const std::string file = ".umf-cache/rtk_" + std::to_string(s.info.id) + ".json";
+      const std::string cache_path = (fs::absolute(path).parent_path() / file).string();
+      if (auto hit = loadRtkCache(cache_path, key, s, frame, config)) {
+        r = std::move(*hit), cached = true;
+      } else {
+        r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame, config);
+        saveRtkCache(cache_path, key, r);
+      }
+      if (r.ok) w.project.caches["rtk/" + std::to_string(s.info.id)] = {key, file};
+    }
+    w.rtk_from_cache.push_back(cached);
     Trajectory enu = s.poses;
     if (r.ok) {
       const Eigen::Isometry3d T_enu_odom = r.T_root_enu.inverse();

@@ -40,6 +40,7 @@ struct Workspace {
   std::vector<io::Session> sessions;
   std::optional<io::Geodetic> origin;
   std::vector<rtk::SessionRtkResult> rtk;  ///< per session
+  std::vector<bool> rtk_from_cache;        ///< per session: read from the result cache
   std::vector<Trajectory> poses_enu;       ///< per session, RTK-only georeference (or odometry)
   std::vector<SessionSummary> summaries;
   PointCloud preview;               ///< all sessions, project ENU, session_id set

@@ -9,6 +9,7 @@
 #include "export/las.h"
 #include "export/map_export.h"
 #include "export/ply.h"
+#include "export/trajectory_export.h"
 #include "io/geo.h"
 #include "io/ply_reader.h"
 #include "io/session.h"
@@ -215,6 +216,31 @@ class TestExport : public QObject {
     QCOMPARE(back->intensity.size(), size_t(1234));
     QCOMPARE(back->rgb[5], 0x102030u);
     QCOMPARE(back->intensity[7], 7.f);
+  }
+
+  void trajectoriesAsTumAndCsv() {
+    Trajectory t;
+    for (int i = 0; i < 10; ++i)
+      t.push_back(
+          {1712345678.0 + i, makePose({i * 2.0, -1.0, 50.0}, Eigen::Quaterniond::Identity())});
+    const io::EnuFrame frame({22.5, 113.9, 40.0});
+    QVERIFY(exportTrajectory(t, frame, dir() + "/traj"));
+    auto back = io::readTum(dir() + "/traj.txt");
+    QVERIFY(back);
+    QCOMPARE(back->size(), size_t(10));
+    QVERIFY((*back)[9].T_world_body.isApprox(t[9].T_world_body, 1e-6));
+    std::ifstream csv(dir() + "/traj.csv");
+    std::string header, first;
+    std::getline(csv, header);
+    std::getline(csv, first);
+    QCOMPARE(header, std::string("t,e,n,u,qx,qy,qz,qw,lat,lon,alt"));
+    double values[11];
+    QCOMPARE(std::sscanf(first.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &values[0],
+                         &values[1], &values[2], &values[3], &values[4], &values[5], &values[6],
+                         &values[7], &values[8], &values[9], &values[10]),
+             11);
+    const io::Geodetic g = frame.toGeodetic({0.0, -1.0, 50.0});
+    QVERIFY(std::abs(values[8] - g.lat_deg) < 1e-9 && std::abs(values[10] - g.alt_m) < 1e-3);
   }
 
   void realPlyReads() {

@@ -26,7 +26,8 @@ class TestDtw : public QObject {
     QCOMPARE(r.path.front(), std::make_pair(0, 0));
     QCOMPARE(r.path.back(), std::make_pair(299, 139));
     for (size_t k = 1; k < r.path.size(); ++k) {
-      const int di = r.path[k].first - r.path[k - 1].first, dj = r.path[k].second - r.path[k - 1].second;
+      const int di = r.path[k].first - r.path[k - 1].first,
+                dj = r.path[k].second - r.path[k - 1].second;
       QVERIFY(di >= 0 && dj >= 0 && di <= 1 && dj <= 1 && di + dj >= 1);
     }
     QVERIFY(r.display_cost.rows() <= 160 && r.display_cost.cols() <= 140);
@@ -37,10 +38,14 @@ class TestDtw : public QObject {
     // 0.237 s behind: t_rtk + 0.237 = t_odom. The window's displacement sequences are warped
     // and the mean matched difference recovers the offset with the report's sign.
     const double offset = 0.237;
-    auto position = [](double t) { return t < 2.0 ? 0.0 : (t < 6.0 ? (t - 2.0) * (t - 2.0) : 16.0 + 8.0 * (t - 6.0)); };
+    auto position = [](double t) {
+      return t < 2.0 ? 0.0 : (t < 6.0 ? (t - 2.0) * (t - 2.0) : 16.0 + 8.0 * (t - 6.0));
+    };
     TimedPositions odom, rtk;
-    for (double t = 0; t < 30; t += 0.1) odom.t_s.push_back(1000 + t), odom.p.emplace_back(position(t), 0, 0);
-    for (double t = 0; t < 30; t += 0.2) rtk.t_s.push_back(1000 + t - offset), rtk.p.emplace_back(position(t), 0, 0);
+    for (double t = 0; t < 30; t += 0.1)
+      odom.t_s.push_back(1000 + t), odom.p.emplace_back(position(t), 0, 0);
+    for (double t = 0; t < 30; t += 0.2)
+      rtk.t_s.push_back(1000 + t - offset), rtk.p.emplace_back(position(t), 0, 0);
     auto wo = motionWindow(odom, {});
     auto wr = motionWindow(rtk, {});
     QVERIFY(wo && wr);
@@ -66,7 +71,8 @@ class TestDtw : public QObject {
 
   void motionWindowNeedsMotion() {
     TimedPositions still;
-    for (int i = 0; i < 100; ++i) still.t_s.push_back(i * 0.1), still.p.emplace_back(0, 0, 0.001 * (i % 2));
+    for (int i = 0; i < 100; ++i)
+      still.t_s.push_back(i * 0.1), still.p.emplace_back(0, 0, 0.001 * (i % 2));
     auto w = motionWindow(still, {});
     QVERIFY(!w);
     QVERIFY(QString::fromStdString(w.error().message).contains("never moves faster than 0.50 m/s"));
@@ -75,7 +81,8 @@ class TestDtw : public QObject {
   void speedIsNotTakenAcrossGaps() {
     TimedPositions x;
     for (int i = 0; i < 10; ++i) x.t_s.push_back(i * 0.2), x.p.emplace_back(0, 0, 0);
-    for (int i = 0; i < 50; ++i) x.t_s.push_back(10 + i * 0.2), x.p.emplace_back(5.0 + 0.02 * i, 0, 0);
+    for (int i = 0; i < 50; ++i)
+      x.t_s.push_back(10 + i * 0.2), x.p.emplace_back(5.0 + 0.02 * i, 0, 0);
     // The jump of 5 m across the 8 s gap must not start the window; the 0.1 m/s drift after it
     // is below the threshold.
     QVERIFY(!motionWindow(x, {}));

@@ -16,21 +16,25 @@ std::vector<GpSample> samples(uint32_t seed) {
   for (double t = 0; t < 80; t += 0.2) {
     if (t > 40 && t < 46) continue;
     const Eigen::Vector3d p(30 * std::cos(t / 10), 30 * std::sin(t / 10), 100 + 0.3 * std::sin(t));
-    out.push_back({1.7e9 + t, p + Eigen::Vector3d(0.02 * n(rng), 0.02 * n(rng), 0.03 * n(rng)), 0.02, 0.03});
+    out.push_back(
+        {1.7e9 + t, p + Eigen::Vector3d(0.02 * n(rng), 0.02 * n(rng), 0.03 * n(rng)), 0.02, 0.03});
   }
   return out;
 }
 
 // The same prediction written out with explicit inverses (independent of the LLT path).
-void densePrediction(const std::vector<GpSample>& w, const GpHyper& h, double t, Eigen::Vector3d& mean,
-                     Eigen::Vector3d& var) {
+void densePrediction(const std::vector<GpSample>& w, const GpHyper& h, double t,
+                     Eigen::Vector3d& mean, Eigen::Vector3d& var) {
   const int n = int(w.size());
   double centre = 0;
   for (const auto& s : w) centre += s.t_s / n;
   Eigen::VectorXd tt(n);
   for (int i = 0; i < n; ++i) tt[i] = w[size_t(i)].t_s - centre;
   const double ts = t - centre;
-  auto k = [&](double a, double b) { return h.sigma_f_m * h.sigma_f_m * std::exp(-0.5 * (a - b) * (a - b) / (h.length_s * h.length_s)); };
+  auto k = [&](double a, double b) {
+    return h.sigma_f_m * h.sigma_f_m *
+           std::exp(-0.5 * (a - b) * (a - b) / (h.length_s * h.length_s));
+  };
   Eigen::MatrixXd K(n, n), H(2, n);
   Eigen::VectorXd ks(n);
   for (int i = 0; i < n; ++i) {
@@ -71,7 +75,8 @@ class TestLocalGp : public QObject {
       const auto p = predictFromWindow(window, hyper, t);
       Eigen::Vector3d mean, var;
       densePrediction(window, hyper, t, mean, var);
-      QVERIFY2((p.mean - mean).cwiseAbs().maxCoeff() < 1e-9, qPrintable(QString::number((p.mean - mean).norm())));
+      QVERIFY2((p.mean - mean).cwiseAbs().maxCoeff() < 1e-9,
+               qPrintable(QString::number((p.mean - mean).norm())));
       QVERIFY2((p.latent_variance - var).cwiseAbs().maxCoeff() < 1e-9,
                qPrintable(QString::number((p.latent_variance - var).norm())));
     }
@@ -105,9 +110,13 @@ class TestLocalGp : public QObject {
     for (int a = 0; a < 15; ++a)
       for (int b = 0; b < 15; ++b)
         for (int c = 0; c < 15; ++c) {
-          const GpHyper h{std::exp(std::log(config.length_min_s) + a / 14.0 * std::log(config.length_max_s / config.length_min_s)),
-                          std::exp(std::log(config.sigma_f_min_m) + b / 14.0 * std::log(config.sigma_f_max_m / config.sigma_f_min_m)),
-                          std::exp(std::log(config.lambda_min) + c / 14.0 * std::log(config.lambda_max / config.lambda_min))};
+          const GpHyper h{
+              std::exp(std::log(config.length_min_s) +
+                       a / 14.0 * std::log(config.length_max_s / config.length_min_s)),
+              std::exp(std::log(config.sigma_f_min_m) +
+                       b / 14.0 * std::log(config.sigma_f_max_m / config.sigma_f_min_m)),
+              std::exp(std::log(config.lambda_min) +
+                       c / 14.0 * std::log(config.lambda_max / config.lambda_min))};
           grid_best = std::max(grid_best, totalLogLikelihood(windows, h));
         }
     QVERIFY2(fit.log_likelihood >= grid_best - 1e-9,
@@ -125,13 +134,16 @@ class TestLocalGp : public QObject {
     int n_gap = 0, n_out = 0, inside = 0;
     for (const auto& p : predictions) {
       const double t = p.t_s - 1.7e9;
-      const Eigen::Vector3d truth(30 * std::cos(t / 10), 30 * std::sin(t / 10), 100 + 0.3 * std::sin(t));
-      for (int a = 0; a < 3; ++a) inside += std::abs(truth[a] - p.mean[a]) <= 2 * std::sqrt(p.variance[a]);
+      const Eigen::Vector3d truth(30 * std::cos(t / 10), 30 * std::sin(t / 10),
+                                  100 + 0.3 * std::sin(t));
+      for (int a = 0; a < 3; ++a)
+        inside += std::abs(truth[a] - p.mean[a]) <= 2 * std::sqrt(p.variance[a]);
       (p.in_gap ? gap : outside) += p.variance.x();
       (p.in_gap ? n_gap : n_out)++;
     }
     QVERIFY(n_gap > 40);
-    QVERIFY2(gap / n_gap > 20 * outside / n_out, qPrintable(QStringLiteral("%1 vs %2").arg(gap / n_gap).arg(outside / n_out)));
+    QVERIFY2(gap / n_gap > 20 * outside / n_out,
+             qPrintable(QStringLiteral("%1 vs %2").arg(gap / n_gap).arg(outside / n_out)));
     const double coverage = double(inside) / (3.0 * predictions.size());
     QVERIFY2(coverage > 0.9, qPrintable(QString::number(coverage)));
   }

@@ -27,7 +27,8 @@ class TestTimeAlignment : public QObject {
 
   void rigidAlignRecoversAKnownTransform() {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1).normalized()).toRotationMatrix();
+    T.linear() =
+        Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1).normalized()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(10, -4, 2);
     std::vector<Eigen::Vector3d> src, dst;
     for (int i = 0; i < 30; ++i) {
@@ -60,8 +61,8 @@ class TestTimeAlignment : public QObject {
       const double truth = survey_.sessions[k].rtk_time_offset_s;
       const double dtw_ms = 1000 * std::abs(r.offset_dtw_s - truth);
       const double refined_ms = 1000 * std::abs(r.offset_refined_s - truth);
-      qInfo("%s: DTW error %.1f ms, refined %.1f ms, RTK-to-scene RMSE %.3f m (fixed %.3f m)", s.info.name.c_str(),
-            dtw_ms, refined_ms, r.residual_rmse_m, r.residual_fixed_rmse_m);
+      qInfo("%s: DTW error %.1f ms, refined %.1f ms, RTK-to-scene RMSE %.3f m (fixed %.3f m)",
+            s.info.name.c_str(), dtw_ms, refined_ms, r.residual_rmse_m, r.residual_fixed_rmse_m);
       QVERIFY2(dtw_ms < 25.0, qPrintable(QString::number(dtw_ms)));
       QVERIFY2(refined_ms < 5.0, qPrintable(QString::number(refined_ms)));
       QVERIFY(r.residual_fixed_rmse_m < 0.12);
@@ -75,7 +76,8 @@ class TestTimeAlignment : public QObject {
     const auto s = *io::loadSession(survey_.sessions[0].folder);
     rtk::TimeAlignmentConfig config;
     config.estimate_offset = false;
-    const auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, io::EnuFrame(s.rtk.front().position), config);
+    const auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk},
+                                        io::EnuFrame(s.rtk.front().position), config);
     QVERIFY(r.ok);
     QCOMPARE(r.offset_s, 0.0);
     // With an 18 s clock error the RTK-to-scene fit is far worse.
