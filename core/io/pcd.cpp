@@ -185,6 +185,16 @@ Expected<PointCloud> readPcd(const std::string& path, bool allow_nonfinite) {
 }
 
 Expected<void> writePcd(const std::string& path, const PointCloud& cloud, PcdEncoding encoding) {
+  if (cloud.empty()) {
+    // PCL refuses to write an empty cloud; a scan over water has no return and is still a scan.
+    std::ofstream out(path);
+    out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\n"
+           "SIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+           "POINTS 0\nDATA "
+        << (encoding == PcdEncoding::Ascii ? "ascii" : "binary") << "\n";
+    if (!out) return fail(ErrorCode::WriteFailed, "cannot write the PCD file", path);
+    return {};
+  }
   pcl::PointCloud<pcl::PointXYZI> xyzi;
   pcl::PointCloud<pcl::PointXYZRGB> xyzrgb;
   int status = 0;

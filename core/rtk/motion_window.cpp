@@ -32,7 +32,8 @@ Expected<MotionWindow> motionWindow(const TimedPositions& x, const MotionWindowC
   double t_cross = x.t_s[start];
   if (start > 0 && x.t_s[start] - x.t_s[start - 1] <= config.max_gap_s) {
     const double v0 = speed(start - 1), v1 = speed(start);
-    const double f = v1 > v0 ? std::clamp((config.speed_threshold_mps - v0) / (v1 - v0), 0.0, 1.0) : 0.0;
+    const double f =
+        v1 > v0 ? std::clamp((config.speed_threshold_mps - v0) / (v1 - v0), 0.0, 1.0) : 0.0;
     t_cross = mid(start - 1) + f * (mid(start) - mid(start - 1));
   }
   const size_t k = t_cross < x.t_s[start] ? start - 1 : start;  // t_cross in [t_k, t_k+1]

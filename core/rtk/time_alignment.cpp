@@ -40,8 +40,8 @@ double pairingResidual(const SessionRtkInput& in, const std::vector<GpSample>& s
 // the nearly stationary start of the ramp (displacement change under 5 cm per sample) carry
 // no timing information and are left out.
 double pathOffset(const DtwResult& result, const MotionWindow& odom, const MotionWindow& rtk) {
-  double sum = 0.0;
-  int count = 0, last_i = -1;
+  std::vector<double> offsets;
+  int last_i = -1;
   for (const auto& [i, j] : result.path) {
     if (i == last_i) continue;
     last_i = i;
@@ -53,14 +53,17 @@ double pathOffset(const DtwResult& result, const MotionWindow& odom, const Motio
     if (b == a || rd[b] - rd[a] < 0.05) continue;
     const double w = std::clamp((d - rd[a]) / (rd[b] - rd[a]), -0.5, 1.5);
     const double t_rtk = rtk.t_s[a] + w * (rtk.t_s[b] - rtk.t_s[a]);
-    sum += odom.t_s[size_t(i)] - t_rtk;
-    ++count;
+    offsets.push_back(odom.t_s[size_t(i)] - t_rtk);
   }
-  if (count == 0) {  // degenerate: plain mean over the path
+  if (offsets.empty()) {  // degenerate: plain mean over the path
+    double sum = 0.0;
     for (const auto& [i, j] : result.path) sum += odom.t_s[size_t(i)] - rtk.t_s[size_t(j)];
     return sum / double(result.path.size());
   }
-  return sum / count;
+  // The median of the matched differences: a few pairs on noisy or float samples would pull
+  // the mean by tens of milliseconds.
+  std::nth_element(offsets.begin(), offsets.begin() + long(offsets.size() / 2), offsets.end());
+  return offsets[offsets.size() / 2];
 }
 
 double goldenSection(const std::function<double(double)>& f, double a, double b, int iterations) {
@@ -127,8 +130,11 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   out.offset_refined_s = out.offset_dtw_s;
   if (c.estimate_offset && c.refine) {
     progress.report(0.5, in.name + ": sub-sample offset refinement");
+    // Timing information is in the speed changes: the hover-to-ramp start carries most of it,
+    // and the short DTW window keeps the odometry's slow drift out of the comparison.
+    const auto refine_scans = pairingScans(in.poses, out.odometry_window, c.hover_lead_s);
     auto residual = [&](double offset) {
-      return pairingResidual(in, samples, out.gp.hyper, scans, offset, c);
+      return pairingResidual(in, samples, out.gp.hyper, refine_scans, offset, c);
     };
     // A coarse scan guards against a local minimum, then golden-section search.
     double best = out.offset_dtw_s, best_value = residual(best);

@@ -274,8 +274,13 @@ Trajectory driftOdometry(const Trajectory& truth, const DriftConfig& drift, uint
 Expected<SurveyResult> simulateSurvey(const Preset& preset, const SurveyOptions& options,
                                       const std::string& out_dir, ProgressSink& progress) {
   const auto started = std::chrono::steady_clock::now();
+  // Every random stream depends on the seed and on the preset, so presets differ in their
+  // drift, clock offsets and RTK episodes, not only in their scenes.
+  uint32_t preset_hash = 2166136261u;
+  for (char c : preset.name) preset_hash = (preset_hash ^ uint8_t(c)) * 16777619u;
+  const uint32_t seed = options.seed ^ preset_hash;
   SceneConfig scene_config = preset.scene;
-  scene_config.seed = mix(options.seed, 101) ^ preset.scene.seed;
+  scene_config.seed = mix(seed, 101) ^ preset.scene.seed;
   const Scene scene = Scene::generate(scene_config);
   const io::Geodetic origin{preset.origin_lat_deg, preset.origin_lon_deg, preset.origin_alt_m};
   const io::EnuFrame enu(origin);
@@ -305,7 +310,7 @@ Expected<SurveyResult> simulateSurvey(const Preset& preset, const SurveyOptions&
 
     const FlightPath path(planFor(preset, scene, k, sessions));
     const double t0 = kFirstTakeOff + k * kSessionSpacing;
-    std::mt19937 rng(mix(options.seed, 200, uint32_t(k)));
+    std::mt19937 rng(mix(seed, 200, uint32_t(k)));
     const double offset =
         preset.rtk.epoch_shift_s + std::uniform_real_distribution<double>(
                                        preset.rtk.offset_min_s, preset.rtk.offset_max_s)(rng);
@@ -315,7 +320,7 @@ Expected<SurveyResult> simulateSurvey(const Preset& preset, const SurveyOptions&
     Trajectory truth;
     for (double t = 0.0; t <= path.duration(); t += 1.0 / f.scan_rate_hz)
       truth.push_back({t0 + t, path.pose(t)});
-    const Trajectory odom = driftOdometry(truth, preset.drift, mix(options.seed, 300, uint32_t(k)));
+    const Trajectory odom = driftOdometry(truth, preset.drift, mix(seed, 300, uint32_t(k)));
     summary.scans = truth.size();
     summary.path_length_m = pathLength(truth);
     summary.raw_ate_m = rmse(truth, odom, summary.raw_ate_max_m);
@@ -331,7 +336,7 @@ Expected<SurveyResult> simulateSurvey(const Preset& preset, const SurveyOptions&
       PointCloud scan;
       std::vector<Eigen::Vector3f> world;
       castScan(scene, livox, truth[i].T_world_body, truth[i].t_s, rays_per_scan,
-               f.points_per_second, mix(options.seed, 400 + uint32_t(k), uint32_t(i)), scan,
+               f.points_per_second, mix(seed, 400 + uint32_t(k), uint32_t(i)), scan,
                options.write_reference_map ? &world : nullptr);
       char file[64];
       std::snprintf(file, sizeof file, "%.6f.pcd", odom[i].t_s);

@@ -285,6 +285,14 @@ class TestImport : public QObject {
     QCOMPARE(io::loadScan(*s, 1)->size(), size_t(4));
   }
 
+  void emptyScanRoundTrips() {
+    const auto path = (root() / "empty.pcd").string();
+    QVERIFY(io::writePcd(path, PointCloud{}));
+    auto back = io::readPcd(path);
+    QVERIFY2(back, back ? "" : back.error().describe().c_str());
+    QCOMPARE(back->size(), size_t(0));
+  }
+
   void roundTrips() {
     Trajectory t;
     for (int i = 0; i < 5; ++i)
