@@ -422,13 +422,18 @@ void PointCloudViewport::zoom(double factor) {
   update();
 }
 
-QPointF PointCloudViewport::project(const Eigen::Vector3f& point) const {
+Eigen::Matrix4d PointCloudViewport::worldToClip() const {
   vtkCamera* camera = impl_->renderer->GetActiveCamera();
   const double aspect = double(std::max(1, width())) / std::max(1, height());
   vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
   Eigen::Matrix4d M;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) M(r, c) = m->GetElement(r, c);
+  return M;
+}
+
+QPointF PointCloudViewport::project(const Eigen::Vector3f& point) const {
+  const Eigen::Matrix4d M = worldToClip();
   const Eigen::Vector4d clip = M * Eigen::Vector4d(point.x(), point.y(), point.z(), 1.0);
   if (clip.w() <= 0) return {-1e9, -1e9};
   const double nx = clip.x() / clip.w(), ny = clip.y() / clip.w();
@@ -438,12 +443,7 @@ QPointF PointCloudViewport::project(const Eigen::Vector3f& point) const {
 std::optional<PickResult> PointCloudViewport::pick(const QPoint& widget_pos,
                                                    double tolerance_px) const {
   const auto& cloud = impl_->cloud;
-  vtkCamera* camera = impl_->renderer->GetActiveCamera();
-  const double aspect = double(std::max(1, width())) / std::max(1, height());
-  vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = m->GetElement(r, c);
+  const Eigen::Matrix4d M = worldToClip();
   // Among points within tolerance on screen, the one nearest the camera wins.
   int64_t best = -1;
   double best_depth = 1e300, best_distance = 0.0;

@@ -87,6 +87,8 @@ class PointCloudViewport : public QOpenGLWidget {
   void wheelEvent(QWheelEvent* event) override;
 
  private:
+  /// The camera's world-to-clip matrix for the widget's current aspect ratio.
+  Eigen::Matrix4d worldToClip() const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,5 +1,7 @@
 #include "io/pcd.h"
 
+#include "io/pcl_field_value.h"
+
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -99,45 +101,6 @@ Expected<PcdHeader> parseHeader(const std::string& path) {
   return h;
 }
 
-double readValue(const uint8_t* p, uint8_t datatype) {
-  switch (datatype) {
-    case pcl::PCLPointField::INT8:
-      return *reinterpret_cast<const int8_t*>(p);
-    case pcl::PCLPointField::UINT8:
-      return *p;
-    case pcl::PCLPointField::INT16: {
-      int16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case pcl::PCLPointField::UINT16: {
-      uint16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case pcl::PCLPointField::INT32: {
-      int32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::UINT32: {
-      uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::FLOAT64: {
-      double v;
-      std::memcpy(&v, p, 8);
-      return v;
-    }
-    default: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-  }
-}
-
 }  // namespace
 
 Expected<PointCloud> readPcd(const std::string& path, bool allow_nonfinite) {
@@ -165,16 +128,16 @@ Expected<PointCloud> readPcd(const std::string& path, bool allow_nonfinite) {
   if (frgb) cloud.rgb.reserve(n);
   for (size_t i = 0; i < n; ++i) {
     const uint8_t* p = blob.data.data() + i * blob.point_step;
-    const Eigen::Vector3f xyz(float(readValue(p + fx->offset, fx->datatype)),
-                              float(readValue(p + fy->offset, fy->datatype)),
-                              float(readValue(p + fz->offset, fz->datatype)));
+    const Eigen::Vector3f xyz(float(detail::pclFieldValue(p + fx->offset, fx->datatype)),
+                              float(detail::pclFieldValue(p + fy->offset, fy->datatype)),
+                              float(detail::pclFieldValue(p + fz->offset, fz->datatype)));
     if (!xyz.allFinite()) {
       if (allow_nonfinite) continue;
       return fail(ErrorCode::NonFinite,
                   "point " + std::to_string(i) + " has a non-finite coordinate", path);
     }
     cloud.points.push_back(xyz);
-    if (fi) cloud.intensity.push_back(float(readValue(p + fi->offset, fi->datatype)));
+    if (fi) cloud.intensity.push_back(float(detail::pclFieldValue(p + fi->offset, fi->datatype)));
     if (frgb) {
       uint32_t packed;
       std::memcpy(&packed, p + frgb->offset, 4);

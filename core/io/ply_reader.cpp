@@ -1,5 +1,7 @@
 #include "io/ply_reader.h"
 
+#include "io/pcl_field_value.h"
+
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/ply_io.h>
 
@@ -7,36 +9,6 @@
 #include <filesystem>
 
 namespace umf::io {
-namespace {
-
-double valueAt(const uint8_t* p, uint8_t datatype) {
-  switch (datatype) {
-    case pcl::PCLPointField::FLOAT64: {
-      double v;
-      std::memcpy(&v, p, 8);
-      return v;
-    }
-    case pcl::PCLPointField::UINT8:
-      return *p;
-    case pcl::PCLPointField::INT32: {
-      int32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::UINT32: {
-      uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    default: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-  }
-}
-
-}  // namespace
 
 Expected<PlyCloud> readPly(const std::string& path) {
   if (!std::filesystem::exists(path)) return fail(ErrorCode::FileNotFound, "no such file", path);
@@ -67,12 +39,13 @@ Expected<PlyCloud> readPly(const std::string& path) {
   if (rgb || packed) cloud.rgb.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const uint8_t* p = blob.data.data() + i * blob.point_step;
-    for (int k = 0; k < 3; ++k) cloud.xyz[i][k] = valueAt(p + f[k]->offset, f[k]->datatype);
-    if (f[3]) cloud.intensity[i] = float(valueAt(p + f[3]->offset, f[3]->datatype));
+    for (int k = 0; k < 3; ++k)
+      cloud.xyz[i][k] = detail::pclFieldValue(p + f[k]->offset, f[k]->datatype);
+    if (f[3]) cloud.intensity[i] = float(detail::pclFieldValue(p + f[3]->offset, f[3]->datatype));
     if (rgb)
-      cloud.rgb[i] = uint32_t(valueAt(p + f[4]->offset, f[4]->datatype)) << 16 |
-                     uint32_t(valueAt(p + f[5]->offset, f[5]->datatype)) << 8 |
-                     uint32_t(valueAt(p + f[6]->offset, f[6]->datatype));
+      cloud.rgb[i] = uint32_t(detail::pclFieldValue(p + f[4]->offset, f[4]->datatype)) << 16 |
+                     uint32_t(detail::pclFieldValue(p + f[5]->offset, f[5]->datatype)) << 8 |
+                     uint32_t(detail::pclFieldValue(p + f[6]->offset, f[6]->datatype));
     else if (packed) {
       uint32_t value;
       std::memcpy(&value, p + packed->offset, 4);
