@@ -82,7 +82,7 @@ struct PointCloudViewport::Impl {
   PointCloud cloud;
   std::map<QString, std::vector<float>> scalars;
   std::vector<vtkIdType> lod_indices;  // empty: the LOD actor shows every point
-  size_t lod_budget = 2'000'000;
+  size_t lod_budget = 300000;  // llvmpipe draws ~1.6 M points/s: ~0.2 s per moving frame
 
   Ptr<vtkGenericOpenGLRenderWindow> window;
   Ptr<vtkOpenGLRenderer> renderer;
