@@ -22,7 +22,8 @@ endforeach()
 file(GLOB_RECURSE build_files "${ROOT}/CMakeLists.txt" "${ROOT}/*/CMakeLists.txt"
      "${ROOT}/*/*/CMakeLists.txt" "${ROOT}/cmake/Umf*.cmake")
 foreach(f IN LISTS build_files)
-  file(STRINGS "${f}" hits REGEX "GUISupportQt|QVTKOpenGL|Qt5::|find_package\\(Qt5")
+  # Bracketed letters keep this file from matching its own pattern.
+  file(STRINGS "${f}" hits REGEX "GUISupport[Q]t|QVTK[O]penGL|Qt[5]::|find_package\\(Qt[5]")
   if(hits)
     list(APPEND violations "Qt5 / VTK-Qt5 module referenced: ${f}: ${hits}")
   endif()

@@ -26,6 +26,14 @@ endfunction()
 add_test(NAME layout_rules
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake)
 set_tests_properties(layout_rules PROPERTIES LABELS "core;packaging")
+# The check must also fail: a tree that breaks each rule once.
+set(bad_tree ${CMAKE_CURRENT_BINARY_DIR}/layout_violations)
+file(WRITE ${bad_tree}/core/bad.cpp "#include <QString>\n")
+file(WRITE ${bad_tree}/widgets/bad.cpp "#include \"ui/main_window.h\"\n")
+add_test(NAME layout_rules_catch_violations
+         COMMAND ${CMAKE_COMMAND} -DROOT=${bad_tree} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake)
+set_tests_properties(layout_rules_catch_violations PROPERTIES LABELS "core;packaging"
+                     PASS_REGULAR_EXPRESSION "core/ must stay Qt-free.*bad.cpp")
 
 add_subdirectory(core)
 if(UMF_BUILD_GUI)

@@ -1,6 +1,6 @@
 #pragma once
 // A Qt6 QOpenGLWidget hosting a VTK renderer through vtkGenericOpenGLRenderWindow (Debian's
-// QVTKOpenGLNativeWidget is built for Qt5 and is never linked). Shows one point cloud with
+// VTK Qt widget module is built for Qt5 and is never linked). Shows one point cloud with
 // several colour modes, orbit / pan / zoom camera control, picking, eye-dome lighting and a
 // level-of-detail subset drawn while the camera moves.
 // VTK stays behind a pimpl: including this header pulls in no VTK header.
