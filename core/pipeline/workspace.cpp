@@ -72,11 +72,16 @@ Expected<Workspace> openWorkspace(const std::string& path, const PreviewConfig& 
   w.project_path = path;
   w.project = std::move(*project);
   const size_t count = w.project.sessions.size();
+  // The project says which height reference the RTK sources that can carry either (ROS bags
+  // from DJI: mean sea level) use, and the constant geoid separation to add.
+  io::ImportOptions import;
+  import.rosbag.altitude_is_msl = w.project.height_reference == "msl";
+  import.rosbag.geoid_separation_m = w.project.geoid_separation_m;
   for (size_t k = 0; k < count; ++k) {
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "opening cancelled", path);
     const auto& entry = w.project.sessions[k];
     progress.report(0.3 * double(k) / double(count), "importing " + entry.path);
-    auto s = io::loadSession(entry.path);
+    auto s = io::loadSession(entry.path, import);
     if (!s) {
       w.errors.push_back(s.error().describe());
       continue;
