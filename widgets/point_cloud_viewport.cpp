@@ -82,7 +82,7 @@ struct PointCloudViewport::Impl {
   PointCloud cloud;
   std::map<QString, std::vector<float>> scalars;
   std::vector<vtkIdType> lod_indices;  // empty: the LOD actor shows every point
-  size_t lod_budget = 300000;  // llvmpipe draws ~1.6 M points/s: ~0.2 s per moving frame
+  size_t lod_budget = 300000;          // llvmpipe draws ~1.6 M points/s: ~0.2 s per moving frame
 
   Ptr<vtkGenericOpenGLRenderWindow> window;
   Ptr<vtkOpenGLRenderer> renderer;
@@ -100,7 +100,6 @@ struct PointCloudViewport::Impl {
   float point_size = 2.0f;
   bool edl = false;
   bool interacting = false;
-  bool initialized = false;
   double last_frame_ms = 0.0;
   QColor background{25, 28, 34};
 
@@ -499,7 +498,6 @@ void PointCloudViewport::initializeGL() {
   d.window->AddRenderer(d.renderer);
   d.window->SetReadyForRendering(false);
   d.window->InitializeFromCurrentContext();
-  d.initialized = true;
 }
 
 void PointCloudViewport::resizeGL(int w, int h) {

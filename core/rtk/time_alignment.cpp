@@ -16,7 +16,8 @@ std::vector<size_t> pairingScans(const Trajectory& poses, const MotionWindow& w,
   return scans;
 }
 
-// RMSE of the rigid fit between the scan positions and the GP mean at t_scan − offset.
+// RMSE of the similarity fit (scale-free) between the scan positions and the GP mean at
+// t_scan − offset.
 double pairingResidual(const SessionRtkInput& in, const std::vector<GpSample>& samples,
                        const GpHyper& hyper, const std::vector<size_t>& scans, double offset,
                        const TimeAlignmentConfig& c) {
@@ -29,7 +30,6 @@ double pairingResidual(const SessionRtkInput& in, const std::vector<GpSample>& s
       src.push_back(in.poses[scans[k]].T_world_body.translation());
       dst.push_back(predictions[k].mean);
     }
-  (void)c.align_mode;
   return similarityResidual(src, dst);
 }
 
