@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_options.h"
+#include "cli_support.h"
+#include "eval/ground_truth.h"
 #include "export/map_export.h"
 #include "export/trajectory_export.h"
 #include "io/session.h"
@@ -81,20 +83,6 @@ int simulate(const Options& options) {
                 s.points, s.rtk_samples, s.path_length_m, s.raw_ate_m, s.raw_ate_max_m,
                 s.rtk_time_offset_s);
   return 0;
-}
-
-// Loads the session folders, assigning ids in order where session.json gives none.
-tl::expected<std::vector<io::Session>, std::string> loadSessions(
-    const std::vector<std::string>& folders) {
-  std::vector<io::Session> sessions;
-  for (const auto& folder : folders) {
-    auto s = io::loadSession(folder);
-    if (!s) return tl::unexpected(s.error().describe());
-    if (s->info.id == 0) s->info.id = int(sessions.size()) + 1;
-    for (const auto& w : s->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    sessions.push_back(std::move(*s));
-  }
-  return sessions;
 }
 
 int exportMapCommand(const Options& options) {
@@ -176,30 +164,6 @@ int exportMapCommand(const Options& options) {
   return 0;
 }
 
-struct Truth {
-  bool present = false;
-  double offset_s = 0.0;
-  io::Geodetic origin;
-  Trajectory poses;
-};
-
-Truth readTruth(const std::string& folder) {
-  Truth t;
-  std::ifstream in(folder + "/ground_truth/truth.json");
-  if (!in) return t;
-  try {
-    const auto j = nlohmann::json::parse(in);
-    t.offset_s = j.at("rtk_time_offset_s");
-    t.origin = {j.at("enu_origin")[0], j.at("enu_origin")[1], j.at("enu_origin")[2]};
-    auto poses = io::readTum(folder + "/ground_truth/poses.txt");
-    if (!poses) return t;
-    t.poses = std::move(*poses);
-    t.present = true;
-  } catch (const std::exception&) {
-  }
-  return t;
-}
-
 int rtkAlignCommand(const Options& options) {
   auto sessions = loadSessions(options.positional);
   if (!sessions) {
@@ -227,12 +191,14 @@ int rtkAlignCommand(const Options& options) {
       std::printf("%-10s %s\n", s.info.name.c_str(), r.message.c_str());
       continue;
     }
-    const Truth truth = readTruth(s.folder);
+    const auto gt = eval::readGroundTruth(s.folder);
+    const bool truth_present = gt.has_value();
+    const eval::GroundTruth truth = gt ? *gt : eval::GroundTruth{};
     double coverage = NAN, var_gap = 0, var_ok = 0;
     int n_gap = 0, n_ok = 0;
-    if (truth.present && truth.poses.size() == r.predictions.size()) {
+    if (truth_present && truth.poses.size() == r.predictions.size()) {
       // Truth positions expressed in the project ENU frame, compared with the GP's 2σ band.
-      const io::EnuFrame truth_frame(truth.origin);
+      const io::EnuFrame truth_frame(truth.enu_origin);
       int inside = 0;
       for (size_t i = 0; i < r.predictions.size(); ++i) {
         const auto& p = r.predictions[i];
@@ -250,15 +216,15 @@ int rtkAlignCommand(const Options& options) {
     }
     std::printf("%-10s %9zu %12.4f %12.4f %12.4f %9.1f %9.1f %8.3f %8.3f %9.3f %9.4f %8.5f\n",
                 s.info.name.c_str(), r.samples_used, r.offset_dtw_s, r.offset_refined_s,
-                truth.present ? truth.offset_s : NAN,
-                truth.present ? 1000 * std::abs(r.offset_dtw_s - truth.offset_s) : NAN,
-                truth.present ? 1000 * std::abs(r.offset_refined_s - truth.offset_s) : NAN,
+                truth_present ? truth.rtk_time_offset_s : NAN,
+                truth_present ? 1000 * std::abs(r.offset_dtw_s - truth.rtk_time_offset_s) : NAN,
+                truth_present ? 1000 * std::abs(r.offset_refined_s - truth.rtk_time_offset_s) : NAN,
                 r.residual_rmse_m, r.residual_fixed_rmse_m, coverage, n_gap ? var_gap / n_gap : NAN,
                 n_ok ? var_ok / n_ok : NAN);
     report.push_back({{"name", s.info.name},
                       {"time_offset_dtw_s", r.offset_dtw_s},
                       {"time_offset_s", r.offset_s},
-                      {"truth_offset_s", truth.present ? truth.offset_s : NAN},
+                      {"truth_offset_s", truth_present ? truth.rtk_time_offset_s : NAN},
                       {"gp",
                        {{"length_s", r.gp.hyper.length_s},
                         {"sigma_f_m", r.gp.hyper.sigma_f_m},
@@ -278,10 +244,9 @@ int rtkAlignCommand(const Options& options) {
 
 int runCommand(const std::string& command, const std::vector<std::string>& args) {
   const std::map<std::string, int (*)(const Options&)> commands = {
-      {"presets", &listPresets},
-      {"simulate", &simulate},
-      {"export", &exportMapCommand},
-      {"rtk-align", &rtkAlignCommand},
+      {"presets", &listPresets},           {"simulate", &simulate},
+      {"export", &exportMapCommand},       {"rtk-align", &rtkAlignCommand},
+      {"bench-loops", &benchLoopsCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

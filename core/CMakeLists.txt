@@ -31,6 +31,15 @@ add_library(umf_core STATIC
   rtk/local_gp.cpp
   rtk/rigid_align.cpp
   rtk/time_alignment.cpp
+  place/voxel_grid.cpp
+  place/btc.cpp
+  place/icp.cpp
+  graph/keyframes.cpp
+  graph/loops.cpp
+  graph/session_graph.cpp
+  graph/scene_graph.cpp
+  eval/ground_truth.cpp
+  eval/loop_eval.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,172 @@
+// bench-loops: the scene-graph stage on simulated presets, scored against their truth.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+#include "eval/ground_truth.h"
+#include "eval/loop_eval.h"
+#include "graph/scene_graph.h"
+#include "io/geo.h"
+#include "rtk/time_alignment.h"
+#include "sim/presets.h"
+
+namespace umf::cli {
+namespace {
+
+// Inter-session ATE: the root session's estimate aligned rigidly to its truth, the same
+// transform applied to every other session, RMSE of the other sessions' positions. It holds
+// each session's drift as well as the error of its placement relative to the root.
+double interSessionAte(const std::vector<Trajectory>& estimate,
+                       const std::vector<Trajectory>& truth, size_t root) {
+  std::vector<Eigen::Vector3d> src, dst;
+  for (size_t i = 0; i < estimate[root].size(); ++i)
+    src.push_back(estimate[root][i].T_world_body.translation()),
+        dst.push_back(truth[root][i].T_world_body.translation());
+  const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t s = 0; s < estimate.size(); ++s) {
+    if (s == root) continue;
+    for (size_t i = 0; i < estimate[s].size(); ++i, ++n)
+      sum += (fit.T_dst_src * estimate[s][i].T_world_body.translation() -
+              truth[s][i].T_world_body.translation())
+                 .squaredNorm();
+  }
+  return n ? std::sqrt(sum / double(n)) : 0.0;
+}
+
+nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet) {
+  nlohmann::json row{{"preset", name}};
+  auto folders = presetSessions(name, seed, quiet);
+  if (!folders) return row["error"] = folders.error(), row;
+  auto sessions = loadSessions(*folders);
+  if (!sessions) return row["error"] = sessions.error(), row;
+  std::vector<Trajectory> truth;
+  std::optional<io::Geodetic> truth_origin;
+  for (const auto& s : *sessions) {
+    auto gt = eval::readGroundTruth(s.folder);
+    if (!gt) return row["error"] = gt.error().describe(), row;
+    truth_origin = gt->enu_origin;
+    truth.push_back(gt->poses);
+  }
+  auto progress = terminalProgress(quiet, name + " ");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = graph::buildSceneGraph(*sessions, {}, {}, progress);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r) return row["error"] = r.error().describe(), row;
+  const auto lt = eval::evaluateLoops(r->keyframes, r->loops, truth);
+  const auto icp = eval::scoreLoops(r->loops, lt, [](const graph::Loop& l) { return l.verified; });
+  const auto kept = eval::scoreLoops(r->loops, lt, [](const graph::Loop& l) { return l.accepted; });
+
+  // Mutual offsets: RTK-only georeference (each session alone) versus the root frame, both
+  // compared in the truth's ENU frame after one rigid alignment of the root session.
+  const io::EnuFrame truth_frame(*truth_origin);
+  std::vector<Trajectory> rtk_only, root;
+  for (size_t s = 0; s < sessions->size(); ++s) {
+    const auto& session = (*sessions)[s];
+    auto a = rtk::alignSessionRtk({session.info.name, session.poses, session.rtk}, truth_frame);
+    Trajectory enu = session.poses;
+    if (a.ok)
+      for (auto& p : enu) p.T_world_body = a.T_root_enu.inverse() * p.T_world_body;
+    rtk_only.push_back(enu);
+    root.push_back(r->rootPoses(session, int(s)));
+  }
+  std::vector<Trajectory> raw;
+  for (const auto& session : *sessions) raw.push_back(session.poses);
+  const size_t root_session = size_t(r->graph.scenes.front().root);
+  const double ate_raw = interSessionAte(raw, truth, root_session);
+  const double ate_rtk = interSessionAte(rtk_only, truth, root_session);
+  const double ate_root = interSessionAte(root, truth, root_session);
+  size_t pairs_connected = 0;
+  for (const auto& [a, b] : lt.overlapping_session_pairs)
+    pairs_connected += r->graph.scene_of_session[size_t(a)] == r->graph.scene_of_session[size_t(b)];
+
+  std::vector<size_t> keypoints, triangles, cloud;
+  for (const auto& kf : r->keyframes.keyframes)
+    keypoints.push_back(kf.descriptor.keypoints.size()),
+        triangles.push_back(kf.descriptor.triangles.size()), cloud.push_back(kf.cloud.size());
+  auto median = [](std::vector<size_t> v) {
+    if (v.empty()) return size_t(0);
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  row["keypoints_median"] = median(keypoints);
+  row["triangles_median"] = median(triangles);
+  row["submap_points_median"] = median(cloud);
+  row["keyframes"] = r->keyframes.keyframes.size();
+  row["candidates"] = r->stats.candidates;
+  row["descriptor_verified"] = r->stats.descriptor_verified;
+  row["icp_verified"] = icp.total;
+  row["kept_after_ransac"] = kept.total;
+  row["precision_icp"] = icp.precision();
+  row["precision_ransac"] = kept.precision();
+  row["positives"] = lt.positives;
+  row["recall"] = lt.positives ? double(lt.positives_found) / double(lt.positives) : 0.0;
+  row["inter_positives"] = lt.inter_positives;
+  row["query_recall"] =
+      lt.queries_with_positive ? double(lt.queries_found) / double(lt.queries_with_positive) : 0.0;
+  row["inter_recall"] =
+      lt.inter_positives ? double(lt.inter_found) / double(lt.inter_positives) : 0.0;
+  row["overlapping_session_pairs"] = lt.overlapping_session_pairs.size();
+  row["overlapping_pairs_connected"] = pairs_connected;
+  row["scenes"] = r->graph.scenes.size();
+  row["descriptor_ms_per_keyframe"] = r->keyframes.descriptor_ms_per_keyframe;
+  row["retrieval_ms_per_query"] = r->stats.retrieval_ms_per_query;
+  row["icp_ms_per_loop"] = r->stats.icp_ms_per_loop;
+  row["inter_ate_raw_m"] = ate_raw;
+  row["inter_ate_rtk_only_m"] = ate_rtk;
+  row["inter_ate_root_frame_m"] = ate_root;
+  row["seconds"] = seconds;
+  row["keyframes_s"] = r->keyframes_s;
+  row["loops_s"] = r->loops_s;
+  return row;
+}
+
+}  // namespace
+
+int benchLoopsCommand(const Options& options) {
+  const std::string which = options.valueOr("preset", "small");
+  const uint32_t seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
+  std::vector<std::string> names;
+  if (which == "all")
+    names = sim::presetNames();
+  else
+    names.push_back(which);
+  const bool quiet = options.has("quiet");
+  nlohmann::json table = nlohmann::json::array();
+  for (const auto& name : names) table.push_back(benchPreset(name, seed, quiet));
+  std::printf("%-10s %5s %6s %6s %6s %6s %7s %7s %6s %6s %7s %5s %8s %8s %7s %7s %7s %7s\n",
+              "preset", "kf", "cand", "desc", "icp", "kept", "P_icp", "P_kept", "recall", "q_rec",
+              "pairs", "scn", "desc_ms", "retr_ms", "icp_ms", "ate_raw", "ate_rtk", "ate_root");
+  for (const auto& row : table) {
+    if (row.contains("error")) {
+      std::printf("%-10s error: %s\n", row["preset"].get<std::string>().c_str(),
+                  row["error"].get<std::string>().c_str());
+      continue;
+    }
+    std::printf(
+        "%-10s %5zu %6zu %6zu %6zu %6zu %7.3f %7.3f %6.3f %6.3f %3zu/%-3zu %5zu %8.1f %8.2f %7.1f "
+        "%7.1f %7.2f %7.2f\n",
+        row["preset"].get<std::string>().c_str(), row["keyframes"].get<size_t>(),
+        row["candidates"].get<size_t>(), row["descriptor_verified"].get<size_t>(),
+        row["icp_verified"].get<size_t>(), row["kept_after_ransac"].get<size_t>(),
+        row["precision_icp"].get<double>(), row["precision_ransac"].get<double>(),
+        row["recall"].get<double>(), row["query_recall"].get<double>(),
+        row["overlapping_pairs_connected"].get<size_t>(),
+        row["overlapping_session_pairs"].get<size_t>(), row["scenes"].get<size_t>(),
+        row["descriptor_ms_per_keyframe"].get<double>(),
+        row["retrieval_ms_per_query"].get<double>(), row["icp_ms_per_loop"].get<double>(),
+        row["inter_ate_raw_m"].get<double>(), row["inter_ate_rtk_only_m"].get<double>(),
+        row["inter_ate_root_frame_m"].get<double>());
+  }
+  const std::string json_path = options.valueOr("out", "bench-loops.json");
+  std::ofstream(json_path) << table.dump(2) << "\n";
+  std::printf("written %s\n", json_path.c_str());
+  return 0;
+}
+
+}  // namespace umf::cli

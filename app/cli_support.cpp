@@ -1,0 +1,73 @@
+#include "cli_support.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "sim/presets.h"
+#include "sim/survey.h"
+
+namespace umf::cli {
+
+tl::expected<std::vector<io::Session>, std::string> loadSessions(
+    const std::vector<std::string>& folders) {
+  std::vector<io::Session> sessions;
+  for (const auto& folder : folders) {
+    auto s = io::loadSession(folder);
+    if (!s) return tl::unexpected(s.error().describe());
+    if (s->info.id == 0) s->info.id = int(sessions.size()) + 1;
+    for (const auto& w : s->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    sessions.push_back(std::move(*s));
+  }
+  return sessions;
+}
+
+ProgressSink terminalProgress(bool quiet, const std::string& prefix) {
+  return ProgressSink([quiet, prefix](double fraction, const std::string& message) {
+    if (quiet) return;
+    const int width = 24, filled = int(fraction * width + 0.5);
+    std::fprintf(stderr, "\r%s[%s%s] %3d%% %-48.48s", prefix.c_str(),
+                 std::string(size_t(filled), '#').c_str(),
+                 std::string(size_t(width - filled), '.').c_str(), int(fraction * 100),
+                 message.c_str());
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+  });
+}
+
+tl::expected<std::vector<std::string>, std::string> presetSessions(const std::string& name,
+                                                                   uint32_t seed, bool quiet) {
+  auto preset = sim::preset(name);
+  if (!preset) return tl::unexpected(preset.error().describe());
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const std::filesystem::path cache =
+      xdg ? std::filesystem::path(xdg) : std::filesystem::path(home ? home : "/tmp") / ".cache";
+  const auto dir = cache / "uav-mapfusion" / "presets" / (name + "-seed" + std::to_string(seed));
+  const auto marker = dir / "complete";
+  if (!std::filesystem::exists(marker)) {
+    std::filesystem::remove_all(dir);
+    sim::SurveyOptions options;
+    options.seed = seed;
+    auto progress = terminalProgress(quiet, "simulate " + name + " ");
+    auto result = sim::simulateSurvey(*preset, options, dir.string(), progress);
+    if (!result) return tl::unexpected(result.error().describe());
+    std::ofstream(marker) << "simulated\n";
+  }
+  std::vector<std::string> folders;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.is_directory()) folders.push_back(entry.path().string());
+  std::sort(folders.begin(), folders.end());
+  return folders;
+}
+
+double peakRssMb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0.0;
+}
+
+}  // namespace umf::cli

@@ -1,0 +1,32 @@
+#pragma once
+// Helpers shared by the CLI's commands.
+#include <string>
+#include <tl/expected.hpp>
+#include <vector>
+
+#include "cli_options.h"
+#include "io/session.h"
+#include "pipeline/progress.h"
+
+namespace umf::cli {
+
+/// Loads the session folders, assigning ids in order where session.json gives none.
+tl::expected<std::vector<io::Session>, std::string> loadSessions(
+    const std::vector<std::string>& folders);
+
+/// A terminal progress bar on stderr (nothing when quiet).
+ProgressSink terminalProgress(bool quiet, const std::string& prefix = "");
+
+/// The session folders of a simulated preset, simulated into a cache folder on first use.
+tl::expected<std::vector<std::string>, std::string> presetSessions(const std::string& preset,
+                                                                   uint32_t seed, bool quiet);
+
+/// Peak resident set size of this process, MB.
+double peakRssMb();
+
+int benchLoopsCommand(const Options& options);
+int runPipelineCommand(const Options& options);
+int evalCommand(const Options& options);
+int ablationCommand(const Options& options);
+
+}  // namespace umf::cli

@@ -1,0 +1,89 @@
+#include "eval/loop_eval.h"
+
+#include <algorithm>
+#include <set>
+#include <unordered_set>
+
+#include "place/voxel_grid.h"
+
+namespace umf::eval {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+Eigen::Isometry3d truePose(const graph::Keyframe& kf, const std::vector<Trajectory>& truth) {
+  return truth[size_t(kf.session)][kf.scan].T_world_body;
+}
+
+// Occupied voxels of a keyframe's submap placed with its true pose.
+std::unordered_set<place::VoxelKey> trueVoxels(const graph::Keyframe& kf,
+                                               const std::vector<Trajectory>& truth, float voxel) {
+  const Eigen::Isometry3f T =
+      (truePose(kf, truth) * kf.T_odom_body.inverse() * kf.T_odom_submap).cast<float>();
+  std::unordered_set<place::VoxelKey> out;
+  for (const auto& p : kf.cloud) out.insert(place::voxelKey(place::voxelIndex(T * p, voxel)));
+  return out;
+}
+
+}  // namespace
+
+LoopTruth evaluateLoops(const graph::KeyframeSet& set, const std::vector<graph::Loop>& loops,
+                        const std::vector<Trajectory>& truth, const LoopTruthConfig& c) {
+  LoopTruth out;
+  const auto& kfs = set.keyframes;
+  for (const auto& l : loops) {
+    const Eigen::Isometry3d T_true =
+        truePose(kfs[l.kf_a], truth).inverse() * truePose(kfs[l.kf_b], truth);
+    const Eigen::Isometry3d E = T_true.inverse() * l.T_a_b;
+    const double te = E.translation().norm(),
+                 re = Eigen::AngleAxisd(E.linear()).angle() * kRadToDeg;
+    out.translation_error_m.push_back(te), out.rotation_error_deg.push_back(re);
+    out.loop_true.push_back(te < c.max_translation_m && re < c.max_rotation_deg);
+  }
+  std::set<std::pair<size_t, size_t>> found;
+  for (size_t i = 0; i < loops.size(); ++i)
+    if (loops[i].accepted && out.loop_true[i])
+      found.insert(
+          {std::min(loops[i].kf_a, loops[i].kf_b), std::max(loops[i].kf_a, loops[i].kf_b)});
+
+  std::vector<std::unordered_set<place::VoxelKey>> voxels(kfs.size());
+  for (size_t i = 0; i < kfs.size(); ++i)
+    voxels[i] = trueVoxels(kfs[i], truth, float(c.overlap_voxel_m));
+  std::set<std::pair<int, int>> session_pairs;
+  std::vector<std::pair<size_t, size_t>> positive_pairs;
+  for (size_t i = 0; i < kfs.size(); ++i)
+    for (size_t j = i + 1; j < kfs.size(); ++j) {
+      if (kfs[i].session == kfs[j].session && std::abs(kfs[i].t_s - kfs[j].t_s) < c.skip_intra_s)
+        continue;
+      if ((truePose(kfs[i], truth).translation() - truePose(kfs[j], truth).translation())
+              .head<2>()
+              .norm() > 200.0)
+        continue;
+      const auto& small = voxels[i].size() < voxels[j].size() ? voxels[i] : voxels[j];
+      const auto& large = voxels[i].size() < voxels[j].size() ? voxels[j] : voxels[i];
+      if (small.empty()) continue;
+      size_t shared = 0;
+      for (auto k : small) shared += large.count(k);
+      if (double(shared) / double(small.size()) < c.overlap_min) continue;
+      const bool inter = kfs[i].session != kfs[j].session;
+      ++out.positives;
+      positive_pairs.push_back({i, j});
+      out.inter_positives += inter;
+      const bool hit = found.count({i, j}) > 0;
+      out.positives_found += hit;
+      out.inter_found += inter && hit;
+      if (inter)
+        session_pairs.insert(
+            {std::min(kfs[i].session, kfs[j].session), std::max(kfs[i].session, kfs[j].session)});
+    }
+  std::set<size_t> with_positive, with_found;
+  for (const auto& [i, j] : positive_pairs) {
+    with_positive.insert(std::max(i, j));
+    if (found.count({i, j})) with_found.insert(std::max(i, j));
+  }
+  out.queries_with_positive = with_positive.size(), out.queries_found = with_found.size();
+  out.overlapping_session_pairs.assign(session_pairs.begin(), session_pairs.end());
+  return out;
+}
+
+}  // namespace umf::eval

@@ -1,0 +1,152 @@
+#include "graph/keyframes.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "place/voxel_grid.h"
+
+namespace umf::graph {
+
+std::vector<size_t> selectKeyframes(const Trajectory& poses, const KeyframeConfig& c) {
+  std::vector<size_t> out;
+  if (poses.empty()) return out;
+  out.push_back(0);
+  const double max_angle = c.rotation_deg * 3.14159265358979323846 / 180.0;
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const auto delta = poses[out.back()].T_world_body.inverse() * poses[i].T_world_body;
+    if (delta.translation().norm() >= c.translation_m ||
+        Eigen::AngleAxisd(delta.linear()).angle() >= max_angle)
+      out.push_back(i);
+  }
+  return out;
+}
+
+Eigen::Isometry3d bodyTransform(const Keyframe& a, const Keyframe& b,
+                                const Eigen::Isometry3d& T_sa_sb) {
+  return a.T_odom_body.inverse() * a.T_odom_submap * T_sa_sb * b.T_odom_submap.inverse() *
+         b.T_odom_body;
+}
+
+namespace {
+
+struct SessionKeyframes {
+  std::vector<Keyframe> keyframes;
+  std::string error;
+  double descriptor_s = 0.0;
+  std::vector<std::string> warnings;
+};
+
+// One pass over a session's scans; each scan is added to the submaps of the keyframes within
+// ±N scans, and a submap is finished as soon as the pass leaves its range.
+SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const KeyframeConfig& c,
+                                  const place::BtcConfig& btc, const std::atomic<bool>& cancelled,
+                                  const std::function<void()>& scan_done) {
+  SessionKeyframes out;
+  const auto chosen = selectKeyframes(s.poses, c);
+  std::vector<double> path(s.poses.size(), 0.0);
+  for (size_t i = 1; i < s.poses.size(); ++i)
+    path[i] =
+        path[i - 1] +
+        (s.poses[i].T_world_body.translation() - s.poses[i - 1].T_world_body.translation()).norm();
+  const long n = long(s.poses.size()), half = c.submap_half_scans;
+  std::vector<place::VoxelAccumulator> acc;
+  acc.reserve(chosen.size());
+  for (size_t k = 0; k < chosen.size(); ++k) {
+    Keyframe kf;
+    kf.session = session_index, kf.scan = chosen[k], kf.t_s = s.poses[chosen[k]].t_s;
+    kf.path_m = path[chosen[k]];
+    kf.T_odom_body = s.poses[chosen[k]].T_world_body;
+    kf.T_odom_submap.translation() = kf.T_odom_body.translation();
+    out.keyframes.push_back(std::move(kf));
+    acc.emplace_back(float(c.descriptor_voxel_m));
+  }
+  size_t first_open = 0;  // keyframes before this one are finished
+  auto finish = [&](size_t k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto dense = acc[k].centroids();
+    acc[k] = place::VoxelAccumulator(float(c.descriptor_voxel_m));  // free it
+    out.keyframes[k].descriptor = place::extractBtc(dense, btc);
+    out.keyframes[k].cloud = place::voxelDownsample(dense, float(c.cloud_voxel_m));
+    out.descriptor_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const float min_r2 = float(c.min_range_m * c.min_range_m);
+  int missing = 0;
+  for (long i = 0; i < n && !cancelled.load(); ++i) {
+    while (first_open < chosen.size() && long(chosen[first_open]) + half < i) finish(first_open++);
+    bool needed = false;
+    for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= i; ++k)
+      needed = true;
+    scan_done();
+    if (!needed) continue;
+    auto scan = io::loadScan(s, size_t(i));
+    if (!scan) {
+      if (s.info.allow_missing_scans) {
+        ++missing;
+        continue;
+      }
+      out.error = scan.error().describe();
+      return out;
+    }
+    const Eigen::Isometry3f T = s.poses[size_t(i)].T_world_body.cast<float>();
+    for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= i; ++k) {
+      const Eigen::Vector3f origin = out.keyframes[k].T_odom_submap.translation().cast<float>();
+      for (const auto& p : scan->points)
+        if (p.squaredNorm() >= min_r2) acc[k].add(T * p - origin);
+    }
+  }
+  while (first_open < chosen.size()) finish(first_open++);
+  if (missing)
+    out.warnings.push_back(s.info.name + ": " + std::to_string(missing) +
+                           " scans missing, submaps built without them");
+  return out;
+}
+
+}  // namespace
+
+Expected<KeyframeSet> buildKeyframes(const std::vector<io::Session>& sessions,
+                                     const KeyframeConfig& c, const place::BtcConfig& btc,
+                                     ProgressSink& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<SessionKeyframes> per(sessions.size());
+  size_t total_scans = 0;
+  for (const auto& s : sessions) total_scans += s.poses.size();
+  std::atomic<size_t> done{0};
+  std::atomic<bool> cancelled{false};
+  std::mutex report_mutex;
+  auto scan_done = [&] {
+    const size_t d = ++done;
+    if (d % 50 == 0) {
+      std::lock_guard lock(report_mutex);
+      progress.report(double(d) / double(std::max<size_t>(1, total_scans)),
+                      "keyframe submaps and descriptors");
+      if (progress.cancelled()) cancelled.store(true);
+    }
+  };
+  oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t i) {
+    per[i] = sessionKeyframes(sessions[i], int(i), c, btc, cancelled, scan_done);
+  });
+  if (cancelled.load()) return fail(ErrorCode::Cancelled, "keyframe extraction cancelled");
+  KeyframeSet set;
+  set.by_session.resize(sessions.size());
+  double descriptor_s = 0.0;
+  for (size_t i = 0; i < per.size(); ++i) {
+    if (!per[i].error.empty()) return fail(ErrorCode::BadValue, per[i].error, sessions[i].folder);
+    descriptor_s += per[i].descriptor_s;
+    for (auto& w : per[i].warnings) set.warnings.push_back(w);
+    for (auto& kf : per[i].keyframes) {
+      set.by_session[i].push_back(set.keyframes.size());
+      set.keyframes.push_back(std::move(kf));
+    }
+  }
+  set.descriptor_ms_per_keyframe =
+      set.keyframes.empty() ? 0.0 : 1000.0 * descriptor_s / double(set.keyframes.size());
+  set.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return set;
+}
+
+}  // namespace umf::graph

@@ -1,0 +1,58 @@
+#pragma once
+// Keyframes of every session and their local submaps: a keyframe where the odometry has
+// moved or turned enough since the last one; its submap accumulates the ±N neighbouring scans
+// in the session's odometry frame (gravity-aligned), shifted to the keyframe position (the
+// submap frame S: odometry axes, origin at the keyframe), and is kept voxel-thinned for ICP
+// and the plane map. The BTC descriptor is extracted from the denser accumulation on the fly.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "io/session.h"
+#include "pipeline/progress.h"
+#include "place/btc.h"
+
+namespace umf::graph {
+
+struct KeyframeConfig {
+  double translation_m = 10.0;       ///< a new keyframe after this much travel …
+  double rotation_deg = 20.0;        ///< … or this much rotation
+  int submap_half_scans = 20;        ///< scans on each side of the keyframe in its submap
+  double descriptor_voxel_m = 0.25;  ///< accumulation voxel the descriptor reads
+  double cloud_voxel_m = 0.75;       ///< voxel of the kept submap (ICP, plane map)
+  double min_range_m = 1.0;          ///< returns closer than this are the platform itself
+};
+
+struct Keyframe {
+  int session = 0;      ///< index into the session list
+  size_t scan = 0;      ///< pose index in its session
+  double t_s = 0.0;     ///< odometry clock
+  double path_m = 0.0;  ///< distance flown since the session's first pose
+  Eigen::Isometry3d T_odom_body = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_odom_submap = Eigen::Isometry3d::Identity();  ///< translation only
+  std::vector<Eigen::Vector3f> cloud;  ///< submap points in the submap frame
+  place::BtcDescriptor descriptor;
+};
+
+struct KeyframeSet {
+  std::vector<Keyframe> keyframes;              ///< session by session, in time order
+  std::vector<std::vector<size_t>> by_session;  ///< keyframe indices of each session
+  double descriptor_ms_per_keyframe = 0.0, load_s = 0.0;
+  std::vector<std::string> warnings;
+};
+
+/// Pose indices chosen as keyframes.
+std::vector<size_t> selectKeyframes(const Trajectory& poses, const KeyframeConfig& config);
+
+/// Builds every session's keyframes (sessions in parallel); an unreadable scan is an error
+/// naming the file, unless the session allows missing scans.
+Expected<KeyframeSet> buildKeyframes(const std::vector<io::Session>& sessions,
+                                     const KeyframeConfig& config, const place::BtcConfig& btc,
+                                     ProgressSink& progress = nullProgress());
+
+/// T_bodyA_bodyB from the submap-frame transform T_submapA_submapB.
+Eigen::Isometry3d bodyTransform(const Keyframe& a, const Keyframe& b,
+                                const Eigen::Isometry3d& T_sa_sb);
+
+}  // namespace umf::graph

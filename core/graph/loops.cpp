@@ -1,0 +1,162 @@
+#include "graph/loops.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+
+namespace umf::graph {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Verified {
+  size_t kf_a, kf_b;
+  int votes;
+  place::BtcMatch match;
+};
+
+// Fills the ICP part of a loop from the submap-frame guess T_sa_sb.
+void runIcp(const KeyframeSet& set, const place::IcpTarget& target, Loop& loop,
+            const Eigen::Isometry3d& T_sa_sb_guess, const LoopConfig& c) {
+  const Keyframe& a = set.keyframes[loop.kf_a];
+  const Keyframe& b = set.keyframes[loop.kf_b];
+  const auto icp = place::icpPointToPlane(b.cloud, target, T_sa_sb_guess, c.icp);
+  loop.icp_fitness = icp.fitness, loop.icp_rmse_m = icp.rmse_m;
+  loop.T_a_b = bodyTransform(a, b, icp.T_target_source);
+  // T_a_b = (T_bodyA_submapA) · T_sa_sb · (T_submapB_bodyB).
+  loop.information =
+      place::informationOfProduct(icp.information, b.T_odom_submap.inverse() * b.T_odom_body);
+  loop.accepted = icp.accepted;
+  if (!icp.accepted)
+    loop.reason = "ICP: fitness " + std::to_string(icp.fitness).substr(0, 4) + ", RMSE " +
+                  std::to_string(icp.rmse_m).substr(0, 5) + " m";
+  if (loop.accepted && loop.kind == LoopKind::Intra) {
+    // The loop and odometry must agree on how far apart the keyframes are, up to drift.
+    const Eigen::Isometry3d odom = a.T_odom_body.inverse() * b.T_odom_body;
+    loop.odometry_disagreement_m = (odom.translation() - loop.T_a_b.translation()).norm();
+    const double tolerance =
+        c.intra_tolerance_m + c.intra_tolerance_rate * std::abs(b.path_m - a.path_m);
+    if (loop.odometry_disagreement_m > tolerance) {
+      loop.accepted = false;
+      loop.reason = "disagrees with odometry by " +
+                    std::to_string(loop.odometry_disagreement_m).substr(0, 5) + " m";
+    }
+  }
+  loop.verified = loop.accepted;
+  loop.verification_reason = loop.reason;
+}
+
+Loop makeLoop(const KeyframeSet& set, size_t kf_a, size_t kf_b) {
+  Loop loop;
+  loop.kf_a = kf_a, loop.kf_b = kf_b;
+  const Keyframe& a = set.keyframes[kf_a];
+  const Keyframe& b = set.keyframes[kf_b];
+  loop.session_a = a.session, loop.session_b = b.session;
+  loop.time_a = a.t_s, loop.time_b = b.t_s;
+  loop.kind = a.session == b.session ? LoopKind::Intra : LoopKind::Inter;
+  return loop;
+}
+
+}  // namespace
+
+LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, const LoopConfig& c,
+                          ProgressSink& progress) {
+  LoopDetection out;
+  place::BtcDatabase db(btc);
+  for (const auto& kf : set.keyframes) db.add(kf.descriptor);
+  const size_t n = set.keyframes.size();
+
+  // Retrieval and descriptor verification, every keyframe against the older ones.
+  std::vector<std::vector<Verified>> verified(n);
+  std::atomic<long> retrieval_ns{0}, verify_ns{0};
+  std::atomic<size_t> candidates{0}, done{0};
+  std::mutex report_mutex;
+  oneapi::tbb::parallel_for(size_t(0), n, [&](size_t q) {
+    if (progress.cancelled()) return;
+    const Keyframe& query = set.keyframes[q];
+    const auto t0 = Clock::now();
+    const auto found = db.query(query.descriptor, [&](size_t f) {
+      if (f >= q) return false;
+      const Keyframe& other = set.keyframes[f];
+      return other.session != query.session ||
+             std::abs(other.t_s - query.t_s) >= c.intra_min_separation_s;
+    });
+    const auto t1 = Clock::now();
+    retrieval_ns += long(std::chrono::nanoseconds(t1 - t0).count());
+    candidates += found.size();
+    for (const auto& cand : found) {
+      auto match = db.verify(query.descriptor, cand);
+      if (match.ok) verified[q].push_back({cand.frame, q, cand.votes, match});
+    }
+    std::sort(verified[q].begin(), verified[q].end(), [](const Verified& x, const Verified& y) {
+      return x.match.plane_overlap > y.match.plane_overlap;
+    });
+    if (int(verified[q].size()) > c.loops_per_query) verified[q].resize(size_t(c.loops_per_query));
+    verify_ns += long(std::chrono::nanoseconds(Clock::now() - t1).count());
+    const size_t d = ++done;
+    if (d % 20 == 0) {
+      std::lock_guard lock(report_mutex);
+      progress.report(0.6 * double(d) / double(n), "place recognition");
+    }
+  });
+  out.stats.queries = n;
+  out.stats.candidates = candidates.load();
+  out.stats.retrieval_ms_per_query = n ? 1e-6 * double(retrieval_ns.load()) / double(n) : 0.0;
+  out.stats.verification_ms_per_candidate =
+      candidates.load() ? 1e-6 * double(verify_ns.load()) / double(candidates.load()) : 0.0;
+
+  // ICP, grouped by target keyframe so that each target's k-d tree and normals are built once.
+  std::map<size_t, std::vector<Verified>> by_target;
+  for (auto& list : verified)
+    for (auto& v : list) by_target[v.kf_a].push_back(v);
+  std::vector<std::pair<size_t, std::vector<Verified>>> groups(by_target.begin(), by_target.end());
+  std::vector<std::vector<Loop>> group_loops(groups.size());
+  std::atomic<long> icp_ns{0};
+  std::atomic<size_t> groups_done{0};
+  oneapi::tbb::parallel_for(size_t(0), groups.size(), [&](size_t g) {
+    if (progress.cancelled()) return;
+    const auto t0 = Clock::now();
+    const place::IcpTarget target(set.keyframes[groups[g].first].cloud, c.icp);
+    for (const auto& v : groups[g].second) {
+      Loop loop = makeLoop(set, v.kf_a, v.kf_b);
+      loop.votes = v.votes, loop.consistent_pairs = v.match.consistent_pairs;
+      loop.plane_overlap = v.match.plane_overlap;
+      runIcp(set, target, loop, v.match.T_db_query, c);
+      group_loops[g].push_back(std::move(loop));
+    }
+    icp_ns += long(std::chrono::nanoseconds(Clock::now() - t0).count());
+    const size_t d = ++groups_done;
+    std::lock_guard lock(report_mutex);
+    progress.report(0.6 + 0.4 * double(d) / double(groups.size()), "ICP verification");
+  });
+  for (auto& list : group_loops)
+    for (auto& loop : list) out.loops.push_back(std::move(loop));
+  std::sort(out.loops.begin(), out.loops.end(), [](const Loop& x, const Loop& y) {
+    return x.kf_a != y.kf_a ? x.kf_a < y.kf_a : x.kf_b < y.kf_b;
+  });
+  out.stats.descriptor_verified = out.loops.size();
+  out.stats.icp_verified = size_t(
+      std::count_if(out.loops.begin(), out.loops.end(), [](const Loop& l) { return l.accepted; }));
+  out.stats.icp_ms_per_loop =
+      out.loops.empty() ? 0.0 : 1e-6 * double(icp_ns.load()) / double(out.loops.size());
+  return out;
+}
+
+Loop verifyLoop(const KeyframeSet& set, size_t kf_a, size_t kf_b,
+                const Eigen::Isometry3d& guess_T_a_b, const LoopConfig& c) {
+  Loop loop = makeLoop(set, kf_a, kf_b);
+  const Keyframe& a = set.keyframes[kf_a];
+  const Keyframe& b = set.keyframes[kf_b];
+  // T_sa_sb = T_submapA_bodyA · T_a_b · T_bodyB_submapB.
+  const Eigen::Isometry3d guess = a.T_odom_submap.inverse() * a.T_odom_body * guess_T_a_b *
+                                  b.T_odom_body.inverse() * b.T_odom_submap;
+  const place::IcpTarget target(a.cloud, c.icp);
+  runIcp(set, target, loop, guess, c);
+  return loop;
+}
+
+}  // namespace umf::graph

@@ -1,0 +1,65 @@
+#pragma once
+// Loop detection and verification over all keyframes of all sessions: BTC retrieval, BTC
+// geometric verification, point-to-plane ICP between the two submaps, and for intra-session
+// loops a distance-consistency check against odometry. Every loop keeps the score of every
+// stage so that the GUI can show it and the user can overrule it.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "graph/keyframes.h"
+#include "pipeline/progress.h"
+#include "place/btc.h"
+#include "place/icp.h"
+
+namespace umf::graph {
+
+enum class LoopKind { Intra, Inter };
+
+struct Loop {
+  size_t kf_a = 0, kf_b = 0;         ///< keyframe indices; a is the older (database) one
+  int session_a = 0, session_b = 0;  ///< session indices
+  double time_a = 0.0, time_b = 0.0;
+  LoopKind kind = LoopKind::Inter;
+  bool manual = false;  ///< added by the user
+  bool forced = false;  ///< accepted by the user: RANSAC does not overrule it
+  // Scores of every stage.
+  int votes = 0, consistent_pairs = 0;
+  double plane_overlap = 0.0, icp_fitness = 0.0, icp_rmse_m = 0.0;
+  double odometry_disagreement_m = 0.0;  ///< intra loops: |loop − odometry| translation
+  double ransac_residual_m = 0.0;        ///< inter loops: distance to the pair's transform
+  Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();  ///< body b in body a
+  place::Matrix6d information = place::Matrix6d::Zero();    ///< of T_a_b, [translation; rotation]
+  bool verified = false;            ///< passed ICP (and, intra, the odometry check)
+  std::string verification_reason;  ///< why verification failed
+  bool accepted = false;            ///< the final verdict (RANSAC, the user)
+  std::string reason;               ///< why rejected, empty when accepted
+};
+
+struct LoopConfig {
+  double intra_min_separation_s = 30.0;  ///< same-session keyframes closer in time are skipped
+  int loops_per_query = 3;               ///< verified database frames kept per query
+  place::IcpConfig icp;
+  double intra_tolerance_m = 3.0;      ///< odometry-consistency of intra loops: base …
+  double intra_tolerance_rate = 0.02;  ///< … plus this share of the path between the keyframes
+};
+
+struct LoopStatistics {
+  size_t queries = 0, candidates = 0, descriptor_verified = 0, icp_verified = 0;
+  double retrieval_ms_per_query = 0.0, verification_ms_per_candidate = 0.0, icp_ms_per_loop = 0.0;
+};
+
+struct LoopDetection {
+  std::vector<Loop> loops;  ///< every loop that reached ICP, accepted or not
+  LoopStatistics stats;
+};
+
+LoopDetection detectLoops(const KeyframeSet& keyframes, const place::BtcConfig& btc,
+                          const LoopConfig& config, ProgressSink& progress = nullProgress());
+
+/// ICP between two keyframes' submaps from a guess of T_bodyA_bodyB (manual loops,
+/// re-verification); fills the loop's ICP scores, transform and information.
+Loop verifyLoop(const KeyframeSet& keyframes, size_t kf_a, size_t kf_b,
+                const Eigen::Isometry3d& guess_T_a_b, const LoopConfig& config);
+
+}  // namespace umf::graph

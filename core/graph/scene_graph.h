@@ -1,0 +1,46 @@
+#pragma once
+// Stage 1 of the pipeline: keyframes and submaps, BTC loops verified by ICP, RANSAC per
+// session pair, scene graphs and every session's odometry frame in its scene's root frame.
+// Plain data in (sessions, parameters, the user's loop decisions), plain data out.
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "graph/keyframes.h"
+#include "graph/loops.h"
+#include "graph/session_graph.h"
+#include "io/session.h"
+#include "pipeline/progress.h"
+
+namespace umf::graph {
+
+struct SceneGraphConfig {
+  KeyframeConfig keyframes;
+  place::BtcConfig btc;
+  LoopConfig loops;
+  SessionGraphConfig graph;
+};
+
+struct SceneGraphResult {
+  KeyframeSet keyframes;
+  std::vector<Loop> loops;
+  LoopStatistics stats;
+  SessionGraph graph;
+  double keyframes_s = 0.0, loops_s = 0.0;
+  std::vector<std::string> warnings;  ///< e.g. sessions that overlap nothing
+
+  /// Poses of session s in its scene's root frame.
+  Trajectory rootPoses(const io::Session& session, int s) const;
+};
+
+Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessions,
+                                           const SceneGraphConfig& config = {},
+                                           const std::vector<LoopOverride>& overrides = {},
+                                           ProgressSink& progress = nullProgress());
+
+/// Re-runs only RANSAC and the scenes after a change of the user's decisions.
+void reresolveSceneGraph(SceneGraphResult& result, const std::vector<int>& session_ids,
+                         const std::vector<LoopOverride>& overrides,
+                         const SessionGraphConfig& config = {});
+
+}  // namespace umf::graph

@@ -1,0 +1,185 @@
+#include "graph/session_graph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+
+#include "rtk/rigid_align.h"
+
+namespace umf::graph {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+const char* kUserRejected = "rejected by the user";
+
+// The transform odometry frame b -> odometry frame a that one loop implies.
+Eigen::Isometry3d impliedTransform(const KeyframeSet& set, const Loop& l) {
+  const Keyframe& a = set.keyframes[l.kf_a];
+  const Keyframe& b = set.keyframes[l.kf_b];
+  return a.T_odom_body * l.T_a_b * b.T_odom_body.inverse();
+}
+
+void applyOverrides(std::vector<Loop>& loops, const std::vector<LoopOverride>& overrides) {
+  for (auto& loop : loops)
+    for (const auto& o : overrides) {
+      const bool same = o.session_a == loop.session_a && o.session_b == loop.session_b &&
+                        std::abs(o.time_a - loop.time_a) < 1e-3 &&
+                        std::abs(o.time_b - loop.time_b) < 1e-3;
+      if (!same) continue;
+      loop.accepted = o.accept;
+      loop.reason = o.accept ? "" : kUserRejected;
+      loop.forced = o.accept;  // user-accepted loops bypass RANSAC
+    }
+}
+
+// RANSAC over one session pair's loops: every loop's implied transform is a hypothesis; the
+// one that places the most loops' keyframes within tolerance wins.
+SessionEdge ransacPair(const KeyframeSet& set, std::vector<Loop*>& pair_loops, int a, int b,
+                       const SessionGraphConfig& c) {
+  SessionEdge edge;
+  edge.a = a, edge.b = b;
+  std::vector<Loop*> candidates;
+  for (Loop* l : pair_loops)
+    if (l->accepted) candidates.push_back(l);
+  auto residual = [&](const Eigen::Isometry3d& T, const Loop& l, double& rotation_deg) {
+    const Eigen::Isometry3d implied = impliedTransform(set, l);
+    const Eigen::Vector3d p_b = set.keyframes[l.kf_b].T_odom_body.translation();
+    rotation_deg = Eigen::AngleAxisd(T.linear().transpose() * implied.linear()).angle() / kDegToRad;
+    return (T * p_b - implied * p_b).norm();
+  };
+  auto tolerance = [&](const Loop& l) {
+    return c.ransac_tolerance_m +
+           c.ransac_tolerance_rate * (set.keyframes[l.kf_a].path_m + set.keyframes[l.kf_b].path_m);
+  };
+  std::vector<Loop*> best_inliers;
+  Eigen::Isometry3d best = Eigen::Isometry3d::Identity();
+  double best_cost = 1e300;
+  for (Loop* h : candidates) {
+    const Eigen::Isometry3d T = impliedTransform(set, *h);
+    std::vector<Loop*> inliers;
+    double cost = 0.0;
+    for (Loop* l : candidates) {
+      double rot = 0.0;
+      const double r = residual(T, *l, rot);
+      if (r < tolerance(*l) && rot < c.ransac_rotation_deg) inliers.push_back(l), cost += r;
+    }
+    if (inliers.size() > best_inliers.size() ||
+        (inliers.size() == best_inliers.size() && cost < best_cost))
+      best_inliers = inliers, best = T, best_cost = cost;
+  }
+  // Refine: align where the inlier loops put keyframe b in frame a with where b is in frame b.
+  if (best_inliers.size() >= 2) {
+    std::vector<Eigen::Vector3d> src, dst;
+    for (Loop* l : best_inliers) {
+      const Keyframe& ka = set.keyframes[l->kf_a];
+      const Keyframe& kb = set.keyframes[l->kf_b];
+      for (const Eigen::Vector3d& offset :
+           {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 0, 0), Eigen::Vector3d(0, 20, 0)}) {
+        src.push_back(kb.T_odom_body.translation() + offset);
+        dst.push_back(ka.T_odom_body * l->T_a_b *
+                      (kb.T_odom_body.inverse() * (kb.T_odom_body.translation() + offset)));
+      }
+    }
+    const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+    if (fit.ok) best = fit.T_dst_src;
+  }
+  const bool enough = int(best_inliers.size()) >= c.min_pair_loops;
+  for (Loop* l : candidates) {
+    double rot = 0.0;
+    l->ransac_residual_m = residual(best, *l, rot);
+    const bool inlier =
+        std::find(best_inliers.begin(), best_inliers.end(), l) != best_inliers.end();
+    if (l->forced) continue;
+    if (!inlier) {
+      l->accepted = false;
+      l->reason = "RANSAC: " + std::to_string(l->ransac_residual_m).substr(0, 5) +
+                  " m from the session-pair transform";
+    } else if (!enough) {
+      l->accepted = false;
+      l->reason = "RANSAC: only " + std::to_string(best_inliers.size()) +
+                  " consistent loop(s) for this session pair";
+    }
+  }
+  for (Loop* l : pair_loops) (l->accepted ? edge.loops_accepted : edge.loops_rejected)++;
+  edge.connected = edge.loops_accepted > 0;
+  edge.T_a_b = best;
+  return edge;
+}
+
+}  // namespace
+
+SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
+                               const std::vector<int>& session_ids,
+                               const std::vector<LoopOverride>& overrides,
+                               const SessionGraphConfig& c) {
+  SessionGraph g;
+  const int n = int(session_ids.size());
+  // Manual loops keep their flag; RANSAC verdicts are recomputed from the ICP verdicts.
+  for (auto& l : loops) {
+    l.accepted = l.verified || l.manual;
+    l.reason = l.accepted ? "" : l.verification_reason;
+    l.forced = l.manual;
+  }
+  applyOverrides(loops, overrides);
+  std::map<std::pair<int, int>, std::vector<Loop*>> by_pair;
+  for (auto& l : loops)
+    if (l.kind == LoopKind::Inter)
+      by_pair[{std::min(l.session_a, l.session_b), std::max(l.session_a, l.session_b)}].push_back(
+          &l);
+  for (auto& [pair, list] : by_pair) {
+    // Orient every loop of the pair a -> b with a the smaller index for the hypotheses.
+    for (Loop* l : list)
+      if (l->session_a != pair.first) {
+        std::swap(l->kf_a, l->kf_b), std::swap(l->session_a, l->session_b);
+        std::swap(l->time_a, l->time_b);
+        const Eigen::Isometry3d T = l->T_a_b;
+        l->T_a_b = T.inverse();
+        // (T exp(η))⁻¹ = T⁻¹ exp(−Ad(T) η): the inverse's information is Ad(T⁻¹)ᵀ I Ad(T⁻¹).
+        const place::Matrix6d A = place::adjoint(T.inverse());
+        l->information = A.transpose() * l->information * A;
+      }
+    g.edges.push_back(ransacPair(set, list, pair.first, pair.second, c));
+  }
+
+  // Scenes: BFS over connected edges, started from the smallest unvisited session id.
+  std::vector<int> order(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) order[size_t(i)] = i;
+  std::sort(order.begin(), order.end(),
+            [&](int x, int y) { return session_ids[size_t(x)] < session_ids[size_t(y)]; });
+  g.scene_of_session.assign(size_t(n), -1);
+  g.T_root_odom.assign(size_t(n), Eigen::Isometry3d::Identity());
+  for (int start : order) {
+    if (g.scene_of_session[size_t(start)] >= 0) continue;
+    Scene scene;
+    scene.id = int(g.scenes.size()), scene.root = start;
+    std::deque<std::pair<int, int>> queue{{start, -1}};
+    g.scene_of_session[size_t(start)] = scene.id;
+    while (!queue.empty()) {
+      const auto [s, parent] = queue.front();
+      queue.pop_front();
+      scene.sessions.push_back(s), scene.parent.push_back(parent);
+      // Neighbours in session-id order, so the tree does not depend on the edge order.
+      std::vector<std::pair<int, Eigen::Isometry3d>> next;
+      for (const auto& e : g.edges) {
+        if (!e.connected) continue;
+        if (e.a == s && g.scene_of_session[size_t(e.b)] < 0) next.push_back({e.b, e.T_a_b});
+        if (e.b == s && g.scene_of_session[size_t(e.a)] < 0)
+          next.push_back({e.a, e.T_a_b.inverse()});
+      }
+      std::sort(next.begin(), next.end(), [&](auto& x, auto& y) {
+        return session_ids[size_t(x.first)] < session_ids[size_t(y.first)];
+      });
+      for (const auto& [t, T_s_t] : next) {
+        if (g.scene_of_session[size_t(t)] >= 0) continue;
+        g.scene_of_session[size_t(t)] = scene.id;
+        g.T_root_odom[size_t(t)] = g.T_root_odom[size_t(s)] * T_s_t;
+        queue.push_back({t, s});
+      }
+    }
+    g.scenes.push_back(std::move(scene));
+  }
+  return g;
+}
+
+}  // namespace umf::graph

@@ -1,0 +1,60 @@
+#pragma once
+// The session graph: sessions are nodes; a session pair is an edge when RANSAC over its
+// verified inter-session loops finds a consistent session-level transform T_i←j. Loops that
+// disagree with it stay in the list, rejected, with the reason. Connected components (BFS)
+// are the scene graphs; each scene's root is its smallest session id, and every session's
+// odometry frame is placed in the root frame along the BFS tree. A session that overlaps
+// nothing is a scene of its own: a reported result, not an error.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "graph/keyframes.h"
+#include "graph/loops.h"
+
+namespace umf::graph {
+
+struct SessionGraphConfig {
+  double ransac_tolerance_m = 3.0;      ///< where two loops place a keyframe may differ by this …
+  double ransac_tolerance_rate = 0.01;  ///< … plus this share of the path flown to both keyframes
+  double ransac_rotation_deg = 5.0;
+  int min_pair_loops = 2;  ///< consistent loops a session pair needs to become an edge
+};
+
+/// A user's verdict on one loop (from the project file), matched by keyframe times.
+struct LoopOverride {
+  int session_a = 0, session_b = 0;  ///< session indices
+  double time_a = 0.0, time_b = 0.0;
+  bool accept = false;
+};
+
+struct SessionEdge {
+  int a = 0, b = 0;  ///< session indices, a < b
+  int loops_accepted = 0, loops_rejected = 0;
+  Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();  ///< odometry frame b in frame a
+  bool connected = false;  ///< enough consistent loops to join the sessions
+};
+
+struct Scene {
+  int id = 0;
+  int root = 0;               ///< session index of the smallest session id
+  std::vector<int> sessions;  ///< session indices, BFS order
+  std::vector<int> parent;    ///< per entry of `sessions`: its BFS parent (-1 for the root)
+};
+
+struct SessionGraph {
+  std::vector<SessionEdge> edges;
+  std::vector<Scene> scenes;
+  std::vector<int> scene_of_session;
+  std::vector<Eigen::Isometry3d>
+      T_root_odom;  ///< per session: its odometry frame in its root frame
+};
+
+/// Applies the user's overrides, runs RANSAC per session pair (marking loops), then builds
+/// the scenes. `session_ids` are the sessions' project ids (the root is the smallest).
+SessionGraph buildSessionGraph(const KeyframeSet& keyframes, std::vector<Loop>& loops,
+                               const std::vector<int>& session_ids,
+                               const std::vector<LoopOverride>& overrides = {},
+                               const SessionGraphConfig& config = {});
+
+}  // namespace umf::graph

@@ -1,0 +1,464 @@
+#include "place/btc.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <set>
+#include <unordered_map>
+
+#include "place/voxel_grid.h"
+#include "rtk/rigid_align.h"
+
+namespace umf::place {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Moments {
+  int n = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  void add(const Eigen::Vector3d& p) { ++n, sum += p, outer += p * p.transpose(); }
+};
+
+// +z hemisphere; horizontal normals point to +x, then +y, so the orientation is unique.
+Eigen::Vector3f orientNormal(Eigen::Vector3f n) {
+  const bool flip = n.z() < -1e-4f || (std::abs(n.z()) <= 1e-4f &&
+                                       (n.x() < -1e-4f || (std::abs(n.x()) <= 1e-4f && n.y() < 0)));
+  return flip ? Eigen::Vector3f(-n) : n;
+}
+
+std::vector<PlaneVoxel> planeVoxels(const std::vector<Eigen::Vector3f>& points,
+                                    const BtcConfig& c) {
+  std::unordered_map<VoxelKey, Moments> voxels;
+  for (const auto& p : points)
+    voxels[voxelKey(voxelIndex(p, float(c.plane_voxel_m)))].add(p.cast<double>());
+  std::vector<std::pair<VoxelKey, PlaneVoxel>> planes;
+  for (const auto& [key, m] : voxels) {
+    if (m.n < c.plane_min_points) continue;
+    const Eigen::Vector3d mean = m.sum / m.n;
+    const Eigen::Matrix3d cov = m.outer / m.n - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    if (eig.eigenvalues()(0) > c.plane_max_eigenvalue) continue;
+    planes.push_back(
+        {key, {mean.cast<float>(), orientNormal(eig.eigenvectors().col(0).cast<float>()), m.n}});
+  }
+  // Hash-map order is not deterministic across library versions: sort by key.
+  std::sort(planes.begin(), planes.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  std::vector<PlaneVoxel> out;
+  for (auto& p : planes) out.push_back(p.second);
+  return out;
+}
+
+struct ProjectionPlane {
+  Eigen::Vector3f normal, u, v;
+  float offset = 0.0f;  ///< height of a point = normal·p − offset (LargestPlanes)
+};
+
+std::vector<ProjectionPlane> largestPlanes(const std::vector<PlaneVoxel>& planes,
+                                           const BtcConfig& c) {
+  struct Group {
+    Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero(), centre_sum = Eigen::Vector3f::Zero();
+    int points = 0;
+    Eigen::Vector3f normal() const { return normal_sum.normalized(); }
+    Eigen::Vector3f centre() const { return centre_sum / float(points); }
+  };
+  std::vector<size_t> order(planes.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return planes[a].points > planes[b].points; });
+  const float cos_max = float(std::cos(c.plane_merge_normal_deg * kPi / 180.0));
+  std::vector<Group> groups;
+  for (size_t i : order) {
+    const auto& p = planes[i];
+    Group* target = nullptr;
+    for (auto& g : groups) {
+      const Eigen::Vector3f n = g.normal();
+      if (n.dot(p.normal) > cos_max &&
+          std::abs(n.dot(p.centre - g.centre())) < c.plane_merge_distance_m) {
+        target = &g;
+        break;
+      }
+    }
+    if (!target) target = &groups.emplace_back();
+    target->normal_sum += p.normal * float(p.points);
+    target->centre_sum += p.centre * float(p.points);
+    target->points += p.points;
+  }
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const Group& a, const Group& b) { return a.points > b.points; });
+  std::vector<ProjectionPlane> out;
+  for (const auto& g : groups) {
+    if (int(out.size()) >= c.projection_planes) break;
+    ProjectionPlane plane;
+    plane.normal = orientNormal(g.normal());
+    const Eigen::Vector3f ref =
+        std::abs(plane.normal.z()) < 0.9f ? Eigen::Vector3f::UnitZ() : Eigen::Vector3f::UnitX();
+    plane.u = plane.normal.cross(ref).normalized();
+    plane.v = plane.normal.cross(plane.u);
+    plane.offset = plane.normal.dot(g.centre());
+    out.push_back(plane);
+  }
+  return out;
+}
+
+// Lowest return within ± window ground cells, per ground cell (the HorizontalGround model).
+class GroundModel {
+ public:
+  GroundModel(const std::vector<Eigen::Vector3f>& points, const BtcConfig& c)
+      : cell_(float(c.ground_cell_m)) {
+    std::unordered_map<VoxelKey, float> lowest;
+    for (const auto& p : points) {
+      const auto [it, inserted] = lowest.try_emplace(key(p), p.z());
+      if (!inserted) it->second = std::min(it->second, p.z());
+    }
+    const int w = c.ground_window_cells;
+    for (const auto& [k, z] : lowest) {
+      const int i = cellX(k), j = cellY(k);
+      for (int di = -w; di <= w; ++di)
+        for (int dj = -w; dj <= w; ++dj) {
+          const auto [it, inserted] = ground_.try_emplace(voxelKey(i + di, j + dj, 0), z);
+          if (!inserted) it->second = std::min(it->second, z);
+        }
+    }
+  }
+  bool height(const Eigen::Vector3f& p, float& h) const {
+    const auto it = ground_.find(key(p));
+    if (it == ground_.end()) return false;
+    h = p.z() - it->second;
+    return true;
+  }
+
+ private:
+  VoxelKey key(const Eigen::Vector3f& p) const {
+    return voxelKey(int(std::floor(p.x() / cell_)), int(std::floor(p.y() / cell_)), 0);
+  }
+  static int signExtend(uint64_t v) { return int(int64_t(v << 43) >> 43); }
+  static int cellX(VoxelKey k) { return signExtend(k >> 42); }
+  static int cellY(VoxelKey k) { return signExtend(k >> 21); }
+  float cell_;
+  std::unordered_map<VoxelKey, float> ground_;
+};
+
+struct Cell {
+  uint64_t bits = 0;
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  int n = 0;
+  int i = 0, j = 0;
+};
+
+// Occupancy cells of one projection plane; `height(p, h)` gives a point's height above it.
+template <class HeightFn>
+std::vector<Cell> occupancyCells(const std::vector<Eigen::Vector3f>& points,
+                                 const ProjectionPlane& plane, HeightFn height,
+                                 const BtcConfig& c) {
+  std::unordered_map<VoxelKey, Cell> cells;
+  const float cell = float(c.image_cell_m), bin = float(c.height_bin_m);
+  const int bins = std::min(64, int(std::ceil((c.height_max_m - c.height_min_m) / bin)));
+  for (const auto& p : points) {
+    float h = 0.0f;
+    if (!height(p, h) || h < c.height_min_m) continue;
+    const int b = int((h - float(c.height_min_m)) / bin);
+    if (b >= bins) continue;
+    const int i = int(std::floor(plane.u.dot(p) / cell)),
+              j = int(std::floor(plane.v.dot(p) / cell));
+    Cell& cl = cells[voxelKey(i, j, 0)];
+    cl.bits |= uint64_t(1) << b;
+    cl.sum += p;
+    ++cl.n;
+    cl.i = i, cl.j = j;
+  }
+  std::vector<Cell> out;
+  out.reserve(cells.size());
+  for (auto& [k, cl] : cells) out.push_back(cl);
+  std::sort(out.begin(), out.end(),
+            [](const Cell& a, const Cell& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  return out;
+}
+
+int floorDiv(int a, int b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+std::vector<Keypoint> patchKeypoints(const std::vector<Cell>& cells, int plane,
+                                     const BtcConfig& c) {
+  std::unordered_map<VoxelKey, const Cell*> best;  // patch -> best cell
+  for (const auto& cl : cells) {
+    const int summary = std::popcount(cl.bits);
+    if (summary < c.summary_min) continue;
+    const auto key = voxelKey(floorDiv(cl.i, c.patch_cells), floorDiv(cl.j, c.patch_cells), 0);
+    auto [it, inserted] = best.try_emplace(key, &cl);
+    if (!inserted && std::popcount(it->second->bits) < summary) it->second = &cl;
+  }
+  std::vector<Keypoint> out;
+  for (const auto& [k, cl] : best)
+    out.push_back({cl->sum / float(cl->n), cl->bits, std::popcount(cl->bits), plane});
+  return out;
+}
+
+std::vector<Keypoint> suppressAndCut(std::vector<Keypoint> keypoints, const BtcConfig& c) {
+  std::sort(keypoints.begin(), keypoints.end(), [](const Keypoint& a, const Keypoint& b) {
+    if (a.summary != b.summary) return a.summary > b.summary;
+    if (a.position.x() != b.position.x()) return a.position.x() < b.position.x();
+    return a.position.y() < b.position.y();
+  });
+  std::vector<Keypoint> kept;
+  const float r2 = float(c.nms_radius_m * c.nms_radius_m);
+  for (const auto& k : keypoints) {
+    if (int(kept.size()) >= c.max_keypoints) break;
+    bool near = false;
+    for (const auto& other : kept) near = near || (other.position - k.position).squaredNorm() < r2;
+    if (!near) kept.push_back(k);
+  }
+  return kept;
+}
+
+double smallestAngleDeg(double a, double b, double c) {
+  // The smallest angle is opposite the shortest side a.
+  const double cos_a = std::clamp((b * b + c * c - a * a) / (2.0 * b * c), -1.0, 1.0);
+  return std::acos(cos_a) * 180.0 / kPi;
+}
+
+std::vector<Triangle> triangles(const std::vector<Keypoint>& kp, const BtcConfig& c) {
+  std::set<std::array<int, 3>> seen;
+  std::vector<Triangle> out;
+  const int n = int(kp.size());
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::pair<float, int>> near;
+    for (int j = 0; j < n; ++j)
+      if (j != i) near.push_back({(kp[j].position - kp[i].position).squaredNorm(), j});
+    const int k = std::min<int>(c.triangle_neighbours, int(near.size()));
+    std::partial_sort(near.begin(), near.begin() + k, near.end());
+    for (int a = 0; a < k; ++a)
+      for (int b = a + 1; b < k; ++b) {
+        std::array<int, 3> v = {i, near[size_t(a)].second, near[size_t(b)].second};
+        std::sort(v.begin(), v.end());
+        if (!seen.insert(v).second) continue;
+        // Order the vertices so that |v0 v1| ≤ |v1 v2| ≤ |v2 v0|.
+        std::array<int, 3> perm = v;
+        bool found = false;
+        Eigen::Vector3f sides;
+        do {
+          const auto& p0 = kp[size_t(perm[0])].position;
+          const auto& p1 = kp[size_t(perm[1])].position;
+          const auto& p2 = kp[size_t(perm[2])].position;
+          sides = {(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()};
+          found = sides[0] <= sides[1] && sides[1] <= sides[2];
+        } while (!found && std::next_permutation(perm.begin(), perm.end()));
+        if (!found) continue;
+        if (sides[0] < c.side_min_m || sides[2] > c.side_max_m) continue;
+        if (smallestAngleDeg(sides[0], sides[1], sides[2]) < c.min_angle_deg) continue;
+        Triangle t;
+        t.sides = sides;
+        for (int q = 0; q < 3; ++q) t.vertex[q] = perm[size_t(q)];
+        out.push_back(t);
+      }
+  }
+  return out;
+}
+
+double dice(uint64_t a, uint64_t b) {
+  const int total = std::popcount(a) + std::popcount(b);
+  return total ? 2.0 * std::popcount(a & b) / total : 0.0;
+}
+
+Eigen::Vector3i sideKey(const Eigen::Vector3f& sides, double resolution) {
+  return {int(std::lround(sides[0] / resolution)), int(std::lround(sides[1] / resolution)),
+          int(std::lround(sides[2] / resolution))};
+}
+
+}  // namespace
+
+BtcDescriptor extractBtc(const std::vector<Eigen::Vector3f>& points, const BtcConfig& c) {
+  BtcDescriptor d;
+  d.planes = planeVoxels(points, c);
+  std::vector<Keypoint> candidates;
+  if (c.projection == ProjectionMode::HorizontalGround) {
+    const GroundModel ground(points, c);
+    ProjectionPlane horizontal{Eigen::Vector3f::UnitZ(), Eigen::Vector3f::UnitX(),
+                               Eigen::Vector3f::UnitY(), 0.0f};
+    const auto cells = occupancyCells(
+        points, horizontal, [&](const Eigen::Vector3f& p, float& h) { return ground.height(p, h); },
+        c);
+    candidates = patchKeypoints(cells, 0, c);
+    d.projection_planes = 1;
+  } else {
+    const auto planes = largestPlanes(d.planes, c);
+    for (size_t k = 0; k < planes.size(); ++k) {
+      const auto& plane = planes[k];
+      const auto cells = occupancyCells(
+          points, plane,
+          [&](const Eigen::Vector3f& p, float& h) {
+            h = plane.normal.dot(p) - plane.offset;
+            return true;
+          },
+          c);
+      const auto kp = patchKeypoints(cells, int(k), c);
+      candidates.insert(candidates.end(), kp.begin(), kp.end());
+    }
+    d.projection_planes = int(planes.size());
+  }
+  d.keypoints = suppressAndCut(std::move(candidates), c);
+  d.triangles = triangles(d.keypoints, c);
+  return d;
+}
+
+double triangleSimilarity(const BtcDescriptor& a, const Triangle& ta, const BtcDescriptor& b,
+                          const Triangle& tb) {
+  double sum = 0.0;
+  for (int q = 0; q < 3; ++q)
+    sum += dice(a.keypoints[size_t(ta.vertex[q])].bits, b.keypoints[size_t(tb.vertex[q])].bits);
+  return sum / 3.0;
+}
+
+struct BtcDatabase::Impl {
+  BtcConfig config;
+  std::vector<BtcDescriptor> frames;
+  struct Ref {
+    uint32_t frame, triangle;
+  };
+  std::unordered_map<VoxelKey, std::vector<Ref>> table;
+};
+
+BtcDatabase::BtcDatabase(BtcConfig config) : impl_(std::make_unique<Impl>()) {
+  impl_->config = config;
+}
+BtcDatabase::~BtcDatabase() = default;
+BtcDatabase::BtcDatabase(BtcDatabase&&) noexcept = default;
+BtcDatabase& BtcDatabase::operator=(BtcDatabase&&) noexcept = default;
+
+size_t BtcDatabase::add(BtcDescriptor descriptor) {
+  const size_t frame = impl_->frames.size();
+  for (size_t t = 0; t < descriptor.triangles.size(); ++t)
+    impl_->table[voxelKey(sideKey(descriptor.triangles[t].sides, impl_->config.key_resolution_m))]
+        .push_back({uint32_t(frame), uint32_t(t)});
+  impl_->frames.push_back(std::move(descriptor));
+  return frame;
+}
+
+size_t BtcDatabase::size() const {
+  return impl_->frames.size();
+}
+const BtcDescriptor& BtcDatabase::descriptor(size_t frame) const {
+  return impl_->frames[frame];
+}
+
+std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
+                                                 const std::function<bool(size_t)>& accept) const {
+  const auto& c = impl_->config;
+  std::unordered_map<size_t, BtcCandidate> by_frame;
+  constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
+  for (size_t t = 0; t < q.triangles.size(); ++t) {
+    const Triangle& qt = q.triangles[t];
+    const Eigen::Vector3i key = sideKey(qt.sides, c.key_resolution_m);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = impl_->table.find(voxelKey(key + Eigen::Vector3i(dx, dy, dz)));
+          if (it == impl_->table.end()) continue;
+          for (const auto& ref : it->second) {
+            const auto& frame = impl_->frames[ref.frame];
+            const Triangle& dt = frame.triangles[ref.triangle];
+            if ((dt.sides - qt.sides).norm() > c.side_tolerance_m) continue;
+            if (!accept(ref.frame)) continue;
+            if (triangleSimilarity(q, qt, frame, dt) < c.similarity_min) continue;
+            auto& cand = by_frame[ref.frame];
+            cand.frame = ref.frame;
+            ++cand.votes;
+            if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({uint32_t(t), ref.triangle});
+          }
+        }
+  }
+  std::vector<BtcCandidate> out;
+  for (auto& [f, cand] : by_frame)
+    if (cand.votes >= c.min_votes) out.push_back(std::move(cand));
+  std::sort(out.begin(), out.end(), [](const BtcCandidate& a, const BtcCandidate& b) {
+    return a.votes != b.votes ? a.votes > b.votes : a.frame < b.frame;
+  });
+  if (int(out.size()) > c.candidates_per_query) out.resize(size_t(c.candidates_per_query));
+  return out;
+}
+
+BtcMatch BtcDatabase::verify(const BtcDescriptor& q, const BtcCandidate& cand) const {
+  const auto& c = impl_->config;
+  const auto& db = impl_->frames[cand.frame];
+  auto vertices = [&](const TrianglePair& pair, std::vector<Eigen::Vector3d>& src,
+                      std::vector<Eigen::Vector3d>& dst) {
+    const Triangle& qt = q.triangles[pair.query_triangle];
+    const Triangle& dt = db.triangles[pair.db_triangle];
+    for (int k = 0; k < 3; ++k) {
+      src.push_back(q.keypoints[size_t(qt.vertex[k])].position.cast<double>());
+      dst.push_back(db.keypoints[size_t(dt.vertex[k])].position.cast<double>());
+    }
+  };
+  const auto mode = c.gravity_aligned ? rtk::AlignMode::YawOnly : rtk::AlignMode::Full;
+  const double tol2 = c.vertex_tolerance_m * c.vertex_tolerance_m;
+  auto consistentPairs = [&](const Eigen::Isometry3d& T) {
+    std::vector<size_t> agree;
+    for (size_t p = 0; p < cand.pairs.size(); ++p) {
+      std::vector<Eigen::Vector3d> src, dst;
+      vertices(cand.pairs[p], src, dst);
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k)
+        ok = (T * src[size_t(k)] - dst[size_t(k)]).squaredNorm() < tol2;
+      if (ok) agree.push_back(p);
+    }
+    return agree;
+  };
+  BtcMatch best;
+  std::vector<size_t> best_agree;
+  const size_t tries = std::min<size_t>(size_t(c.verify_pairs), cand.pairs.size());
+  for (size_t s = 0; s < tries; ++s) {
+    const size_t p = s * cand.pairs.size() / tries;
+    std::vector<Eigen::Vector3d> src, dst;
+    vertices(cand.pairs[p], src, dst);
+    const auto fit = rtk::rigidAlign(src, dst, mode);
+    if (!fit.ok) continue;
+    auto agree = consistentPairs(fit.T_dst_src);
+    if (agree.size() > best_agree.size())
+      best_agree = std::move(agree), best.T_db_query = fit.T_dst_src;
+  }
+  best.consistent_pairs = int(best_agree.size());
+  if (best.consistent_pairs < c.min_consistent_pairs) return best;
+  std::vector<Eigen::Vector3d> src, dst;
+  for (size_t p : best_agree) vertices(cand.pairs[p], src, dst);
+  const auto refined = rtk::rigidAlign(src, dst, mode);
+  if (refined.ok) best.T_db_query = refined.T_dst_src;
+
+  // Plane overlap: the share of query plane voxels that land on a database plane.
+  std::unordered_map<VoxelKey, std::vector<uint32_t>> db_planes;
+  const float voxel = float(c.plane_voxel_m);
+  for (size_t i = 0; i < db.planes.size(); ++i)
+    db_planes[voxelKey(voxelIndex(db.planes[i].centre, voxel))].push_back(uint32_t(i));
+  const Eigen::Isometry3f T = best.T_db_query.cast<float>();
+  const float cos_max = float(std::cos(c.overlap_normal_deg * kPi / 180.0));
+  int matched = 0;
+  for (const auto& plane : q.planes) {
+    const Eigen::Vector3f centre = T * plane.centre, normal = T.linear() * plane.normal;
+    const Eigen::Vector3i cell = voxelIndex(centre, voxel);
+    bool found = false;
+    for (int dx = -1; dx <= 1 && !found; ++dx)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dz = -1; dz <= 1 && !found; ++dz) {
+          const auto it = db_planes.find(voxelKey(cell + Eigen::Vector3i(dx, dy, dz)));
+          if (it == db_planes.end()) continue;
+          for (uint32_t i : it->second) {
+            const auto& d = db.planes[i];
+            if (std::abs(d.normal.dot(normal)) > cos_max &&
+                std::abs(d.normal.dot(centre - d.centre)) < c.overlap_distance_m &&
+                (centre - d.centre).norm() < 1.5f * voxel) {
+              found = true;
+              break;
+            }
+          }
+        }
+    matched += found;
+  }
+  best.plane_overlap = q.planes.empty() ? 0.0 : double(matched) / double(q.planes.size());
+  best.ok = best.plane_overlap >= c.overlap_min;
+  return best;
+}
+
+}  // namespace umf::place
