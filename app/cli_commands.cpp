@@ -36,6 +36,18 @@ void printUsage(std::FILE* out) {
       "                                   RTK time offset, GP and RTK-to-scene transform per\n"
       "                                   session (each in its own odometry frame); compares\n"
       "                                   with ground_truth/ when present\n"
+      "  run <project.json | session folders...> --out DIR [--until STAGE] [--no-rtk]\n"
+      "      [--no-time-alignment] [--no-map] [--crs utm|enu] [--stride N] [--quiet] [--json]\n"
+      "                                   the whole pipeline: scene graph, RTK alignment,\n"
+      "                                   coarse and fine optimisation, map and report.json;\n"
+      "                                   STAGE: import|scene_graph|rtk|coarse|fine\n"
+      "  ablation --preset NAME|all [--seed N] [--out FILE.json]\n"
+      "                                   Raw / coarse w/o ST / w/ ST / +fine / LiDAR-only /\n"
+      "                                   RTK-only / true poses: AWD, SCS, ATE, RPE, time\n"
+      "  eval <session folders...> --poses DIR\n"
+      "                                   a run's poses against ground_truth/\n"
+      "  bench-loops --preset NAME|all [--seed N] [--out FILE.json]\n"
+      "                                   the scene graph on simulated presets vs their truth\n"
       "  --version                        versions of the engine's libraries\n");
 }
 
@@ -247,6 +259,9 @@ int runCommand(const std::string& command, const std::vector<std::string>& args)
       {"presets", &listPresets},           {"simulate", &simulate},
       {"export", &exportMapCommand},       {"rtk-align", &rtkAlignCommand},
       {"bench-loops", &benchLoopsCommand},
+      {"run", &runPipelineCommand},
+      {"ablation", &ablationCommand},
+      {"eval", &evalCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

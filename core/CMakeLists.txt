@@ -40,6 +40,12 @@ add_library(umf_core STATIC
   graph/scene_graph.cpp
   eval/ground_truth.cpp
   eval/loop_eval.cpp
+  eval/map_eval.cpp
+  eval/trajectory_eval.cpp
+  eval/map_assembly.cpp
+  optim/coarse.cpp
+  optim/fine.cpp
+  pipeline/run.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

@@ -144,7 +144,8 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
     }
     out.offset_refined_s = goldenSection(residual, best - 0.02, best + 0.02, 30);
   }
-  out.offset_s = c.estimate_offset ? (c.refine ? out.offset_refined_s : out.offset_dtw_s) : 0.0;
+  out.offset_s =
+      c.estimate_offset ? (c.refine ? out.offset_refined_s : out.offset_dtw_s) : c.nominal_offset_s;
 
   progress.report(0.8, in.name + ": RTK at every scan time");
   std::vector<double> queries;

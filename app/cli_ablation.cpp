@@ -1,0 +1,219 @@
+// ablation: the paper's ablation table on simulated presets, plus two baselines; and eval.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+#include "eval/ground_truth.h"
+#include "eval/map_assembly.h"
+#include "eval/map_eval.h"
+#include "eval/trajectory_eval.h"
+#include "io/pcd.h"
+#include "io/tum.h"
+#include "pipeline/run.h"
+#include "rtk/rigid_align.h"
+#include "sim/presets.h"
+
+namespace umf::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Truth {
+  std::vector<Trajectory> poses;           ///< per session, in the project ENU frame
+  std::vector<Eigen::Vector3f> reference;  ///< reference map, project ENU frame
+};
+
+tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
+                                           const io::EnuFrame& project) {
+  Truth t;
+  for (const auto& s : sessions) {
+    auto gt = eval::readGroundTruth(s.folder);
+    if (!gt) return tl::unexpected(gt.error().describe());
+    const Eigen::Isometry3d T = eval::enuToEnu(io::EnuFrame(gt->enu_origin), project);
+    for (auto& p : gt->poses) p.T_world_body = T * p.T_world_body;
+    t.poses.push_back(std::move(gt->poses));
+    if (t.reference.empty() && !gt->map_path.empty()) {
+      auto map = io::readPcd(gt->map_path);
+      if (!map) return tl::unexpected(map.error().describe());
+      const Eigen::Isometry3f Tf = T.cast<float>();
+      for (const auto& p : map->points) t.reference.push_back(Tf * p);
+    }
+  }
+  if (t.reference.empty()) return tl::unexpected(std::string("no ground_truth/map.pcd"));
+  return t;
+}
+
+// Poses in an odometry frame (LiDAR-only) are brought to ENU by the best rigid fit to the
+// truth: the most favourable georeference such a result could get.
+std::vector<Trajectory> alignedToTruth(const std::vector<Trajectory>& poses, const Truth& truth) {
+  std::vector<Eigen::Vector3d> src, dst;
+  for (size_t s = 0; s < poses.size(); ++s)
+    for (size_t i = 0; i < poses[s].size(); i += 5)
+      src.push_back(poses[s][i].T_world_body.translation()),
+          dst.push_back(truth.poses[s][i].T_world_body.translation());
+  const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+  auto out = poses;
+  for (auto& t : out)
+    for (auto& p : t) p.T_world_body = fit.T_dst_src * p.T_world_body;
+  return out;
+}
+
+nlohmann::json column(const std::string& name, const std::vector<Trajectory>& poses,
+                      const Truth& truth, const eval::ScanCache& cache, double seconds) {
+  const auto map = eval::assembleMap(cache, poses, Eigen::Isometry3d::Identity(), 0.2);
+  const auto m = eval::evaluateMap(map, truth.reference);
+  const auto e = eval::trajectoryError(poses, truth.poses);
+  return {{"column", name},        {"awd_m", m.awd_m},           {"scs", m.scs},
+          {"voxels", m.voxels_compared}, {"ate_m", e.ate_m},     {"ate_aligned_m", e.ate_aligned_m},
+          {"rpe_percent", e.rpe_percent}, {"seconds", seconds},   {"peak_rss_mb", peakRssMb()}};
+}
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet) {
+  nlohmann::json out{{"preset", name}, {"seed", seed}, {"columns", nlohmann::json::array()}};
+  auto folders = presetSessions(name, seed, quiet);
+  if (!folders) return out["error"] = folders.error(), out;
+  auto sessions = loadSessions(*folders);
+  if (!sessions) return out["error"] = sessions.error(), out;
+  auto progress = terminalProgress(quiet, name + " ");
+  auto t0 = Clock::now();
+  pipeline::RunOptions full;
+  auto with_st = pipeline::runPipeline(*sessions, full, progress);
+  if (!with_st) return out["error"] = with_st.error().describe(), out;
+  const double full_s = since(t0);
+  const io::EnuFrame project(with_st->origin);
+  auto truth = readTruth(*sessions, project);
+  if (!truth) return out["error"] = truth.error(), out;
+  auto cache = eval::loadScanCache(*sessions, 2);
+  if (!cache) return out["error"] = cache.error().describe(), out;
+  const double sg_s = with_st->timings_s["scene_graph"];
+
+  pipeline::RunOptions no_st;
+  no_st.time_alignment = false, no_st.until = pipeline::Stage::Coarse;
+  // Raw timestamps with the whole leap seconds a user would correct by hand: the preset's
+  // nominal GNSS-minus-LiDAR epoch shift, not the per-session clock offset.
+  no_st.nominal_clock_offset_s = sim::preset(name)->rtk.epoch_shift_s;
+  no_st.precomputed_scene_graph = &with_st->scene_graph;
+  t0 = Clock::now();
+  auto without_st = pipeline::runPipeline(*sessions, no_st, progress);
+  const double no_st_s = since(t0) + sg_s;
+  pipeline::RunOptions lidar;
+  lidar.use_rtk = false, lidar.until = pipeline::Stage::Coarse;
+  lidar.precomputed_scene_graph = &with_st->scene_graph;
+  t0 = Clock::now();
+  auto lidar_only = pipeline::runPipeline(*sessions, lidar, progress);
+  const double lidar_s = since(t0) + sg_s;
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (!without_st || !lidar_only) return out["error"] = "a baseline run failed", out;
+  // RTK-only: each session alone, its odometry fitted to its own RTK (start-up window).
+  t0 = Clock::now();
+  std::vector<Trajectory> rtk_only;
+  for (const auto& s : *sessions) {
+    auto a = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, project);
+    Trajectory t = s.poses;
+    if (a.ok)
+      for (auto& p : t) p.T_world_body = a.T_root_enu.inverse() * p.T_world_body;
+    rtk_only.push_back(std::move(t));
+  }
+  const double rtk_s = since(t0);
+  const double raw_s = sg_s + with_st->timings_s["rtk"];
+  auto& cols = out["columns"];
+  // Raw: the scene-graph initialisation georeferenced by the SVD on raw timestamps.
+  cols.push_back(column("raw", without_st->initial_poses, *truth, *cache, raw_s));
+  cols.push_back(column("coarse_without_st", without_st->poses, *truth, *cache, no_st_s));
+  cols.push_back(column("coarse_with_st", with_st->coarse_poses, *truth, *cache,
+                        raw_s + with_st->timings_s["coarse"]));
+  cols.push_back(column("coarse_fine", with_st->poses, *truth, *cache, full_s));
+  cols.push_back(column("lidar_only", alignedToTruth(lidar_only->poses, *truth), *truth, *cache, lidar_s));
+  cols.push_back(column("rtk_only", rtk_only, *truth, *cache, rtk_s));
+  cols.push_back(column("truth_poses", truth->poses, *truth, *cache, 0.0));
+  return out;
+}
+
+void printAblation(const nlohmann::json& row) {
+  std::printf("\n%s (seed %u)\n", row["preset"].get<std::string>().c_str(), row["seed"].get<uint32_t>());
+  if (row.contains("error")) {
+    std::printf("  error: %s\n", row["error"].get<std::string>().c_str());
+    return;
+  }
+  std::printf("  %-18s %8s %7s %8s %9s %7s %8s %8s\n", "column", "AWD_m", "SCS", "ATE_m",
+              "ATE_al_m", "RPE_%", "time_s", "RSS_MB");
+  for (const auto& c : row["columns"])
+    std::printf("  %-18s %8.4f %7.4f %8.3f %9.3f %7.3f %8.1f %8.0f\n",
+                c["column"].get<std::string>().c_str(), c["awd_m"].get<double>(),
+                c["scs"].get<double>(), c["ate_m"].get<double>(), c["ate_aligned_m"].get<double>(),
+                c["rpe_percent"].get<double>(), c["seconds"].get<double>(),
+                c["peak_rss_mb"].get<double>());
+}
+
+}  // namespace
+
+int ablationCommand(const Options& options) {
+  const std::string which = options.valueOr("preset", "small");
+  const uint32_t seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
+  std::vector<std::string> names;
+  if (which == "all")
+    names = sim::scenePresetNames();
+  else
+    names.push_back(which);
+  const bool quiet = options.has("quiet");
+  nlohmann::json table = nlohmann::json::array();
+  for (const auto& name : names) {
+    table.push_back(ablationPreset(name, seed, quiet));
+    printAblation(table.back());
+    std::fflush(stdout);
+  }
+  const std::string path = options.valueOr("out", "ablation.json");
+  std::ofstream(path) << table.dump(2) << "\n";
+  std::printf("written %s\n", path.c_str());
+  return 0;
+}
+
+int evalCommand(const Options& options) {
+  // eval <session folders...> --poses DIR: a run's poses/<name>.txt against ground_truth/.
+  const auto dir = options.value("poses");
+  if (!dir || options.positional.empty()) {
+    std::fprintf(stderr, "eval: session folders and --poses DIR (a run's poses/) are required\n");
+    return 2;
+  }
+  auto sessions = loadSessions(options.positional);
+  if (!sessions) {
+    std::fprintf(stderr, "eval: %s\n", sessions.error().c_str());
+    return 1;
+  }
+  const auto origin = io::defaultProjectOrigin(*sessions);
+  if (!origin) {
+    std::fprintf(stderr, "eval: no RTK: the project frame is undefined\n");
+    return 1;
+  }
+  const io::EnuFrame project(*origin);
+  auto truth = readTruth(*sessions, project);
+  if (!truth) {
+    std::fprintf(stderr, "eval: %s\n", truth.error().c_str());
+    return 1;
+  }
+  std::vector<Trajectory> poses;
+  for (const auto& s : *sessions) {
+    auto t = io::readTum(*dir + "/" + s.info.name + ".txt");
+    if (!t) {
+      std::fprintf(stderr, "eval: %s\n", t.error().describe().c_str());
+      return 1;
+    }
+    poses.push_back(std::move(*t));
+  }
+  auto cache = eval::loadScanCache(*sessions, 2);
+  if (!cache) {
+    std::fprintf(stderr, "eval: %s\n", cache.error().describe().c_str());
+    return 1;
+  }
+  const auto c = column("poses", poses, *truth, *cache, 0.0);
+  const auto f = column("truth_poses", truth->poses, *truth, *cache, 0.0);
+  std::printf("%s\n%s\n", c.dump().c_str(), f.dump().c_str());
+  return 0;
+}
+
+}  // namespace umf::cli

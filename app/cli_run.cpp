@@ -1,0 +1,127 @@
+// run: the whole pipeline headless, writing the outputs docs/session-format.md lists.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+#include "pipeline/run.h"
+#include "project/project.h"
+
+namespace umf::cli {
+namespace {
+
+// Session folders and the user's loop decisions from a project file or the folders given.
+struct RunInputs {
+  std::vector<io::Session> sessions;
+  std::vector<graph::LoopOverride> overrides;
+  std::optional<io::Geodetic> enu_origin;
+};
+
+tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& args) {
+  RunInputs in;
+  if (args.size() == 1 && std::filesystem::path(args[0]).extension() == ".json") {
+    auto project = project::loadProject(args[0]);
+    if (!project) return tl::unexpected(project.error().describe());
+    std::vector<std::string> folders;
+    for (const auto& e : project->sessions) folders.push_back(e.path);
+    auto sessions = loadSessions(folders);
+    if (!sessions) return tl::unexpected(sessions.error());
+    for (size_t i = 0; i < sessions->size(); ++i) (*sessions)[i].info.id = project->sessions[i].id;
+    auto index_of = [&](int id) {
+      for (size_t i = 0; i < sessions->size(); ++i)
+        if ((*sessions)[i].info.id == id) return int(i);
+      return -1;
+    };
+    for (const auto& d : project->loop_decisions) {
+      if (d.verdict == project::LoopVerdict::AddManual) continue;
+      const int a = index_of(d.session_a), b = index_of(d.session_b);
+      if (a >= 0 && b >= 0)
+        in.overrides.push_back({a, b, d.time_a, d.time_b, d.verdict == project::LoopVerdict::Accept});
+    }
+    in.enu_origin = project->enu_origin;
+    in.sessions = std::move(*sessions);
+    return in;
+  }
+  auto sessions = loadSessions(args);
+  if (!sessions) return tl::unexpected(sessions.error());
+  in.sessions = std::move(*sessions);
+  return in;
+}
+
+}  // namespace
+
+int runPipelineCommand(const Options& options) {
+  const auto out = options.value("out");
+  if (!out || options.positional.empty()) {
+    std::fprintf(stderr, "run: a project file or session folders, and --out DIR, are required\n");
+    return 2;
+  }
+  pipeline::RunOptions ro;
+  if (auto until = options.value("until")) {
+    auto stage = pipeline::parseStage(*until);
+    if (!stage) {
+      std::fprintf(stderr, "run: %s\n", stage.error().message.c_str());
+      return 2;
+    }
+    ro.until = *stage;
+  }
+  ro.use_rtk = !options.has("no-rtk");
+  ro.time_alignment = !options.has("no-time-alignment");
+  ro.nominal_clock_offset_s = std::stod(options.valueOr("clock-offset", "0"));
+  const bool quiet = options.has("quiet");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto inputs = runInputs(options.positional);
+  if (!inputs) {
+    std::fprintf(stderr, "run: %s\n", inputs.error().c_str());
+    return 1;
+  }
+  const double import_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ro.loop_overrides = inputs->overrides;
+  ro.enu_origin = inputs->enu_origin;
+  auto progress = terminalProgress(quiet);
+  auto result = pipeline::runPipeline(inputs->sessions, ro, progress);
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (!result) {
+    std::fprintf(stderr, "run: %s\n", result.error().describe().c_str());
+    return 1;
+  }
+  result->timings_s["import"] = import_s;
+  pipeline::OutputOptions oo;
+  oo.write_map = !options.has("no-map");
+  oo.map.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu
+                                                      : exporter::CrsChoice::Utm;
+  oo.map.scan_stride = std::stoi(options.valueOr("stride", "1"));
+  auto export_progress = terminalProgress(quiet, "export ");
+  if (auto ok = pipeline::writeRunOutputs(inputs->sessions, *result, ro, oo, *out, export_progress);
+      !ok) {
+    std::fprintf(stderr, "\nrun: %s\n", ok.error().describe().c_str());
+    return 1;
+  }
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (options.has("json")) {
+    std::printf("%s", pipeline::reportJson(inputs->sessions, *result, "", peakRssMb()).c_str());
+    return 0;
+  }
+  size_t accepted = 0;
+  for (const auto& l : result->scene_graph.loops) accepted += l.accepted;
+  std::printf("%zu sessions, %zu scenes, %zu loops (%zu accepted), stage reached: %s\n",
+              inputs->sessions.size(), result->scenes.size(), result->scene_graph.loops.size(),
+              accepted, pipeline::stageName(result->reached));
+  for (size_t s = 0; s < inputs->sessions.size(); ++s) {
+    const auto& a = result->rtk[s];
+    if (a.ok)
+      std::printf("  %-12s time offset %.4f s (DTW %.4f s), RTK-to-scene RMSE %.3f m\n",
+                  inputs->sessions[s].info.name.c_str(), a.offset_s, a.offset_dtw_s, a.residual_rmse_m);
+  }
+  std::printf("stage times:");
+  for (const char* stage : {"import", "scene_graph", "rtk", "coarse", "fine", "export"})
+    if (result->timings_s.count(stage)) std::printf(" %s %.1f s,", stage, result->timings_s[stage]);
+  std::printf(" peak RSS %.0f MB\n", peakRssMb());
+  for (const auto& w : result->warnings) std::printf("warning: %s\n", w.c_str());
+  std::printf("outputs in %s (report.json, poses/, map.las, map.ply)\n", out->c_str());
+  return 0;
+}
+
+}  // namespace umf::cli

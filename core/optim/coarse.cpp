@@ -1,0 +1,213 @@
+#include <ceres/product_manifold.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "optim/factors.h"
+#include "optim/pose_graph.h"
+
+namespace umf::optim {
+
+bool Problem::has_rtk() const {
+  for (const auto& t : tracks)
+    if (!t.rtk.empty()) return true;
+  return false;
+}
+
+namespace detail {
+
+PoseBlock toBlock(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return {q.x(), q.y(), q.z(), q.w(), T.translation().x(), T.translation().y(), T.translation().z()};
+}
+
+Eigen::Isometry3d fromBlock(const PoseBlock& b) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(b[3], b[0], b[1], b[2]).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(b[4], b[5], b[6]);
+  return T;
+}
+
+Eigen::MatrixXd sqrtInformation(const Eigen::MatrixXd& information) {
+  // A flat-ground ICP leaves directions nearly unconstrained: a small floor keeps the factor
+  // positive definite without inventing information (1e-6 of the largest eigenvalue).
+  const Eigen::MatrixXd sym = 0.5 * (information + information.transpose());
+  const double floor = 1e-6 * std::max(1e-12, sym.diagonal().maxCoeff());
+  const Eigen::MatrixXd reg = sym + floor * Eigen::MatrixXd::Identity(sym.rows(), sym.cols());
+  Eigen::LLT<Eigen::MatrixXd> llt(reg);
+  return llt.matrixU();
+}
+
+namespace {
+
+Eigen::Matrix<double, 6, 6> odometryInformation(const Eigen::Isometry3d& step, const OdometryNoise& n) {
+  const double d = step.translation().norm();
+  const double st = n.sigma_t0_m + n.sigma_t_per_m * d, sr = n.sigma_r0_rad + n.sigma_r_per_m * d;
+  Eigen::Matrix<double, 6, 1> diag;
+  diag << 1 / (st * st), 1 / (st * st), 1 / (st * st), 1 / (sr * sr), 1 / (sr * sr), 1 / (sr * sr);
+  return diag.asDiagonal();
+}
+
+ceres::CostFunction* relativeCost(const Eigen::Isometry3d& T_ab, const Eigen::Matrix<double, 6, 6>& info) {
+  auto* f = new RelativePoseCost{Eigen::Quaterniond(T_ab.linear()), T_ab.translation(),
+                                 sqrtInformation(info)};
+  return new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 7, 7>(f);
+}
+
+}  // namespace
+
+void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
+                         const std::vector<Eigen::Isometry3d>& initial, const CoarseConfig& c,
+                         std::vector<PoseBlock>& poses, TypedBlocks& blocks) {
+  poses.clear();
+  for (const auto& T : initial) poses.push_back(toBlock(T));
+  for (auto& p : poses)
+    problem.AddParameterBlock(p.data(), 7,
+                              new ceres::ProductManifold<ceres::EigenQuaternionManifold,
+                                                         ceres::EuclideanManifold<3>>());
+  for (const auto& track : in.tracks) {
+    const Trajectory& odom = *track.odometry;
+    for (size_t k = 0; k + 1 < track.keyframes.size(); ++k) {
+      const Eigen::Isometry3d step = odom[track.keyframe_scans[k]].T_world_body.inverse() *
+                                     odom[track.keyframe_scans[k + 1]].T_world_body;
+      blocks["odometry"].push_back(problem.AddResidualBlock(
+          relativeCost(step, odometryInformation(step, c.odometry)), nullptr,
+          poses[track.keyframes[k]].data(), poses[track.keyframes[k + 1]].data()));
+    }
+    if (!c.use_rtk) continue;
+    size_t k = 0;
+    for (const auto& obs : track.rtk) {
+      while (k + 1 < track.keyframe_scans.size() && track.keyframe_scans[k + 1] <= obs.scan) ++k;
+      const Eigen::Isometry3d T_k_s =
+          odom[track.keyframe_scans[k]].T_world_body.inverse() * odom[obs.scan].T_world_body;
+      auto* f = new RtkCost{T_k_s * c.lever_arm, obs.mean,
+                            sqrtInformation(obs.covariance.inverse())};
+      blocks["rtk"].push_back(problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<RtkCost, 3, 7>(f), new ceres::HuberLoss(c.rtk_huber),
+          poses[track.keyframes[k]].data()));
+    }
+  }
+  // Gauge: without RTK the first keyframe of the root (the first track) is held constant.
+  if ((!c.use_rtk || !in.has_rtk()) && !poses.empty()) problem.SetParameterBlockConstant(poses[0].data());
+}
+
+void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& c,
+              std::vector<PoseBlock>& poses, TypedBlocks& blocks) {
+  for (const auto& loop : in.loops)
+    blocks["loop"].push_back(problem.AddResidualBlock(
+        relativeCost(loop.T_a_b, c.loop_information_scale * loop.information),
+        new ceres::CauchyLoss(c.loop_cauchy), poses[loop.a].data(), poses[loop.b].data()));
+}
+
+void evaluateTypes(ceres::Problem& problem, const TypedBlocks& blocks,
+                   std::vector<FactorStatistics>& stats, bool after) {
+  for (const auto& [type, ids] : blocks) {
+    ceres::Problem::EvaluateOptions options;
+    options.residual_blocks = ids;
+    double cost = 0.0;
+    std::vector<double> residuals;
+    problem.Evaluate(options, &cost, &residuals, nullptr, nullptr);
+    double sum = 0.0;
+    for (double r : residuals) sum += r * r;
+    const double rms = residuals.empty() ? 0.0 : std::sqrt(sum / double(residuals.size()));
+    auto it = std::find_if(stats.begin(), stats.end(), [&](auto& s) { return s.type == type; });
+    if (it == stats.end()) it = stats.insert(stats.end(), FactorStatistics{type, ids.size()});
+    (after ? it->cost_after : it->cost_before) = cost;
+    (after ? it->rms_after : it->rms_before) = rms;
+  }
+}
+
+namespace {
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  ProgressCallback(ProgressSink& progress, int max_iterations, std::string message)
+      : progress_(progress), max_(max_iterations), message_(std::move(message)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    progress_.report(std::min(1.0, double(s.iteration) / max_),
+                     message_ + ", cost " + std::to_string(s.cost));
+    return progress_.cancelled() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  ProgressSink& progress_;
+  int max_;
+  std::string message_;
+};
+}  // namespace
+
+bool solve(ceres::Problem& problem, int max_iterations, ProgressSink& progress,
+           const std::string& message, ceres::Solver::Summary& summary) {
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  options.max_num_iterations = max_iterations;
+  options.num_threads = 2;
+  options.logging_type = ceres::SILENT;
+  ProgressCallback callback(progress, max_iterations, message);
+  options.callbacks.push_back(&callback);
+  ceres::Solve(options, &problem, &summary);
+  return summary.termination_type != ceres::USER_FAILURE && !progress.cancelled();
+}
+
+}  // namespace detail
+
+StepResult optimizeCoarse(const Problem& in, const CoarseConfig& c, ProgressSink& progress) {
+  using namespace detail;
+  const auto t0 = std::chrono::steady_clock::now();
+  StepResult out;
+  out.keyframe_poses = in.keyframe_poses;
+  if (in.keyframe_poses.empty()) {
+    out.message = "no keyframes";
+    return out;
+  }
+  ceres::Problem problem;
+  std::vector<PoseBlock> poses;
+  TypedBlocks blocks;
+  addPosesOdometryRtk(problem, in, in.keyframe_poses, c, poses, blocks);
+  addLoops(problem, in, c, poses, blocks);
+  evaluateTypes(problem, blocks, out.factors, false);
+  problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
+  ceres::Solver::Summary summary;
+  if (!solve(problem, c.max_iterations, progress, "coarse pose graph", summary)) {
+    out.cancelled = true;
+    out.message = "cancelled; the previous poses are kept";
+    return out;
+  }
+  evaluateTypes(problem, blocks, out.factors, true);
+  out.cost_after = summary.final_cost;
+  out.iterations = int(summary.iterations.size());
+  for (size_t i = 0; i < poses.size(); ++i) out.keyframe_poses[i] = fromBlock(poses[i]);
+  out.ok = summary.IsSolutionUsable();
+  out.message = summary.BriefReport();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+Trajectory correctedScanPoses(const Track& track, const std::vector<Eigen::Isometry3d>& kf_poses) {
+  const Trajectory& odom = *track.odometry;
+  Trajectory out = odom;
+  if (track.keyframes.empty()) return out;
+  // A scan between keyframes k and k+1 is placed from both through the odometry, and the two
+  // placements are blended by time: continuous at the keyframes, exact at them.
+  auto fromKeyframe = [&](size_t k, size_t s) {
+    return kf_poses[track.keyframes[k]] *
+           (odom[track.keyframe_scans[k]].T_world_body.inverse() * odom[s].T_world_body);
+  };
+  size_t k = 0;
+  for (size_t s = 0; s < odom.size(); ++s) {
+    while (k + 1 < track.keyframe_scans.size() && track.keyframe_scans[k + 1] <= s) ++k;
+    Eigen::Isometry3d T = fromKeyframe(k, s);
+    if (k + 1 < track.keyframe_scans.size() && s > track.keyframe_scans[k]) {
+      const Eigen::Isometry3d U = fromKeyframe(k + 1, s);
+      const double t0 = odom[track.keyframe_scans[k]].t_s, t1 = odom[track.keyframe_scans[k + 1]].t_s;
+      const double f = (odom[s].t_s - t0) / std::max(1e-9, t1 - t0);
+      const Eigen::Quaterniond q0(T.linear()), q1(U.linear());
+      T.linear() = q0.slerp(f, q1).toRotationMatrix();
+      T.translation() = (1 - f) * T.translation() + f * U.translation();
+    }
+    out[s].T_world_body = T;
+  }
+  return out;
+}
+
+}  // namespace umf::optim

@@ -1,0 +1,82 @@
+#pragma once
+// Internal to core/optim: Ceres cost functors and the problem assembly shared by the coarse
+// and fine stages. Included by optim/*.cpp only (Ceres headers stay out of public headers).
+#include <ceres/ceres.h>
+
+#include <Eigen/Geometry>
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "optim/pose_graph.h"
+
+namespace umf::optim::detail {
+
+using PoseBlock = std::array<double, 7>;  ///< qx qy qz qw tx ty tz
+
+/// Relative pose factor (odometry, loops), residual [translation; 2·vec(δq)] whitened.
+struct RelativePoseCost {
+  Eigen::Quaterniond q_ab;
+  Eigen::Vector3d p_ab;
+  Eigen::Matrix<double, 6, 6> sqrt_information;
+
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> qa(a), qb(b);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> pa(a + 4), pb(b + 4);
+    const Eigen::Quaternion<T> qa_inv = qa.conjugate();
+    const Eigen::Quaternion<T> q_ab_est = qa_inv * qb;
+    const Eigen::Matrix<T, 3, 1> p_ab_est = qa_inv * (pb - pa);
+    const Eigen::Quaternion<T> dq = q_ab.template cast<T>() * q_ab_est.conjugate();
+    Eigen::Matrix<T, 6, 1> r;
+    r.template head<3>() = p_ab_est - p_ab.template cast<T>();
+    r.template tail<3>() = T(2.0) * dq.vec();
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> out(residual);
+    out = sqrt_information.template cast<T>() * r;
+    return true;
+  }
+};
+
+/// RTK position factor: the antenna of a scan, placed from its keyframe through the odometry
+/// in between (T_k_s) and the lever arm, against the GP mean.
+struct RtkCost {
+  Eigen::Vector3d antenna_in_keyframe;  ///< T_k_s · lever arm
+  Eigen::Vector3d mean;
+  Eigen::Matrix3d sqrt_information;
+
+  template <typename T>
+  bool operator()(const T* k, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(k);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(k + 4);
+    const Eigen::Matrix<T, 3, 1> antenna = q * antenna_in_keyframe.template cast<T>() + p;
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
+    out = sqrt_information.template cast<T>() * (antenna - mean.template cast<T>());
+    return true;
+  }
+};
+
+PoseBlock toBlock(const Eigen::Isometry3d& T);
+Eigen::Isometry3d fromBlock(const PoseBlock& b);
+/// Upper-triangular S with SᵀS = information (regularised when nearly singular).
+Eigen::MatrixXd sqrtInformation(const Eigen::MatrixXd& information);
+
+/// Residual blocks by factor type, for the per-type statistics.
+using TypedBlocks = std::map<std::string, std::vector<ceres::ResidualBlockId>>;
+
+/// Adds the pose blocks (product manifold), odometry and RTK factors, and the gauge.
+void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
+                         const std::vector<Eigen::Isometry3d>& initial, const CoarseConfig& config,
+                         std::vector<PoseBlock>& poses, TypedBlocks& blocks);
+void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& config,
+              std::vector<PoseBlock>& poses, TypedBlocks& blocks);
+
+/// Cost and whitened RMS of each factor type at the current parameter values.
+void evaluateTypes(ceres::Problem& problem, const TypedBlocks& blocks,
+                   std::vector<FactorStatistics>& stats, bool after);
+
+/// Runs the solver with progress and cancellation; returns false when cancelled.
+bool solve(ceres::Problem& problem, int max_iterations, ProgressSink& progress,
+           const std::string& message, ceres::Solver::Summary& summary);
+
+}  // namespace umf::optim::detail

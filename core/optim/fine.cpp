@@ -1,0 +1,326 @@
+#include "optim/fine.h"
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "optim/factors.h"
+#include "place/voxel_grid.h"
+
+namespace umf::optim {
+namespace {
+
+constexpr int kChunk = 16;  // points per plane cost block
+
+struct Moments {
+  double n = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  void add(const Eigen::Vector3d& p) { n += 1, sum += p, outer += p * p.transpose(); }
+  void add(const Moments& m) { n += m.n, sum += m.sum, outer += m.outer; }
+  Eigen::Vector3d mean() const { return sum / n; }
+  // λ ascending, normal = eigenvector of the smallest.
+  void eigen(Eigen::Vector3d& values, Eigen::Vector3d& normal) const {
+    const Eigen::Vector3d mu = mean();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(outer / n - mu * mu.transpose());
+    values = eig.eigenvalues().cwiseMax(0.0), normal = eig.eigenvectors().col(0);
+  }
+};
+
+struct Leaf {
+  Moments m;
+  place::VoxelKey root = 0;
+  Eigen::Vector3d centre, normal;
+  double thickness = 0.0;
+};
+
+struct PlaneMap {
+  std::vector<Leaf> leaves;
+  std::vector<int> cluster_of_leaf;
+  std::vector<Eigen::Vector3d> cluster_normal, cluster_centre;
+  std::vector<double> cluster_thickness;
+  // Per frame: (point index, leaf) of the points that fell in a plane leaf.
+  std::vector<std::vector<std::pair<uint32_t, int>>> frame_leaf;
+};
+
+using PointRef = std::pair<uint32_t, uint32_t>;  // frame, point
+
+struct Builder {
+  const std::vector<std::vector<Eigen::Vector3d>>& world;
+  const FineConfig& c;
+  double planarity;
+  PlaneMap& map;
+
+  void split(const std::vector<PointRef>& refs, const Eigen::Vector3d& lo, double size, int depth,
+             place::VoxelKey root) {
+    if (int(refs.size()) < c.min_points) return;
+    Moments m;
+    for (const auto& [f, i] : refs) m.add(world[f][i]);
+    Eigen::Vector3d values, normal;
+    m.eigen(values, normal);
+    if (std::sqrt(values[0]) < planarity && values[1] > 4.0 * values[0]) {
+      const int leaf = int(map.leaves.size());
+      map.leaves.push_back({m, root, m.mean(), normal, std::sqrt(values[0])});
+      for (const auto& [f, i] : refs) map.frame_leaf[f].push_back({i, leaf});
+      return;
+    }
+    if (depth >= c.max_depth) return;
+    const double half = size / 2;
+    std::vector<PointRef> child[8];
+    for (const auto& r : refs) {
+      const Eigen::Vector3d& p = world[r.first][r.second];
+      const int o = (p.x() >= lo.x() + half) | ((p.y() >= lo.y() + half) << 1) |
+                    ((p.z() >= lo.z() + half) << 2);
+      child[o].push_back(r);
+    }
+    for (int o = 0; o < 8; ++o)
+      split(child[o], lo + half * Eigen::Vector3d(o & 1, (o >> 1) & 1, (o >> 2) & 1), half,
+            depth + 1, root);
+  }
+};
+
+int findRoot(std::vector<int>& parent, int i) {
+  while (parent[size_t(i)] != i) i = parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
+  return i;
+}
+
+// Region growing: leaves in the same or neighbouring root voxels merge when coplanar.
+void growClusters(PlaneMap& map, const FineConfig& c) {
+  const int n = int(map.leaves.size());
+  std::vector<int> parent(static_cast<size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  std::unordered_map<place::VoxelKey, std::vector<int>> by_root;
+  for (int i = 0; i < n; ++i) by_root[map.leaves[size_t(i)].root].push_back(i);
+  const double cos_max = std::cos(c.merge_normal_deg * 3.14159265358979323846 / 180.0);
+  auto unpack = [](place::VoxelKey k, int shift) { return int(int64_t((k >> shift) << 43) >> 43); };
+  for (int i = 0; i < n; ++i) {
+    const Leaf& a = map.leaves[size_t(i)];
+    const int x = unpack(a.root, 42), y = unpack(a.root, 21), z = unpack(a.root, 0);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = by_root.find(place::voxelKey(x + dx, y + dy, z + dz));
+          if (it == by_root.end()) continue;
+          for (int j : it->second) {
+            if (j <= i) continue;
+            const Leaf& b = map.leaves[size_t(j)];
+            if (std::abs(a.normal.dot(b.normal)) < cos_max) continue;
+            if (std::abs(a.normal.dot(b.centre - a.centre)) > c.merge_distance_m ||
+                std::abs(b.normal.dot(a.centre - b.centre)) > c.merge_distance_m)
+              continue;
+            parent[size_t(findRoot(parent, i))] = findRoot(parent, j);
+          }
+        }
+  }
+  std::unordered_map<int, int> index;
+  std::vector<Moments> moments;
+  map.cluster_of_leaf.assign(size_t(n), -1);
+  for (int i = 0; i < n; ++i) {
+    const int r = findRoot(parent, i);
+    auto [it, inserted] = index.try_emplace(r, int(moments.size()));
+    if (inserted) moments.emplace_back();
+    moments[size_t(it->second)].add(map.leaves[size_t(i)].m);
+    map.cluster_of_leaf[size_t(i)] = it->second;
+  }
+  for (const auto& m : moments) {
+    Eigen::Vector3d values, normal;
+    m.eigen(values, normal);
+    map.cluster_normal.push_back(normal), map.cluster_centre.push_back(m.mean());
+    map.cluster_thickness.push_back(std::sqrt(values[0]));
+  }
+}
+
+std::vector<std::vector<Eigen::Vector3f>> thinnedFrames(const Problem& problem, int per_frame) {
+  std::vector<std::vector<Eigen::Vector3f>> out;
+  for (const auto& f : problem.frames) {
+    std::vector<Eigen::Vector3f> pts;
+    const size_t n = f.points ? f.points->size() : 0;
+    const size_t step = std::max<size_t>(1, n / size_t(std::max(1, per_frame)));
+    for (size_t i = 0; i < n; i += step) pts.push_back(f.T_body_cloud * (*f.points)[i]);
+    out.push_back(std::move(pts));
+  }
+  return out;
+}
+
+PlaneMap buildPlaneMap(const std::vector<std::vector<Eigen::Vector3f>>& frames,
+                       const std::vector<Eigen::Isometry3d>& poses, double planarity,
+                       const FineConfig& c, std::vector<std::vector<Eigen::Vector3d>>& world) {
+  PlaneMap map;
+  map.frame_leaf.resize(frames.size());
+  world.assign(frames.size(), {});
+  std::unordered_map<place::VoxelKey, std::vector<PointRef>> roots;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    for (size_t i = 0; i < frames[f].size(); ++i) {
+      const Eigen::Vector3d p = poses[f] * frames[f][i].cast<double>();
+      world[f].push_back(p);
+      roots[place::voxelKey(place::voxelIndex(p.cast<float>(), float(c.root_voxel_m)))].push_back(
+          {uint32_t(f), uint32_t(i)});
+    }
+  }
+  std::vector<place::VoxelKey> keys;
+  for (const auto& [k, refs] : roots) keys.push_back(k);
+  std::sort(keys.begin(), keys.end());
+  Builder builder{world, c, planarity, map};
+  for (auto k : keys) {
+    const auto& refs = roots[k];
+    const Eigen::Vector3d p = world[refs[0].first][refs[0].second];
+    const Eigen::Vector3d lo = (p / c.root_voxel_m).array().floor() * c.root_voxel_m;
+    builder.split(refs, lo, c.root_voxel_m, 0, k);
+  }
+  growClusters(map, c);
+  return map;
+}
+
+struct PlaneChunkCost {
+  std::array<Eigen::Vector3d, kChunk> point, normal;
+  std::array<double, kChunk> offset{}, weight{};  // residual = w (nᵀ(R p + t) − offset)
+
+  template <typename T>
+  bool operator()(const T* pose, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(pose);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(pose + 4);
+    for (int i = 0; i < kChunk; ++i) {
+      const Eigen::Matrix<T, 3, 1> pw = q * point[size_t(i)].template cast<T>() + t;
+      residual[i] = T(weight[size_t(i)]) *
+                    (normal[size_t(i)].template cast<T>().dot(pw) - T(offset[size_t(i)]));
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+double planeMapThickness(const Problem& problem, const std::vector<Eigen::Isometry3d>& poses,
+                         double planarity, const FineConfig& c, size_t* planes) {
+  std::vector<std::vector<Eigen::Vector3d>> world;
+  const auto map = buildPlaneMap(thinnedFrames(problem, c.map_points_per_frame), poses,
+                                 planarity, c, world);
+  if (planes) *planes = map.cluster_thickness.size();
+  // Point-weighted mean of the leaves' thickness: a sharper map has thinner planes.
+  double sum = 0.0, n = 0.0;
+  for (const auto& leaf : map.leaves) sum += leaf.thickness * leaf.m.n, n += leaf.m.n;
+  return n > 0 ? sum / n : 0.0;
+}
+
+StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>& start,
+                         double planarity, const FineConfig& c, ProgressSink& progress) {
+  using namespace detail;
+  const auto t0 = std::chrono::steady_clock::now();
+  StepResult out;
+  out.keyframe_poses = start;
+  progress.report(0.05, "plane map");
+  std::vector<std::vector<Eigen::Vector3d>> world;
+  const auto frames = thinnedFrames(in, c.map_points_per_frame);
+  const PlaneMap map = buildPlaneMap(frames, start, planarity, c, world);
+  out.planes = map.cluster_thickness.size();
+  double thick_sum = 0.0, thick_n = 0.0;
+  for (const auto& leaf : map.leaves) thick_sum += leaf.thickness * leaf.m.n, thick_n += leaf.m.n;
+  out.mean_thickness_m = thick_n > 0 ? thick_sum / thick_n : 0.0;
+
+  ceres::Problem problem;
+  std::vector<PoseBlock> poses;
+  TypedBlocks blocks;
+  addPosesOdometryRtk(problem, in, start, c.graph, poses, blocks);
+  addLoops(problem, in, c.graph, poses, blocks);
+  for (size_t f = 0; f < frames.size(); ++f) {
+    // Associations of this frame: points within `association_m` of their leaf's cluster.
+    struct Assoc {
+      Eigen::Vector3d p, n;
+      double offset, h;
+    };
+    std::vector<Assoc> assoc;
+    for (const auto& [i, leaf] : map.frame_leaf[f]) {
+      const int cl = map.cluster_of_leaf[size_t(leaf)];
+      const Eigen::Vector3d& n = map.cluster_normal[size_t(cl)];
+      const double offset = n.dot(map.cluster_centre[size_t(cl)]);
+      if (std::abs(n.dot(world[f][i]) - offset) > c.association_m) continue;
+      assoc.push_back({frames[f][i].cast<double>(), n, offset, map.cluster_thickness[size_t(cl)]});
+    }
+    if (assoc.size() < 10) continue;
+    const size_t step = std::max<size_t>(1, assoc.size() / size_t(c.factor_points_per_frame));
+    std::vector<Assoc> used;
+    for (size_t i = 0; i < assoc.size(); i += step) used.push_back(assoc[i]);
+    double h2 = 0.0;
+    for (const auto& a : used) h2 += a.h * a.h;
+    const double sigma = std::max(c.sigma_floor_m, std::sqrt(h2 / double(used.size())));
+    // Σ_i (d_i / (σ √n))² = RMSE² / σ²: the frame-level factor r_k, spread over its points.
+    const double w = 1.0 / (sigma * std::sqrt(double(used.size())));
+    out.plane_points += used.size();
+    for (size_t s = 0; s < used.size(); s += kChunk) {
+      auto* cost = new PlaneChunkCost;
+      for (size_t i = 0; i < size_t(kChunk); ++i) {
+        if (s + i < used.size()) {
+          cost->point[i] = used[s + i].p, cost->normal[i] = used[s + i].n;
+          cost->offset[i] = used[s + i].offset, cost->weight[i] = w;
+        } else {
+          cost->point[i].setZero(), cost->normal[i].setZero(), cost->offset[i] = 0, cost->weight[i] = 0;
+        }
+      }
+      blocks["plane"].push_back(problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<PlaneChunkCost, kChunk, 7>(cost),
+          new ceres::HuberLoss(c.plane_huber * w * sigma), poses[f].data()));
+    }
+  }
+  evaluateTypes(problem, blocks, out.factors, false);
+  problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
+  ceres::Solver::Summary summary;
+  ProgressSink solve_progress([&](double f, const std::string& m) {
+    progress.report(0.1 + 0.9 * f, m);
+    if (progress.cancelled()) solve_progress.cancel();
+  });
+  if (!solve(problem, c.solver_iterations, solve_progress, "fine: planes", summary)) {
+    out.cancelled = true;
+    out.message = "cancelled; the previous poses are kept";
+    return out;
+  }
+  evaluateTypes(problem, blocks, out.factors, true);
+  out.cost_after = summary.final_cost;
+  out.iterations = int(summary.iterations.size());
+  for (size_t i = 0; i < poses.size(); ++i) out.keyframe_poses[i] = fromBlock(poses[i]);
+  out.ok = summary.IsSolutionUsable();
+  out.message = summary.BriefReport();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::vector<StepResult> optimizeFine(const Problem& in, const std::vector<Eigen::Isometry3d>& start,
+                                     const FineConfig& c, ProgressSink& progress) {
+  std::vector<StepResult> steps;
+  std::vector<Eigen::Isometry3d> poses = start;
+  double planarity = c.planarity_start_m;
+  double thickness = planeMapThickness(in, poses, planarity, c);
+  for (int it = 0; it < c.max_iterations; ++it) {
+    ProgressSink step_progress([&](double f, const std::string& m) {
+      progress.report((it + f) / c.max_iterations, "iteration " + std::to_string(it + 1) + ": " + m);
+      if (progress.cancelled()) step_progress.cancel();
+    });
+    auto step = fineIteration(in, poses, planarity, c, step_progress);
+    if (!step.ok) {
+      steps.push_back(std::move(step));
+      break;
+    }
+    // Judge the step on the map it produces, at the same planarity threshold.
+    const double after = planeMapThickness(in, step.keyframe_poses, planarity, c);
+    if (after > thickness * (1.0 + c.thicker_tolerance)) {
+      step.ok = false;
+      step.message = "the map got thicker (" + std::to_string(after) + " m > " +
+                     std::to_string(thickness) + " m): step dropped, the previous poses kept";
+      step.keyframe_poses = poses;
+      steps.push_back(std::move(step));
+      break;
+    }
+    const double change = std::abs(thickness - after) / std::max(1e-9, thickness);
+    poses = step.keyframe_poses;
+    step.mean_thickness_m = after;
+    steps.push_back(std::move(step));
+    const double next = std::max(c.planarity_end_m, planarity * c.tighten);
+    if (change < c.convergence && next == planarity) break;
+    planarity = next;
+    thickness = planeMapThickness(in, poses, planarity, c);
+  }
+  return steps;
+}
+
+}  // namespace umf::optim

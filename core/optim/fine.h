@@ -1,0 +1,54 @@
+#pragma once
+// The fine stage: a voxel plane map of the scene (root voxels split into octants up to
+// `max_depth` times until their points are planar), neighbouring coplanar leaves merged by
+// region growing into plane clusters, each keyframe's points associated with the cluster of
+// their voxel, and the frame-level plane factor r_k = RMSE of its point-to-plane distances
+// over σ_k, solved jointly with the coarse graph's odometry, loop and RTK factors. Each iteration rebuilds the map
+// with the updated poses and tightens the planarity test.
+//
+// The RTK factors are kept (the paper fixes the root's first pose instead): without them the
+// plane factors alone would let the georeferenced scene slide along its dominant planes, and
+// the deliverable must stay in the RTK frame. Without RTK, the first keyframe is held.
+#include <vector>
+
+#include "optim/pose_graph.h"
+
+namespace umf::optim {
+
+struct FineConfig {
+  double root_voxel_m = 3.0;
+  int max_depth = 2;  ///< octant subdivisions of a root voxel
+  int min_points = 12;
+  double planarity_start_m = 0.12;  ///< a voxel is a plane when sqrt(λ3) is below this …
+  double planarity_end_m = 0.04;    ///< … tightened each iteration down to this
+  double tighten = 0.7;
+  double merge_normal_deg = 5.0, merge_distance_m = 0.15;  ///< region growing
+  double association_m = 0.5;       ///< largest point-to-plane distance associated
+  int map_points_per_frame = 3000;  ///< points of each keyframe in the plane map
+  int factor_points_per_frame = 600;
+  double sigma_floor_m = 0.02;
+  double plane_huber = 2.0;  ///< in whitened units
+  int max_iterations = 5;
+  double convergence = 2e-3;  ///< relative change of the mean plane thickness
+  int solver_iterations = 15;
+  double thicker_tolerance = 0.01;  ///< a step that thickens the map by more than this share is dropped
+  CoarseConfig graph;  ///< odometry, loop and RTK weights (the coarse graph's factors stay)
+};
+
+/// One iteration at the given planarity threshold, from `poses`.
+StepResult fineIteration(const Problem& problem, const std::vector<Eigen::Isometry3d>& poses,
+                         double planarity_m, const FineConfig& config,
+                         ProgressSink& progress = nullProgress());
+
+/// Iterations until convergence; an iteration that makes the map thicker is dropped and
+/// ends the stage (scenes with few planes then keep the coarse result).
+std::vector<StepResult> optimizeFine(const Problem& problem,
+                                     const std::vector<Eigen::Isometry3d>& start,
+                                     const FineConfig& config,
+                                     ProgressSink& progress = nullProgress());
+
+/// Mean plane thickness of the map the poses give (the sharpness metric).
+double planeMapThickness(const Problem& problem, const std::vector<Eigen::Isometry3d>& poses,
+                         double planarity_m, const FineConfig& config, size_t* planes = nullptr);
+
+}  // namespace umf::optim

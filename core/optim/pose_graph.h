@@ -1,0 +1,102 @@
+#pragma once
+// The factor graphs of the coarse and fine stages, over the keyframes of one scene graph, in a
+// world frame W: the project ENU frame when the scene has RTK, else the root session's odometry
+// frame. Plain data in and out; Ceres stays inside the .cpp files.
+//
+// Uncertainty models (each factor weighted by its own):
+// - odometry between consecutive keyframes: the front end gives no covariance, so
+//   σ_t = σ_t0 + k_t·d and σ_r = σ_r0 + k_r·d for a step of d metres (drift grows with travel);
+// - loops: the ICP information matrix, scaled by `loop_information_scale` (the Hessian counts
+//   every ICP point as independent, which residuals correlated along a surface are not), with
+//   a Cauchy loss;
+// - RTK: the MOGP predictive covariance at the scan time (already in W), Huber loss, one factor
+//   per scan, attached to the keyframe before it through the odometry in between;
+// - planes (fine): σ_k = sqrt(mean over the frame's planar points of h(π)²), h(π) = sqrt(λ3) of
+//   the plane cluster.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "common/pose.h"
+#include "pipeline/progress.h"
+#include "place/icp.h"
+
+namespace umf::optim {
+
+struct RtkObservation {
+  size_t scan = 0;  ///< pose index in the session
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< antenna position in W
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+};
+
+struct Track {  ///< one session of the scene
+  int session = 0;
+  const Trajectory* odometry = nullptr;  ///< scan poses in the session's odometry frame
+  std::vector<size_t> keyframe_scans;    ///< scan index of each of its keyframes
+  std::vector<size_t> keyframes;         ///< problem-wide keyframe index of each
+  std::vector<RtkObservation> rtk;
+};
+
+struct LoopConstraint {
+  size_t a = 0, b = 0;  ///< problem-wide keyframe indices
+  Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();
+  place::Matrix6d information = place::Matrix6d::Identity();  ///< [translation; rotation]
+};
+
+struct FramePoints {  ///< the fine stage's frame: a keyframe's submap (not copied)
+  const std::vector<Eigen::Vector3f>* points = nullptr;
+  Eigen::Isometry3f T_body_cloud = Eigen::Isometry3f::Identity();  ///< cloud frame -> body
+};
+
+struct Problem {
+  std::vector<Track> tracks;
+  std::vector<LoopConstraint> loops;
+  std::vector<Eigen::Isometry3d> keyframe_poses;  ///< initial T_W_body per keyframe
+  std::vector<FramePoints> frames;                ///< per keyframe (fine stage only)
+  bool has_rtk() const;
+};
+
+struct OdometryNoise {
+  double sigma_t0_m = 0.02, sigma_t_per_m = 0.004;
+  double sigma_r0_rad = 3e-4, sigma_r_per_m = 1e-4;
+};
+
+struct CoarseConfig {
+  OdometryNoise odometry;
+  double loop_information_scale = 0.02;
+  double loop_cauchy = 1.0;  ///< in whitened units
+  bool use_rtk = true;
+  double rtk_huber = 3.0;  ///< in whitened units (3σ)
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  ///< antenna in the body frame
+  int max_iterations = 50;
+};
+
+struct FactorStatistics {
+  std::string type;  ///< "odometry", "loop", "rtk", "plane"
+  size_t count = 0;
+  double cost_before = 0.0, cost_after = 0.0;
+  double rms_before = 0.0, rms_after = 0.0;  ///< whitened residual RMS
+};
+
+struct StepResult {
+  bool ok = false, cancelled = false;
+  std::string message;
+  std::vector<Eigen::Isometry3d> keyframe_poses;  ///< T_W_body after the step
+  std::vector<FactorStatistics> factors;
+  double cost_before = 0.0, cost_after = 0.0, seconds = 0.0;
+  int iterations = 0;
+  // Fine stage only.
+  size_t planes = 0, plane_points = 0;
+  double mean_thickness_m = 0.0;  ///< mean sqrt(λ3) of the plane clusters
+};
+
+/// The coarse pose graph: odometry, loops, RTK. Gauge: the RTK factors when the scene has
+/// RTK, else the first keyframe held constant. On cancel the input poses are returned.
+StepResult optimizeCoarse(const Problem& problem, const CoarseConfig& config,
+                          ProgressSink& progress = nullProgress());
+
+/// Scan poses in W: each keyframe's correction (new pose · old odometry pose⁻¹) interpolated
+/// between keyframes in time and applied to the odometry.
+Trajectory correctedScanPoses(const Track& track, const std::vector<Eigen::Isometry3d>& keyframe_poses);
+
+}  // namespace umf::optim

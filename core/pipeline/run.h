@@ -1,0 +1,84 @@
+#pragma once
+// The whole pipeline, headless: import (done by the caller) → scene graph → RTK alignment →
+// coarse → fine → outputs. Each stage's result is kept so that the GUI can show it and the
+// ablation can stop after any stage. Plain data in, plain data out.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "export/map_export.h"
+#include "graph/scene_graph.h"
+#include "io/session.h"
+#include "optim/fine.h"
+#include "optim/pose_graph.h"
+#include "pipeline/progress.h"
+#include "rtk/time_alignment.h"
+
+namespace umf::pipeline {
+
+enum class Stage { Import, SceneGraph, Rtk, Coarse, Fine, Export };
+Expected<Stage> parseStage(const std::string& name);
+const char* stageName(Stage stage);
+
+struct RunOptions {
+  Stage until = Stage::Export;
+  bool use_rtk = true;         ///< false: LiDAR-only (odometry and loops)
+  bool time_alignment = true;  ///< false: RTK with its raw timestamps …
+  double nominal_clock_offset_s = 0.0;  ///< … shifted by this known offset (e.g. GPS−UTC leap seconds)
+  graph::SceneGraphConfig scene_graph;
+  rtk::TimeAlignmentConfig rtk;
+  optim::CoarseConfig coarse;
+  optim::FineConfig fine;
+  std::vector<graph::LoopOverride> loop_overrides;
+  std::optional<io::Geodetic> enu_origin;  ///< default: the root session's first RTK fix
+  /// A scene graph computed before on the same sessions (the ablation reuses one); the
+  /// loop overrides are applied to a copy of it.
+  const graph::SceneGraphResult* precomputed_scene_graph = nullptr;
+};
+
+struct SceneOutcome {
+  int id = 0, root = 0;       ///< root: session index
+  std::vector<int> sessions;  ///< session indices
+  bool georeferenced = false;  ///< poses in the project ENU frame; else the root's odometry frame
+  Eigen::Isometry3d T_enu_root = Eigen::Isometry3d::Identity();
+  double rtk_fit_rmse_m = 0.0;
+  optim::StepResult coarse;
+  std::vector<optim::StepResult> fine;
+  std::vector<size_t> keyframes;  ///< global keyframe index of each problem keyframe
+};
+
+struct RunResult {
+  io::Geodetic origin;
+  bool has_origin = false;
+  Stage reached = Stage::Import;
+  graph::SceneGraphResult scene_graph;
+  std::vector<rtk::SessionRtkResult> rtk;  ///< per session (ok = false when not used)
+  std::vector<SceneOutcome> scenes;
+  std::vector<Trajectory> initial_poses;  ///< per session after the scene graph + georeference
+  std::vector<Trajectory> coarse_poses;   ///< per session after the coarse stage
+  std::vector<Trajectory> poses;          ///< per session, final
+  std::map<std::string, double> timings_s;
+  std::vector<std::string> warnings;
+};
+
+/// Runs the stages up to `options.until` (Export is done by writeRunOutputs).
+Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const RunOptions& options,
+                                ProgressSink& progress = nullProgress());
+
+struct OutputOptions {
+  bool write_map = true;
+  exporter::MapExportOptions map;
+};
+
+/// Writes poses/<session>.txt, the map(s) and report.json into `out_dir`.
+Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResult& result,
+                               const RunOptions& options, const OutputOptions& output,
+                               const std::string& out_dir, ProgressSink& progress = nullProgress());
+
+/// The report (the keys docs/session-format lists, and more) as JSON text.
+std::string reportJson(const std::vector<io::Session>& sessions, const RunResult& result,
+                       const std::string& crs, double peak_rss_mb);
+
+}  // namespace umf::pipeline
