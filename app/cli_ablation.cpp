@@ -66,12 +66,20 @@ nlohmann::json column(const std::string& name, const std::vector<Trajectory>& po
   const auto map = eval::assembleMap(cache, poses, Eigen::Isometry3d::Identity(), 0.2);
   const auto m = eval::evaluateMap(map, truth.reference);
   const auto e = eval::trajectoryError(poses, truth.poses);
-  return {{"column", name},        {"awd_m", m.awd_m},           {"scs", m.scs},
-          {"voxels", m.voxels_compared}, {"ate_m", e.ate_m},     {"ate_aligned_m", e.ate_aligned_m},
-          {"rpe_percent", e.rpe_percent}, {"seconds", seconds},   {"peak_rss_mb", peakRssMb()}};
+  return {{"column", name},
+          {"awd_m", m.awd_m},
+          {"scs", m.scs},
+          {"voxels", m.voxels_compared},
+          {"ate_m", e.ate_m},
+          {"ate_aligned_m", e.ate_aligned_m},
+          {"rpe_percent", e.rpe_percent},
+          {"seconds", seconds},
+          {"peak_rss_mb", peakRssMb()}};
 }
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet) {
   nlohmann::json out{{"preset", name}, {"seed", seed}, {"columns", nlohmann::json::array()}};
@@ -128,14 +136,16 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   cols.push_back(column("coarse_with_st", with_st->coarse_poses, *truth, *cache,
                         raw_s + with_st->timings_s["coarse"]));
   cols.push_back(column("coarse_fine", with_st->poses, *truth, *cache, full_s));
-  cols.push_back(column("lidar_only", alignedToTruth(lidar_only->poses, *truth), *truth, *cache, lidar_s));
+  cols.push_back(
+      column("lidar_only", alignedToTruth(lidar_only->poses, *truth), *truth, *cache, lidar_s));
   cols.push_back(column("rtk_only", rtk_only, *truth, *cache, rtk_s));
   cols.push_back(column("truth_poses", truth->poses, *truth, *cache, 0.0));
   return out;
 }
 
 void printAblation(const nlohmann::json& row) {
-  std::printf("\n%s (seed %u)\n", row["preset"].get<std::string>().c_str(), row["seed"].get<uint32_t>());
+  std::printf("\n%s (seed %u)\n", row["preset"].get<std::string>().c_str(),
+              row["seed"].get<uint32_t>());
   if (row.contains("error")) {
     std::printf("  error: %s\n", row["error"].get<std::string>().c_str());
     return;

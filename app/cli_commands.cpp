@@ -258,10 +258,8 @@ int runCommand(const std::string& command, const std::vector<std::string>& args)
   const std::map<std::string, int (*)(const Options&)> commands = {
       {"presets", &listPresets},           {"simulate", &simulate},
       {"export", &exportMapCommand},       {"rtk-align", &rtkAlignCommand},
-      {"bench-loops", &benchLoopsCommand},
-      {"run", &runPipelineCommand},
-      {"ablation", &ablationCommand},
-      {"eval", &evalCommand},
+      {"bench-loops", &benchLoopsCommand}, {"run", &runPipelineCommand},
+      {"ablation", &ablationCommand},      {"eval", &evalCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

@@ -37,7 +37,8 @@ tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& a
       if (d.verdict == project::LoopVerdict::AddManual) continue;
       const int a = index_of(d.session_a), b = index_of(d.session_b);
       if (a >= 0 && b >= 0)
-        in.overrides.push_back({a, b, d.time_a, d.time_b, d.verdict == project::LoopVerdict::Accept});
+        in.overrides.push_back(
+            {a, b, d.time_a, d.time_b, d.verdict == project::LoopVerdict::Accept});
     }
     in.enu_origin = project->enu_origin;
     in.sessions = std::move(*sessions);
@@ -113,7 +114,8 @@ int runPipelineCommand(const Options& options) {
     const auto& a = result->rtk[s];
     if (a.ok)
       std::printf("  %-12s time offset %.4f s (DTW %.4f s), RTK-to-scene RMSE %.3f m\n",
-                  inputs->sessions[s].info.name.c_str(), a.offset_s, a.offset_dtw_s, a.residual_rmse_m);
+                  inputs->sessions[s].info.name.c_str(), a.offset_s, a.offset_dtw_s,
+                  a.residual_rmse_m);
   }
   std::printf("stage times:");
   for (const char* stage : {"import", "scene_graph", "rtk", "coarse", "fine", "export"})

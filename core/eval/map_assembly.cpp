@@ -23,19 +23,22 @@ Expected<ScanCache> loadScanCache(const std::vector<io::Session>& sessions, int 
         if (p.squaredNorm() >= min_r2) pts.push_back(p);
       cache.scan_index.back().push_back(i);
       cache.points.back().push_back(std::move(pts));
-      if (++done % 50 == 0) progress.report(double(done) / double(std::max<size_t>(1, total)), "loading scans");
+      if (++done % 50 == 0)
+        progress.report(double(done) / double(std::max<size_t>(1, total)), "loading scans");
       if (progress.cancelled()) return fail(ErrorCode::Cancelled, "cancelled");
     }
   }
   return cache;
 }
 
-std::vector<Eigen::Vector3f> assembleMap(const ScanCache& cache, const std::vector<Trajectory>& poses,
+std::vector<Eigen::Vector3f> assembleMap(const ScanCache& cache,
+                                         const std::vector<Trajectory>& poses,
                                          const Eigen::Isometry3d& T_out_world, double voxel_m) {
   place::VoxelAccumulator grid{float(voxel_m)};
   for (size_t s = 0; s < cache.points.size() && s < poses.size(); ++s)
     for (size_t k = 0; k < cache.points[s].size(); ++k) {
-      const Eigen::Isometry3f T = (T_out_world * poses[s][cache.scan_index[s][k]].T_world_body).cast<float>();
+      const Eigen::Isometry3f T =
+          (T_out_world * poses[s][cache.scan_index[s][k]].T_world_body).cast<float>();
       for (const auto& p : cache.points[s][k]) grid.add(T * p);
     }
   return grid.centroids();

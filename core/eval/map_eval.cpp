@@ -20,8 +20,8 @@ struct Gaussian {
   }
 };
 
-std::unordered_map<place::VoxelKey, Gaussian> voxelGaussians(const std::vector<Eigen::Vector3f>& pts,
-                                                             float voxel) {
+std::unordered_map<place::VoxelKey, Gaussian> voxelGaussians(
+    const std::vector<Eigen::Vector3f>& pts, float voxel) {
   std::unordered_map<place::VoxelKey, Gaussian> out;
   for (const auto& p : pts) {
     auto& g = out[place::voxelKey(place::voxelIndex(p, voxel))];
@@ -60,7 +60,8 @@ MapEvalResult evaluateMap(const std::vector<Eigen::Vector3f>& estimate,
     if (ge.n < c.min_points) continue;
     const auto it = ref.find(key);
     if (it == ref.end() || it->second.n < c.min_points) continue;
-    const double d = wasserstein2(ge.mean(), ge.covariance(), it->second.mean(), it->second.covariance());
+    const double d =
+        wasserstein2(ge.mean(), ge.covariance(), it->second.mean(), it->second.covariance());
     w[key] = d;
     compared.push_back({place::voxelIndex(ge.mean().cast<float>(), voxel), d});
     sum += d;

@@ -26,7 +26,8 @@ TrajectoryError trajectoryError(const std::vector<Trajectory>& estimate,
     for (size_t i = 0, j = 0; i < n; ++i) {
       while (j < n && path[j] - path[i] < segment_m) ++j;
       if (j >= n) break;
-      const Eigen::Isometry3d de = estimate[s][i].T_world_body.inverse() * estimate[s][j].T_world_body;
+      const Eigen::Isometry3d de =
+          estimate[s][i].T_world_body.inverse() * estimate[s][j].T_world_body;
       const Eigen::Isometry3d dt = truth[s][i].T_world_body.inverse() * truth[s][j].T_world_body;
       rpe_sum += (dt.inverse() * de).translation().norm() / (path[j] - path[i]) * 100.0;
       ++rpe_n;
@@ -43,9 +44,9 @@ TrajectoryError trajectoryError(const std::vector<Trajectory>& estimate,
 
 Eigen::Isometry3d enuToEnu(const io::EnuFrame& from, const io::EnuFrame& to) {
   std::vector<Eigen::Vector3d> src, dst;
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1000, 0, 0),
-                                  Eigen::Vector3d(0, 1000, 0), Eigen::Vector3d(0, 0, 100),
-                                  Eigen::Vector3d(-700, 500, 30)})
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1000, 0, 0), Eigen::Vector3d(0, 1000, 0),
+        Eigen::Vector3d(0, 0, 100), Eigen::Vector3d(-700, 500, 30)})
     src.push_back(p), dst.push_back(to.toEnu(from.toGeodetic(p)));
   return rtk::rigidAlign(src, dst, rtk::AlignMode::Full).T_dst_src;
 }

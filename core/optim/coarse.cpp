@@ -18,7 +18,8 @@ namespace detail {
 
 PoseBlock toBlock(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
-  return {q.x(), q.y(), q.z(), q.w(), T.translation().x(), T.translation().y(), T.translation().z()};
+  return {
+      q.x(), q.y(), q.z(), q.w(), T.translation().x(), T.translation().y(), T.translation().z()};
 }
 
 Eigen::Isometry3d fromBlock(const PoseBlock& b) {
@@ -40,7 +41,8 @@ Eigen::MatrixXd sqrtInformation(const Eigen::MatrixXd& information) {
 
 namespace {
 
-Eigen::Matrix<double, 6, 6> odometryInformation(const Eigen::Isometry3d& step, const OdometryNoise& n) {
+Eigen::Matrix<double, 6, 6> odometryInformation(const Eigen::Isometry3d& step,
+                                                const OdometryNoise& n) {
   const double d = step.translation().norm();
   const double st = n.sigma_t0_m + n.sigma_t_per_m * d, sr = n.sigma_r0_rad + n.sigma_r_per_m * d;
   Eigen::Matrix<double, 6, 1> diag;
@@ -48,7 +50,8 @@ Eigen::Matrix<double, 6, 6> odometryInformation(const Eigen::Isometry3d& step, c
   return diag.asDiagonal();
 }
 
-ceres::CostFunction* relativeCost(const Eigen::Isometry3d& T_ab, const Eigen::Matrix<double, 6, 6>& info) {
+ceres::CostFunction* relativeCost(const Eigen::Isometry3d& T_ab,
+                                  const Eigen::Matrix<double, 6, 6>& info) {
   auto* f = new RelativePoseCost{Eigen::Quaterniond(T_ab.linear()), T_ab.translation(),
                                  sqrtInformation(info)};
   return new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 7, 7>(f);
@@ -62,9 +65,9 @@ void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
   poses.clear();
   for (const auto& T : initial) poses.push_back(toBlock(T));
   for (auto& p : poses)
-    problem.AddParameterBlock(p.data(), 7,
-                              new ceres::ProductManifold<ceres::EigenQuaternionManifold,
-                                                         ceres::EuclideanManifold<3>>());
+    problem.AddParameterBlock(
+        p.data(), 7,
+        new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>());
   for (const auto& track : in.tracks) {
     const Trajectory& odom = *track.odometry;
     for (size_t k = 0; k + 1 < track.keyframes.size(); ++k) {
@@ -80,15 +83,16 @@ void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
       while (k + 1 < track.keyframe_scans.size() && track.keyframe_scans[k + 1] <= obs.scan) ++k;
       const Eigen::Isometry3d T_k_s =
           odom[track.keyframe_scans[k]].T_world_body.inverse() * odom[obs.scan].T_world_body;
-      auto* f = new RtkCost{T_k_s * c.lever_arm, obs.mean,
-                            sqrtInformation(obs.covariance.inverse())};
+      auto* f =
+          new RtkCost{T_k_s * c.lever_arm, obs.mean, sqrtInformation(obs.covariance.inverse())};
       blocks["rtk"].push_back(problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<RtkCost, 3, 7>(f), new ceres::HuberLoss(c.rtk_huber),
           poses[track.keyframes[k]].data()));
     }
   }
   // Gauge: without RTK the first keyframe of the root (the first track) is held constant.
-  if ((!c.use_rtk || !in.has_rtk()) && !poses.empty()) problem.SetParameterBlockConstant(poses[0].data());
+  if ((!c.use_rtk || !in.has_rtk()) && !poses.empty())
+    problem.SetParameterBlockConstant(poses[0].data());
 }
 
 void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& c,
@@ -199,7 +203,8 @@ Trajectory correctedScanPoses(const Track& track, const std::vector<Eigen::Isome
     Eigen::Isometry3d T = fromKeyframe(k, s);
     if (k + 1 < track.keyframe_scans.size() && s > track.keyframe_scans[k]) {
       const Eigen::Isometry3d U = fromKeyframe(k + 1, s);
-      const double t0 = odom[track.keyframe_scans[k]].t_s, t1 = odom[track.keyframe_scans[k + 1]].t_s;
+      const double t0 = odom[track.keyframe_scans[k]].t_s,
+                   t1 = odom[track.keyframe_scans[k + 1]].t_s;
       const double f = (odom[s].t_s - t0) / std::max(1e-9, t1 - t0);
       const Eigen::Quaterniond q0(T.linear()), q1(U.linear());
       T.linear() = q0.slerp(f, q1).toRotationMatrix();

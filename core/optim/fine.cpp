@@ -195,8 +195,8 @@ struct PlaneChunkCost {
 double planeMapThickness(const Problem& problem, const std::vector<Eigen::Isometry3d>& poses,
                          double planarity, const FineConfig& c, size_t* planes) {
   std::vector<std::vector<Eigen::Vector3d>> world;
-  const auto map = buildPlaneMap(thinnedFrames(problem, c.map_points_per_frame), poses,
-                                 planarity, c, world);
+  const auto map =
+      buildPlaneMap(thinnedFrames(problem, c.map_points_per_frame), poses, planarity, c, world);
   if (planes) *planes = map.cluster_thickness.size();
   // Point-weighted mean of the leaves' thickness: a sharper map has thinner planes.
   double sum = 0.0, n = 0.0;
@@ -255,7 +255,8 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
           cost->point[i] = used[s + i].p, cost->normal[i] = used[s + i].n;
           cost->offset[i] = used[s + i].offset, cost->weight[i] = w;
         } else {
-          cost->point[i].setZero(), cost->normal[i].setZero(), cost->offset[i] = 0, cost->weight[i] = 0;
+          cost->point[i].setZero(), cost->normal[i].setZero(), cost->offset[i] = 0,
+                                                               cost->weight[i] = 0;
         }
       }
       blocks["plane"].push_back(problem.AddResidualBlock(
@@ -293,7 +294,8 @@ std::vector<StepResult> optimizeFine(const Problem& in, const std::vector<Eigen:
   double thickness = planeMapThickness(in, poses, planarity, c);
   for (int it = 0; it < c.max_iterations; ++it) {
     ProgressSink step_progress([&](double f, const std::string& m) {
-      progress.report((it + f) / c.max_iterations, "iteration " + std::to_string(it + 1) + ": " + m);
+      progress.report((it + f) / c.max_iterations,
+                      "iteration " + std::to_string(it + 1) + ": " + m);
       if (progress.cancelled()) step_progress.cancel();
     });
     auto step = fineIteration(in, poses, planarity, c, step_progress);

@@ -3,8 +3,8 @@
 // `max_depth` times until their points are planar), neighbouring coplanar leaves merged by
 // region growing into plane clusters, each keyframe's points associated with the cluster of
 // their voxel, and the frame-level plane factor r_k = RMSE of its point-to-plane distances
-// over σ_k, solved jointly with the coarse graph's odometry, loop and RTK factors. Each iteration rebuilds the map
-// with the updated poses and tightens the planarity test.
+// over σ_k, solved jointly with the coarse graph's odometry, loop and RTK factors. Each iteration
+// rebuilds the map with the updated poses and tightens the planarity test.
 //
 // The RTK factors are kept (the paper fixes the root's first pose instead): without them the
 // plane factors alone would let the georeferenced scene slide along its dominant planes, and
@@ -31,7 +31,8 @@ struct FineConfig {
   int max_iterations = 5;
   double convergence = 2e-3;  ///< relative change of the mean plane thickness
   int solver_iterations = 15;
-  double thicker_tolerance = 0.01;  ///< a step that thickens the map by more than this share is dropped
+  double thicker_tolerance =
+      0.01;            ///< a step that thickens the map by more than this share is dropped
   CoarseConfig graph;  ///< odometry, loop and RTK weights (the coarse graph's factors stay)
 };
 

@@ -24,7 +24,7 @@
 namespace umf::optim {
 
 struct RtkObservation {
-  size_t scan = 0;  ///< pose index in the session
+  size_t scan = 0;                                 ///< pose index in the session
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< antenna position in W
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
 };
@@ -66,7 +66,7 @@ struct CoarseConfig {
   double loop_information_scale = 0.02;
   double loop_cauchy = 1.0;  ///< in whitened units
   bool use_rtk = true;
-  double rtk_huber = 3.0;  ///< in whitened units (3σ)
+  double rtk_huber = 3.0;                               ///< in whitened units (3σ)
   Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  ///< antenna in the body frame
   int max_iterations = 50;
 };
@@ -97,6 +97,7 @@ StepResult optimizeCoarse(const Problem& problem, const CoarseConfig& config,
 
 /// Scan poses in W: each keyframe's correction (new pose · old odometry pose⁻¹) interpolated
 /// between keyframes in time and applied to the odometry.
-Trajectory correctedScanPoses(const Track& track, const std::vector<Eigen::Isometry3d>& keyframe_poses);
+Trajectory correctedScanPoses(const Track& track,
+                              const std::vector<Eigen::Isometry3d>& keyframe_poses);
 
 }  // namespace umf::optim

@@ -36,7 +36,8 @@ bool sceneGeoreference(const std::vector<int>& members, const std::vector<Trajec
     const auto& pred = rtk[size_t(s)].predictions;
     for (size_t i = 0; i < pred.size(); i += 2)
       if (pred[i].valid && !pred[i].in_gap)
-        src.push_back(root_poses[size_t(s)][i].T_world_body.translation()), dst.push_back(pred[i].mean);
+        src.push_back(root_poses[size_t(s)][i].T_world_body.translation()),
+            dst.push_back(pred[i].mean);
   }
   const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Auto);
   if (!fit.ok) return false;
@@ -91,7 +92,8 @@ void applyScenePoses(const optim::Problem& problem, const std::vector<Eigen::Iso
 }  // namespace
 
 Expected<Stage> parseStage(const std::string& name) {
-  for (Stage s : {Stage::Import, Stage::SceneGraph, Stage::Rtk, Stage::Coarse, Stage::Fine, Stage::Export})
+  for (Stage s :
+       {Stage::Import, Stage::SceneGraph, Stage::Rtk, Stage::Coarse, Stage::Fine, Stage::Export})
     if (name == stageName(s)) return s;
   return fail(ErrorCode::InvalidArgument,
               "unknown stage '" + name + "' (import, scene_graph, rtk, coarse, fine, export)");
@@ -99,12 +101,18 @@ Expected<Stage> parseStage(const std::string& name) {
 
 const char* stageName(Stage s) {
   switch (s) {
-    case Stage::Import: return "import";
-    case Stage::SceneGraph: return "scene_graph";
-    case Stage::Rtk: return "rtk";
-    case Stage::Coarse: return "coarse";
-    case Stage::Fine: return "fine";
-    case Stage::Export: return "export";
+    case Stage::Import:
+      return "import";
+    case Stage::SceneGraph:
+      return "scene_graph";
+    case Stage::Rtk:
+      return "rtk";
+    case Stage::Coarse:
+      return "coarse";
+    case Stage::Fine:
+      return "fine";
+    case Stage::Export:
+      return "export";
   }
   return "?";
 }
@@ -161,18 +169,20 @@ Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const 
     rc.estimate_offset = o.time_alignment;
     rc.nominal_offset_s = o.nominal_clock_offset_s;
     for (size_t s = 0; s < sessions.size(); ++s) {
-      progress.report(0.45 + 0.1 * double(s) / double(sessions.size()), sessions[s].info.name + ": RTK alignment");
+      progress.report(0.45 + 0.1 * double(s) / double(sessions.size()),
+                      sessions[s].info.name + ": RTK alignment");
       if (!sessions[s].hasRtk()) {
         r.warnings.push_back(sessions[s].info.name + ": no RTK fix: runs LiDAR-only");
         continue;
       }
-      r.rtk[s] = rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk}, frame, rc);
+      r.rtk[s] =
+          rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk}, frame, rc);
       if (!r.rtk[s].ok) r.warnings.push_back(r.rtk[s].message);
     }
   }
   for (auto& scene : r.scenes) {
-    scene.georeferenced =
-        sceneGeoreference(scene.sessions, root_poses, r.rtk, scene.T_enu_root, scene.rtk_fit_rmse_m);
+    scene.georeferenced = sceneGeoreference(scene.sessions, root_poses, r.rtk, scene.T_enu_root,
+                                            scene.rtk_fit_rmse_m);
     if (!scene.georeferenced && o.use_rtk)
       r.warnings.push_back("scene " + std::to_string(scene.id) +
                            ": no usable RTK: written in its root session's odometry frame");
@@ -197,7 +207,9 @@ Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const 
                                        0.55 + 0.15 * double(k + 1) / double(r.scenes.size()));
     scene.coarse = optim::optimizeCoarse(problem, cc, coarse_progress);
     if (scene.coarse.cancelled) return fail(ErrorCode::Cancelled, "coarse stage cancelled");
-    if (!scene.coarse.ok) r.warnings.push_back("scene " + std::to_string(scene.id) + ": coarse: " + scene.coarse.message);
+    if (!scene.coarse.ok)
+      r.warnings.push_back("scene " + std::to_string(scene.id) +
+                           ": coarse: " + scene.coarse.message);
     applyScenePoses(problem, scene.coarse.keyframe_poses, r.coarse_poses);
     coarse_s += since(t0);
     if (o.until == Stage::Coarse) continue;
@@ -209,7 +221,8 @@ Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const 
     scene.fine = optim::optimizeFine(problem, scene.coarse.keyframe_poses, fc, fine_progress);
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "fine stage cancelled");
     // The last accepted step's poses (a dropped step carries the previous ones).
-    const auto& last = scene.fine.empty() ? scene.coarse.keyframe_poses : scene.fine.back().keyframe_poses;
+    const auto& last =
+        scene.fine.empty() ? scene.coarse.keyframe_poses : scene.fine.back().keyframe_poses;
     applyScenePoses(problem, last, r.poses);
     fine_s += since(t0);
   }
@@ -226,10 +239,13 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
   const auto t0 = Clock::now();
   std::error_code ec;
   std::filesystem::create_directories(out_dir + "/poses", ec);
-  if (ec) return fail(ErrorCode::WriteFailed, "cannot create the output folder: " + ec.message(), out_dir);
+  if (ec)
+    return fail(ErrorCode::WriteFailed, "cannot create the output folder: " + ec.message(),
+                out_dir);
   const io::EnuFrame frame(r.origin);
   for (size_t s = 0; s < sessions.size(); ++s)
-    if (auto ok = io::writeTum(out_dir + "/poses/" + sessions[s].info.name + ".txt", r.poses[s]); !ok)
+    if (auto ok = io::writeTum(out_dir + "/poses/" + sessions[s].info.name + ".txt", r.poses[s]);
+        !ok)
       return tl::unexpected(ok.error());
   std::string crs = "local ENU";
   if (output.write_map) {
@@ -253,8 +269,10 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
       exporter::MapExportOptions mo = output.map;
       const bool geo = !r.scenes.empty() ? r.scenes[g].georeferenced && r.has_origin : r.has_origin;
       if (!geo) mo.crs = exporter::CrsChoice::LocalEnu;
-      const std::string stem = out_dir + (groups.size() > 1 ? "/map_scene" + std::to_string(g) : "/map");
-      auto sub = subProgress(progress, double(g) / double(groups.size()), double(g + 1) / double(groups.size()));
+      const std::string stem =
+          out_dir + (groups.size() > 1 ? "/map_scene" + std::to_string(g) : "/map");
+      auto sub = subProgress(progress, double(g) / double(groups.size()),
+                             double(g + 1) / double(groups.size()));
       auto result = exporter::exportMap(inputs, frame, mo, stem, sub);
       if (!result) return tl::unexpected(result.error());
       if (g == 0) crs = result->crs_name;
@@ -267,7 +285,8 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
     if (line.rfind("VmHWM:", 0) == 0) peak = std::stod(line.substr(6)) / 1024.0;
   std::ofstream report(out_dir + "/report.json");
   report << reportJson(sessions, r, crs, peak);
-  if (!report) return fail(ErrorCode::WriteFailed, "cannot write report.json", out_dir + "/report.json");
+  if (!report)
+    return fail(ErrorCode::WriteFailed, "cannot write report.json", out_dir + "/report.json");
   return {};
 }
 
@@ -283,12 +302,22 @@ nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
 nlohmann::json stepJson(const optim::StepResult& s) {
   nlohmann::json f = nlohmann::json::array();
   for (const auto& t : s.factors)
-    f.push_back({{"type", t.type}, {"count", t.count}, {"cost_before", t.cost_before},
-                 {"cost_after", t.cost_after}, {"rms_before", t.rms_before}, {"rms_after", t.rms_after}});
-  return {{"ok", s.ok}, {"message", s.message}, {"cost_before", s.cost_before},
-          {"cost_after", s.cost_after}, {"iterations", s.iterations}, {"seconds", s.seconds},
-          {"planes", s.planes}, {"plane_points", s.plane_points},
-          {"mean_thickness_m", s.mean_thickness_m}, {"factors", f}};
+    f.push_back({{"type", t.type},
+                 {"count", t.count},
+                 {"cost_before", t.cost_before},
+                 {"cost_after", t.cost_after},
+                 {"rms_before", t.rms_before},
+                 {"rms_after", t.rms_after}});
+  return {{"ok", s.ok},
+          {"message", s.message},
+          {"cost_before", s.cost_before},
+          {"cost_after", s.cost_after},
+          {"iterations", s.iterations},
+          {"seconds", s.seconds},
+          {"planes", s.planes},
+          {"plane_points", s.plane_points},
+          {"mean_thickness_m", s.mean_thickness_m},
+          {"factors", f}};
 }
 
 }  // namespace
@@ -304,19 +333,22 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
   j["sessions"] = nlohmann::json::array();
   for (size_t s = 0; s < sessions.size(); ++s) {
     const auto& a = r.rtk[s];
-    nlohmann::json e{{"name", sessions[s].info.name},
-                     {"id", sessions[s].info.id},
-                     {"scene", s < sg.graph.scene_of_session.size() ? sg.graph.scene_of_session[s] : 0},
-                     {"scans", sessions[s].poses.size()},
-                     {"keyframes", s < sg.keyframes.by_session.size() ? sg.keyframes.by_session[s].size() : 0},
-                     {"rtk_samples_used", a.ok ? a.samples_used : 0},
-                     {"rtk_to_scene_rmse_m", a.ok ? a.residual_rmse_m : 0.0}};
+    nlohmann::json e{
+        {"name", sessions[s].info.name},
+        {"id", sessions[s].info.id},
+        {"scene", s < sg.graph.scene_of_session.size() ? sg.graph.scene_of_session[s] : 0},
+        {"scans", sessions[s].poses.size()},
+        {"keyframes", s < sg.keyframes.by_session.size() ? sg.keyframes.by_session[s].size() : 0},
+        {"rtk_samples_used", a.ok ? a.samples_used : 0},
+        {"rtk_to_scene_rmse_m", a.ok ? a.residual_rmse_m : 0.0}};
     if (a.ok) {
       e["time_offset_s"] = a.offset_s;
       e["time_offset_dtw_s"] = a.offset_dtw_s;
       e["time_offset_refined_s"] = a.offset_refined_s;
-      e["gp"] = {{"length_s", a.gp.hyper.length_s}, {"sigma_f_m", a.gp.hyper.sigma_f_m},
-                 {"lambda", a.gp.hyper.lambda}, {"log_likelihood", a.gp.log_likelihood}};
+      e["gp"] = {{"length_s", a.gp.hyper.length_s},
+                 {"sigma_f_m", a.gp.hyper.sigma_f_m},
+                 {"lambda", a.gp.hyper.lambda},
+                 {"log_likelihood", a.gp.log_likelihood}};
     } else {
       e["time_offset_s"] = nullptr;
     }

@@ -26,7 +26,8 @@ struct RunOptions {
   Stage until = Stage::Export;
   bool use_rtk = true;         ///< false: LiDAR-only (odometry and loops)
   bool time_alignment = true;  ///< false: RTK with its raw timestamps …
-  double nominal_clock_offset_s = 0.0;  ///< … shifted by this known offset (e.g. GPS−UTC leap seconds)
+  double nominal_clock_offset_s =
+      0.0;  ///< … shifted by this known offset (e.g. GPS−UTC leap seconds)
   graph::SceneGraphConfig scene_graph;
   rtk::TimeAlignmentConfig rtk;
   optim::CoarseConfig coarse;
@@ -39,8 +40,8 @@ struct RunOptions {
 };
 
 struct SceneOutcome {
-  int id = 0, root = 0;       ///< root: session index
-  std::vector<int> sessions;  ///< session indices
+  int id = 0, root = 0;        ///< root: session index
+  std::vector<int> sessions;   ///< session indices
   bool georeferenced = false;  ///< poses in the project ENU frame; else the root's odometry frame
   Eigen::Isometry3d T_enu_root = Eigen::Isometry3d::Identity();
   double rtk_fit_rmse_m = 0.0;

@@ -29,9 +29,9 @@ struct TimeAlignmentConfig {
   double dtw_window_s = 8.0;
   DtwConfig dtw;
   GpConfig gp;
-  bool estimate_offset = true;  ///< false: RTK used with its raw timestamps …
+  bool estimate_offset = true;    ///< false: RTK used with its raw timestamps …
   double nominal_offset_s = 0.0;  ///< … plus this known offset (GPS−UTC leap seconds)
-  bool refine = true;           ///< sub-sample refinement of the DTW offset
+  bool refine = true;             ///< sub-sample refinement of the DTW offset
   double refine_half_range_s = 0.12;
   double hover_lead_s = 3.0;  ///< samples before the motion start in the refinement / SVD
   AlignMode align_mode = AlignMode::Auto;

@@ -11,3 +11,6 @@ umf_add_test(test_local_gp SOURCES rtk/test_local_gp.cpp LIBS umf_core LABELS co
 umf_add_test(test_time_alignment SOURCES rtk/test_time_alignment.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core TIMEOUT 600)
 umf_add_test(test_rosbag SOURCES io/test_rosbag.cpp LIBS umf_core BZip2::BZip2 PkgConfig::LIBLZ4 LABELS core)
 umf_add_test(test_workspace SOURCES pipeline/test_workspace.cpp LIBS umf_core LABELS core TIMEOUT 600)
+umf_add_test(test_map_eval SOURCES eval/test_map_eval.cpp LIBS umf_core LABELS core)
+umf_add_test(test_place SOURCES place/test_place.cpp LIBS umf_core LABELS core)
+umf_add_test(test_run SOURCES pipeline/test_run.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS "pipeline;slow" TIMEOUT 900)

@@ -1,0 +1,183 @@
+// The whole pipeline on the `small` preset against the simulator's truth: scene graph, RTK
+// offsets, coarse and fine accuracy, report.json, an isolated session, cancellation.
+#include <QTemporaryDir>
+#include <QtTest>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "eval/ground_truth.h"
+#include "eval/loop_eval.h"
+#include "eval/trajectory_eval.h"
+#include "io/session.h"
+#include "pipeline/run.h"
+#include "sim/presets.h"
+#include "sim/survey.h"
+
+using namespace umf;
+
+class TestRun : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  std::vector<io::Session> sessions_;
+  std::vector<eval::GroundTruth> truth_;
+
+  std::vector<io::Session> simulate(const std::string& sub, uint32_t seed, int count) {
+    auto preset = sim::preset("small");
+    sim::SurveyOptions options;
+    options.seed = seed, options.sessions = count, options.write_reference_map = false;
+    const std::string out = dir_.path().toStdString() + "/" + sub;
+    auto r = sim::simulateSurvey(*preset, options, out);
+    if (!r) qFatal("simulate: %s", r.error().describe().c_str());
+    std::vector<io::Session> sessions;
+    for (const auto& s : r->sessions) sessions.push_back(*io::loadSession(s.folder));
+    return sessions;
+  }
+
+  // Truth in the project ENU frame of a run.
+  std::vector<Trajectory> truthIn(const io::Geodetic& origin) {
+    std::vector<Trajectory> out;
+    for (const auto& t : truth_) {
+      const auto T = eval::enuToEnu(io::EnuFrame(t.enu_origin), io::EnuFrame(origin));
+      Trajectory p = t.poses;
+      for (auto& x : p) x.T_world_body = T * x.T_world_body;
+      out.push_back(std::move(p));
+    }
+    return out;
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    QVERIFY(dir_.isValid());
+    sessions_ = simulate("survey", 5, 4);
+    for (size_t i = 0; i < sessions_.size(); ++i) {
+      sessions_[i].info.id = int(i) + 1;
+      truth_.push_back(*eval::readGroundTruth(sessions_[i].folder));
+    }
+  }
+
+  void sceneGraphConnectsEveryOverlappingPairWithoutFalseLoops() {
+    auto r = graph::buildSceneGraph(sessions_);
+    QVERIFY(r.has_value());
+    std::vector<Trajectory> truth;
+    for (const auto& t : truth_) truth.push_back(t.poses);
+    const auto lt = eval::evaluateLoops(r->keyframes, r->loops, truth);
+    const auto kept =
+        eval::scoreLoops(r->loops, lt, [](const graph::Loop& l) { return l.accepted; });
+    QVERIFY2(kept.total >= 6, qPrintable(QString::number(kept.total)));
+    QCOMPARE(kept.true_loops, kept.total);  // precision 1 after RANSAC
+    QVERIFY(!lt.overlapping_session_pairs.empty());
+    for (const auto& [a, b] : lt.overlapping_session_pairs)
+      QCOMPARE(r->graph.scene_of_session[size_t(a)], r->graph.scene_of_session[size_t(b)]);
+    QCOMPARE(r->graph.scenes.size(), size_t(1));
+    QCOMPARE(r->graph.scenes[0].root, 0);  // smallest id
+    // Every rejected loop says why.
+    for (const auto& l : r->loops)
+      if (!l.accepted) QVERIFY(!l.reason.empty());
+  }
+
+  void fullRunMeetsTheTruth() {
+    ProgressSink progress;
+    auto r = pipeline::runPipeline(sessions_, {}, progress);
+    QVERIFY2(r.has_value(), r ? "" : r.error().describe().c_str());
+    QCOMPARE(int(r->reached), int(pipeline::Stage::Fine));
+    QVERIFY(r->scenes.size() == 1 && r->scenes[0].georeferenced);
+    for (size_t s = 0; s < sessions_.size(); ++s) {
+      QVERIFY(r->rtk[s].ok);
+      const double err = std::abs(r->rtk[s].offset_s - truth_[s].rtk_time_offset_s);
+      QVERIFY2(err < 0.025, qPrintable(QString("%1: %2 ms").arg(s).arg(err * 1000)));
+    }
+    const auto truth = truthIn(r->origin);
+    const auto raw = eval::trajectoryError(r->initial_poses, truth);
+    const auto coarse = eval::trajectoryError(r->coarse_poses, truth);
+    const auto fine = eval::trajectoryError(r->poses, truth);
+    QVERIFY2(coarse.ate_m < 0.15, qPrintable(QString::number(coarse.ate_m)));
+    QVERIFY(coarse.ate_m < 0.5 * raw.ate_m);
+    QVERIFY2(fine.ate_m < coarse.ate_m + 0.01,
+             qPrintable(QString("%1 %2").arg(fine.ate_m).arg(coarse.ate_m)));
+    const auto& c = r->scenes[0].coarse;
+    QVERIFY(c.ok && c.cost_after < c.cost_before);
+
+    // Outputs: poses, report.json with its keys (the map is covered by the export tests).
+    const std::string out = dir_.path().toStdString() + "/out";
+    pipeline::OutputOptions oo;
+    oo.write_map = false;
+    QVERIFY(pipeline::writeRunOutputs(sessions_, *r, {}, oo, out).has_value());
+    for (const auto& s : sessions_)
+      QVERIFY(QFile::exists(QString::fromStdString(out + "/poses/" + s.info.name + ".txt")));
+    std::ifstream in(out + "/report.json");
+    const auto j = nlohmann::json::parse(in);
+    for (const char* key :
+         {"enu_origin", "crs", "sessions", "scenes", "loops", "timings_s", "peak_rss_mb"})
+      QVERIFY2(j.contains(key), key);
+    QCOMPARE(j["sessions"].size(), sessions_.size());
+    QVERIFY(std::abs(j["sessions"][0]["time_offset_s"].get<double>() -
+                     truth_[0].rtk_time_offset_s) < 0.025);
+    QCOMPARE(j["loops"][0]["T_a_b"].size(), size_t(16));
+    QVERIFY(j["timings_s"].contains("coarse") && j["timings_s"].contains("fine"));
+  }
+
+  void withoutTimeAlignmentTheTrajectoryIsWorse() {
+    pipeline::RunOptions with, without;
+    with.until = without.until = pipeline::Stage::Coarse;
+    without.time_alignment = false;
+    without.nominal_clock_offset_s = sim::preset("small")->rtk.epoch_shift_s;
+    auto a = pipeline::runPipeline(sessions_, with);
+    without.precomputed_scene_graph = &a->scene_graph;
+    auto b = pipeline::runPipeline(sessions_, without);
+    QVERIFY(a && b);
+    const auto truth = truthIn(a->origin);
+    const double ate_with = eval::trajectoryError(a->poses, truth).ate_m;
+    const double ate_without = eval::trajectoryError(b->poses, truth).ate_m;
+    QVERIFY2(ate_without > 2.0 * ate_with,
+             qPrintable(QString("%1 vs %2").arg(ate_without).arg(ate_with)));
+  }
+
+  void rejectingALoopChangesOnlyTheGraph() {
+    auto r = graph::buildSceneGraph(sessions_);
+    const auto it =
+        std::find_if(r->loops.begin(), r->loops.end(), [](auto& l) { return l.accepted; });
+    QVERIFY(it != r->loops.end());
+    const graph::LoopOverride reject{it->session_a, it->session_b, it->time_a, it->time_b, false};
+    graph::reresolveSceneGraph(*r, {1, 2, 3, 4}, {reject});
+    const auto again = std::find_if(r->loops.begin(), r->loops.end(), [&](auto& l) {
+      return l.session_a == reject.session_a && std::abs(l.time_a - reject.time_a) < 1e-6 &&
+             std::abs(l.time_b - reject.time_b) < 1e-6;
+    });
+    QVERIFY(again != r->loops.end());
+    QVERIFY(!again->accepted);
+    QCOMPARE(QString::fromStdString(again->reason), QString("rejected by the user"));
+    graph::reresolveSceneGraph(*r, {1, 2, 3, 4}, {});  // undo
+    QVERIFY(again->accepted);
+  }
+
+  void aSessionThatOverlapsNothingIsItsOwnScene() {
+    // A session of another scene (different seed: different terrain) joins three of ours.
+    auto stranger = simulate("stranger", 77, 1);
+    std::vector<io::Session> sessions(sessions_.begin(), sessions_.begin() + 3);
+    stranger[0].info.name = "stranger";
+    sessions.push_back(stranger[0]);
+    for (size_t i = 0; i < sessions.size(); ++i) sessions[i].info.id = int(i) + 1;
+    pipeline::RunOptions o;
+    o.until = pipeline::Stage::Coarse;
+    auto r = pipeline::runPipeline(sessions, o);
+    QVERIFY2(r.has_value(), r ? "" : r.error().describe().c_str());
+    QCOMPARE(r->scenes.size(), size_t(2));
+    QCOMPARE(r->scenes[1].sessions, std::vector<int>{3});
+    bool warned = false;
+    for (const auto& w : r->warnings)
+      warned = warned || w.find("stranger: overlaps no other") != std::string::npos;
+    QVERIFY(warned);
+  }
+
+  void cancellingStopsWithAClearError() {
+    ProgressSink progress([&](double f, const std::string&) {
+      if (f > 0.2) progress.cancel();
+    });
+    auto r = pipeline::runPipeline(sessions_, {}, progress);
+    QVERIFY(!r.has_value());
+    QCOMPARE(int(r.error().code), int(ErrorCode::Cancelled));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestRun)
+#include "test_run.moc"

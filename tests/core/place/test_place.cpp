@@ -1,0 +1,131 @@
+#include <Eigen/Eigenvalues>
+#include <QtTest>
+
+#include "place/btc.h"
+#include "place/icp.h"
+#include "place/voxel_grid.h"
+#include "sim/scene_sampler.h"
+
+using namespace umf;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Points of the demo scene within `radius` of `centre` (horizontally), expressed in a frame
+// whose pose in the scene is T_scene_frame.
+std::vector<Eigen::Vector3f> submap(const PointCloud& scene, const Eigen::Vector2f& centre,
+                                    float radius, const Eigen::Isometry3f& T_scene_frame) {
+  std::vector<Eigen::Vector3f> out;
+  const Eigen::Isometry3f T_frame_scene = T_scene_frame.inverse();
+  for (const auto& p : scene.points)
+    if ((p.head<2>() - centre).norm() < radius) out.push_back(T_frame_scene * p);
+  return place::voxelDownsample(out, 0.25f);
+}
+
+Eigen::Isometry3f pose(float yaw_deg, const Eigen::Vector3f& t) {
+  Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+  T.linear() =
+      Eigen::AngleAxisf(float(yaw_deg * kPi / 180.0), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  T.translation() = t;
+  return T;
+}
+
+double rotationDeg(const Eigen::Matrix3d& R) {
+  return Eigen::AngleAxisd(R).angle() * 180.0 / kPi;
+}
+
+}  // namespace
+
+class TestPlace : public QObject {
+  Q_OBJECT
+  PointCloud scene_;
+  std::vector<Eigen::Vector3f> a_, b_;
+  Eigen::Isometry3d T_a_b_true_;
+
+ private Q_SLOTS:
+  void initTestCase() {
+    scene_ = sim::demoCloud(3'000'000);
+    QVERIFY(scene_.size() > 1'000'000);
+    // Two overlapping submaps, the second 15 m away and turned by 40° (gravity-aligned both).
+    const Eigen::Isometry3f T_scene_a = pose(0.0f, {0, 0, 0});
+    const Eigen::Isometry3f T_scene_b = pose(40.0f, {15, 8, 0.5f});
+    a_ = submap(scene_, {0, 0}, 70.0f, T_scene_a);
+    b_ = submap(scene_, {15, 8}, 70.0f, T_scene_b);
+    T_a_b_true_ = (T_scene_a.inverse() * T_scene_b).cast<double>();
+  }
+
+  void descriptorHasKeypointsAndTriangles() {
+    const auto d = place::extractBtc(a_, {});
+    QVERIFY2(d.keypoints.size() >= 30, qPrintable(QString::number(d.keypoints.size())));
+    QVERIFY(d.triangles.size() >= 100);
+    for (const auto& t : d.triangles) {
+      QVERIFY(t.sides[0] <= t.sides[1] && t.sides[1] <= t.sides[2]);
+      QVERIFY(t.sides[0] >= 3.0f && t.sides[2] <= 50.0f);
+    }
+    QVERIFY(!d.planes.empty());
+  }
+
+  void retrievalAndVerificationRecoverATurnedSubmap() {
+    place::BtcDatabase db;
+    db.add(place::extractBtc(a_, {}));
+    const auto query = place::extractBtc(b_, {});
+    const auto candidates = db.query(query, [](size_t) { return true; });
+    QVERIFY(!candidates.empty());
+    const auto match = db.verify(query, candidates.front());
+    QVERIFY2(
+        match.ok,
+        qPrintable(
+            QString("overlap %1, pairs %2").arg(match.plane_overlap).arg(match.consistent_pairs)));
+    const Eigen::Isometry3d E = T_a_b_true_.inverse() * match.T_db_query;
+    QVERIFY2(E.translation().norm() < 1.0, qPrintable(QString::number(E.translation().norm())));
+    QVERIFY(rotationDeg(E.linear()) < 2.0);
+  }
+
+  void databaseRejectsFilteredFramesAndHasNoFrameLimit() {
+    place::BtcDatabase db;
+    const auto d = place::extractBtc(a_, {});
+    for (int i = 0; i < 70'000; ++i) db.add(place::BtcDescriptor{});  // > 16-bit ids
+    const size_t id = db.add(d);
+    QCOMPARE(id, size_t(70'000));
+    const auto all = db.query(d, [](size_t) { return true; });
+    QVERIFY(!all.empty() && all.front().frame == id);
+    QVERIFY(db.query(d, [&](size_t f) { return f != id; }).empty());
+  }
+
+  void icpConvergesFromAPerturbedGuessWithInformation() {
+    const place::IcpTarget target(a_);
+    Eigen::Isometry3d guess = T_a_b_true_;
+    guess.translation() += Eigen::Vector3d(1.0, -0.8, 0.3);
+    guess.linear() =
+        guess.linear() *
+        Eigen::AngleAxisd(3.0 * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const auto r = place::icpPointToPlane(b_, target, guess);
+    QVERIFY2(r.accepted, qPrintable(QString("fitness %1 rmse %2").arg(r.fitness).arg(r.rmse_m)));
+    const Eigen::Isometry3d E = T_a_b_true_.inverse() * r.T_target_source;
+    QVERIFY2(E.translation().norm() < 0.15, qPrintable(QString::number(E.translation().norm())));
+    QVERIFY(rotationDeg(E.linear()) < 0.3);
+    const Eigen::SelfAdjointEigenSolver<place::Matrix6d> eig(r.information);
+    QVERIFY(eig.eigenvalues().minCoeff() > 0.0);
+  }
+
+  void adjointMovesATwistAcrossAPose() {
+    // exp(ξ) T = T exp(Ad(T⁻¹) ξ) to first order.
+    const Eigen::Isometry3d T = pose(30.0f, {3, -2, 1}).cast<double>();
+    Eigen::Matrix<double, 6, 1> xi;
+    xi << 1e-4, -2e-4, 3e-4, 2e-4, 1e-4, -1e-4;
+    auto exp = [](const Eigen::Matrix<double, 6, 1>& x) {
+      Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
+      E.linear() =
+          Eigen::AngleAxisd(x.tail<3>().norm(), x.tail<3>().normalized()).toRotationMatrix();
+      E.translation() = x.head<3>();
+      return E;
+    };
+    const Eigen::Isometry3d left = exp(xi) * T;
+    const Eigen::Isometry3d right = T * exp(place::adjoint(T.inverse()) * xi);
+    QVERIFY((left.matrix() - right.matrix()).norm() < 1e-6);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestPlace)
+#include "test_place.moc"
