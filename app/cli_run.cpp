@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.h"
+#include "pipeline/parameters.h"
 #include "pipeline/run.h"
 #include "project/project.h"
 
@@ -14,8 +15,7 @@ namespace {
 // Session folders and the user's loop decisions from a project file or the folders given.
 struct RunInputs {
   std::vector<io::Session> sessions;
-  std::vector<graph::LoopOverride> overrides;
-  std::optional<io::Geodetic> enu_origin;
+  pipeline::RunOptions options;  ///< the project's parameters, origin and loop decisions
 };
 
 tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& args) {
@@ -28,19 +28,9 @@ tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& a
     auto sessions = loadSessions(folders);
     if (!sessions) return tl::unexpected(sessions.error());
     for (size_t i = 0; i < sessions->size(); ++i) (*sessions)[i].info.id = project->sessions[i].id;
-    auto index_of = [&](int id) {
-      for (size_t i = 0; i < sessions->size(); ++i)
-        if ((*sessions)[i].info.id == id) return int(i);
-      return -1;
-    };
-    for (const auto& d : project->loop_decisions) {
-      if (d.verdict == project::LoopVerdict::AddManual) continue;
-      const int a = index_of(d.session_a), b = index_of(d.session_b);
-      if (a >= 0 && b >= 0)
-        in.overrides.push_back(
-            {a, b, d.time_a, d.time_b, d.verdict == project::LoopVerdict::Accept});
-    }
-    in.enu_origin = project->enu_origin;
+    auto options = pipeline::runOptionsFor(*project, *sessions);
+    if (!options) return tl::unexpected(options.error().describe());
+    in.options = std::move(*options);
     in.sessions = std::move(*sessions);
     return in;
   }
@@ -58,18 +48,6 @@ int runPipelineCommand(const Options& options) {
     std::fprintf(stderr, "run: a project file or session folders, and --out DIR, are required\n");
     return 2;
   }
-  pipeline::RunOptions ro;
-  if (auto until = options.value("until")) {
-    auto stage = pipeline::parseStage(*until);
-    if (!stage) {
-      std::fprintf(stderr, "run: %s\n", stage.error().message.c_str());
-      return 2;
-    }
-    ro.until = *stage;
-  }
-  ro.use_rtk = !options.has("no-rtk");
-  ro.time_alignment = !options.has("no-time-alignment");
-  ro.nominal_clock_offset_s = std::stod(options.valueOr("clock-offset", "0"));
   const bool quiet = options.has("quiet");
   const auto t0 = std::chrono::steady_clock::now();
   auto inputs = runInputs(options.positional);
@@ -79,8 +57,19 @@ int runPipelineCommand(const Options& options) {
   }
   const double import_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ro.loop_overrides = inputs->overrides;
-  ro.enu_origin = inputs->enu_origin;
+  // The command line overrides the project's own settings.
+  pipeline::RunOptions ro = inputs->options;
+  if (auto until = options.value("until")) {
+    auto stage = pipeline::parseStage(*until);
+    if (!stage) {
+      std::fprintf(stderr, "run: %s\n", stage.error().message.c_str());
+      return 2;
+    }
+    ro.until = *stage;
+  }
+  if (options.has("no-rtk")) ro.use_rtk = false;
+  if (options.has("no-time-alignment")) ro.time_alignment = false;
+  ro.nominal_clock_offset_s = std::stod(options.valueOr("clock-offset", "0"));
   auto progress = terminalProgress(quiet);
   auto result = pipeline::runPipeline(inputs->sessions, ro, progress);
   if (!quiet) std::fprintf(stderr, "\n");

@@ -43,9 +43,11 @@ add_library(umf_core STATIC
   eval/map_eval.cpp
   eval/trajectory_eval.cpp
   eval/map_assembly.cpp
+  eval/overlap_qa.cpp
   optim/coarse.cpp
   optim/fine.cpp
   pipeline/run.cpp
+  pipeline/parameters.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

@@ -27,6 +27,7 @@ void runIcp(const KeyframeSet& set, const place::IcpTarget& target, Loop& loop,
   const auto icp = place::icpPointToPlane(b.cloud, target, T_sa_sb_guess, c.icp);
   loop.icp_fitness = icp.fitness, loop.icp_rmse_m = icp.rmse_m;
   loop.T_a_b = bodyTransform(a, b, icp.T_target_source);
+  loop.T_a_b_guess = bodyTransform(a, b, T_sa_sb_guess);
   // T_a_b = (T_bodyA_submapA) · T_sa_sb · (T_submapB_bodyB).
   loop.information =
       place::informationOfProduct(icp.information, b.T_odom_submap.inverse() * b.T_odom_body);

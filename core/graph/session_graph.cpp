@@ -115,11 +115,12 @@ SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
                                const SessionGraphConfig& c) {
   SessionGraph g;
   const int n = int(session_ids.size());
-  // Manual loops keep their flag; RANSAC verdicts are recomputed from the ICP verdicts.
+  // RANSAC verdicts are recomputed from the ICP verdicts; a manual loop that ICP verified is
+  // the user's word and bypasses RANSAC (one that ICP refused stays rejected, with the reason).
   for (auto& l : loops) {
-    l.accepted = l.verified || l.manual;
+    l.accepted = l.verified;
     l.reason = l.accepted ? "" : l.verification_reason;
-    l.forced = l.manual;
+    l.forced = l.manual && l.verified;
   }
   applyOverrides(loops, overrides);
   std::map<std::pair<int, int>, std::vector<Loop*>> by_pair;

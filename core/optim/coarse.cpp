@@ -90,8 +90,13 @@ void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
           poses[track.keyframes[k]].data()));
     }
   }
-  // Gauge: without RTK the first keyframe of the root (the first track) is held constant.
-  if ((!c.use_rtk || !in.has_rtk()) && !poses.empty())
+  bool any_fixed = false;
+  for (const auto& track : in.tracks)
+    if (track.fixed)
+      for (size_t k : track.keyframes)
+        problem.SetParameterBlockConstant(poses[k].data()), any_fixed = true;
+  // Gauge: without RTK (or a fixed session) the first keyframe of the root is held constant.
+  if ((!c.use_rtk || !in.has_rtk()) && !any_fixed && !poses.empty())
     problem.SetParameterBlockConstant(poses[0].data());
 }
 
@@ -139,8 +144,10 @@ class ProgressCallback : public ceres::IterationCallback {
 };
 }  // namespace
 
-bool solve(ceres::Problem& problem, int max_iterations, ProgressSink& progress,
-           const std::string& message, ceres::Solver::Summary& summary) {
+void solveInto(ceres::Problem& problem, const TypedBlocks& blocks,
+               const std::vector<PoseBlock>& poses, int max_iterations, ProgressSink& progress,
+               const std::string& message, std::chrono::steady_clock::time_point started,
+               StepResult& out) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -149,8 +156,20 @@ bool solve(ceres::Problem& problem, int max_iterations, ProgressSink& progress,
   options.logging_type = ceres::SILENT;
   ProgressCallback callback(progress, max_iterations, message);
   options.callbacks.push_back(&callback);
+  ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  return summary.termination_type != ceres::USER_FAILURE && !progress.cancelled();
+  if (summary.termination_type == ceres::USER_FAILURE || progress.cancelled()) {
+    out.cancelled = true;
+    out.message = "cancelled; the previous poses are kept";
+    return;
+  }
+  evaluateTypes(problem, blocks, out.factors, true);
+  out.cost_after = summary.final_cost;
+  out.iterations = int(summary.iterations.size());
+  for (size_t i = 0; i < poses.size(); ++i) out.keyframe_poses[i] = fromBlock(poses[i]);
+  out.ok = summary.IsSolutionUsable();
+  out.message = summary.BriefReport();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 }  // namespace detail
@@ -171,19 +190,7 @@ StepResult optimizeCoarse(const Problem& in, const CoarseConfig& c, ProgressSink
   addLoops(problem, in, c, poses, blocks);
   evaluateTypes(problem, blocks, out.factors, false);
   problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
-  ceres::Solver::Summary summary;
-  if (!solve(problem, c.max_iterations, progress, "coarse pose graph", summary)) {
-    out.cancelled = true;
-    out.message = "cancelled; the previous poses are kept";
-    return out;
-  }
-  evaluateTypes(problem, blocks, out.factors, true);
-  out.cost_after = summary.final_cost;
-  out.iterations = int(summary.iterations.size());
-  for (size_t i = 0; i < poses.size(); ++i) out.keyframe_poses[i] = fromBlock(poses[i]);
-  out.ok = summary.IsSolutionUsable();
-  out.message = summary.BriefReport();
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  solveInto(problem, blocks, poses, c.max_iterations, progress, "coarse pose graph", t0, out);
   return out;
 }
 

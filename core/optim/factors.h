@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <chrono>
 #include <map>
 #include <string>
 #include <vector>
@@ -75,8 +76,12 @@ void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& co
 void evaluateTypes(ceres::Problem& problem, const TypedBlocks& blocks,
                    std::vector<FactorStatistics>& stats, bool after);
 
-/// Runs the solver with progress and cancellation; returns false when cancelled.
-bool solve(ceres::Problem& problem, int max_iterations, ProgressSink& progress,
-           const std::string& message, ceres::Solver::Summary& summary);
+/// Runs the solver with progress and cancellation and fills `out`: on cancel the poses it
+/// already holds are kept and `cancelled` is set; else the after-statistics, costs, solved
+/// poses and the time since `started`.
+void solveInto(ceres::Problem& problem, const TypedBlocks& blocks,
+               const std::vector<PoseBlock>& poses, int max_iterations, ProgressSink& progress,
+               const std::string& message, std::chrono::steady_clock::time_point started,
+               StepResult& out);
 
 }  // namespace umf::optim::detail

@@ -266,61 +266,71 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
   }
   evaluateTypes(problem, blocks, out.factors, false);
   problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
-  ceres::Solver::Summary summary;
   ProgressSink solve_progress([&](double f, const std::string& m) {
     progress.report(0.1 + 0.9 * f, m);
     if (progress.cancelled()) solve_progress.cancel();
   });
-  if (!solve(problem, c.solver_iterations, solve_progress, "fine: planes", summary)) {
-    out.cancelled = true;
-    out.message = "cancelled; the previous poses are kept";
-    return out;
-  }
-  evaluateTypes(problem, blocks, out.factors, true);
-  out.cost_after = summary.final_cost;
-  out.iterations = int(summary.iterations.size());
-  for (size_t i = 0; i < poses.size(); ++i) out.keyframe_poses[i] = fromBlock(poses[i]);
-  out.ok = summary.IsSolutionUsable();
-  out.message = summary.BriefReport();
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  solveInto(problem, blocks, poses, c.solver_iterations, solve_progress, "fine: planes", t0, out);
   return out;
+}
+
+FineStepper::FineStepper(const Problem& problem, std::vector<Eigen::Isometry3d> start,
+                         FineConfig config)
+    : problem_(&problem), config_(std::move(config)), poses_(std::move(start)) {
+  planarity_ = config_.planarity_start_m;
+  thickness_ = planeMapThickness(*problem_, poses_, planarity_, config_);
+  done_ = config_.max_iterations <= 0 || poses_.empty();
+}
+
+StepResult FineStepper::step(ProgressSink& progress) {
+  if (done_) {
+    StepResult none;
+    none.keyframe_poses = poses_;
+    none.message = "the fine stage has converged";
+    return none;
+  }
+  auto result = fineIteration(*problem_, poses_, planarity_, config_, progress);
+  if (result.cancelled) return result;
+  ++iteration_;
+  if (!result.ok) {
+    done_ = true;
+    result.keyframe_poses = poses_;
+    return result;
+  }
+  // Judge the step on the map it produces, at the same planarity threshold.
+  const double after = planeMapThickness(*problem_, result.keyframe_poses, planarity_, config_);
+  if (after > thickness_ * (1.0 + config_.thicker_tolerance)) {
+    result.ok = false;
+    result.message = "the map got thicker (" + std::to_string(after) + " m > " +
+                     std::to_string(thickness_) + " m): step dropped, the previous poses kept";
+    result.keyframe_poses = poses_;
+    done_ = true;
+    return result;
+  }
+  const double change = std::abs(thickness_ - after) / std::max(1e-9, thickness_);
+  poses_ = result.keyframe_poses;
+  result.mean_thickness_m = after;
+  const double next = std::max(config_.planarity_end_m, planarity_ * config_.tighten);
+  done_ =
+      (change < config_.convergence && next == planarity_) || iteration_ >= config_.max_iterations;
+  planarity_ = next;
+  if (!done_) thickness_ = planeMapThickness(*problem_, poses_, planarity_, config_);
+  return result;
 }
 
 std::vector<StepResult> optimizeFine(const Problem& in, const std::vector<Eigen::Isometry3d>& start,
                                      const FineConfig& c, ProgressSink& progress) {
   std::vector<StepResult> steps;
-  std::vector<Eigen::Isometry3d> poses = start;
-  double planarity = c.planarity_start_m;
-  double thickness = planeMapThickness(in, poses, planarity, c);
-  for (int it = 0; it < c.max_iterations; ++it) {
+  FineStepper stepper(in, start, c);
+  while (!stepper.done()) {
+    const int it = stepper.iteration();
     ProgressSink step_progress([&](double f, const std::string& m) {
       progress.report((it + f) / c.max_iterations,
                       "iteration " + std::to_string(it + 1) + ": " + m);
       if (progress.cancelled()) step_progress.cancel();
     });
-    auto step = fineIteration(in, poses, planarity, c, step_progress);
-    if (!step.ok) {
-      steps.push_back(std::move(step));
-      break;
-    }
-    // Judge the step on the map it produces, at the same planarity threshold.
-    const double after = planeMapThickness(in, step.keyframe_poses, planarity, c);
-    if (after > thickness * (1.0 + c.thicker_tolerance)) {
-      step.ok = false;
-      step.message = "the map got thicker (" + std::to_string(after) + " m > " +
-                     std::to_string(thickness) + " m): step dropped, the previous poses kept";
-      step.keyframe_poses = poses;
-      steps.push_back(std::move(step));
-      break;
-    }
-    const double change = std::abs(thickness - after) / std::max(1e-9, thickness);
-    poses = step.keyframe_poses;
-    step.mean_thickness_m = after;
-    steps.push_back(std::move(step));
-    const double next = std::max(c.planarity_end_m, planarity * c.tighten);
-    if (change < c.convergence && next == planarity) break;
-    planarity = next;
-    thickness = planeMapThickness(in, poses, planarity, c);
+    steps.push_back(stepper.step(step_progress));
+    if (steps.back().cancelled) break;
   }
   return steps;
 }

@@ -41,8 +41,32 @@ StepResult fineIteration(const Problem& problem, const std::vector<Eigen::Isomet
                          double planarity_m, const FineConfig& config,
                          ProgressSink& progress = nullProgress());
 
-/// Iterations until convergence; an iteration that makes the map thicker is dropped and
-/// ends the stage (scenes with few planes then keep the coarse result).
+/// The fine stage one iteration at a time (for the GUI's step button): each step rebuilds the
+/// plane map at the current planarity threshold, solves, judges the step on the map it
+/// produces and tightens the threshold. A step that thickens the map by more than
+/// `thicker_tolerance` is dropped (its result carries the previous poses) and ends the stage.
+class FineStepper {
+ public:
+  FineStepper(const Problem& problem, std::vector<Eigen::Isometry3d> start, FineConfig config);
+  /// Converged, the iteration budget spent, a step dropped or failed.
+  bool done() const { return done_; }
+  int iteration() const { return iteration_; }
+  double planarity() const { return planarity_; }
+  const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
+  /// One iteration; a cancelled step leaves the stepper as it was (not done).
+  StepResult step(ProgressSink& progress = nullProgress());
+
+ private:
+  const Problem* problem_;
+  FineConfig config_;
+  std::vector<Eigen::Isometry3d> poses_;
+  double planarity_ = 0.0, thickness_ = 0.0;
+  int iteration_ = 0;
+  bool done_ = false;
+};
+
+/// Iterations until convergence (FineStepper to its end); an iteration that makes the map thicker
+/// is dropped and ends the stage (scenes with few planes then keep the coarse result).
 std::vector<StepResult> optimizeFine(const Problem& problem,
                                      const std::vector<Eigen::Isometry3d>& start,
                                      const FineConfig& config,

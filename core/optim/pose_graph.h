@@ -35,6 +35,7 @@ struct Track {  ///< one session of the scene
   std::vector<size_t> keyframe_scans;    ///< scan index of each of its keyframes
   std::vector<size_t> keyframes;         ///< problem-wide keyframe index of each
   std::vector<RtkObservation> rtk;
+  bool fixed = false;  ///< the user holds this session: its keyframe poses stay constant
 };
 
 struct LoopConstraint {

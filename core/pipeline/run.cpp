@@ -1,5 +1,6 @@
 #include "pipeline/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -46,7 +47,7 @@ bool sceneGeoreference(const std::vector<int>& members, const std::vector<Trajec
 }
 
 optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunResult& r,
-                            const SceneOutcome& scene, bool use_rtk,
+                            const SceneOutcome& scene, bool use_rtk, const std::vector<int>& fixed,
                             std::vector<size_t>& keyframes_out) {
   optim::Problem problem;
   const auto& set = r.scene_graph.keyframes;
@@ -54,6 +55,7 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
   for (int s : scene.sessions) {
     optim::Track track;
     track.session = s;
+    track.fixed = std::find(fixed.begin(), fixed.end(), s) != fixed.end();
     track.odometry = &sessions[size_t(s)].poses;
     for (size_t g : set.by_session[size_t(s)]) {
       const auto& kf = set.keyframes[g];
@@ -117,59 +119,211 @@ const char* stageName(Stage s) {
   return "?";
 }
 
-Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const RunOptions& o,
-                                ProgressSink& progress) {
-  RunResult r;
-  if (sessions.empty()) return fail(ErrorCode::InvalidArgument, "no sessions to process");
-  const auto origin = o.enu_origin ? o.enu_origin : io::defaultProjectOrigin(sessions);
-  r.has_origin = origin.has_value();
-  r.origin = origin.value_or(io::Geodetic{0, 0, 0});
-  if (!r.has_origin)
-    r.warnings.push_back("no RTK fix and no enu_origin in any session: nothing is georeferenced");
-  const io::EnuFrame frame(r.origin);
-  for (const auto& s : sessions) {
-    r.initial_poses.push_back(s.poses);
-    for (const auto& w : s.warnings) r.warnings.push_back(w);
-  }
-  r.poses = r.coarse_poses = r.initial_poses;
-  r.rtk.resize(sessions.size());
-  if (o.until == Stage::Import) return r;
+// Per scene: the optimisation problem (pointing into the sessions and the scene graph's
+// keyframes) and the fine stepper working on it.
+struct StagedRun::FineState {
+  std::vector<optim::Problem> problems;
+  std::vector<std::unique_ptr<optim::FineStepper>> steppers;
+};
 
-  // 1. Scene graph.
-  auto t0 = Clock::now();
-  auto sg_progress = subProgress(progress, 0.0, 0.45);
-  if (o.precomputed_scene_graph) {
-    r.scene_graph = *o.precomputed_scene_graph;
+StagedRun::StagedRun(const std::vector<io::Session>& sessions, RunOptions options)
+    : sessions_(&sessions), options_(std::move(options)) {
+  resetTo(Stage::Import);
+}
+
+StagedRun::~StagedRun() = default;
+
+void StagedRun::setOptions(const RunOptions& options, Stage changed) {
+  options_ = options;
+  if (changed == Stage::Import || changed == Stage::SceneGraph) {
+    resetTo(Stage::Import);
+  } else {
+    const Stage before = static_cast<Stage>(static_cast<int>(changed) - 1);
+    if (static_cast<int>(result_.reached) > static_cast<int>(before)) resetTo(before);
+  }
+}
+
+void StagedRun::resetTo(Stage stage) {
+  const auto& sessions = *sessions_;
+  if (stage == Stage::Import) {
+    RunResult r;
+    const auto origin =
+        options_.enu_origin ? options_.enu_origin : io::defaultProjectOrigin(sessions);
+    r.has_origin = origin.has_value();
+    r.origin = origin.value_or(io::Geodetic{0, 0, 0});
+    if (!r.has_origin)
+      r.warnings.push_back("no RTK fix and no enu_origin in any session: nothing is georeferenced");
+    for (const auto& s : sessions) {
+      r.initial_poses.push_back(s.poses);
+      for (const auto& w : s.warnings) r.warnings.push_back(w);
+    }
+    r.poses = r.coarse_poses = r.initial_poses;
+    r.rtk.assign(sessions.size(), {});
+    result_ = std::move(r);
+    fine_.reset();
+    return;
+  }
+  if (static_cast<int>(result_.reached) <= static_cast<int>(stage)) return;
+  auto& r = result_;
+  if (stage == Stage::SceneGraph) {
+    // The scene graph's root-frame poses, no RTK, no georeference.
+    r.rtk.assign(sessions.size(), {});
+    for (size_t s = 0; s < sessions.size(); ++s)
+      r.initial_poses[s] = r.scene_graph.rootPoses(sessions[s], int(s));
+    for (auto& scene : r.scenes) {
+      SceneOutcome fresh;
+      fresh.id = scene.id, fresh.root = scene.root, fresh.sessions = scene.sessions;
+      scene = std::move(fresh);
+    }
+  }
+  if (static_cast<int>(stage) <= static_cast<int>(Stage::Rtk)) {
+    for (auto& scene : r.scenes) scene.coarse = {}, scene.keyframes.clear();
+    r.coarse_poses = r.initial_poses;
+  }
+  for (auto& scene : r.scenes) scene.fine.clear();
+  r.poses =
+      static_cast<int>(stage) >= static_cast<int>(Stage::Coarse) ? r.coarse_poses : r.initial_poses;
+  if (static_cast<int>(stage) < static_cast<int>(Stage::Coarse)) fine_.reset();
+  if (fine_) {  // back to the coarse result: fresh steppers
+    for (size_t k = 0; k < r.scenes.size(); ++k)
+      fine_->steppers[k] = std::make_unique<optim::FineStepper>(
+          fine_->problems[k], r.scenes[k].coarse.keyframe_poses, fineConfig(k));
+  }
+  r.reached = stage;
+}
+
+bool StagedRun::fineDone() const {
+  if (!fine_) return false;
+  for (const auto& s : fine_->steppers)
+    if (!s->done()) return false;
+  return true;
+}
+
+double StagedRun::mapThickness() const {
+  const auto& r = result_;
+  if (static_cast<int>(r.reached) < static_cast<int>(Stage::SceneGraph)) return 0.0;
+  double sum = 0.0, weight = 0.0;
+  for (const auto& scene : r.scenes) {
+    std::vector<size_t> keyframes;
+    const auto problem = sceneProblem(*sessions_, r, scene, false, {}, keyframes);
+    std::vector<Eigen::Isometry3d> poses;
+    for (size_t g : keyframes) {
+      const auto& kf = r.scene_graph.keyframes.keyframes[g];
+      poses.push_back(r.poses[size_t(kf.session)][kf.scan].T_world_body);
+    }
+    if (poses.empty()) continue;
+    const double t =
+        optim::planeMapThickness(problem, poses, options_.fine.planarity_end_m, options_.fine);
+    sum += t * double(poses.size()), weight += double(poses.size());
+  }
+  return weight > 0 ? sum / weight : 0.0;
+}
+
+Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
+  resetTo(Stage::Import);
+  const auto& sessions = *sessions_;
+  auto& r = result_;
+  if (sessions.empty()) return fail(ErrorCode::InvalidArgument, "no sessions to process");
+  const auto t0 = Clock::now();
+  if (options_.precomputed_scene_graph) {
+    r.scene_graph = *options_.precomputed_scene_graph;
     std::vector<int> ids;
     for (const auto& s : sessions) ids.push_back(s.info.id);
-    graph::reresolveSceneGraph(r.scene_graph, ids, o.loop_overrides, o.scene_graph.graph);
+    graph::reresolveSceneGraph(r.scene_graph, ids, options_.loop_overrides,
+                               options_.scene_graph.graph);
   } else {
-    auto sg = graph::buildSceneGraph(sessions, o.scene_graph, o.loop_overrides, sg_progress);
+    auto sg =
+        graph::buildSceneGraph(sessions, options_.scene_graph, options_.loop_overrides, progress);
     if (!sg) return tl::unexpected(sg.error());
     r.scene_graph = std::move(*sg);
   }
+  if (!options_.manual_loops.empty()) {
+    addManualLoops();
+    std::vector<int> ids;
+    for (const auto& s : sessions) ids.push_back(s.info.id);
+    graph::reresolveSceneGraph(r.scene_graph, ids, options_.loop_overrides,
+                               options_.scene_graph.graph);
+  }
   r.timings_s["scene_graph"] = since(t0);
+  adoptSceneGraph();
+  return {};
+}
+
+void StagedRun::adoptSceneGraph() {
+  const auto& sessions = *sessions_;
+  auto& r = result_;
   for (const auto& w : r.scene_graph.warnings) r.warnings.push_back(w);
-  std::vector<Trajectory> root_poses;
-  for (size_t s = 0; s < sessions.size(); ++s)
-    root_poses.push_back(r.scene_graph.rootPoses(sessions[s], int(s)));
+  r.scenes.clear();
   for (const auto& g : r.scene_graph.graph.scenes) {
     SceneOutcome scene;
     scene.id = g.id, scene.root = g.root, scene.sessions = g.sessions;
     r.scenes.push_back(scene);
   }
-  r.initial_poses = root_poses;
+  for (size_t s = 0; s < sessions.size(); ++s)
+    r.initial_poses[s] = r.scene_graph.rootPoses(sessions[s], int(s));
+  r.poses = r.coarse_poses = r.initial_poses;
+  r.rtk.assign(sessions.size(), {});
+  fine_.reset();
   r.reached = Stage::SceneGraph;
-  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "cancelled after the scene graph");
+}
 
-  // 2. RTK alignment, per session in its scene's root frame, then one georeference per scene.
-  t0 = Clock::now();
-  if (o.use_rtk && r.has_origin) {
-    rtk::TimeAlignmentConfig rc = o.rtk;
-    rc.estimate_offset = o.time_alignment;
-    rc.nominal_offset_s = o.nominal_clock_offset_s;
+// Replaces the manual loops in the scene graph by those of the options, each verified by ICP
+// from its guess; the user's loop is forced (RANSAC does not overrule it) when ICP accepts it.
+void StagedRun::addManualLoops() {
+  auto& sg = result_.scene_graph;
+  std::erase_if(sg.loops, [](const graph::Loop& l) { return l.manual; });
+  auto nearest = [&](int session, double t) {
+    size_t best = SIZE_MAX;
+    double best_dt = 1e300;
+    for (size_t g : sg.keyframes.by_session[size_t(session)])
+      if (const double dt = std::abs(sg.keyframes.keyframes[g].t_s - t); dt < best_dt)
+        best = g, best_dt = dt;
+    return best;
+  };
+  for (const auto& m : options_.manual_loops) {
+    if (m.session_a < 0 || m.session_b < 0 ||
+        size_t(std::max(m.session_a, m.session_b)) >= sg.keyframes.by_session.size())
+      continue;
+    const size_t a = nearest(m.session_a, m.time_a), b = nearest(m.session_b, m.time_b);
+    if (a == SIZE_MAX || b == SIZE_MAX || a == b) continue;
+    graph::Loop loop =
+        graph::verifyLoop(sg.keyframes, a, b, m.guess_T_a_b, options_.scene_graph.loops);
+    loop.manual = true;
+    loop.forced = loop.verified;
+    if (!loop.verified) result_.warnings.push_back("manual loop rejected by ICP: " + loop.reason);
+    sg.loops.push_back(std::move(loop));
+  }
+}
+
+Expected<void> StagedRun::setLoopDecisions(const std::vector<graph::LoopOverride>& overrides,
+                                           const std::vector<ManualLoop>& manual) {
+  options_.loop_overrides = overrides;
+  options_.manual_loops = manual;
+  if (static_cast<int>(result_.reached) < static_cast<int>(Stage::SceneGraph)) return {};
+  addManualLoops();
+  std::vector<int> ids;
+  for (const auto& s : *sessions_) ids.push_back(s.info.id);
+  graph::reresolveSceneGraph(result_.scene_graph, ids, overrides, options_.scene_graph.graph);
+  adoptSceneGraph();
+  return {};
+}
+
+Expected<void> StagedRun::runRtk(ProgressSink& progress) {
+  if (static_cast<int>(result_.reached) < static_cast<int>(Stage::SceneGraph))
+    if (auto ok = runSceneGraph(progress); !ok) return ok;
+  resetTo(Stage::SceneGraph);
+  const auto& sessions = *sessions_;
+  auto& r = result_;
+  const auto t0 = Clock::now();
+  const io::EnuFrame frame(r.origin);
+  std::vector<Trajectory> root_poses = r.initial_poses;
+  if (options_.use_rtk && r.has_origin) {
+    rtk::TimeAlignmentConfig rc = options_.rtk;
+    rc.estimate_offset = options_.time_alignment;
+    rc.nominal_offset_s = options_.nominal_clock_offset_s;
     for (size_t s = 0; s < sessions.size(); ++s) {
-      progress.report(0.45 + 0.1 * double(s) / double(sessions.size()),
+      if (progress.cancelled()) return fail(ErrorCode::Cancelled, "RTK alignment cancelled");
+      progress.report(double(s) / double(sessions.size()),
                       sessions[s].info.name + ": RTK alignment");
       if (!sessions[s].hasRtk()) {
         r.warnings.push_back(sessions[s].info.name + ": no RTK fix: runs LiDAR-only");
@@ -183,53 +337,132 @@ Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const 
   for (auto& scene : r.scenes) {
     scene.georeferenced = sceneGeoreference(scene.sessions, root_poses, r.rtk, scene.T_enu_root,
                                             scene.rtk_fit_rmse_m);
-    if (!scene.georeferenced && o.use_rtk)
+    if (!scene.georeferenced && options_.use_rtk)
       r.warnings.push_back("scene " + std::to_string(scene.id) +
                            ": no usable RTK: written in its root session's odometry frame");
     for (int s : scene.sessions)
       for (auto& p : r.initial_poses[size_t(s)]) p.T_world_body = scene.T_enu_root * p.T_world_body;
-    // RTK means are in ENU already; the root-frame copies follow the scene transform.
   }
   r.poses = r.coarse_poses = r.initial_poses;
   r.timings_s["rtk"] = since(t0);
   r.reached = Stage::Rtk;
-  if (o.until == Stage::SceneGraph || o.until == Stage::Rtk) return r;
+  return {};
+}
 
-  // 3. Coarse, 4. fine, per scene.
-  double coarse_s = 0.0, fine_s = 0.0;
+optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
+  optim::CoarseConfig cc = options_.coarse;
+  cc.use_rtk = options_.use_rtk && result_.scenes[scene].georeferenced;
+  return cc;
+}
+
+optim::FineConfig StagedRun::fineConfig(size_t scene) const {
+  optim::FineConfig fc = options_.fine;
+  fc.graph = coarseConfig(scene);
+  return fc;
+}
+
+Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
+  if (static_cast<int>(result_.reached) < static_cast<int>(Stage::Rtk))
+    if (auto ok = runRtk(progress); !ok) return ok;
+  resetTo(Stage::Rtk);
+  auto& r = result_;
+  auto state = std::make_unique<FineState>();
+  state->problems.reserve(r.scenes.size());
+  const auto t0 = Clock::now();
   for (size_t k = 0; k < r.scenes.size(); ++k) {
     auto& scene = r.scenes[k];
-    const auto problem = sceneProblem(sessions, r, scene, o.use_rtk, scene.keyframes);
-    t0 = Clock::now();
-    optim::CoarseConfig cc = o.coarse;
-    cc.use_rtk = o.use_rtk && scene.georeferenced;
-    auto coarse_progress = subProgress(progress, 0.55 + 0.15 * double(k) / double(r.scenes.size()),
-                                       0.55 + 0.15 * double(k + 1) / double(r.scenes.size()));
-    scene.coarse = optim::optimizeCoarse(problem, cc, coarse_progress);
-    if (scene.coarse.cancelled) return fail(ErrorCode::Cancelled, "coarse stage cancelled");
+    scene.keyframes.clear();
+    state->problems.push_back(sceneProblem(*sessions_, r, scene, options_.use_rtk,
+                                           options_.fixed_sessions, scene.keyframes));
+    auto sub = subProgress(progress, double(k) / double(r.scenes.size()),
+                           double(k + 1) / double(r.scenes.size()));
+    scene.coarse = optim::optimizeCoarse(state->problems.back(), coarseConfig(k), sub);
+    if (scene.coarse.cancelled) {
+      resetTo(Stage::Rtk);
+      return fail(ErrorCode::Cancelled, "coarse stage cancelled; the RTK-stage poses are kept");
+    }
     if (!scene.coarse.ok)
       r.warnings.push_back("scene " + std::to_string(scene.id) +
                            ": coarse: " + scene.coarse.message);
-    applyScenePoses(problem, scene.coarse.keyframe_poses, r.coarse_poses);
-    coarse_s += since(t0);
-    if (o.until == Stage::Coarse) continue;
-    t0 = Clock::now();
-    optim::FineConfig fc = o.fine;
-    fc.graph = cc;
-    auto fine_progress = subProgress(progress, 0.7 + 0.25 * double(k) / double(r.scenes.size()),
-                                     0.7 + 0.25 * double(k + 1) / double(r.scenes.size()));
-    scene.fine = optim::optimizeFine(problem, scene.coarse.keyframe_poses, fc, fine_progress);
-    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "fine stage cancelled");
-    // The last accepted step's poses (a dropped step carries the previous ones).
-    const auto& last =
-        scene.fine.empty() ? scene.coarse.keyframe_poses : scene.fine.back().keyframe_poses;
-    applyScenePoses(problem, last, r.poses);
-    fine_s += since(t0);
+    applyScenePoses(state->problems.back(), scene.coarse.keyframe_poses, r.coarse_poses);
   }
-  if (o.until == Stage::Coarse) r.poses = r.coarse_poses;
-  r.timings_s["coarse"] = coarse_s;
-  r.timings_s["fine"] = fine_s;
-  r.reached = o.until == Stage::Coarse ? Stage::Coarse : Stage::Fine;
+  for (size_t k = 0; k < r.scenes.size(); ++k)
+    state->steppers.push_back(std::make_unique<optim::FineStepper>(
+        state->problems[k], r.scenes[k].coarse.keyframe_poses, fineConfig(k)));
+  fine_ = std::move(state);
+  r.poses = r.coarse_poses;
+  r.timings_s["coarse"] = since(t0);
+  r.timings_s["fine"] = 0.0;
+  r.reached = Stage::Coarse;
+  return {};
+}
+
+Expected<bool> StagedRun::stepFine(ProgressSink& progress) {
+  if (!fine_)
+    if (auto ok = runCoarse(progress); !ok) return tl::unexpected(ok.error());
+  auto& r = result_;
+  const auto t0 = Clock::now();
+  for (size_t k = 0; k < r.scenes.size(); ++k) {
+    auto& stepper = *fine_->steppers[k];
+    if (stepper.done()) continue;
+    auto sub = subProgress(progress, double(k) / double(r.scenes.size()),
+                           double(k + 1) / double(r.scenes.size()));
+    auto step = stepper.step(sub);
+    if (step.cancelled) return fail(ErrorCode::Cancelled, "fine step cancelled; poses kept");
+    r.scenes[k].fine.push_back(std::move(step));
+    applyScenePoses(fine_->problems[k], stepper.poses(), r.poses);
+  }
+  r.timings_s["fine"] += since(t0);
+  r.reached = Stage::Fine;
+  return !fineDone();
+}
+
+Expected<void> StagedRun::runFine(ProgressSink& progress) {
+  if (!fine_)
+    if (auto ok = runCoarse(progress); !ok) return ok;
+  const int budget = std::max(1, options_.fine.max_iterations);
+  for (int it = 0; !fineDone(); ++it) {
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "fine stage cancelled");
+    ProgressSink step_progress([&](double f, const std::string& m) {
+      progress.report(std::min(1.0, (it + f) / budget),
+                      "fine iteration " + std::to_string(it + 1) + ": " + m);
+      if (progress.cancelled()) step_progress.cancel();
+    });
+    auto more = stepFine(step_progress);
+    if (!more) return tl::unexpected(more.error());
+  }
+  result_.reached = Stage::Fine;
+  return {};
+}
+
+Expected<void> StagedRun::runUntil(Stage stage, ProgressSink& progress) {
+  const auto at_least = [&](Stage s) {
+    return static_cast<int>(result_.reached) >= static_cast<int>(s);
+  };
+  const double share_sg = at_least(Stage::SceneGraph) ? 0.0 : 0.45;
+  auto sg = subProgress(progress, 0.0, share_sg);
+  if (stage >= Stage::SceneGraph && !at_least(Stage::SceneGraph))
+    if (auto ok = runSceneGraph(sg); !ok) return ok;
+  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "cancelled after the scene graph");
+  auto rtk = subProgress(progress, share_sg, share_sg + 0.1);
+  if (stage >= Stage::Rtk && !at_least(Stage::Rtk))
+    if (auto ok = runRtk(rtk); !ok) return ok;
+  auto coarse = subProgress(progress, share_sg + 0.1, share_sg + 0.2);
+  if (stage >= Stage::Coarse && !at_least(Stage::Coarse))
+    if (auto ok = runCoarse(coarse); !ok) return ok;
+  auto fine = subProgress(progress, share_sg + 0.2, 1.0);
+  if (stage >= Stage::Fine && !fineDone())
+    if (auto ok = runFine(fine); !ok) return ok;
+  return {};
+}
+
+Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const RunOptions& o,
+                                ProgressSink& progress) {
+  if (sessions.empty()) return fail(ErrorCode::InvalidArgument, "no sessions to process");
+  StagedRun run(sessions, o);
+  const Stage last = o.until == Stage::Export ? Stage::Fine : o.until;
+  if (auto ok = run.runUntil(last, progress); !ok) return tl::unexpected(ok.error());
+  RunResult r = run.result();
   return r;
 }
 

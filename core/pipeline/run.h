@@ -3,6 +3,7 @@
 // coarse → fine → outputs. Each stage's result is kept so that the GUI can show it and the
 // ablation can stop after any stage. Plain data in, plain data out.
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,12 @@ enum class Stage { Import, SceneGraph, Rtk, Coarse, Fine, Export };
 Expected<Stage> parseStage(const std::string& name);
 const char* stageName(Stage stage);
 
+struct ManualLoop {
+  int session_a = 0, session_b = 0;   ///< session indices
+  double time_a = 0.0, time_b = 0.0;  ///< the keyframes nearest these times are used
+  Eigen::Isometry3d guess_T_a_b = Eigen::Isometry3d::Identity();
+};
+
 struct RunOptions {
   Stage until = Stage::Export;
   bool use_rtk = true;         ///< false: LiDAR-only (odometry and loops)
@@ -33,6 +40,9 @@ struct RunOptions {
   optim::CoarseConfig coarse;
   optim::FineConfig fine;
   std::vector<graph::LoopOverride> loop_overrides;
+  /// Loops the user added: verified by ICP from the guess, then kept against RANSAC.
+  std::vector<ManualLoop> manual_loops;
+  std::vector<int> fixed_sessions;         ///< session indices the optimiser holds constant
   std::optional<io::Geodetic> enu_origin;  ///< default: the root session's first RTK fix
   /// A scene graph computed before on the same sessions (the ablation reuses one); the
   /// loop overrides are applied to a copy of it.
@@ -62,6 +72,55 @@ struct RunResult {
   std::vector<Trajectory> poses;          ///< per session, final
   std::map<std::string, double> timings_s;
   std::vector<std::string> warnings;
+};
+
+/// The pipeline one stage at a time, for the GUI and the CLI alike: each stage runs on the
+/// results of the ones before it, `resetTo` discards everything downstream of a stage, and a
+/// changed loop decision re-resolves the scene graph (RANSAC + BFS, no new ICP) and
+/// invalidates RTK, coarse and fine. The sessions must outlive the run. Not thread-safe: one
+/// thread drives it at a time (the GUI's worker), others read `result()` only while idle.
+class StagedRun {
+ public:
+  StagedRun(const std::vector<io::Session>& sessions, RunOptions options);
+  ~StagedRun();
+  StagedRun(const StagedRun&) = delete;
+  StagedRun& operator=(const StagedRun&) = delete;
+
+  const RunOptions& options() const { return options_; }
+  /// New options whose first changed stage is `changed`: its results and later ones go.
+  void setOptions(const RunOptions& options, Stage changed);
+  const RunResult& result() const { return result_; }
+  Stage reached() const { return result_.reached; }
+  bool fineDone() const;
+  /// Mean plane thickness of the current poses' map (the sharpness metric), weighted by
+  /// scene keyframes, at the fine stage's last planarity threshold; 0 before the scene graph.
+  double mapThickness() const;
+
+  Expected<void> runSceneGraph(ProgressSink& progress = nullProgress());
+  /// Replaces the loop decisions (verdicts and manual loops) and re-resolves the scene graph
+  /// (manual loops are verified by ICP); RTK onwards is dropped.
+  Expected<void> setLoopDecisions(const std::vector<graph::LoopOverride>& overrides,
+                                  const std::vector<ManualLoop>& manual);
+  Expected<void> runRtk(ProgressSink& progress = nullProgress());
+  Expected<void> runCoarse(ProgressSink& progress = nullProgress());
+  /// One fine iteration in every scene not yet converged; true while more steps remain.
+  Expected<bool> stepFine(ProgressSink& progress = nullProgress());
+  Expected<void> runFine(ProgressSink& progress = nullProgress());
+  /// Runs whatever stages are missing up to `stage` (Fine: to convergence).
+  Expected<void> runUntil(Stage stage, ProgressSink& progress = nullProgress());
+  /// Drops the results after `stage` (Import: everything).
+  void resetTo(Stage stage);
+
+ private:
+  struct FineState;
+  void adoptSceneGraph();
+  void addManualLoops();
+  optim::CoarseConfig coarseConfig(size_t scene) const;
+  optim::FineConfig fineConfig(size_t scene) const;
+  const std::vector<io::Session>* sessions_;
+  RunOptions options_;
+  RunResult result_;
+  std::unique_ptr<FineState> fine_;
 };
 
 /// Runs the stages up to `options.until` (Export is done by writeRunOutputs).

@@ -1,0 +1,199 @@
+#include "pipeline/parameters.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace umf::pipeline {
+namespace {
+
+ParameterSpec number(std::string group, std::string name, std::string label, std::string unit,
+                     std::string help, Stage stage, double min, double max,
+                     std::function<double&(RunOptions&)> field) {
+  ParameterSpec s;
+  s.group = std::move(group), s.name = std::move(name), s.label = std::move(label);
+  s.unit = std::move(unit), s.help = std::move(help), s.stage = stage;
+  s.min = min, s.max = max, s.number = std::move(field);
+  return s;
+}
+
+ParameterSpec flag(std::string group, std::string name, std::string label, std::string help,
+                   Stage stage, std::function<bool&(RunOptions&)> field) {
+  ParameterSpec s;
+  s.group = std::move(group), s.name = std::move(name), s.label = std::move(label);
+  s.help = std::move(help), s.stage = stage, s.flag = true, s.min = 0, s.max = 1;
+  s.boolean = std::move(field);
+  return s;
+}
+
+std::vector<ParameterSpec> makeSpecs() {
+  using S = Stage;
+  std::vector<ParameterSpec> specs = {
+      number("scene_graph", "keyframe_distance_m", "Keyframe distance", "m",
+             "A new keyframe after this much travel", S::SceneGraph, 1, 100,
+             [](RunOptions& o) -> double& { return o.scene_graph.keyframes.translation_m; }),
+      number("scene_graph", "keyframe_rotation_deg", "Keyframe rotation", "°",
+             "… or after this much rotation", S::SceneGraph, 1, 180,
+             [](RunOptions& o) -> double& { return o.scene_graph.keyframes.rotation_deg; }),
+      number("scene_graph", "icp_min_fitness", "ICP minimum fitness", "",
+             "Share of a submap's points that must find a plane in the other for a loop",
+             S::SceneGraph, 0.05, 1,
+             [](RunOptions& o) -> double& { return o.scene_graph.loops.icp.min_fitness; }),
+      number("scene_graph", "icp_max_rmse_m", "ICP maximum RMSE", "m",
+             "Point-to-plane RMSE a verified loop may have", S::SceneGraph, 0.01, 2,
+             [](RunOptions& o) -> double& { return o.scene_graph.loops.icp.max_rmse_m; }),
+      number("scene_graph", "ransac_tolerance_m", "RANSAC tolerance", "m",
+             "Two loops agree on a session pair's transform within this (plus 1 % of the path)",
+             S::SceneGraph, 0.1, 50,
+             [](RunOptions& o) -> double& { return o.scene_graph.graph.ransac_tolerance_m; }),
+      number("rtk", "speed_threshold_mps", "Motion threshold", "m/s",
+             "v_th: the start-up window begins at the first speed above this", S::Rtk, 0.05, 10,
+             [](RunOptions& o) -> double& { return o.rtk.window.speed_threshold_mps; }),
+      number("rtk", "window_s", "Motion window", "s",
+             "T: length of the start-up window (refinement and RTK-to-scene fit)", S::Rtk, 2, 300,
+             [](RunOptions& o) -> double& { return o.rtk.window.window_s; }),
+      number("rtk", "dtw_window_s", "DTW window", "s",
+             "Seconds of motion the DTW compares (longer windows pick up odometry scale error)",
+             S::Rtk, 2, 120, [](RunOptions& o) -> double& { return o.rtk.dtw_window_s; }),
+      flag("rtk", "time_alignment", "Estimate the clock offset",
+           "Off: RTK is used with its raw timestamps", S::Rtk,
+           [](RunOptions& o) -> bool& { return o.time_alignment; }),
+      flag("rtk", "use_rtk", "Use RTK", "Off: LiDAR-only (odometry and loops)", S::Rtk,
+           [](RunOptions& o) -> bool& { return o.use_rtk; }),
+      number("coarse", "loop_cauchy", "Loop robust scale", "σ",
+             "Cauchy loss scale of the loop factors, in whitened units", S::Coarse, 0.1, 100,
+             [](RunOptions& o) -> double& { return o.coarse.loop_cauchy; }),
+      number("coarse", "rtk_huber", "RTK robust scale", "σ",
+             "Huber loss scale of the RTK factors, in whitened units", S::Coarse, 0.1, 100,
+             [](RunOptions& o) -> double& { return o.coarse.rtk_huber; }),
+      number("fine", "planarity_start_m", "Planarity, first iteration", "m",
+             "A voxel is a plane when sqrt(λ3) of its points is below this", S::Fine, 0.005, 1,
+             [](RunOptions& o) -> double& { return o.fine.planarity_start_m; }),
+      number("fine", "planarity_end_m", "Planarity, last iteration", "m",
+             "The planarity test tightens down to this", S::Fine, 0.005, 1,
+             [](RunOptions& o) -> double& { return o.fine.planarity_end_m; }),
+      number("fine", "root_voxel_m", "Plane map voxel", "m",
+             "Root voxel of the plane map (split up to twice)", S::Fine, 0.5, 20,
+             [](RunOptions& o) -> double& { return o.fine.root_voxel_m; }),
+  };
+  auto iterations = number("fine", "max_iterations", "Fine iterations", "",
+                           "Most re-association iterations", S::Fine, 1, 20, {});
+  iterations.integer = true;
+  iterations.whole = [](RunOptions& o) -> int& { return o.fine.max_iterations; };
+  specs.push_back(iterations);
+  auto pair_loops =
+      number("scene_graph", "min_pair_loops", "Loops per session pair", "",
+             "Consistent loops a session pair needs to be joined", S::SceneGraph, 1, 20, {});
+  pair_loops.integer = true;
+  pair_loops.whole = [](RunOptions& o) -> int& { return o.scene_graph.graph.min_pair_loops; };
+  specs.push_back(pair_loops);
+  return specs;
+}
+
+}  // namespace
+
+const std::vector<ParameterSpec>& parameterSpecs() {
+  static const std::vector<ParameterSpec> specs = makeSpecs();
+  return specs;
+}
+
+const ParameterSpec* findParameter(const std::string& group, const std::string& name) {
+  for (const auto& s : parameterSpecs())
+    if (s.group == group && s.name == name) return &s;
+  return nullptr;
+}
+
+double parameterValue(const ParameterSpec& spec, const RunOptions& options) {
+  auto& o = const_cast<RunOptions&>(options);  // the accessors only read here
+  if (spec.flag) return spec.boolean(o) ? 1.0 : 0.0;
+  if (spec.integer) return double(spec.whole(o));
+  return spec.number(o);
+}
+
+std::string checkParameter(const ParameterSpec& spec, double value) {
+  if (!std::isfinite(value)) return spec.name + ": not a number";
+  if (spec.flag) return value == 0.0 || value == 1.0 ? "" : spec.name + ": must be on or off";
+  if (spec.integer && value != std::floor(value)) return spec.name + ": must be a whole number";
+  if (value < spec.min || value > spec.max) {
+    std::ostringstream why;
+    why << spec.name << ": " << value << " is outside " << spec.min << " … " << spec.max;
+    return why.str();
+  }
+  return {};
+}
+
+Expected<void> applyParameters(const project::Parameters& parameters, RunOptions& options) {
+  for (const auto& [group, values] : parameters)
+    for (const auto& [name, value] : values) {
+      const ParameterSpec* spec = findParameter(group, name);
+      if (!spec) return fail(ErrorCode::InvalidArgument, "unknown parameter " + group + "." + name);
+      double number = 0.0;
+      if (const auto* b = std::get_if<bool>(&value))
+        number = *b ? 1.0 : 0.0;
+      else if (const auto* d = std::get_if<double>(&value))
+        number = *d;
+      else
+        return fail(ErrorCode::InvalidArgument, group + "." + name + ": expected a number");
+      if (auto why = checkParameter(*spec, number); !why.empty())
+        return fail(ErrorCode::InvalidArgument, group + "." + why);
+      if (spec->flag)
+        spec->boolean(options) = number != 0.0;
+      else if (spec->integer)
+        spec->whole(options) = int(number);
+      else
+        spec->number(options) = number;
+    }
+  return {};
+}
+
+namespace {
+int indexOfSession(const std::vector<io::Session>& sessions, int id) {
+  for (size_t i = 0; i < sessions.size(); ++i)
+    if (sessions[i].info.id == id) return int(i);
+  return -1;
+}
+}  // namespace
+
+std::vector<ManualLoop> manualLoops(const project::Project& project,
+                                    const std::vector<io::Session>& sessions) {
+  std::vector<ManualLoop> loops;
+  for (const auto& d : project.loop_decisions) {
+    if (d.verdict != project::LoopVerdict::AddManual) continue;
+    const int a = indexOfSession(sessions, d.session_a), b = indexOfSession(sessions, d.session_b);
+    if (a < 0 || b < 0) continue;
+    ManualLoop m;
+    m.session_a = a, m.session_b = b, m.time_a = d.time_a, m.time_b = d.time_b;
+    m.guess_T_a_b.matrix() = d.T_a_b;
+    loops.push_back(m);
+  }
+  return loops;
+}
+
+std::vector<graph::LoopOverride> loopOverrides(const project::Project& project,
+                                               const std::vector<io::Session>& sessions) {
+  auto index_of = [&](int id) { return indexOfSession(sessions, id); };
+  std::vector<graph::LoopOverride> overrides;
+  for (const auto& d : project.loop_decisions) {
+    if (d.verdict == project::LoopVerdict::AddManual) continue;
+    const int a = index_of(d.session_a), b = index_of(d.session_b);
+    if (a >= 0 && b >= 0)
+      overrides.push_back({a, b, d.time_a, d.time_b, d.verdict == project::LoopVerdict::Accept});
+  }
+  return overrides;
+}
+
+Expected<RunOptions> runOptionsFor(const project::Project& project,
+                                   const std::vector<io::Session>& sessions) {
+  RunOptions options;
+  if (auto ok = applyParameters(project.parameters, options); !ok)
+    return tl::unexpected(ok.error());
+  options.enu_origin = project.enu_origin;
+  options.loop_overrides = loopOverrides(project, sessions);
+  options.manual_loops = manualLoops(project, sessions);
+  for (const auto& entry : project.sessions)
+    if (entry.fixed)
+      if (const int i = indexOfSession(sessions, entry.id); i >= 0)
+        options.fixed_sessions.push_back(i);
+  return options;
+}
+
+}  // namespace umf::pipeline
