@@ -6,6 +6,14 @@ add_library(umf_ui STATIC
   preferences_dialog.h preferences_dialog.cpp
   sessions_panel.h sessions_panel.cpp
   rtk_panel.h rtk_panel.cpp
+  project_document.h project_document.cpp
+  pipeline_controller.h pipeline_controller.cpp
+  loop_text.h loop_text.cpp
+  scene_graph_panel.h scene_graph_panel.cpp
+  loops_panel.h loops_panel.cpp
+  optimisation_panel.h optimisation_panel.cpp
+  overlap_panel.h overlap_panel.cpp
+  export_dialog.h export_dialog.cpp
   ${PROJECT_SOURCE_DIR}/resources/resources.qrc
 )
 set_target_properties(umf_ui PROPERTIES AUTOMOC ON AUTORCC ON)

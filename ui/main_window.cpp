@@ -1,18 +1,20 @@
 #include "ui/main_window.h"
 
 #include <QAction>
-#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QSettings>
@@ -21,13 +23,24 @@
 #include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
+#include <QUndoStack>
+#include <QUndoView>
+#include <cmath>
 #include <memory>
+#include <set>
 
 #include "pipeline/workspace.h"
 #include "ui/about_dialog.h"
 #include "ui/engine_controller.h"
+#include "ui/export_dialog.h"
+#include "ui/loops_panel.h"
+#include "ui/optimisation_panel.h"
+#include "ui/overlap_panel.h"
+#include "ui/pipeline_controller.h"
 #include "ui/preferences_dialog.h"
+#include "ui/project_document.h"
 #include "ui/rtk_panel.h"
+#include "ui/scene_graph_panel.h"
 #include "ui/sessions_panel.h"
 #include "widgets/point_cloud_viewport.h"
 
@@ -41,37 +54,96 @@ namespace ui {
 namespace {
 constexpr int kMaxRecent = 8;
 const char* kRecentKey = "project/recent";
+
+bool dialogsAllowed() {
+  return !qEnvironmentVariableIsSet("UMF_NO_DIALOGS");
+}
+
+// Where an untitled project keeps its result cache.
+QString untitledPath() {
+  return QStandardPaths::writableLocation(QStandardPaths::CacheLocation) +
+         QStringLiteral("/untitled/untitled.umf.json");
+}
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   initUiResources();
   setObjectName(QStringLiteral("MainWindow"));
-  setWindowTitle(tr("UAV-MapFusion"));
   setWindowIcon(QIcon(QStringLiteral(":/icons/uav-mapfusion.svg")));
+  setAcceptDrops(true);
   viewport_ = new widgets::PointCloudViewport(this);
   viewport_->setObjectName(QStringLiteral("viewport"));
   setCentralWidget(viewport_);
   engine_ = new EngineController(this);
-  createActions();
+  document_ = new ProjectDocument(this);
+  pipeline_ = new PipelineController(engine_, document_, this);
   createDocks();
+  createActions();
   createStatusBar();
+  connectDocument();
   restoreSettings();
   connect(viewport_, &widgets::PointCloudViewport::pointPicked, this, &MainWindow::onPointPicked);
+  updateTitle();
   resize(1280, 800);
 }
 
 MainWindow::~MainWindow() = default;
 
+QDockWidget* MainWindow::addDock(QWidget* widget, const QString& title, const QString& name,
+                                 Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, this);
+  dock->setObjectName(name);
+  dock->setWidget(widget);
+  addDockWidget(area, dock);
+  return dock;
+}
+
 void MainWindow::createActions() {
   auto* file = menuBar()->addMenu(tr("&File"));
-  auto* open = file->addAction(tr("&Open Project…"), this, &MainWindow::openProjectDialog);
-  open->setShortcut(QKeySequence::Open);
+  file->addAction(tr("&New Project"), this, &MainWindow::newProject)
+      ->setShortcut(QKeySequence::New);
+  file->addAction(tr("&Open Project…"), this, &MainWindow::openProjectDialog)
+      ->setShortcut(QKeySequence::Open);
   auto* demo = file->addAction(tr("Load &Demo Project"), this, &MainWindow::loadDemo);
   demo->setObjectName(QStringLiteral("actionLoadDemo"));
   recent_menu_ = file->addMenu(tr("Open &Recent"));
+  connect(recent_menu_, &QMenu::triggered, this,
+          [this](QAction* a) { openProject(a->data().toString()); });
+  file->addAction(tr("&Save"), this, &MainWindow::saveProject)->setShortcut(QKeySequence::Save);
+  file->addAction(tr("Save &As…"), this, [this] { saveProjectAs(); })
+      ->setShortcut(QKeySequence::SaveAs);
   file->addSeparator();
-  auto* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
-  quit->setShortcut(QKeySequence::Quit);
+  file->addAction(tr("Add Session &Folders…"), this, &MainWindow::addSessionsDialog);
+  file->addAction(tr("Remove Selected Session"), this, &MainWindow::removeSelectedSession);
+  file->addSeparator();
+  file->addAction(tr("&Export Map and Trajectories…"), this, [this] { showExportDialog(); })
+      ->setShortcut(QKeySequence(QStringLiteral("Ctrl+E")));
+  file->addSeparator();
+  file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
+
+  auto* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  undo->setObjectName(QStringLiteral("actionUndo"));
+  QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+
+  auto* run = menuBar()->addMenu(tr("&Pipeline"));
+  run->addAction(tr("Run &Scene Graph"), this,
+                 [this] { pipeline_->runStage(pipeline::Stage::SceneGraph); });
+  run->addAction(tr("Run &RTK Alignment"), this,
+                 [this] { pipeline_->runStage(pipeline::Stage::Rtk); });
+  run->addAction(tr("Run &Coarse Optimisation"), this,
+                 [this] { pipeline_->runStage(pipeline::Stage::Coarse); });
+  run->addAction(tr("&Fine: One Step"), this, [this] { pipeline_->stepFine(); });
+  run->addAction(tr("Fine: To Con&vergence"), this,
+                 [this] { pipeline_->runStage(pipeline::Stage::Fine); })
+      ->setShortcut(QKeySequence(QStringLiteral("F5")));
+  run->addSeparator();
+  run->addAction(tr("Cancel the Running Step"), engine_, &EngineController::cancel)
+      ->setShortcut(QKeySequence(QStringLiteral("Esc")));
 
   view_menu_ = menuBar()->addMenu(tr("&View"));
   auto* toolbar = addToolBar(tr("View"));
@@ -105,6 +177,18 @@ void MainWindow::createActions() {
   });
   toolbar->addWidget(new QLabel(tr(" Colour: ")));
   toolbar->addWidget(color_combo_);
+  before_action_ = view_menu_->addAction(tr("Show &Before the Last Step"));
+  before_action_->setObjectName(QStringLiteral("actionBefore"));
+  before_action_->setCheckable(true);
+  before_action_->setShortcut(QKeySequence(QStringLiteral("B")));
+  before_action_->setToolTip(tr("Toggle between the map before and after the last step"));
+  connect(before_action_, &QAction::toggled, this, &MainWindow::showBefore);
+  toolbar->addAction(before_action_);
+  overlays_action_ = view_menu_->addAction(tr("Trajectories and &Loops"));
+  overlays_action_->setCheckable(true);
+  overlays_action_->setChecked(true);
+  connect(overlays_action_, &QAction::toggled, this, [this] { refreshViewport(); });
+  toolbar->addAction(overlays_action_);
   auto* bigger = view_menu_->addAction(
       tr("Larger Points"), this, [this] { viewport_->setPointSize(viewport_->pointSize() + 1); });
   bigger->setShortcut(QKeySequence(QStringLiteral("+")));
@@ -116,7 +200,9 @@ void MainWindow::createActions() {
   connect(edl_action_, &QAction::toggled, viewport_,
           &widgets::PointCloudViewport::setEyeDomeLighting);
   toolbar->addAction(edl_action_);
+  view_menu_->addAction(tr("Show the &Map"), this, [this] { refreshViewport(); });
   view_menu_->addSeparator();
+  for (auto* dock : findChildren<QDockWidget*>()) view_menu_->addAction(dock->toggleViewAction());
 
   auto* settings = menuBar()->addMenu(tr("&Settings"));
   settings->addAction(tr("&Preferences…"), this, &MainWindow::showPreferences);
@@ -129,40 +215,58 @@ void MainWindow::createDocks() {
   log_->setObjectName(QStringLiteral("log"));
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(10000);
-  auto* log_dock = new QDockWidget(tr("Log"), this);
-  log_dock->setObjectName(QStringLiteral("logDock"));
-  log_dock->setWidget(log_);
-  addDockWidget(Qt::BottomDockWidgetArea, log_dock);
+  auto* log_dock = addDock(log_, tr("Log"), QStringLiteral("logDock"), Qt::BottomDockWidgetArea);
   point_info_ = new QLabel(tr("Click a point to inspect it."));
   point_info_->setObjectName(QStringLiteral("pointInfo"));
   point_info_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
   point_info_->setMargin(6);
   point_info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  auto* info_dock = new QDockWidget(tr("Point"), this);
-  info_dock->setObjectName(QStringLiteral("pointDock"));
-  info_dock->setWidget(point_info_);
-  addDockWidget(Qt::RightDockWidgetArea, info_dock);
+  auto* info_dock =
+      addDock(point_info_, tr("Point"), QStringLiteral("pointDock"), Qt::RightDockWidgetArea);
+  sessions_ = new SessionsPanel;
+  auto* sessions_dock =
+      addDock(sessions_, tr("Sessions"), QStringLiteral("sessionsDock"), Qt::BottomDockWidgetArea);
+  loops_ = new LoopsPanel(document_, pipeline_);
+  auto* loops_dock =
+      addDock(loops_, tr("Loop review"), QStringLiteral("loopsDock"), Qt::BottomDockWidgetArea);
+  overlap_ = new OverlapPanel;
+  auto* overlap_dock =
+      addDock(overlap_, tr("Overlap QA"), QStringLiteral("overlapDock"), Qt::BottomDockWidgetArea);
+  tabifyDockWidget(log_dock, sessions_dock);
+  tabifyDockWidget(sessions_dock, loops_dock);
+  tabifyDockWidget(loops_dock, overlap_dock);
+  sessions_dock->raise();
+  optimisation_ = new OptimisationPanel(document_, pipeline_);
+  auto* optim_dock = addDock(optimisation_, tr("Optimisation"), QStringLiteral("optimisationDock"),
+                             Qt::RightDockWidgetArea);
+  graph_panel_ = new SceneGraphPanel;
+  auto* graph_dock = addDock(graph_panel_, tr("Scene graph"), QStringLiteral("sceneGraphDock"),
+                             Qt::RightDockWidgetArea);
+  rtk_ = new RtkPanel;
+  auto* rtk_dock =
+      addDock(rtk_, tr("RTK alignment"), QStringLiteral("rtkDock"), Qt::RightDockWidgetArea);
+  undo_view_ = new QUndoView(document_->undoStack());
+  undo_view_->setObjectName(QStringLiteral("undoView"));
+  undo_view_->setEmptyLabel(tr("<opened project>"));
+  auto* undo_dock =
+      addDock(undo_view_, tr("History"), QStringLiteral("historyDock"), Qt::RightDockWidgetArea);
+  tabifyDockWidget(info_dock, optim_dock);
+  tabifyDockWidget(optim_dock, graph_dock);
+  tabifyDockWidget(graph_dock, rtk_dock);
+  tabifyDockWidget(rtk_dock, undo_dock);
+  optim_dock->raise();
   // Sensible first-start proportions; restoreSettings() overrides them with the saved state.
   QTimer::singleShot(0, this, [this, log_dock, info_dock] {
     if (QSettings().contains(QStringLiteral("window/state"))) return;
-    resizeDocks({log_dock}, {120}, Qt::Vertical);
-    resizeDocks({info_dock}, {420}, Qt::Horizontal);
+    resizeDocks({log_dock}, {230}, Qt::Vertical);
+    resizeDocks({info_dock}, {460}, Qt::Horizontal);
   });
-  sessions_ = new SessionsPanel;
-  auto* sessions_dock = new QDockWidget(tr("Sessions"), this);
-  sessions_dock->setObjectName(QStringLiteral("sessionsDock"));
-  sessions_dock->setWidget(sessions_);
-  addDockWidget(Qt::BottomDockWidgetArea, sessions_dock);
-  tabifyDockWidget(log_dock, sessions_dock);
-  rtk_ = new RtkPanel;
-  auto* rtk_dock = new QDockWidget(tr("RTK alignment"), this);
-  rtk_dock->setObjectName(QStringLiteral("rtkDock"));
-  rtk_dock->setWidget(rtk_);
-  addDockWidget(Qt::RightDockWidgetArea, rtk_dock);
-  view_menu_->addAction(log_dock->toggleViewAction());
-  view_menu_->addAction(info_dock->toggleViewAction());
-  view_menu_->addAction(sessions_dock->toggleViewAction());
-  view_menu_->addAction(rtk_dock->toggleViewAction());
+  connect(graph_panel_, &SceneGraphPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
+  connect(loops_, &LoopsPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
+  connect(overlap_, &OverlapPanel::drapeRequested, this, &MainWindow::drapeOverlap);
+  connect(sessions_, &SessionsPanel::visibilityToggled, document_,
+          &ProjectDocument::setSessionVisible);
+  connect(sessions_, &SessionsPanel::fixedToggled, document_, &ProjectDocument::setSessionFixed);
 }
 
 void MainWindow::createStatusBar() {
@@ -186,6 +290,8 @@ void MainWindow::createStatusBar() {
     progress_->setValue(0);
     progress_->setVisible(true);
     cancel_->setVisible(true);
+    optimisation_->setBusy(true);
+    logMessage(tr("%1 …").arg(title));
   });
   connect(engine_, &EngineController::progress, this,
           [this](double fraction, const QString& message) {
@@ -196,13 +302,42 @@ void MainWindow::createStatusBar() {
           [this](const QString& title, const QString& error, bool cancelled) {
             progress_->setVisible(false);
             cancel_->setVisible(false);
+            optimisation_->setBusy(engine_->busy());
             if (cancelled)
-              status_text_->setText(tr("%1: cancelled").arg(title));
+              status_text_->setText(tr("%1: cancelled").arg(title)),
+                  logMessage(tr("%1: cancelled; the previous results are kept").arg(title));
             else if (!error.isEmpty())
               logError(QStringLiteral("%1: %2").arg(title, error));
             else
-              status_text_->setText(tr("%1: done").arg(title));
+              status_text_->setText(tr("%1: done").arg(title)),
+                  logMessage(tr("%1: done").arg(title));
           });
+}
+
+void MainWindow::connectDocument() {
+  connect(document_, &ProjectDocument::modifiedChanged, this, [this] { updateTitle(); });
+  connect(document_, &ProjectDocument::changed, this,
+          [this](ProjectChange change, pipeline::Stage, const QString& description) {
+            logMessage(description);
+            updateTitle();
+            if (change == ProjectChange::Sessions) reopenFromDocument();
+            if (change == ProjectChange::Display) refreshViewport();
+            sessions_->setProjectFlags(document_->project());
+          });
+  connect(document_, &ProjectDocument::autosaved, this,
+          [this](const QString& path) { logMessage(tr("autosaved to %1").arg(path)); });
+  connect(pipeline_, &PipelineController::snapshotChanged, this, &MainWindow::onSnapshot);
+  connect(pipeline_, &PipelineController::historyChanged, optimisation_,
+          &OptimisationPanel::refreshHistory);
+  connect(pipeline_, &PipelineController::failed, this, &MainWindow::logError);
+}
+
+void MainWindow::updateTitle() {
+  const QString name = document_->path().isEmpty()
+                           ? tr("untitled")
+                           : QString::fromStdString(document_->project().name);
+  setWindowTitle(tr("%1[*] — UAV-MapFusion").arg(name));
+  setWindowModified(document_->isModified());
 }
 
 QString MainWindow::demoFolder() {
@@ -234,11 +369,116 @@ void MainWindow::openProjectDialog() {
 }
 
 void MainWindow::openProject(const QString& path) {
+  // An autosave newer than the project: the last session ended without saving.
+  bool recover = false;
+  if (project::hasRecovery(path.toStdString())) {
+    recover = !dialogsAllowed() ||
+              QMessageBox::question(this, tr("Recover Unsaved Changes"),
+                                    tr("%1 has unsaved changes from a session that did not end "
+                                       "normally. Recover them?")
+                                        .arg(QFileInfo(path).fileName())) == QMessageBox::Yes;
+    if (!recover) project::discardRecovery(path.toStdString());
+  }
+  const QString source =
+      recover ? QString::fromStdString(project::autosavePath(path.toStdString())) : path;
   auto workspace = std::make_shared<pipeline::Workspace>();
+  auto loaded = std::make_shared<project::Project>();
   const bool started = engine_->start(
       tr("Opening %1").arg(QFileInfo(path).fileName()),
-      [path, workspace](ProgressSink& progress) {
-        auto opened = pipeline::openWorkspace(path.toStdString(), {}, progress);
+      [path, source, workspace, loaded](ProgressSink& progress) {
+        auto project = project::loadProject(source.toStdString());
+        if (!project) return QString::fromStdString(project.error().describe());
+        *loaded = *project;
+        auto opened = pipeline::openWorkspace(*project, path.toStdString(), {}, progress);
+        if (!opened) return QString::fromStdString(opened.error().describe());
+        *workspace = std::move(*opened);
+        return QString();
+      },
+      [this, workspace, loaded, path, recover](const QString& error) {
+        if (!error.isEmpty()) return;
+        document_->reset(*loaded, path);
+        if (recover) {
+          document_->markModified();
+          logMessage(tr("recovered the unsaved changes of %1").arg(path));
+        }
+        showWorkspace(workspace);
+        addRecentProject(path);
+      });
+  if (!started) logError(tr("Busy: %1 is still running").arg(engine_->currentTitle()));
+}
+
+void MainWindow::newProject() {
+  if (document_->isModified() && dialogsAllowed() &&
+      QMessageBox::question(this, tr("New Project"),
+                            tr("Discard the unsaved changes of the open project?")) !=
+          QMessageBox::Yes)
+    return;
+  document_->reset(project::Project{}, QString());
+  workspace_.reset();
+  snapshot_.reset();
+  pipeline_->setWorkspace(nullptr);
+  sessions_->setSessions({});
+  graph_panel_->setSnapshot(nullptr);
+  loops_->setSnapshot(nullptr);
+  overlap_->setSnapshot(nullptr);
+  optimisation_->setSnapshot(nullptr);
+  optimisation_->refreshParameters();
+  optimisation_->refreshHistory();
+  viewport_->setCloud({});
+  viewport_->setOverlayLines({});
+  updateTitle();
+}
+
+bool MainWindow::saveProject() {
+  if (document_->path().isEmpty()) return saveProjectAs();
+  return saveProjectAs(document_->path());
+}
+
+bool MainWindow::saveProjectAs(const QString& chosen) {
+  QString path = chosen;
+  if (path.isEmpty())
+    path =
+        QFileDialog::getSaveFileName(this, tr("Save Project"), QStringLiteral("project.umf.json"),
+                                     tr("UAV-MapFusion projects (*.umf.json)"));
+  if (path.isEmpty()) return false;
+  QString error;
+  if (!document_->save(path, &error)) {
+    logError(tr("Could not save: %1").arg(error));
+    return false;
+  }
+  logMessage(tr("saved %1").arg(path));
+  addRecentProject(path);
+  updateTitle();
+  return true;
+}
+
+void MainWindow::addSessionsDialog() {
+  const QString dir = QFileDialog::getExistingDirectory(this, tr("Add Session Folder"));
+  if (!dir.isEmpty()) addSessionFolders({dir});
+}
+
+void MainWindow::addSessionFolders(const QStringList& folders) {
+  document_->addSessions(folders);
+}
+
+void MainWindow::removeSelectedSession() {
+  const int id = sessions_->sessionId(sessions_->currentRow());
+  if (id < 0) {
+    logError(tr("Select a session in the session table first"));
+    return;
+  }
+  document_->removeSession(id);
+}
+
+void MainWindow::reopenFromDocument() {
+  const auto project = std::make_shared<project::Project>(document_->project());
+  const QString path = document_->path().isEmpty() ? untitledPath() : document_->path();
+  QDir().mkpath(QFileInfo(path).absolutePath());
+  auto workspace = std::make_shared<pipeline::Workspace>();
+  const bool started = engine_->start(
+      tr("Importing the sessions"),
+      [project, path, workspace](ProgressSink& progress) {
+        auto opened = pipeline::openWorkspace(*project, path.toStdString(), {}, progress);
         if (!opened) return QString::fromStdString(opened.error().describe());
         *workspace = std::move(*opened);
         return QString();
@@ -246,22 +486,161 @@ void MainWindow::openProject(const QString& path) {
       [this, workspace](const QString& error) {
         if (error.isEmpty()) showWorkspace(workspace);
       });
-  if (!started) logError(tr("Busy: %1 is still running").arg(engine_->currentTitle()));
+  if (!started)  // run it once the current job has ended
+    QTimer::singleShot(500, this, &MainWindow::reopenFromDocument);
 }
 
 void MainWindow::showWorkspace(std::shared_ptr<pipeline::Workspace> workspace) {
   workspace_ = workspace;
+  snapshot_.reset();
   for (const auto& e : workspace->errors) logError(QString::fromStdString(e));
   for (const auto& s : workspace->summaries)
     for (const auto& w : s.warnings) logMessage(tr("warning: %1").arg(QString::fromStdString(w)));
   sessions_->setSessions(workspace->summaries);
+  sessions_->setProjectFlags(document_->project());
   rtk_->setWorkspace(workspace);
+  pipeline_->setWorkspace(workspace);
+  graph_panel_->setSnapshot(nullptr);
+  loops_->setSnapshot(nullptr);
+  overlap_->setSnapshot(nullptr);
+  optimisation_->setSnapshot(nullptr);
+  optimisation_->refreshParameters();
+  optimisation_->setBusy(engine_->busy());
   color_combo_->setCurrentIndex(color_combo_->findData(int(widgets::ColorMode::Session)));
   showCloud(workspace->preview, QString::fromStdString(workspace->project.name));
   viewport_->setColorMode(widgets::ColorMode::Session);
   viewport_->setView(widgets::ViewDirection::Iso);
-  setWindowTitle(tr("%1 — UAV-MapFusion").arg(QString::fromStdString(workspace->project.name)));
-  addRecentProject(QString::fromStdString(workspace->project_path));
+  viewport_->setOverlayLines({});
+  updateTitle();
+}
+
+void MainWindow::onSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
+  snapshot_ = snapshot;
+  graph_panel_->setSnapshot(snapshot);
+  loops_->setSnapshot(snapshot);
+  overlap_->setSnapshot(snapshot);
+  optimisation_->setSnapshot(snapshot);
+  if (workspace_) sessions_->setRun(*snapshot, workspace_->poses_enu);
+  for (const auto& w : snapshot->warnings)
+    if (w.find("overlaps no other session") != std::string::npos)
+      logMessage(tr("warning: %1").arg(QString::fromStdString(w)));
+  const auto& m = snapshot->metrics;
+  logMessage(tr("%1: %2 loops accepted, %3 rejected, plane thickness %4 mm%5")
+                 .arg(m.label)
+                 .arg(m.loops_accepted)
+                 .arg(m.loops_rejected)
+                 .arg(std::isnan(m.thickness_m) ? 0.0 : m.thickness_m * 1000.0, 0, 'f', 1)
+                 .arg(std::isnan(m.ate_m) ? QString() : tr(", ATE %1 m").arg(m.ate_m, 0, 'f', 3)));
+  before_action_->setEnabled(!snapshot->cloud_before.empty());
+  showing_before_ = false;
+  {
+    const QSignalBlocker block(before_action_);
+    before_action_->setChecked(false);
+  }
+  refreshViewport();
+}
+
+void MainWindow::refreshViewport() {
+  PointCloud source;
+  if (snapshot_)
+    source = showing_before_ && !snapshot_->cloud_before.empty() ? snapshot_->cloud_before
+                                                                 : snapshot_->cloud;
+  else if (workspace_)
+    source = workspace_->preview;
+  // Hidden sessions are left out.
+  std::set<uint16_t> hidden;
+  for (const auto& s : document_->project().sessions)
+    if (!s.visible) hidden.insert(uint16_t(s.id));
+  PointCloud shown;
+  if (hidden.empty() || !source.hasSession()) {
+    shown = std::move(source);
+  } else {
+    for (size_t i = 0; i < source.size(); ++i) {
+      if (hidden.count(source.session_id[i])) continue;
+      shown.points.push_back(source.points[i]);
+      shown.session_id.push_back(source.session_id[i]);
+      if (source.hasIntensity()) shown.intensity.push_back(source.intensity[i]);
+      if (source.hasRgb()) shown.rgb.push_back(source.rgb[i]);
+      if (source.hasTime()) shown.time_s.push_back(source.time_s[i]);
+    }
+  }
+  const bool first = viewport_->pointCount() == 0;
+  viewport_->setCloud(shown, first);
+  viewport_->setColorMode(widgets::ColorMode(color_combo_->currentData().toInt()));
+  std::vector<widgets::Polyline> lines;
+  if (snapshot_ && overlays_action_->isChecked()) {
+    const auto& s = *snapshot_;
+    for (size_t k = 0; k < s.poses.size(); ++k) {
+      if (hidden.count(uint16_t(s.session_ids[k]))) continue;
+      widgets::Polyline line;
+      line.color = widgets::sessionColor(uint16_t(s.session_ids[k])).lighter(140);
+      for (size_t i = 0; i < s.poses[k].size(); i += 10)
+        line.points.push_back(s.poses[k][i].T_world_body.translation().cast<float>());
+      lines.push_back(std::move(line));
+    }
+    for (const auto& loop : s.loops) {
+      const auto& a = s.keyframes[loop.kf_a];
+      const auto& b = s.keyframes[loop.kf_b];
+      lines.push_back(
+          {{a.position, b.position}, loop.accepted ? QColor(250, 230, 80) : QColor(230, 60, 50)});
+    }
+  }
+  viewport_->setOverlayLines(lines);
+}
+
+void MainWindow::showBefore(bool before) {
+  showing_before_ = before;
+  refreshViewport();
+  if (snapshot_)
+    status_text_->setText(before ? tr("Showing the map before: %1").arg(snapshot_->metrics.label)
+                                 : tr("Showing the map after: %1").arg(snapshot_->metrics.label));
+}
+
+void MainWindow::showLoopSubmaps(int loop, bool after_icp) {
+  const PointCloud cloud = pipeline_->loopSubmaps(size_t(loop), after_icp);
+  if (cloud.empty()) {
+    logError(tr("The loop's submaps are not available while a step runs"));
+    return;
+  }
+  viewport_->setCloud(cloud);
+  viewport_->setOverlayLines({});
+  viewport_->setColorMode(widgets::ColorMode::Session);
+  status_text_->setText(after_icp ? tr("Loop submaps after ICP (View → Show the Map to return)")
+                                  : tr("Loop submaps before ICP (View → Show the Map to return)"));
+}
+
+void MainWindow::drapeOverlap(const eval::PairOverlap& pair) {
+  if (!snapshot_) return;
+  refreshViewport();
+  const auto& cloud = viewport_->cloud();
+  const uint16_t a = uint16_t(snapshot_->session_ids[size_t(pair.session_a)]);
+  const uint16_t b = uint16_t(snapshot_->session_ids[size_t(pair.session_b)]);
+  std::vector<float> dz(cloud.size(), NAN);
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.hasSession() && (cloud.session_id[i] == a || cloud.session_id[i] == b))
+      dz[i] = pair.raster.sample(cloud.points[i].x(), cloud.points[i].y());
+  const QString name = tr("height difference (m)");
+  viewport_->setScalarField(name, dz,
+                            std::make_pair(-OverlapPanel::kRangeM, OverlapPanel::kRangeM));
+  viewport_->setColorMode(widgets::ColorMode::Scalar, name);
+  status_text_->setText(tr("Draped: %1 − %2 height difference")
+                            .arg(snapshot_->session_names[size_t(pair.session_a)],
+                                 snapshot_->session_names[size_t(pair.session_b)]));
+}
+
+ExportDialog* MainWindow::showExportDialog() {
+  if (!export_dialog_) {
+    export_dialog_ = new ExportDialog(document_, pipeline_, engine_, this);
+    connect(export_dialog_, &ExportDialog::exported, this, [this](const QStringList& files) {
+      for (const auto& f : files) logMessage(tr("exported %1").arg(f));
+    });
+  }
+  const QString base =
+      document_->path().isEmpty() ? QDir::homePath() : QFileInfo(document_->path()).absolutePath();
+  export_dialog_->setFolder(base + QStringLiteral("/export"));
+  export_dialog_->show();
+  export_dialog_->raise();
+  return export_dialog_;
 }
 
 void MainWindow::showCloud(const PointCloud& cloud, const QString& title) {
@@ -278,8 +657,7 @@ void MainWindow::logMessage(const QString& text) {
 void MainWindow::logError(const QString& text) {
   logMessage(tr("ERROR: %1").arg(text));
   status_text_->setText(text);
-  if (!qEnvironmentVariableIsSet("UMF_NO_DIALOGS"))
-    QMessageBox::warning(this, tr("UAV-MapFusion"), text);
+  if (dialogsAllowed()) QMessageBox::warning(this, tr("UAV-MapFusion"), text);
 }
 
 QString MainWindow::logText() const {
@@ -293,7 +671,13 @@ void MainWindow::onPointPicked(const widgets::PickResult& r) {
                      .arg(r.position.y(), 0, 'f', 3)
                      .arg(r.position.z(), 0, 'f', 3)
                      .arg(r.intensity, 0, 'f', 1);
-  if (r.session_id) text += tr("<br>session %1").arg(r.session_id);
+  if (r.session_id) {
+    QString name;
+    if (snapshot_)
+      for (size_t s = 0; s < snapshot_->session_ids.size(); ++s)
+        if (snapshot_->session_ids[s] == r.session_id) name = snapshot_->session_names[s];
+    text += tr("<br>session %1 %2").arg(r.session_id).arg(name);
+  }
   for (const auto& [name, value] : r.scalars)
     text += QStringLiteral("<br>%1 %2").arg(name).arg(value);
   point_info_->setText(text);
@@ -347,9 +731,40 @@ void MainWindow::saveSettings() const {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (document_->isModified()) {
+    if (dialogsAllowed()) {
+      const auto answer = QMessageBox::question(
+          this, tr("Unsaved Changes"), tr("Save the changes to the project before closing?"),
+          QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+      if (answer == QMessageBox::Cancel || (answer == QMessageBox::Save && !saveProject())) {
+        event->ignore();
+        return;
+      }
+    } else {
+      document_->autosaveNow(nullptr);  // offered for recovery at the next open
+    }
+  }
   engine_->cancel();
   saveSettings();
   event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+// Dropped folders become sessions; a dropped project file is opened.
+void MainWindow::dropEvent(QDropEvent* event) {
+  QStringList folders;
+  for (const QUrl& url : event->mimeData()->urls()) {
+    const QFileInfo info(url.toLocalFile());
+    if (info.isDir())
+      folders << info.absoluteFilePath();
+    else if (info.suffix() == QLatin1String("json"))
+      openProject(info.absoluteFilePath());
+  }
+  if (!folders.isEmpty()) addSessionFolders(folders);
+  event->acceptProposedAction();
 }
 
 }  // namespace ui

@@ -1,7 +1,7 @@
 #pragma once
-// The application shell: menus, toolbar, dockable panels, status bar with progress and
-// cancel, persistent window state and recent projects. Panels and controllers do the work;
-// this class only wires them.
+// The application shell: menus, toolbars, dockable panels, status bar with progress and
+// cancel, persistent window state and recent projects. The project document (with its undo
+// stack), the pipeline controller and the panels do the work; this class wires them.
 #include <QMainWindow>
 #include <QStringList>
 #include <memory>
@@ -15,8 +15,12 @@ class QMenu;
 class QPlainTextEdit;
 class QProgressBar;
 class QToolButton;
+class QUndoView;
 
 namespace umf {
+namespace eval {
+struct PairOverlap;
+}
 namespace pipeline {
 struct Workspace;
 }
@@ -30,8 +34,16 @@ namespace umf {
 namespace ui {
 
 class EngineController;
+class ExportDialog;
+class LoopsPanel;
+class OptimisationPanel;
+class OverlapPanel;
+class PipelineController;
+class ProjectDocument;
 class RtkPanel;
+class SceneGraphPanel;
 class SessionsPanel;
+struct RunSnapshot;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -41,22 +53,41 @@ class MainWindow : public QMainWindow {
 
   widgets::PointCloudViewport* viewport() const { return viewport_; }
   EngineController* engine() const { return engine_; }
+  ProjectDocument* document() const { return document_; }
+  PipelineController* pipeline() const { return pipeline_; }
   QStringList recentProjects() const;
   void addRecentProject(const QString& path);
   QString logText() const;
   std::shared_ptr<const pipeline::Workspace> workspace() const { return workspace_; }
   SessionsPanel* sessionsPanel() const { return sessions_; }
   RtkPanel* rtkPanel() const { return rtk_; }
+  SceneGraphPanel* sceneGraphPanel() const { return graph_panel_; }
+  LoopsPanel* loopsPanel() const { return loops_; }
+  OptimisationPanel* optimisationPanel() const { return optimisation_; }
+  OverlapPanel* overlapPanel() const { return overlap_; }
+  QUndoView* undoView() const { return undo_view_; }
   /// Where the demo project is simulated and kept.
   static QString demoFolder();
 
  public Q_SLOTS:
   /// Opens the built-in demo project (simulated on first use, then cached) on the worker.
   void loadDemo();
-  /// Opens a project file on the worker thread: sessions, RTK alignment, preview cloud.
+  /// Opens a project file on the worker thread (offering its autosave when one is newer).
   void openProject(const QString& path);
   void openProjectDialog();
+  void newProject();
+  bool saveProject();
+  bool saveProjectAs(const QString& path = {});
+  void addSessionsDialog();
+  void addSessionFolders(const QStringList& folders);
+  void removeSelectedSession();
+  /// The export dialog (non-modal; the returned pointer lives until the window closes).
+  ExportDialog* showExportDialog();
   void showCloud(const umf::PointCloud& cloud, const QString& title);
+  /// Shows the map before the last step (true) or after it.
+  void showBefore(bool before);
+  void showLoopSubmaps(int loop, bool after_icp);
+  void drapeOverlap(const umf::eval::PairOverlap& pair);
   void logMessage(const QString& text);
   void logError(const QString& text);
   void showAbout();
@@ -64,20 +95,32 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  private:
   void createActions();
-  void createMenus();
   void createDocks();
   void createStatusBar();
+  void connectDocument();
   void restoreSettings();
   void saveSettings() const;
   void updateRecentMenu();
+  void updateTitle();
   void onPointPicked(const widgets::PickResult& result);
   void showWorkspace(std::shared_ptr<pipeline::Workspace> workspace);
+  /// Re-imports the document's sessions (after sessions were added, removed, or undone).
+  void reopenFromDocument();
+  void onSnapshot(std::shared_ptr<const RunSnapshot> snapshot);
+  /// The snapshot's (or the "before" state's) map with hidden sessions left out, and overlays.
+  void refreshViewport();
+  QDockWidget* addDock(QWidget* widget, const QString& title, const QString& name,
+                       Qt::DockWidgetArea area);
 
   widgets::PointCloudViewport* viewport_ = nullptr;
   EngineController* engine_ = nullptr;
+  ProjectDocument* document_ = nullptr;
+  PipelineController* pipeline_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QLabel* point_info_ = nullptr;
   QLabel* status_text_ = nullptr;
@@ -87,9 +130,19 @@ class MainWindow : public QMainWindow {
   QMenu* recent_menu_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QAction* edl_action_ = nullptr;
+  QAction* before_action_ = nullptr;
+  QAction* overlays_action_ = nullptr;
   SessionsPanel* sessions_ = nullptr;
   RtkPanel* rtk_ = nullptr;
+  SceneGraphPanel* graph_panel_ = nullptr;
+  LoopsPanel* loops_ = nullptr;
+  OptimisationPanel* optimisation_ = nullptr;
+  OverlapPanel* overlap_ = nullptr;
+  QUndoView* undo_view_ = nullptr;
+  ExportDialog* export_dialog_ = nullptr;
   std::shared_ptr<const pipeline::Workspace> workspace_;
+  std::shared_ptr<const RunSnapshot> snapshot_;
+  bool showing_before_ = false;
 };
 
 }  // namespace ui

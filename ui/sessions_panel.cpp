@@ -2,47 +2,109 @@
 
 #include <QHeaderView>
 
+#include "ui/pipeline_controller.h"
+#include "widgets/point_cloud_viewport.h"
+
 namespace umf {
 namespace ui {
 
 SessionsPanel::SessionsPanel(QWidget* parent) : QTableWidget(parent) {
   setObjectName(QStringLiteral("sessionsTable"));
-  setColumnCount(9);
-  setHorizontalHeaderLabels({tr("Session"), tr("Id"), tr("Scans"), tr("Duration (s)"),
-                             tr("Length (m)"), tr("RTK fixed / float / single"),
-                             tr("Clock offset (s)"), tr("RTK residual (m)"), tr("Warnings")});
+  setColumnCount(ColumnCount);
+  setHorizontalHeaderLabels({tr("Show"), tr("Fixed"), tr("Session"), tr("Id"), tr("Scans"),
+                             tr("Duration (s)"), tr("Length (m)"), tr("RTK fixed / float / single"),
+                             tr("Clock offset (s)"), tr("RTK residual (m)"), tr("Scene"),
+                             tr("Drift (m)"), tr("Warnings")});
+  horizontalHeaderItem(Visible)->setToolTip(tr("Show the session in the viewport"));
+  horizontalHeaderItem(Fixed)->setToolTip(
+      tr("Hold the session constant in the optimisation (e.g. a surveyed reference flight)"));
+  horizontalHeaderItem(Drift)->setToolTip(
+      tr("How far the optimisation moved the session's last pose from its RTK-georeferenced "
+         "odometry"));
   horizontalHeader()->setStretchLastSection(true);
   setEditTriggers(QAbstractItemView::NoEditTriggers);
   setSelectionBehavior(QAbstractItemView::SelectRows);
   verticalHeader()->setVisible(false);
+  connect(this, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
+    if (filling_ || item->row() >= int(ids_.size())) return;
+    const bool on = item->checkState() == Qt::Checked;
+    if (item->column() == Visible) Q_EMIT visibilityToggled(ids_[size_t(item->row())], on);
+    if (item->column() == Fixed) Q_EMIT fixedToggled(ids_[size_t(item->row())], on);
+  });
+}
+
+int SessionsPanel::sessionId(int row) const {
+  return row >= 0 && row < int(ids_.size()) ? ids_[size_t(row)] : -1;
 }
 
 void SessionsPanel::setSessions(const std::vector<pipeline::SessionSummary>& sessions) {
+  filling_ = true;
   setRowCount(int(sessions.size()));
+  ids_.clear();
   for (int r = 0; r < int(sessions.size()); ++r) {
     const auto& s = sessions[size_t(r)];
-    const QStringList cells = {
-        QString::fromStdString(s.name),
-        QString::number(s.id),
-        QString::number(s.scans),
-        QString::number(s.duration_s, 'f', 1),
-        QString::number(s.length_m, 'f', 0),
-        s.rtk_samples ? QStringLiteral("%1 % / %2 % / %3 %")
-                            .arg(100 * s.fixed_share, 0, 'f', 0)
-                            .arg(100 * s.float_share, 0, 'f', 0)
-                            .arg(100 * s.single_share, 0, 'f', 0)
-                      : tr("no RTK"),
-        s.rtk_aligned ? QString::number(s.time_offset_s, 'f', 4) : tr("—"),
-        s.rtk_aligned ? QString::number(s.rtk_rmse_m, 'f', 3) : tr("—"),
-        QString::fromStdString([&] {
-          std::string all;
-          for (const auto& w : s.warnings) all += (all.empty() ? "" : "; ") + w;
-          return all;
-        }()),
+    ids_.push_back(s.id);
+    for (int c : {int(Visible), int(Fixed)}) {
+      auto* check = new QTableWidgetItem;
+      check->setFlags(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+      check->setCheckState(c == Visible ? Qt::Checked : Qt::Unchecked);
+      setItem(r, c, check);
+    }
+    std::string warnings;
+    for (const auto& w : s.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
+    const std::vector<std::pair<int, QString>> cells = {
+        {Name, QString::fromStdString(s.name)},
+        {Id, QString::number(s.id)},
+        {Scans, QString::number(s.scans)},
+        {Duration, QString::number(s.duration_s, 'f', 1)},
+        {Length, QString::number(s.length_m, 'f', 0)},
+        {Rtk, s.rtk_samples ? QStringLiteral("%1 % / %2 % / %3 %")
+                                  .arg(100 * s.fixed_share, 0, 'f', 0)
+                                  .arg(100 * s.float_share, 0, 'f', 0)
+                                  .arg(100 * s.single_share, 0, 'f', 0)
+                            : tr("no RTK")},
+        {Offset, s.rtk_aligned ? QString::number(s.time_offset_s, 'f', 4) : tr("—")},
+        {Residual, s.rtk_aligned ? QString::number(s.rtk_rmse_m, 'f', 3) : tr("—")},
+        {Scene, tr("—")},
+        {Drift, tr("—")},
+        {Warnings, QString::fromStdString(warnings)},
     };
-    for (int c = 0; c < cells.size(); ++c) setItem(r, c, new QTableWidgetItem(cells[c]));
+    for (const auto& [c, text] : cells) setItem(r, c, new QTableWidgetItem(text));
+    item(r, Name)->setForeground(widgets::sessionColor(uint16_t(s.id)));
   }
   resizeColumnsToContents();
+  filling_ = false;
+}
+
+void SessionsPanel::setProjectFlags(const project::Project& project) {
+  filling_ = true;
+  for (int r = 0; r < rowCount(); ++r)
+    if (const auto* entry = project.session(ids_[size_t(r)])) {
+      item(r, Visible)->setCheckState(entry->visible ? Qt::Checked : Qt::Unchecked);
+      item(r, Fixed)->setCheckState(entry->fixed ? Qt::Checked : Qt::Unchecked);
+    }
+  filling_ = false;
+}
+
+void SessionsPanel::setRun(const RunSnapshot& snapshot, const std::vector<Trajectory>& odometry) {
+  filling_ = true;
+  for (int r = 0; r < rowCount() && r < int(snapshot.session_ids.size()); ++r) {
+    const size_t s = size_t(r);
+    const auto& g = snapshot.graph;
+    const QString scene =
+        s < g.scene_of_session.size() ? QString::number(g.scene_of_session[s]) : tr("—");
+    item(r, Scene)->setText(scene);
+    QString drift = tr("—");
+    if (static_cast<int>(snapshot.reached) >= static_cast<int>(pipeline::Stage::Coarse) &&
+        s < odometry.size() && !odometry[s].empty() && s < snapshot.poses.size())
+      drift = QString::number((snapshot.poses[s].back().T_world_body.translation() -
+                               odometry[s].back().T_world_body.translation())
+                                  .norm(),
+                              'f', 2);
+    item(r, Drift)->setText(drift);
+  }
+  resizeColumnsToContents();
+  filling_ = false;
 }
 
 }  // namespace ui

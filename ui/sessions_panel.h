@@ -1,19 +1,52 @@
 #pragma once
-// The session table: scans, duration, length, RTK fix-type shares, clock offset, RTK-to-scene
-// residual and warnings, one row per session.
+// The session table: visibility and "held fixed" check boxes, scans, duration, length, RTK
+// fix-type shares, clock offset, RTK-to-scene residual, scene graph, drift estimate (how far
+// the optimiser moved the session's last pose from its odometry) and warnings.
 #include <QTableWidget>
 #include <vector>
 
 #include "pipeline/workspace.h"
+#include "project/project.h"
 
 namespace umf {
 namespace ui {
 
+struct RunSnapshot;
+
 class SessionsPanel : public QTableWidget {
   Q_OBJECT
  public:
+  enum Column {
+    Visible,
+    Fixed,
+    Name,
+    Id,
+    Scans,
+    Duration,
+    Length,
+    Rtk,
+    Offset,
+    Residual,
+    Scene,
+    Drift,
+    Warnings,
+    ColumnCount
+  };
   explicit SessionsPanel(QWidget* parent = nullptr);
   void setSessions(const std::vector<pipeline::SessionSummary>& sessions);
+  /// Visibility and fixed flags from the project (by session id).
+  void setProjectFlags(const project::Project& project);
+  /// Scene membership and drift estimates from the latest run.
+  void setRun(const RunSnapshot& snapshot, const std::vector<Trajectory>& odometry_enu);
+  int sessionId(int row) const;
+
+ Q_SIGNALS:
+  void visibilityToggled(int session_id, bool visible);
+  void fixedToggled(int session_id, bool fixed);
+
+ private:
+  std::vector<int> ids_;
+  bool filling_ = false;
 };
 
 }  // namespace ui

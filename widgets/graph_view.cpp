@@ -135,7 +135,7 @@ void GraphView::paintEvent(QPaintEvent*) {
     if (int(e) == selected_edge_) pen.setColor(QColor(240, 190, 40));
     p.setPen(pen);
     p.drawLine(a, b);
-    const QPointF mid = 0.5 * (a + b);
+    const QPointF mid = a + 0.38 * (b - a);  // off-centre: crossing edges keep their labels apart
     p.setPen(text);
     p.drawText(QRectF(mid - QPointF(40, 18), QSizeF(80, 16)), Qt::AlignCenter, edge.label);
   }

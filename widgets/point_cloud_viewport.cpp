@@ -4,6 +4,7 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkEDLShading.h>
 #include <vtkFloatArray.h>
@@ -32,6 +33,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -78,9 +80,15 @@ std::vector<vtkIdType> uniformSubset(const PointCloud& cloud, size_t budget) {
 
 }  // namespace
 
+QColor sessionColor(uint16_t session_id) {
+  const auto& c = kSessionPalette[(std::max<int>(session_id, 1) - 1) % 12];
+  return QColor(c[0], c[1], c[2]);
+}
+
 struct PointCloudViewport::Impl {
   PointCloud cloud;
   std::map<QString, std::vector<float>> scalars;
+  std::map<QString, std::pair<double, double>> fixed_ranges;  ///< per scalar, else data range
   std::vector<vtkIdType> lod_indices;  // empty: the LOD actor shows every point
   size_t lod_budget = 300000;          // llvmpipe draws ~1.6 M points/s: ~0.2 s per moving frame
 
@@ -88,7 +96,9 @@ struct PointCloudViewport::Impl {
   Ptr<vtkOpenGLRenderer> renderer;
   Ptr<vtkPolyData> full_data, lod_data;
   Ptr<vtkPolyDataMapper> full_mapper, lod_mapper;
-  Ptr<vtkActor> full_actor, lod_actor;
+  Ptr<vtkActor> full_actor, lod_actor, lines_actor;
+  Ptr<vtkPolyDataMapper> lines_mapper;
+  size_t overlay_lines = 0;
   Ptr<vtkLookupTable> lut;
   Ptr<vtkScalarBarActor> scalar_bar;
   Ptr<vtkRenderStepsPass> basic_passes;
@@ -176,6 +186,8 @@ void PointCloudViewport::Impl::colorize(vtkPolyData* data, const std::vector<vtk
     } else if (mode == ColorMode::Session && cloud.hasSession()) {
       const auto& c = kSessionPalette[(std::max<int>(cloud.session_id[s], 1) - 1) % 12];
       rgb[0] = c[0], rgb[1] = c[1], rgb[2] = c[2];
+    } else if (values && !std::isfinite((*values)[s])) {
+      rgb[0] = rgb[1] = rgb[2] = 110;  // no value here (e.g. outside an overlap)
     } else if (values) {
       double color[3];
       lut->GetColor((*values)[s], color);
@@ -191,9 +203,15 @@ void PointCloudViewport::Impl::colorize(vtkPolyData* data, const std::vector<vtk
 void PointCloudViewport::Impl::applyColors() {
   std::vector<float> storage;
   const std::vector<float>* values = activeScalar(storage);
-  if (values && !values->empty()) {
-    auto [lo, hi] = std::minmax_element(values->begin(), values->end());
-    range = {*lo, *hi > *lo ? double(*hi) : double(*lo) + 1.0};
+  const auto fixed = fixed_ranges.find(scalar_name);
+  if (values && mode == ColorMode::Scalar && fixed != fixed_ranges.end()) {
+    range = fixed->second;
+  } else if (values && !values->empty()) {
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    for (float v : *values)
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (lo > hi) lo = 0.f, hi = 1.f;
+    range = {lo, hi > lo ? double(hi) : double(lo) + 1.0};
   } else {
     range = {0.0, 1.0};
   }
@@ -241,6 +259,14 @@ PointCloudViewport::PointCloudViewport(QWidget* parent) : QOpenGLWidget(parent),
   d.lod_actor->SetMapper(d.lod_mapper);
   d.renderer->AddActor(d.full_actor);
   d.renderer->AddActor(d.lod_actor);
+  d.lines_mapper = Ptr<vtkPolyDataMapper>::New();
+  d.lines_mapper->SetColorModeToDirectScalars();
+  d.lines_mapper->SetScalarModeToUseCellData();
+  d.lines_mapper->SetInputData(Ptr<vtkPolyData>::New());
+  d.lines_actor = Ptr<vtkActor>::New();
+  d.lines_actor->SetMapper(d.lines_mapper);
+  d.lines_actor->GetProperty()->SetLighting(false);
+  d.renderer->AddActor(d.lines_actor);
   d.lut = Ptr<vtkLookupTable>::New();
   d.lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
   d.lut->SetNumberOfTableValues(256);
@@ -272,18 +298,62 @@ PointCloudViewport::~PointCloudViewport() {
   }
 }
 
-void PointCloudViewport::setCloud(const PointCloud& cloud) {
+void PointCloudViewport::setCloud(const PointCloud& cloud, bool fit_camera) {
   impl_->cloud = cloud;
   impl_->scalars.clear();
+  impl_->fixed_ranges.clear();
   impl_->build();
-  fitAll();
+  if (fit_camera)
+    fitAll();
+  else
+    update();
 }
 
-bool PointCloudViewport::setScalarField(const QString& name, const std::vector<float>& values) {
+const PointCloud& PointCloudViewport::cloud() const {
+  return impl_->cloud;
+}
+
+bool PointCloudViewport::setScalarField(const QString& name, const std::vector<float>& values,
+                                        std::optional<std::pair<double, double>> fixed_range) {
   if (values.size() != impl_->cloud.size()) return false;
   impl_->scalars[name] = values;
+  if (fixed_range)
+    impl_->fixed_ranges[name] = *fixed_range;
+  else
+    impl_->fixed_ranges.erase(name);
   if (impl_->mode == ColorMode::Scalar && impl_->scalar_name == name) impl_->applyColors();
   return true;
+}
+
+void PointCloudViewport::setOverlayLines(const std::vector<Polyline>& lines, float width_px) {
+  auto points = Ptr<vtkPoints>::New();
+  auto cells = Ptr<vtkCellArray>::New();
+  auto colors = Ptr<vtkUnsignedCharArray>::New();
+  colors->SetNumberOfComponents(3);
+  colors->SetName("colors");
+  size_t drawn = 0;
+  for (const auto& line : lines) {
+    if (line.points.size() < 2) continue;
+    cells->InsertNextCell(vtkIdType(line.points.size()));
+    for (const auto& p : line.points) cells->InsertCellPoint(points->InsertNextPoint(p.data()));
+    const unsigned char rgb[3] = {static_cast<unsigned char>(line.color.red()),
+                                  static_cast<unsigned char>(line.color.green()),
+                                  static_cast<unsigned char>(line.color.blue())};
+    colors->InsertNextTypedTuple(rgb);
+    ++drawn;
+  }
+  auto data = Ptr<vtkPolyData>::New();
+  data->SetPoints(points);
+  data->SetLines(cells);
+  data->GetCellData()->SetScalars(colors);
+  impl_->lines_mapper->SetInputData(data);
+  impl_->lines_actor->GetProperty()->SetLineWidth(width_px);
+  impl_->overlay_lines = drawn;
+  update();
+}
+
+size_t PointCloudViewport::overlayLineCount() const {
+  return impl_->overlay_lines;
 }
 
 QStringList PointCloudViewport::scalarFieldNames() const {

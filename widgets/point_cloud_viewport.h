@@ -29,17 +29,30 @@ struct PickResult {
   double screen_distance_px = 0.0;
 };
 
+/// A line strip drawn over the cloud (trajectories, loop edges), cloud frame.
+struct Polyline {
+  std::vector<Eigen::Vector3f> points;
+  QColor color;
+};
+
 class PointCloudViewport : public QOpenGLWidget {
   Q_OBJECT
  public:
   explicit PointCloudViewport(QWidget* parent = nullptr);
   ~PointCloudViewport() override;
 
-  /// Replaces the shown cloud (copied into VTK arrays) and fits the camera to it.
-  void setCloud(const PointCloud& cloud);
-  /// Adds or replaces a named per-point scalar field (size must equal the cloud's).
-  bool setScalarField(const QString& name, const std::vector<float>& values);
+  /// Replaces the shown cloud (copied into VTK arrays) and fits the camera to it (unless
+  /// `fit_camera` is false: a recomputed map keeps the user's view).
+  void setCloud(const PointCloud& cloud, bool fit_camera = true);
+  const PointCloud& cloud() const;
+  /// Adds or replaces a named per-point scalar field (size must equal the cloud's); NaN values
+  /// are drawn grey. The colour range is the data's unless `fixed_range` is given.
+  bool setScalarField(const QString& name, const std::vector<float>& values,
+                      std::optional<std::pair<double, double>> fixed_range = std::nullopt);
   QStringList scalarFieldNames() const;
+  /// Replaces the overlay lines (empty: none); they keep their colours in every mode.
+  void setOverlayLines(const std::vector<Polyline>& lines, float width_px = 2.0f);
+  size_t overlayLineCount() const;
   size_t pointCount() const;
 
   void setColorMode(ColorMode mode, const QString& scalar_name = {});
@@ -92,6 +105,9 @@ class PointCloudViewport : public QOpenGLWidget {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The colour the Session mode gives a session id (1, 2, 3, …; wraps after twelve).
+QColor sessionColor(uint16_t session_id);
 
 /// Sets the OpenGL 3.2 core default surface format VTK needs; call before QApplication.
 void setDefaultSurfaceFormatForVtk();

@@ -199,7 +199,7 @@ bool StagedRun::fineDone() const {
   return true;
 }
 
-double StagedRun::mapThickness() const {
+double StagedRun::mapThickness(double planarity_m) const {
   const auto& r = result_;
   if (static_cast<int>(r.reached) < static_cast<int>(Stage::SceneGraph)) return 0.0;
   double sum = 0.0, weight = 0.0;
@@ -212,8 +212,7 @@ double StagedRun::mapThickness() const {
       poses.push_back(r.poses[size_t(kf.session)][kf.scan].T_world_body);
     }
     if (poses.empty()) continue;
-    const double t =
-        optim::planeMapThickness(problem, poses, options_.fine.planarity_end_m, options_.fine);
+    const double t = optim::planeMapThickness(problem, poses, planarity_m, options_.fine);
     sum += t * double(poses.size()), weight += double(poses.size());
   }
   return weight > 0 ? sum / weight : 0.0;

@@ -93,8 +93,8 @@ class StagedRun {
   Stage reached() const { return result_.reached; }
   bool fineDone() const;
   /// Mean plane thickness of the current poses' map (the sharpness metric), weighted by
-  /// scene keyframes, at the fine stage's last planarity threshold; 0 before the scene graph.
-  double mapThickness() const;
+  /// scene keyframes, for voxels planar within `planarity_m`; 0 before the scene graph.
+  double mapThickness(double planarity_m) const;
 
   Expected<void> runSceneGraph(ProgressSink& progress = nullProgress());
   /// Replaces the loop decisions (verdicts and manual loops) and re-resolves the scene graph

@@ -68,9 +68,14 @@ Expected<Workspace> openWorkspace(const std::string& path, const PreviewConfig& 
                                   ProgressSink& progress) {
   auto project = project::loadProject(path);
   if (!project) return tl::unexpected(project.error());
+  return openWorkspace(*project, path, preview, progress);
+}
+
+Expected<Workspace> openWorkspace(const project::Project& project, const std::string& path,
+                                  const PreviewConfig& preview, ProgressSink& progress) {
   Workspace w;
   w.project_path = path;
-  w.project = std::move(*project);
+  w.project = project;
   const size_t count = w.project.sessions.size();
   // The project says which height reference the RTK sources that can carry either (ROS bags
   // from DJI: mean sea level) use, and the constant geoid separation to add.

@@ -51,6 +51,12 @@ Expected<Workspace> openWorkspace(const std::string& project_path,
                                   const PreviewConfig& preview = {},
                                   ProgressSink& progress = nullProgress());
 
+/// The same for a project held in memory (the GUI's edited project); `path` places its
+/// relative files (the result cache).
+Expected<Workspace> openWorkspace(const project::Project& project, const std::string& path,
+                                  const PreviewConfig& preview = {},
+                                  ProgressSink& progress = nullProgress());
+
 /// Points of one session's scans placed with `poses`, voxel-thinned, with session ids.
 PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
                           const PreviewConfig& config, ProgressSink& progress = nullProgress());

@@ -1,0 +1,399 @@
+// The engineer's whole workflow through the GUI on the simulated `small` preset: open the
+// project, run every stage from the optimisation panel, inspect the scene graph and a loop's
+// submaps, reject a loop and watch the metrics change, undo it, toggle before / after, drape
+// the overlap raster, edit a parameter, save, recover an autosave, export a LAS that the
+// independent reader accepts. Screenshots of every panel go to the test artifacts.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QLabel>
+#include <QProcess>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QUndoStack>
+#include <QUndoView>
+#include <QtTest>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "export/las.h"
+#include "project/project.h"
+#include "sim/presets.h"
+#include "sim/survey.h"
+#include "support/screenshot.h"
+#include "ui/engine_controller.h"
+#include "ui/export_dialog.h"
+#include "ui/loops_panel.h"
+#include "ui/main_window.h"
+#include "ui/optimisation_panel.h"
+#include "ui/overlap_panel.h"
+#include "ui/pipeline_controller.h"
+#include "ui/project_document.h"
+#include "ui/scene_graph_panel.h"
+#include "ui/sessions_panel.h"
+#include "widgets/graph_view.h"
+#include "widgets/point_cloud_viewport.h"
+#include "widgets/series_plot.h"
+
+using namespace umf;
+using namespace umf::ui;
+using pipeline::Stage;
+
+namespace {
+constexpr int kStageTimeoutMs = 240000;
+
+// Distinct saturated colours in an image (coarsely quantised).
+int distinctColours(const QImage& image, const QColor& background) {
+  std::set<QRgb> colours;
+  for (int y = 0; y < image.height(); y += 3)
+    for (int x = 0; x < image.width(); x += 3) {
+      const QColor c = image.pixelColor(x, y);
+      if (!test::near(c, background, 40) && c.saturation() > 100)
+        colours.insert(c.rgb() & 0xe0e0e0);
+    }
+  return int(colours.size());
+}
+}  // namespace
+
+class TestWorkflow : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  QString project_path_;
+
+  static bool reached(const MainWindow& w, Stage stage, const QString& label = {}) {
+    const auto snap = w.pipeline()->snapshot();
+    return snap && !w.engine()->busy() && snap->reached == stage &&
+           (label.isEmpty() || snap->metrics.label.contains(label));
+  }
+
+  static QPushButton* button(MainWindow& w, const char* name) {
+    auto* b = w.optimisationPanel()->findChild<QPushButton*>(QString::fromLatin1(name));
+    if (!b) qFatal("no button %s", name);
+    return b;
+  }
+
+  // Index of the loop with these keyframe times in the current snapshot, or -1.
+  static int findLoop(const RunSnapshot& s, double time_a, double time_b) {
+    for (size_t i = 0; i < s.loops.size(); ++i)
+      if (std::abs(s.loops[i].time_a - time_a) < 1e-6 &&
+          std::abs(s.loops[i].time_b - time_b) < 1e-6)
+        return int(i);
+    return -1;
+  }
+
+  void validateLas(const QString& las_path) {
+    const QString validators = QStringLiteral(UMF_SOURCE_DIR "/tests/validators");
+    if (!QFile::exists(validators + "/node_modules/copc/package.json")) {
+      if (qEnvironmentVariableIsSet("CI"))
+        QFAIL("npm package copc missing: run scripts/install-deps.sh");
+      QSKIP("npm package copc not installed (scripts/install-deps.sh installs it)");
+    }
+    auto las = exporter::readLas(las_path.toStdString());
+    QVERIFY2(las.has_value(), las ? "" : las.error().describe().c_str());
+    const auto& h = las->header;
+    nlohmann::json expected = {{"point_count", h.point_count},
+                               {"point_format", h.point_format},
+                               {"system_identifier", h.system_identifier},
+                               {"file_source_id", h.file_source_id},
+                               {"wkt_contains", "UTM"},
+                               {"min", {h.min.x(), h.min.y(), h.min.z()}},
+                               {"max", {h.max.x(), h.max.y(), h.max.z()}},
+                               {"points", nlohmann::json::array()}};
+    for (size_t i : {size_t(0), las->points.size() / 2, las->points.size() - 1}) {
+      const auto& p = las->points[i];
+      expected["points"].push_back({{"index", i},
+                                    {"x", p.xyz.x()},
+                                    {"y", p.xyz.y()},
+                                    {"z", p.xyz.z()},
+                                    {"source_id", p.source_id},
+                                    {"gps_time", p.gps_time}});
+    }
+    const QString expected_path = las_path + QStringLiteral(".expected.json");
+    std::ofstream(expected_path.toStdString()) << expected.dump();
+    QProcess node;
+    node.setProcessChannelMode(QProcess::MergedChannels);
+    node.start(QStringLiteral("node"), {validators + "/check_las.mjs", las_path, expected_path});
+    QVERIFY(node.waitForFinished(120000));
+    const QString output = QString::fromUtf8(node.readAll());
+    qInfo().noquote() << "copc:" << output.trimmed();
+    QVERIFY2(node.exitCode() == 0, qPrintable(output));
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-Test"));
+    QCoreApplication::setApplicationName(QStringLiteral("test_workflow"));
+    QSettings().clear();
+    qputenv("UMF_NO_DIALOGS", "1");
+    QVERIFY(dir_.isValid());
+    auto preset = sim::preset("small");
+    sim::SurveyOptions options;
+    options.seed = 5, options.sessions = 4, options.write_reference_map = false;
+    const std::string out = dir_.path().toStdString() + "/survey";
+    auto survey = sim::simulateSurvey(*preset, options, out);
+    QVERIFY2(survey.has_value(), survey ? "" : survey.error().describe().c_str());
+    project::Project p;
+    p.name = "small";
+    for (const auto& s : survey->sessions)
+      p.sessions.push_back({s.folder, s.id, true, 0, false, ""});
+    project_path_ = dir_.filePath(QStringLiteral("small.umf.json"));
+    QVERIFY(project::saveProject(p, project_path_.toStdString()).has_value());
+  }
+
+  void wholeWorkflow() {
+    MainWindow w;
+    w.resize(1700, 1050);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    int ticks = 0;  // the GUI thread keeps serving while the stages run
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+    timer.start(50);
+
+    w.openProject(project_path_);
+    QTRY_VERIFY_WITH_TIMEOUT(w.workspace() != nullptr && !w.engine()->busy(), kStageTimeoutMs);
+    QCOMPARE(w.sessionsPanel()->rowCount(), 4);
+    QVERIFY(!w.isWindowModified());
+
+    // 1. Scene graph, from the optimisation panel's button.
+    const int ticks_before = ticks;
+    QTest::mouseClick(button(w, "runSceneGraph"), Qt::LeftButton);
+    QVERIFY(w.engine()->busy());
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::SceneGraph), kStageTimeoutMs);
+    QVERIFY2(ticks - ticks_before > 20, qPrintable(QString::number(ticks - ticks_before)));
+    auto* graph = w.sceneGraphPanel()->graphView();
+    QCOMPARE(graph->nodeCount(), 4);
+    QCOMPARE(graph->componentCount(), 1);
+    QVERIFY2(graph->edgeCount() >= 3, qPrintable(QString::number(graph->edgeCount())));
+    w.findChild<QDockWidget*>(QStringLiteral("sceneGraphDock"))->raise();
+    QTest::qWait(100);
+    // Click the middle of the first edge: its loops are listed.
+    const auto snap = w.pipeline()->snapshot();
+    const auto& edge = *std::find_if(snap->graph.edges.begin(), snap->graph.edges.end(),
+                                     [](const auto& e) { return e.connected; });
+    const QPointF mid = 0.5 * (graph->nodePosition(edge.a) + graph->nodePosition(edge.b));
+    QTest::mouseClick(graph, Qt::LeftButton, {}, mid.toPoint());
+    auto* edge_loops = w.sceneGraphPanel()->edgeLoops();
+    QCOMPARE(edge_loops->rowCount(), edge.loops_accepted + edge.loops_rejected);
+    edge_loops->selectRow(0);
+    const QImage graph_png =
+        test::grabAndSave(w.sceneGraphPanel(), QStringLiteral("workflow_scene_graph"));
+    QVERIFY(distinctColours(graph_png, w.sceneGraphPanel()->palette().base().color()) >= 4);
+    // The chosen loop's two submaps, placed by ICP.
+    QMetaObject::invokeMethod(&w, [&] { w.showLoopSubmaps(0, true); });
+    QTRY_VERIFY(w.viewport()->pointCount() > 1000);
+    QTest::qWait(300);
+    const QImage submaps =
+        test::grabAndSave(w.viewport(), QStringLiteral("workflow_loop_submaps_after_icp"));
+    QVERIFY(distinctColours(submaps, QColor(25, 28, 34)) >= 2);
+
+    // 2. RTK, 3. coarse, 4. one fine step, then to convergence.
+    QTest::mouseClick(button(w, "runRtk"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Rtk), kStageTimeoutMs);
+    const double ate_rtk = w.pipeline()->snapshot()->metrics.ate_m;
+    QTest::mouseClick(button(w, "runCoarse"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Coarse), kStageTimeoutMs);
+    const double ate_coarse = w.pipeline()->snapshot()->metrics.ate_m;
+    QVERIFY2(ate_coarse < 0.15 && ate_coarse < ate_rtk,
+             qPrintable(QStringLiteral("ATE rtk %1 coarse %2").arg(ate_rtk).arg(ate_coarse)));
+    QTest::mouseClick(button(w, "stepFine"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Fine, QStringLiteral("fine 1")), kStageTimeoutMs);
+    QCOMPARE(w.pipeline()->snapshot()->scenes.front().fine.size(), size_t(1));
+    QTest::mouseClick(button(w, "runFine"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+                             kStageTimeoutMs);
+    const MetricRow full = w.pipeline()->snapshot()->metrics;
+    QVERIFY(std::abs(full.ate_m - ate_coarse) < 0.01);  // fine keeps the coarse ATE within 1 cm
+    QVERIFY(full.thickness_m > 0.0);
+    QCOMPARE(w.optimisationPanel()->metricsTable()->rowCount(),
+             int(w.pipeline()->history().size()));
+    QVERIFY(w.optimisationPanel()->curve()->seriesCount() >= 2);
+    w.findChild<QDockWidget*>(QStringLiteral("optimisationDock"))->raise();
+    QTest::qWait(200);
+    test::grabAndSave(w.optimisationPanel(), QStringLiteral("workflow_optimisation_panel"));
+    const QImage map = test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_fine"));
+    QVERIFY(distinctColours(map, QColor(25, 28, 34)) >= 4);
+    QVERIFY(w.viewport()->overlayLineCount() >= 4);  // trajectories and loop edges
+
+    // Overlap QA: every overlapping pair, a drawn raster, the draped difference.
+    w.findChild<QDockWidget*>(QStringLiteral("overlapDock"))->raise();
+    QTest::qWait(100);
+    auto* pairs = w.overlapPanel()->pairsTable();
+    QVERIFY(pairs->rowCount() >= 3);
+    QVERIFY(!w.overlapPanel()->rasterView()->pixmap().isNull());
+    const QImage overlap =
+        test::grabAndSave(w.overlapPanel(), QStringLiteral("workflow_overlap_qa"));
+    QVERIFY(test::countNonBackground(w.overlapPanel()->rasterView()->grab().toImage(),
+                                     w.overlapPanel()->palette().window().color()) > 1000);
+    QString csv_error;
+    const QString csv = dir_.filePath(QStringLiteral("overlap.csv"));
+    QVERIFY2(w.overlapPanel()->exportCsv(csv, &csv_error), qPrintable(csv_error));
+    QFile csv_file(csv);
+    QVERIFY(csv_file.open(QIODevice::ReadOnly));
+    QCOMPARE(csv_file.readAll().count('\n'), pairs->rowCount() + 1);
+    w.drapeOverlap(w.pipeline()->snapshot()->overlap.front());
+    QCOMPARE(w.viewport()->colorMode(), widgets::ColorMode::Scalar);
+    QTest::qWait(200);
+    test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_overlap_draped"));
+
+    // Reject an accepted inter-session loop: the run is recomputed and the metrics change.
+    w.findChild<QDockWidget*>(QStringLiteral("loopsDock"))->raise();
+    auto* loops = w.loopsPanel();
+    loops->setFilter(1, QString());  // accepted only
+    const auto before = w.pipeline()->snapshot();
+    int row = -1;
+    for (int r = 0; r < loops->visibleRows(); ++r)
+      if (before->loops[size_t(loops->loopAtRow(r))].kind == graph::LoopKind::Inter) {
+        row = r;
+        break;
+      }
+    QVERIFY(row >= 0);
+    const auto chosen = before->loops[size_t(loops->loopAtRow(row))];
+    loops->table()->selectRow(row);
+    const size_t history_before = w.pipeline()->history().size();
+    QTest::mouseClick(loops->findChild<QPushButton*>(QStringLiteral("rejectLoop")), Qt::LeftButton);
+    QVERIFY(w.isWindowModified());
+    QCOMPARE(w.document()->project().loop_decisions.size(), size_t(1));
+    QTRY_VERIFY_WITH_TIMEOUT(w.pipeline()->history().size() > history_before &&
+                                 reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+                             kStageTimeoutMs);
+    auto after = w.pipeline()->snapshot();
+    int index = findLoop(*after, chosen.time_a, chosen.time_b);
+    QVERIFY(index >= 0);
+    QVERIFY(!after->loops[size_t(index)].accepted);
+    QCOMPARE(QString::fromStdString(after->loops[size_t(index)].reason),
+             QStringLiteral("rejected by the user"));
+    // One fewer at least: a pair left with fewer than min_pair_loops loses the other one too.
+    QVERIFY(after->metrics.loops_accepted < full.loops_accepted);
+    QVERIFY2(after->metrics.cost != full.cost || after->metrics.thickness_m != full.thickness_m,
+             "the metrics did not respond to the rejected loop");
+    loops->setFilter(0, QString());
+    test::grabAndSave(loops, QStringLiteral("workflow_loop_review_after_reject"));
+    test::grabAndSave(w.undoView(), QStringLiteral("workflow_history"));
+    QCOMPARE(w.undoView()->stack()->count(), 1);
+
+    // Before / after toggle.
+    QVERIFY(!after->cloud_before.empty());
+    w.showBefore(true);
+    QCOMPARE(w.viewport()->pointCount(), after->cloud_before.size());
+    w.showBefore(false);
+    QCOMPARE(w.viewport()->pointCount(), after->cloud.size());
+
+    // Undo: the loop is accepted again and the metrics come back.
+    w.document()->undoStack()->undo();
+    QVERIFY(!w.isWindowModified());
+    QTRY_VERIFY_WITH_TIMEOUT(w.pipeline()->history().size() > history_before + 1 &&
+                                 reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+                             kStageTimeoutMs);
+    after = w.pipeline()->snapshot();
+    index = findLoop(*after, chosen.time_a, chosen.time_b);
+    QVERIFY(index >= 0 && after->loops[size_t(index)].accepted);
+    QCOMPARE(after->metrics.loops_accepted, full.loops_accepted);
+    QVERIFY2(std::abs(after->metrics.ate_m - full.ate_m) < 0.005,
+             qPrintable(QStringLiteral("%1 vs %2").arg(after->metrics.ate_m).arg(full.ate_m)));
+
+    // A parameter edit is a decision too: undoable, and it redoes its stage onwards.
+    w.document()->setParameter(QStringLiteral("fine"), QStringLiteral("max_iterations"), 1, false);
+    QVERIFY(w.isWindowModified());
+    auto* editor = qobject_cast<QSpinBox*>(w.optimisationPanel()->parameterEditor(
+        QStringLiteral("fine"), QStringLiteral("max_iterations")));
+    QVERIFY(editor);
+    QCOMPARE(editor->value(), 1);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done &&
+                                 w.pipeline()->snapshot()->scenes.front().fine.size() == 1,
+                             kStageTimeoutMs);
+    w.document()->undoStack()->undo();
+    QCOMPARE(editor->value(), 5);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy(), kStageTimeoutMs);
+
+    // Save with a decision in it; the file holds it.
+    loops->setFilter(1, QString());
+    loops->table()->selectRow(0);
+    loops->rejectSelected();
+    const QString saved = dir_.filePath(QStringLiteral("saved.umf.json"));
+    QVERIFY(w.saveProjectAs(saved));
+    QVERIFY(!w.isWindowModified());
+    auto reloaded = project::loadProject(saved.toStdString());
+    QVERIFY(reloaded.has_value());
+    QCOMPARE(reloaded->loop_decisions.size(), size_t(1));
+    QCOMPARE(reloaded->loop_decisions[0].verdict, project::LoopVerdict::Reject);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy() && w.pipeline()->snapshot()->fine_done,
+                             kStageTimeoutMs);
+
+    // Export: LAS that the independent reader accepts, PLY, trajectories.
+    ExportDialog* dialog = w.showExportDialog();
+    const QString out = dir_.filePath(QStringLiteral("export"));
+    dialog->setFolder(out);
+    QVERIFY(dialog->startExport());
+    QTRY_VERIFY_WITH_TIMEOUT(dialog->resultText().contains(QStringLiteral("Wrote")),
+                             kStageTimeoutMs);
+    test::grabAndSave(dialog, QStringLiteral("workflow_export_dialog"));
+    QVERIFY(QFile::exists(out + QStringLiteral("/map.las")));
+    QVERIFY(QFile::exists(out + QStringLiteral("/map.ply")));
+    QVERIFY(QFile::exists(out + QStringLiteral("/trajectory_") +
+                          w.pipeline()->snapshot()->session_names[0] + QStringLiteral(".txt")));
+    validateLas(out + QStringLiteral("/map.las"));
+    test::grabAndSave(&w, QStringLiteral("workflow_main_window"));
+    QVERIFY(ticks > 100);
+  }
+
+  void autosaveIsOfferedForRecovery() {
+    const QString path = dir_.filePath(QStringLiteral("recover.umf.json"));
+    QFile::remove(path);
+    QVERIFY(QFile::copy(project_path_, path));
+    {
+      MainWindow w;
+      w.openProject(path);
+      QTRY_VERIFY_WITH_TIMEOUT(w.workspace() != nullptr && !w.engine()->busy(), kStageTimeoutMs);
+      w.document()->setSessionFixed(2, true);
+      QVERIFY(w.isWindowModified());
+      QString error;
+      QVERIFY2(w.document()->autosaveNow(&error), qPrintable(error));
+      QVERIFY(project::hasRecovery(path.toStdString()));
+    }  // "crash": the window goes without saving
+    MainWindow again;
+    again.openProject(path);
+    QTRY_VERIFY_WITH_TIMEOUT(again.workspace() != nullptr && !again.engine()->busy(),
+                             kStageTimeoutMs);
+    QVERIFY(again.isWindowModified());
+    QVERIFY(again.document()->project().session(2)->fixed);
+    QVERIFY(again.logText().contains(QStringLiteral("recovered")));
+  }
+
+  void removingAndAddingSessionsIsUndoable() {
+    MainWindow w;
+    w.openProject(project_path_);
+    QTRY_VERIFY_WITH_TIMEOUT(w.workspace() != nullptr && !w.engine()->busy(), kStageTimeoutMs);
+    const QString folder = QString::fromStdString(w.workspace()->sessions.back().folder);
+    w.document()->removeSession(w.workspace()->sessions.back().info.id);
+    QTRY_VERIFY_WITH_TIMEOUT(w.workspace()->sessions.size() == 3 && !w.engine()->busy(),
+                             kStageTimeoutMs);
+    QCOMPARE(w.sessionsPanel()->rowCount(), 3);
+    w.document()->undoStack()->undo();
+    QTRY_VERIFY_WITH_TIMEOUT(w.workspace()->sessions.size() == 4 && !w.engine()->busy(),
+                             kStageTimeoutMs);
+    // Adding a folder that is already in the project changes nothing.
+    const int before = w.document()->undoStack()->count();
+    w.addSessionFolders({folder});
+    QCOMPARE(w.document()->undoStack()->count(), before);
+    // A folder that is not a session is reported, and the app keeps running.
+    w.addSessionFolders({dir_.filePath(QStringLiteral("not-a-session"))});
+    QTRY_VERIFY_WITH_TIMEOUT(
+        !w.engine()->busy() && w.logText().contains(QStringLiteral("not-a-session")),
+        kStageTimeoutMs);
+    QCOMPARE(w.workspace()->sessions.size(), size_t(4));
+  }
+};
+
+int main(int argc, char** argv) {
+  umf::widgets::setDefaultSurfaceFormatForVtk();
+  QApplication app(argc, argv);
+  TestWorkflow test;
+  return QTest::qExec(&test, argc, argv);
+}
+#include "test_workflow.moc"

@@ -1,0 +1,90 @@
+#include "ui/loop_text.h"
+
+#include <QCoreApplication>
+#include <cmath>
+
+namespace umf {
+namespace ui {
+namespace {
+/// The translation context of the loop wording (free functions have no tr() of their own).
+struct LoopText {
+  Q_DECLARE_TR_FUNCTIONS(LoopText)
+};
+}  // namespace
+
+QStringList loopColumns() {
+  return {LoopText::tr("Loop"),
+          LoopText::tr("Kind"),
+          LoopText::tr("Status"),
+          LoopText::tr("Votes"),
+          LoopText::tr("ICP fitness"),
+          LoopText::tr("ICP RMSE (m)"),
+          LoopText::tr("RANSAC residual (m)"),
+          LoopText::tr("Reason")};
+}
+
+QString loopName(const RunSnapshot& s, size_t i) {
+  const auto& l = s.loops[i];
+  return QStringLiteral("%1 @%2 s ↔ %3 @%4 s")
+      .arg(s.session_names[size_t(l.session_a)])
+      .arg(l.time_a, 0, 'f', 1)
+      .arg(s.session_names[size_t(l.session_b)])
+      .arg(l.time_b, 0, 'f', 1);
+}
+
+QStringList loopRow(const RunSnapshot& s, size_t i) {
+  const auto& l = s.loops[i];
+  QString status = l.accepted ? LoopText::tr("accepted") : LoopText::tr("rejected");
+  if (l.manual)
+    status += LoopText::tr(" (manual)");
+  else if (l.forced)
+    status += LoopText::tr(" (by user)");
+  return {loopName(s, i),
+          l.kind == graph::LoopKind::Inter ? LoopText::tr("inter-session")
+                                           : LoopText::tr("intra-session"),
+          status,
+          QString::number(l.votes),
+          QString::number(l.icp_fitness, 'f', 2),
+          QString::number(l.icp_rmse_m, 'f', 3),
+          l.kind == graph::LoopKind::Inter ? QString::number(l.ransac_residual_m, 'f', 2)
+                                           : QStringLiteral("—"),
+          QString::fromStdString(l.reason)};
+}
+
+QString loopScores(const RunSnapshot& s, size_t i) {
+  const auto& l = s.loops[i];
+  const Eigen::Vector3d t = l.T_a_b.translation();
+  const double angle = Eigen::AngleAxisd(l.T_a_b.rotation()).angle() * 180.0 / M_PI;
+  QString text = QStringLiteral("<b>%1</b><br>").arg(loopName(s, i));
+  text += LoopText::tr("descriptor: %1 votes, %2 consistent triangle pairs, plane overlap %3<br>")
+              .arg(l.votes)
+              .arg(l.consistent_pairs)
+              .arg(l.plane_overlap, 0, 'f', 2);
+  text += LoopText::tr("ICP: fitness %1, RMSE %2 m, moved the guess by %3 m<br>")
+              .arg(l.icp_fitness, 0, 'f', 2)
+              .arg(l.icp_rmse_m, 0, 'f', 3)
+              .arg((l.T_a_b.translation() - l.T_a_b_guess.translation()).norm(), 0, 'f', 2);
+  text += LoopText::tr("transform: %1 m, %2°<br>").arg(t.norm(), 0, 'f', 2).arg(angle, 0, 'f', 1);
+  if (l.kind == graph::LoopKind::Intra)
+    text +=
+        LoopText::tr("odometry disagreement %1 m<br>").arg(l.odometry_disagreement_m, 0, 'f', 2);
+  else
+    text += LoopText::tr("RANSAC residual %1 m<br>").arg(l.ransac_residual_m, 0, 'f', 2);
+  text += l.accepted ? LoopText::tr("<b>accepted</b>")
+                     : LoopText::tr("<b>rejected</b>: %1").arg(QString::fromStdString(l.reason));
+  return text;
+}
+
+project::LoopDecision loopDecision(const RunSnapshot& s, size_t i, project::LoopVerdict verdict) {
+  const auto& l = s.loops[i];
+  project::LoopDecision d;
+  d.session_a = s.session_ids[size_t(l.session_a)];
+  d.session_b = s.session_ids[size_t(l.session_b)];
+  d.time_a = l.time_a, d.time_b = l.time_b;
+  d.verdict = verdict;
+  d.T_a_b = l.T_a_b_guess.matrix();
+  return d;
+}
+
+}  // namespace ui
+}  // namespace umf

@@ -1,0 +1,23 @@
+#pragma once
+// Shared wording for loops: table columns, the decision a verdict makes, the scores text.
+#include <QString>
+#include <QStringList>
+
+#include "project/project.h"
+#include "ui/pipeline_controller.h"
+
+namespace umf {
+namespace ui {
+
+QStringList loopColumns();
+/// One table row for loop `index` of the snapshot.
+QStringList loopRow(const RunSnapshot& snapshot, size_t index);
+/// Every stage's scores, multi-line, for the loop detail view.
+QString loopScores(const RunSnapshot& snapshot, size_t index);
+/// The project decision that identifies this loop, with the given verdict.
+project::LoopDecision loopDecision(const RunSnapshot& snapshot, size_t index,
+                                   project::LoopVerdict verdict);
+QString loopName(const RunSnapshot& snapshot, size_t index);
+
+}  // namespace ui
+}  // namespace umf

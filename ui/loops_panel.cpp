@@ -1,0 +1,230 @@
+#include "ui/loops_panel.h"
+
+#include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <set>
+
+#include "ui/loop_text.h"
+#include "ui/project_document.h"
+
+namespace umf {
+namespace ui {
+namespace {
+enum StatusFilter { All, Accepted, Rejected, Inter, Intra, Manual, UserDecided };
+}
+
+LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller, QWidget* parent)
+    : QWidget(parent), document_(document), controller_(controller) {
+  setObjectName(QStringLiteral("loopsPanel"));
+  status_ = new QComboBox;
+  status_->setObjectName(QStringLiteral("loopFilter"));
+  status_->addItems({tr("All loops"), tr("Accepted"), tr("Rejected"), tr("Inter-session"),
+                     tr("Intra-session"), tr("Manual"), tr("Decided by the user")});
+  search_ = new QLineEdit;
+  search_->setPlaceholderText(tr("Filter by session or reason…"));
+  search_->setClearButtonEnabled(true);
+  table_ = new QTableWidget;
+  table_->setObjectName(QStringLiteral("loopTable"));
+  table_->setColumnCount(int(loopColumns().size()));
+  table_->setHorizontalHeaderLabels(loopColumns());
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->setVisible(false);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setSortingEnabled(false);
+  reject_ = new QPushButton(tr("Reject"));
+  accept_ = new QPushButton(tr("Accept"));
+  clear_ = new QPushButton(tr("Re-verify"));
+  manual_ = new QPushButton(tr("Add Manual Loop…"));
+  reject_->setObjectName(QStringLiteral("rejectLoop"));
+  accept_->setObjectName(QStringLiteral("acceptLoop"));
+  reject_->setToolTip(tr("Reject the selected loops: the optimiser will not use them"));
+  accept_->setToolTip(tr("Accept the selected loops even where RANSAC disagrees"));
+  clear_->setToolTip(tr("Forget your decision: ICP's and RANSAC's verdicts apply again"));
+  manual_->setToolTip(
+      tr("Add a loop between two keyframes, verified by ICP from their current "
+         "relative pose"));
+  auto* filters = new QHBoxLayout;
+  filters->addWidget(status_);
+  filters->addWidget(search_, 1);
+  auto* buttons = new QHBoxLayout;
+  for (auto* b : {reject_, accept_, clear_, manual_}) buttons->addWidget(b);
+  buttons->addStretch();
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->addLayout(filters);
+  layout->addWidget(table_, 1);
+  layout->addLayout(buttons);
+  connect(status_, &QComboBox::currentIndexChanged, this, &LoopsPanel::refill);
+  connect(search_, &QLineEdit::textChanged, this, &LoopsPanel::refill);
+  connect(reject_, &QPushButton::clicked, this, &LoopsPanel::rejectSelected);
+  connect(accept_, &QPushButton::clicked, this, &LoopsPanel::acceptSelected);
+  connect(clear_, &QPushButton::clicked, this, &LoopsPanel::clearSelected);
+  connect(manual_, &QPushButton::clicked, this, &LoopsPanel::openManualLoopDialog);
+  connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
+    if (const int loop = loopAtRow(row); loop >= 0) Q_EMIT showLoopSubmaps(loop, true);
+  });
+}
+
+void LoopsPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
+  snapshot_ = std::move(snapshot);
+  refill();
+}
+
+void LoopsPanel::setFilter(int status_index, const QString& text) {
+  status_->setCurrentIndex(status_index);
+  search_->setText(text);
+  refill();
+}
+
+int LoopsPanel::visibleRows() const {
+  return table_->rowCount();
+}
+
+int LoopsPanel::loopAtRow(int row) const {
+  return row >= 0 && row < int(rows_.size()) ? rows_[size_t(row)] : -1;
+}
+
+void LoopsPanel::refill() {
+  table_->setRowCount(0);
+  rows_.clear();
+  if (!snapshot_) return;
+  const auto& s = *snapshot_;
+  const int filter = status_->currentIndex();
+  const QString text = search_->text();
+  for (size_t i = 0; i < s.loops.size(); ++i) {
+    const auto& l = s.loops[i];
+    const bool keep = filter == All || (filter == Accepted && l.accepted) ||
+                      (filter == Rejected && !l.accepted) ||
+                      (filter == Inter && l.kind == graph::LoopKind::Inter) ||
+                      (filter == Intra && l.kind == graph::LoopKind::Intra) ||
+                      (filter == Manual && l.manual) ||
+                      (filter == UserDecided && (l.forced || l.reason == "rejected by the user"));
+    if (!keep) continue;
+    const QStringList cells = loopRow(s, i);
+    if (!text.isEmpty() && !cells.join(' ').contains(text, Qt::CaseInsensitive)) continue;
+    const int row = table_->rowCount();
+    table_->insertRow(row);
+    for (int c = 0; c < cells.size(); ++c) {
+      auto* item = new QTableWidgetItem(cells[c]);
+      if (!l.accepted) item->setForeground(QColor(200, 70, 60));
+      table_->setItem(row, c, item);
+    }
+    rows_.push_back(int(i));
+  }
+  table_->resizeColumnsToContents();
+}
+
+std::vector<int> LoopsPanel::selectedLoops() const {
+  std::set<int> rows;
+  for (const auto* item : table_->selectedItems()) rows.insert(item->row());
+  std::vector<int> loops;
+  for (int r : rows)
+    if (const int l = loopAtRow(r); l >= 0) loops.push_back(l);
+  return loops;
+}
+
+void LoopsPanel::decide(project::LoopVerdict verdict, const QString& verb) {
+  if (!snapshot_) return;
+  const auto loops = selectedLoops();
+  if (loops.empty()) return;
+  // Several loops at once are one undo step.
+  project::Project after = document_->project();
+  for (int i : loops) {
+    const auto d = loopDecision(*snapshot_, size_t(i), verdict);
+    std::erase_if(after.loop_decisions, [&](const auto& x) { return x.sameLoop(d); });
+    after.loop_decisions.push_back(d);  // rejecting a manual loop removes it
+  }
+  const QString what =
+      loops.size() == 1 ? loopName(*snapshot_, size_t(loops[0])) : tr("%1 loops").arg(loops.size());
+  document_->applyEdit(after, ProjectChange::Loops, pipeline::Stage::SceneGraph,
+                       QStringLiteral("%1 %2").arg(verb, what));
+}
+
+void LoopsPanel::rejectSelected() {
+  decide(project::LoopVerdict::Reject, tr("Reject"));
+}
+
+void LoopsPanel::acceptSelected() {
+  decide(project::LoopVerdict::Accept, tr("Accept"));
+}
+
+void LoopsPanel::clearSelected() {
+  if (!snapshot_) return;
+  const auto loops = selectedLoops();
+  project::Project after = document_->project();
+  for (int i : loops) {
+    const auto d = loopDecision(*snapshot_, size_t(i), project::LoopVerdict::Reject);
+    std::erase_if(after.loop_decisions, [&](const auto& x) { return x.sameLoop(d); });
+  }
+  if (after.loop_decisions.size() == document_->project().loop_decisions.size()) return;
+  document_->applyEdit(after, ProjectChange::Loops, pipeline::Stage::SceneGraph,
+                       tr("Re-verify %n loop(s)", nullptr, int(loops.size())));
+}
+
+void LoopsPanel::addManualLoop(size_t kf_a, size_t kf_b) {
+  if (!snapshot_ || kf_a >= snapshot_->keyframes.size() || kf_b >= snapshot_->keyframes.size())
+    return;
+  const auto& a = snapshot_->keyframes[kf_a];
+  const auto& b = snapshot_->keyframes[kf_b];
+  project::LoopDecision d;
+  d.session_a = snapshot_->session_ids[size_t(a.session)];
+  d.session_b = snapshot_->session_ids[size_t(b.session)];
+  d.time_a = a.t_s, d.time_b = b.t_s;
+  d.verdict = project::LoopVerdict::AddManual;
+  d.T_a_b = controller_->currentRelativePose(kf_a, kf_b).matrix();
+  d.note = "added in the loop review";
+  document_->setLoopDecision(d, tr("Add manual loop %1 @%2 s ↔ %3 @%4 s")
+                                    .arg(snapshot_->session_names[size_t(a.session)])
+                                    .arg(a.t_s, 0, 'f', 1)
+                                    .arg(snapshot_->session_names[size_t(b.session)])
+                                    .arg(b.t_s, 0, 'f', 1));
+}
+
+// Two keyframe pickers: session, then the keyframe by time.
+void LoopsPanel::openManualLoopDialog() {
+  if (!snapshot_ || snapshot_->keyframes.empty()) return;
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Add Manual Loop"));
+  auto* form = new QFormLayout(&dialog);
+  auto make_picker = [&](QComboBox*& session, QComboBox*& keyframe) {
+    session = new QComboBox;
+    keyframe = new QComboBox;
+    for (const auto& name : snapshot_->session_names) session->addItem(name);
+    auto fill = [this, session, keyframe] {
+      keyframe->clear();
+      for (size_t k = 0; k < snapshot_->keyframes.size(); ++k)
+        if (snapshot_->keyframes[k].session == session->currentIndex())
+          keyframe->addItem(tr("t = %1 s").arg(snapshot_->keyframes[k].t_s, 0, 'f', 1),
+                            qulonglong(k));
+    };
+    connect(session, &QComboBox::currentIndexChanged, &dialog, fill);
+    fill();
+  };
+  QComboBox *session_a, *kf_a, *session_b, *kf_b;
+  make_picker(session_a, kf_a);
+  make_picker(session_b, kf_b);
+  form->addRow(tr("First session"), session_a);
+  form->addRow(tr("First keyframe"), kf_a);
+  form->addRow(tr("Second session"), session_b);
+  form->addRow(tr("Second keyframe"), kf_b);
+  auto* box = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  form->addRow(box);
+  connect(box, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(box, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  if (dialog.exec() != QDialog::Accepted || kf_a->currentIndex() < 0 || kf_b->currentIndex() < 0)
+    return;
+  addManualLoop(size_t(kf_a->currentData().toULongLong()),
+                size_t(kf_b->currentData().toULongLong()));
+}
+
+}  // namespace ui
+}  // namespace umf

@@ -1,0 +1,62 @@
+#pragma once
+// Loop review: every loop in a filterable table (status, kind, session, free text); reject,
+// accept, forget the decision, re-verify, or add a manual loop between two keyframes. Every
+// decision goes through the project document's undo stack; the controller recomputes what
+// it invalidates.
+#include <QWidget>
+#include <memory>
+
+#include "ui/pipeline_controller.h"
+
+class QComboBox;
+class QLineEdit;
+class QPushButton;
+class QTableWidget;
+
+namespace umf {
+namespace ui {
+
+class ProjectDocument;
+
+class LoopsPanel : public QWidget {
+  Q_OBJECT
+ public:
+  LoopsPanel(ProjectDocument* document, PipelineController* controller, QWidget* parent = nullptr);
+  void setSnapshot(std::shared_ptr<const RunSnapshot> snapshot);
+  QTableWidget* table() const { return table_; }
+  int visibleRows() const;
+  /// The loop index shown in a table row, or -1.
+  int loopAtRow(int row) const;
+  void setFilter(int status_index, const QString& text);
+
+  /// Decisions on the loops selected in the table (or on `loop` when given).
+  void rejectSelected();
+  void acceptSelected();
+  void clearSelected();
+  /// Adds a manual loop between two keyframes; the guess is their current relative pose.
+  void addManualLoop(size_t keyframe_a, size_t keyframe_b);
+
+ Q_SIGNALS:
+  void showLoopSubmaps(int index, bool after_icp);
+
+ private:
+  void refill();
+  std::vector<int> selectedLoops() const;
+  void decide(project::LoopVerdict verdict, const QString& verb);
+  void openManualLoopDialog();
+
+  ProjectDocument* document_;
+  PipelineController* controller_;
+  std::shared_ptr<const RunSnapshot> snapshot_;
+  QComboBox* status_ = nullptr;
+  QLineEdit* search_ = nullptr;
+  QTableWidget* table_ = nullptr;
+  QPushButton* reject_ = nullptr;
+  QPushButton* accept_ = nullptr;
+  QPushButton* clear_ = nullptr;
+  QPushButton* manual_ = nullptr;
+  std::vector<int> rows_;  ///< loop index per table row
+};
+
+}  // namespace ui
+}  // namespace umf

@@ -1,0 +1,367 @@
+#include "ui/pipeline_controller.h"
+
+#include <algorithm>
+
+#include <QDir>
+#include <QUndoStack>
+
+#include "eval/ground_truth.h"
+#include "eval/trajectory_eval.h"
+#include "export/map_export.h"
+#include "export/trajectory_export.h"
+#include "pipeline/parameters.h"
+#include "ui/engine_controller.h"
+
+namespace umf {
+namespace ui {
+namespace {
+
+using pipeline::Stage;
+
+bool atLeast(Stage reached, Stage stage) {
+  return static_cast<int>(reached) >= static_cast<int>(stage);
+}
+
+// The truth of every session (simulator output) in the project ENU frame; empty when any
+// session has none, since a partial ATE would mislead.
+std::vector<Trajectory> loadTruth(const pipeline::Workspace& ws) {
+  if (!ws.origin) return {};
+  const io::EnuFrame project_frame(*ws.origin);
+  std::vector<Trajectory> truth;
+  for (const auto& s : ws.sessions) {
+    auto gt = eval::readGroundTruth(s.folder);
+    if (!gt || gt->poses.size() != s.poses.size()) return {};
+    const Eigen::Isometry3d T = eval::enuToEnu(io::EnuFrame(gt->enu_origin), project_frame);
+    for (auto& p : gt->poses) p.T_world_body = T * p.T_world_body;
+    truth.push_back(std::move(gt->poses));
+  }
+  return truth;
+}
+
+std::vector<PointCloud> sessionClouds(const std::vector<io::Session>& sessions,
+                                      const std::vector<Trajectory>& poses,
+                                      const pipeline::PreviewConfig& config) {
+  std::vector<PointCloud> clouds;
+  for (size_t s = 0; s < sessions.size(); ++s)
+    clouds.push_back(pipeline::sessionPreview(sessions[s], poses[s], config));
+  return clouds;
+}
+
+double worstOverlap(const std::vector<eval::PairOverlap>& pairs) {
+  double worst = NAN;
+  for (const auto& p : pairs)
+    if (std::isnan(worst) || p.dz_abs_p95_m > worst) worst = p.dz_abs_p95_m;
+  return worst;
+}
+
+// Everything the panels show, copied out of the run (on the worker, after a step).
+std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
+                                          const std::vector<io::Session>& sessions,
+                                          const std::vector<Trajectory>& truth,
+                                          const RunSnapshot* previous, const QString& label,
+                                          ProgressSink& progress) {
+  auto snap = std::make_shared<RunSnapshot>();
+  const auto& r = run.result();
+  snap->reached = r.reached;
+  snap->fine_done = run.fineDone();
+  for (const auto& s : sessions) {
+    snap->session_names.push_back(QString::fromStdString(s.info.name));
+    snap->session_ids.push_back(s.info.id);
+  }
+  snap->graph = r.scene_graph.graph;
+  snap->loops = r.scene_graph.loops;
+  snap->scenes = r.scenes;
+  snap->poses = r.poses;
+  snap->warnings = r.warnings;
+  for (const auto& a : r.rtk) snap->time_offsets_s.push_back(a.ok ? a.offset_s : 0.0);
+  snap->georeferenced = r.has_origin && !r.scenes.empty();
+  for (const auto& scene : r.scenes) snap->georeferenced &= scene.georeferenced;
+  for (const auto& kf : r.scene_graph.keyframes.keyframes)
+    snap->keyframes.push_back(
+        {kf.session, kf.t_s, kf.scan,
+         r.poses[size_t(kf.session)][kf.scan].T_world_body.translation().cast<float>()});
+  progress.report(0.2, "map preview");
+  pipeline::PreviewConfig preview;
+  const auto clouds = sessionClouds(sessions, r.poses, preview);
+  for (const auto& c : clouds) snap->cloud.append(c);
+  progress.report(0.6, "overlap QA");
+  // 2 m DSM cells: the preview keeps every 10th scan at 0.5 m voxels.
+  eval::OverlapConfig qa;
+  qa.cell_m = 2.0, qa.min_points_cell = 3;
+  snap->overlap = eval::overlapQa(clouds, qa);
+  if (previous) {
+    snap->cloud_before = previous->cloud;
+    snap->overlap_before = previous->overlap;
+    snap->before_label = previous->metrics.label;
+  }
+  progress.report(0.8, "metrics");
+  auto& m = snap->metrics;
+  m.label = label;
+  m.stage = r.reached;
+  m.scenes = int(r.scenes.size());
+  for (const auto& l : r.scene_graph.loops) (l.accepted ? m.loops_accepted : m.loops_rejected)++;
+  for (const auto& scene : r.scenes) {
+    if (!scene.fine.empty())
+      m.cost = (std::isnan(m.cost) ? 0.0 : m.cost) + scene.fine.back().cost_after;
+    else if (scene.coarse.ok)
+      m.cost = (std::isnan(m.cost) ? 0.0 : m.cost) + scene.coarse.cost_after;
+  }
+  // Sharpness at a loose planarity test, so that a blurred map's thick planes still count.
+  if (atLeast(r.reached, Stage::SceneGraph)) m.thickness_m = run.mapThickness(0.2);
+  if (!truth.empty() && atLeast(r.reached, Stage::Rtk)) {
+    const auto error = eval::trajectoryError(r.poses, truth);
+    m.ate_m = error.ate_m, m.ate_aligned_m = error.ate_aligned_m;
+  }
+  m.overlap_p95_m = worstOverlap(snap->overlap);
+  return snap;
+}
+
+}  // namespace
+
+PipelineController::PipelineController(EngineController* engine, ProjectDocument* document,
+                                       QObject* parent)
+    : QObject(parent), engine_(engine), document_(document) {
+  connect(document_, &ProjectDocument::changed, this, &PipelineController::onDocumentChanged);
+  connect(engine_, &EngineController::finished, this, [this] {
+    if (recompute_pending_) recompute();
+    if (!engine_->busy()) Q_EMIT idle();
+  });
+}
+
+PipelineController::~PipelineController() = default;
+
+bool PipelineController::busy() const {
+  return engine_->busy();
+}
+
+QString PipelineController::stageTitle(Stage stage) {
+  switch (stage) {
+    case Stage::Import:
+      return tr("import");
+    case Stage::SceneGraph:
+      return tr("scene graph");
+    case Stage::Rtk:
+      return tr("RTK alignment");
+    case Stage::Coarse:
+      return tr("coarse optimisation");
+    case Stage::Fine:
+      return tr("fine optimisation");
+    case Stage::Export:
+      return tr("export");
+  }
+  return {};
+}
+
+pipeline::RunOptions PipelineController::currentOptions(QString* error) const {
+  auto options = pipeline::runOptionsFor(document_->project(), workspace_->sessions);
+  if (!options) {
+    if (error) *error = QString::fromStdString(options.error().describe());
+    return {};
+  }
+  return *options;
+}
+
+void PipelineController::setWorkspace(std::shared_ptr<pipeline::Workspace> workspace) {
+  workspace_ = std::move(workspace);
+  run_.reset();
+  snapshot_.reset();
+  history_.clear();
+  target_ = Stage::Import;
+  recompute_pending_ = false;
+  if (!workspace_) return;
+  QString error;
+  auto options = currentOptions(&error);
+  if (!error.isEmpty()) Q_EMIT failed(error);
+  run_ = std::make_shared<pipeline::StagedRun>(workspace_->sessions, options);
+  truth_ = loadTruth(*workspace_);
+  Q_EMIT historyChanged();
+}
+
+bool PipelineController::startJob(const QString& title, const QString& label, Step step) {
+  if (!run_ || engine_->busy()) return false;
+  auto run = run_;
+  auto ws = workspace_;
+  auto truth = truth_;
+  auto previous = snapshot_;
+  auto result = std::make_shared<std::shared_ptr<RunSnapshot>>();
+  return engine_->start(
+      title,
+      [run, ws, truth, previous, result, label, step](ProgressSink& progress) -> QString {
+        ProgressSink step_progress([&](double f, const std::string& m) {
+          progress.report(0.8 * f, m);
+          if (progress.cancelled()) step_progress.cancel();
+        });
+        auto ok = step(*run, step_progress);
+        // Even a failed or cancelled step leaves a consistent state worth showing.
+        ProgressSink snap_progress(
+            [&](double f, const std::string& m) { progress.report(0.8 + 0.2 * f, m); });
+        *result = makeSnapshot(*run, ws->sessions, truth, previous.get(), label, snap_progress);
+        if (!ok) return QString::fromStdString(ok.error().describe());
+        return QString();
+      },
+      [this, result](const QString& error) {
+        if (!*result) return;
+        snapshot_ = *result;
+        if (error.isEmpty()) {
+          history_.push_back(snapshot_->metrics);
+          Q_EMIT historyChanged();
+        } else {
+          Q_EMIT failed(error);
+        }
+        Q_EMIT snapshotChanged(snapshot_);
+      });
+}
+
+bool PipelineController::runStage(Stage stage) {
+  if (static_cast<int>(stage) > static_cast<int>(target_)) target_ = stage;
+  return startJob(tr("Running the %1").arg(stageTitle(stage)), stageTitle(stage),
+                  [stage](pipeline::StagedRun& run, ProgressSink& progress) {
+                    return run.runUntil(stage, progress);
+                  });
+}
+
+bool PipelineController::stepFine() {
+  target_ = Stage::Fine;
+  const int step =
+      snapshot_ && !snapshot_->scenes.empty() ? int(snapshot_->scenes.front().fine.size()) + 1 : 1;
+  return startJob(tr("Fine iteration %1").arg(step), tr("fine %1").arg(step),
+                  [](pipeline::StagedRun& run, ProgressSink& progress) -> Expected<void> {
+                    auto more = run.stepFine(progress);
+                    if (!more) return tl::unexpected(more.error());
+                    return {};
+                  });
+}
+
+bool PipelineController::resetTo(Stage stage) {
+  target_ = stage;
+  return startJob(tr("Reset to the %1").arg(stageTitle(stage)),
+                  tr("reset to %1").arg(stageTitle(stage)),
+                  [stage](pipeline::StagedRun& run, ProgressSink&) -> Expected<void> {
+                    run.resetTo(stage);
+                    return {};
+                  });
+}
+
+void PipelineController::onDocumentChanged(ProjectChange change, Stage stage,
+                                           const QString& description) {
+  if (!run_ || change == ProjectChange::Display || change == ProjectChange::Export ||
+      change == ProjectChange::Sessions)
+    return;  // sessions: the main window re-imports; display and export: nothing to redo
+  const Stage first = change == ProjectChange::Loops ? Stage::SceneGraph : stage;
+  if (!recompute_pending_ || static_cast<int>(first) < static_cast<int>(invalidated_))
+    invalidated_ = first;
+  // Several decisions before the worker is free are recomputed together, under the last name.
+  pending_label_ = description;
+  recompute_pending_ = true;
+  if (!engine_->busy()) recompute();
+}
+
+// Applies the project's current decisions and parameters to the run and recomputes the
+// stages the user had reached.
+void PipelineController::recompute() {
+  if (!run_ || engine_->busy()) return;
+  QString error;
+  const auto options = currentOptions(&error);
+  if (!error.isEmpty()) {
+    recompute_pending_ = false;
+    Q_EMIT failed(error);
+    return;
+  }
+  const Stage first = invalidated_;
+  const Stage target = target_;
+  const bool started = startJob(
+      tr("Recomputing from the %1").arg(stageTitle(first)),
+      pending_label_.isEmpty() ? tr("recompute") : pending_label_,
+      [options, first, target](pipeline::StagedRun& run, ProgressSink& progress) {
+        if (first == Stage::SceneGraph && atLeast(run.reached(), Stage::SceneGraph)) {
+          run.setOptions(options, Stage::Rtk);  // the scene graph itself stays
+          if (auto ok = run.setLoopDecisions(options.loop_overrides, options.manual_loops); !ok)
+            return ok;
+        } else {
+          run.setOptions(options, first);
+        }
+        return run.runUntil(target, progress);
+      });
+  if (started) recompute_pending_ = false, invalidated_ = Stage::Export;
+}
+
+bool PipelineController::exportDeliverables(const project::ExportSettings& settings,
+                                            const QString& folder,
+                                            std::function<void(const ExportOutcome&)> done) {
+  if (!run_ || !snapshot_ || engine_->busy()) return false;
+  auto ws = workspace_;
+  auto snap = snapshot_;
+  auto outcome = std::make_shared<ExportOutcome>();
+  const io::Geodetic origin = ws->origin.value_or(io::Geodetic{});
+  return engine_->start(
+      tr("Exporting to %1").arg(folder),
+      [ws, snap, settings, folder, origin, outcome](ProgressSink& progress) -> QString {
+        if (!QDir().mkpath(folder)) return tr("%1: cannot create the folder").arg(folder);
+        exporter::MapExportOptions mo;
+        mo.write_las = settings.las, mo.write_ply = settings.ply;
+        mo.per_session = settings.per_session;
+        mo.crs = settings.crs == "enu" || !snap->georeferenced ? exporter::CrsChoice::LocalEnu
+                                                               : exporter::CrsChoice::Utm;
+        std::vector<exporter::SessionMapInput> inputs;
+        for (size_t s = 0; s < ws->sessions.size(); ++s) {
+          exporter::SessionMapInput in;
+          in.session = &ws->sessions[s];
+          in.poses_enu = snap->poses[s];
+          in.time_offset_s = s < snap->time_offsets_s.size() ? snap->time_offsets_s[s] : 0.0;
+          inputs.push_back(std::move(in));
+        }
+        const io::EnuFrame frame(origin);
+        const std::string stem = (folder + QStringLiteral("/map")).toStdString();
+        if (settings.las || settings.ply) {
+          auto result = exporter::exportMap(inputs, frame, mo, stem, progress);
+          if (!result) return QString::fromStdString(result.error().describe());
+          for (const auto& f : result->files) outcome->files << QString::fromStdString(f);
+          outcome->points = result->points;
+          outcome->crs = QString::fromStdString(result->crs_name);
+        }
+        if (settings.trajectories)
+          for (size_t s = 0; s < ws->sessions.size(); ++s) {
+            const std::string t_stem =
+                (folder + QStringLiteral("/trajectory_") + snap->session_names[s]).toStdString();
+            if (auto ok = exporter::exportTrajectory(snap->poses[s], frame, t_stem); !ok)
+              return QString::fromStdString(ok.error().describe());
+            outcome->files << QString::fromStdString(t_stem + ".txt")
+                           << QString::fromStdString(t_stem + ".csv");
+          }
+        return QString();
+      },
+      [outcome, done](const QString& error) {
+        if (error.isEmpty() && done) done(*outcome);
+      });
+}
+
+PointCloud PipelineController::loopSubmaps(size_t index, bool after_icp) const {
+  PointCloud out;
+  if (!run_ || engine_->busy()) return out;
+  const auto& sg = run_->result().scene_graph;
+  if (index >= sg.loops.size()) return out;
+  const auto& loop = sg.loops[index];
+  const auto& a = sg.keyframes.keyframes[loop.kf_a];
+  const auto& b = sg.keyframes.keyframes[loop.kf_b];
+  const Eigen::Isometry3f T_a = (a.T_odom_body.inverse() * a.T_odom_submap).cast<float>();
+  const Eigen::Isometry3f T_b =
+      ((after_icp ? loop.T_a_b : loop.T_a_b_guess) * b.T_odom_body.inverse() * b.T_odom_submap)
+          .cast<float>();
+  for (const auto& p : a.cloud) out.points.push_back(T_a * p), out.session_id.push_back(1);
+  for (const auto& p : b.cloud) out.points.push_back(T_b * p), out.session_id.push_back(2);
+  return out;
+}
+
+Eigen::Isometry3d PipelineController::currentRelativePose(size_t kf_a, size_t kf_b) const {
+  if (!run_ || engine_->busy()) return Eigen::Isometry3d::Identity();
+  const auto& r = run_->result();
+  const auto& set = r.scene_graph.keyframes.keyframes;
+  if (kf_a >= set.size() || kf_b >= set.size()) return Eigen::Isometry3d::Identity();
+  const auto& a = set[kf_a];
+  const auto& b = set[kf_b];
+  return r.poses[size_t(a.session)][a.scan].T_world_body.inverse() *
+         r.poses[size_t(b.session)][b.scan].T_world_body;
+}
+
+}  // namespace ui
+}  // namespace umf

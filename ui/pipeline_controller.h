@@ -1,0 +1,136 @@
+#pragma once
+// Drives the engine's StagedRun for the open project on the worker thread: run a stage, step
+// the fine stage, reset to an earlier stage, and recompute what a user decision invalidated
+// (decisions made while a job runs are applied when it ends). After every job it hands the
+// GUI a snapshot: plain copies of what the panels show (loops, scene graph, poses, the map
+// preview before and after, overlap QA, metrics), so no panel ever reads engine state that
+// the worker may be changing.
+#include <QObject>
+#include <QString>
+#include <QStringList>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "common/point_cloud.h"
+#include "eval/overlap_qa.h"
+#include "graph/loops.h"
+#include "graph/session_graph.h"
+#include "pipeline/run.h"
+#include "pipeline/workspace.h"
+#include "ui/project_document.h"
+
+namespace umf {
+namespace ui {
+
+class EngineController;
+
+/// The figures the user watches change, one row per computed state.
+struct MetricRow {
+  QString label;  ///< what produced the state ("coarse", "fine 2", "reject loop …")
+  pipeline::Stage stage = pipeline::Stage::Import;
+  int loops_accepted = 0, loops_rejected = 0, scenes = 0;
+  double cost = NAN;         ///< final cost of the last optimisation step
+  double thickness_m = NAN;  ///< mean plane thickness of the map (sharpness)
+  double ate_m = NAN;        ///< against the simulator's truth, when the sessions have it
+  double ate_aligned_m = NAN;
+  double overlap_p95_m = NAN;  ///< worst pair's 95 % |DSM difference|
+};
+
+struct KeyframeView {
+  int session = 0;
+  double t_s = 0.0;
+  size_t scan = 0;
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();  ///< current pose, display frame
+};
+
+struct RunSnapshot {
+  pipeline::Stage reached = pipeline::Stage::Import;
+  bool fine_done = false;
+  std::vector<QString> session_names;
+  std::vector<int> session_ids;
+  graph::SessionGraph graph;
+  std::vector<graph::Loop> loops;
+  std::vector<KeyframeView> keyframes;
+  std::vector<pipeline::SceneOutcome> scenes;  ///< statistics of every optimisation step
+  std::vector<Trajectory> poses;               ///< per session, current
+  PointCloud cloud;                            ///< current map preview, session ids set
+  PointCloud cloud_before;                     ///< the preview before the last step
+  QString before_label;
+  std::vector<eval::PairOverlap> overlap, overlap_before;
+  MetricRow metrics;
+  std::vector<std::string> warnings;
+  std::vector<double> time_offsets_s;  ///< per session: t_rtk + offset = t_odometry
+  bool georeferenced = false;          ///< every scene is in the project ENU frame
+};
+
+/// What the export writes and where; the summary lists the files.
+struct ExportOutcome {
+  QStringList files;
+  quint64 points = 0;
+  QString crs;
+};
+
+class PipelineController : public QObject {
+  Q_OBJECT
+ public:
+  PipelineController(EngineController* engine, ProjectDocument* document,
+                     QObject* parent = nullptr);
+  ~PipelineController() override;
+
+  /// The opened sessions (the workspace owns them); the run starts from the import stage.
+  void setWorkspace(std::shared_ptr<pipeline::Workspace> workspace);
+  std::shared_ptr<pipeline::Workspace> workspace() const { return workspace_; }
+  std::shared_ptr<const RunSnapshot> snapshot() const { return snapshot_; }
+  const std::vector<MetricRow>& history() const { return history_; }
+  bool hasTruth() const { return !truth_.empty(); }
+  bool busy() const;
+  /// The furthest stage the user asked for; recomputations go back up to it.
+  pipeline::Stage target() const { return target_; }
+
+  /// Runs the missing stages up to `stage` (Fine: to convergence). False when busy.
+  bool runStage(pipeline::Stage stage);
+  bool stepFine();
+  bool resetTo(pipeline::Stage stage);
+  /// The two submaps of a loop in keyframe a's body frame, b placed by ICP or by the
+  /// descriptor's guess; session ids 1 (a) and 2 (b). Only while idle (else empty).
+  PointCloud loopSubmaps(size_t loop, bool after_icp) const;
+  /// The current pose of b relative to a, the guess for a manual loop between them.
+  Eigen::Isometry3d currentRelativePose(size_t keyframe_a, size_t keyframe_b) const;
+
+  /// Writes the map (LAS / PLY, merged or per session) and the trajectories with the current
+  /// poses into `folder` on the worker; `done` gets the outcome. False when busy.
+  bool exportDeliverables(const project::ExportSettings& settings, const QString& folder,
+                          std::function<void(const ExportOutcome&)> done);
+
+  static QString stageTitle(pipeline::Stage stage);
+
+ Q_SIGNALS:
+  void snapshotChanged(std::shared_ptr<const umf::ui::RunSnapshot> snapshot);
+  void historyChanged();
+  void failed(const QString& message);
+  void idle();
+
+ private:
+  using Step = std::function<Expected<void>(pipeline::StagedRun&, ProgressSink&)>;
+  bool startJob(const QString& title, const QString& label, Step step);
+  void onDocumentChanged(ProjectChange change, pipeline::Stage stage, const QString& description);
+  void recompute();
+  pipeline::RunOptions currentOptions(QString* error) const;
+
+  EngineController* engine_;
+  ProjectDocument* document_;
+  std::shared_ptr<pipeline::Workspace> workspace_;
+  std::shared_ptr<pipeline::StagedRun> run_;
+  std::vector<Trajectory> truth_;  ///< per session in the project ENU frame (may be empty)
+  std::shared_ptr<const RunSnapshot> snapshot_;
+  std::vector<MetricRow> history_;
+  pipeline::Stage target_ = pipeline::Stage::Import;
+  bool recompute_pending_ = false;
+  pipeline::Stage invalidated_ = pipeline::Stage::Export;  ///< earliest stage to redo
+  QString pending_label_;
+};
+
+}  // namespace ui
+}  // namespace umf
