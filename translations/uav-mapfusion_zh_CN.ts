@@ -2,6 +2,93 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="zh_CN">
 <context>
+    <name>LoopText</name>
+    <message>
+        <source>Loop</source>
+        <translation>回环</translation>
+    </message>
+    <message>
+        <source>Kind</source>
+        <translation>类型</translation>
+    </message>
+    <message>
+        <source>Status</source>
+        <translation>状态</translation>
+    </message>
+    <message>
+        <source>Votes</source>
+        <translation>票数</translation>
+    </message>
+    <message>
+        <source>ICP fitness</source>
+        <translation>ICP 匹配度</translation>
+    </message>
+    <message>
+        <source>ICP RMSE (m)</source>
+        <translation>ICP 均方根误差 (m)</translation>
+    </message>
+    <message>
+        <source>RANSAC residual (m)</source>
+        <translation>RANSAC 残差 (m)</translation>
+    </message>
+    <message>
+        <source>Reason</source>
+        <translation>原因</translation>
+    </message>
+    <message>
+        <source>accepted</source>
+        <translation>已接受</translation>
+    </message>
+    <message>
+        <source>rejected</source>
+        <translation>已拒绝</translation>
+    </message>
+    <message>
+        <source> (manual)</source>
+        <translation>（手动）</translation>
+    </message>
+    <message>
+        <source> (by user)</source>
+        <translation>（用户决定）</translation>
+    </message>
+    <message>
+        <source>inter-session</source>
+        <translation>架次间</translation>
+    </message>
+    <message>
+        <source>intra-session</source>
+        <translation>架次内</translation>
+    </message>
+    <message>
+        <source>descriptor: %1 votes, %2 consistent triangle pairs, plane overlap %3&lt;br&gt;</source>
+        <translation>描述子：%1 票，%2 个一致三角形对，平面重叠 %3&lt;br&gt;</translation>
+    </message>
+    <message>
+        <source>ICP: fitness %1, RMSE %2 m, moved the guess by %3 m&lt;br&gt;</source>
+        <translation>ICP：匹配度 %1，均方根误差 %2 m，初值修正 %3 m&lt;br&gt;</translation>
+    </message>
+    <message>
+        <source>transform: %1 m, %2°&lt;br&gt;</source>
+        <translation>变换：%1 m，%2°&lt;br&gt;</translation>
+    </message>
+    <message>
+        <source>odometry disagreement %1 m&lt;br&gt;</source>
+        <translation>与里程计偏差 %1 m&lt;br&gt;</translation>
+    </message>
+    <message>
+        <source>RANSAC residual %1 m&lt;br&gt;</source>
+        <translation>RANSAC 残差 %1 m&lt;br&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;accepted&lt;/b&gt;</source>
+        <translation>&lt;b&gt;已接受&lt;/b&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;rejected&lt;/b&gt;: %1</source>
+        <translation>&lt;b&gt;已拒绝&lt;/b&gt;：%1</translation>
+    </message>
+</context>
+<context>
     <name>main</name>
     <message>
         <source>Multi-session UAV LiDAR map fusion</source>
@@ -14,6 +101,10 @@
     <message>
         <source>Save a screenshot of the main window and quit.</source>
         <translation>保存主窗口截图并退出。</translation>
+    </message>
+    <message>
+        <source>A project file to open.</source>
+        <translation>要打开的项目文件。</translation>
     </message>
 </context>
 <context>
@@ -29,6 +120,198 @@
     <message>
         <source>&lt;b&gt;Built with&lt;/b&gt;&lt;br&gt;%1</source>
         <translation>&lt;b&gt;构建所用库&lt;/b&gt;&lt;br&gt;%1</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::ExportDialog</name>
+    <message>
+        <source>Export Map and Trajectories</source>
+        <translation>导出地图和轨迹</translation>
+    </message>
+    <message>
+        <source>LAS 1.4 (point format 7: intensity, RGB, GPS time, session id)</source>
+        <translation>LAS 1.4（点格式 7：强度、RGB、GPS 时间、架次编号）</translation>
+    </message>
+    <message>
+        <source>PLY (binary, same attributes)</source>
+        <translation>PLY（二进制，属性相同）</translation>
+    </message>
+    <message>
+        <source>UTM (zone chosen from the project origin)</source>
+        <translation>UTM（按项目原点自动选择分带）</translation>
+    </message>
+    <message>
+        <source>Local ENU (the project origin)</source>
+        <translation>局部 ENU（项目原点）</translation>
+    </message>
+    <message>
+        <source>Sessions without RTK are always written in local ENU</source>
+        <translation>没有 RTK 的架次总是以局部 ENU 写出</translation>
+    </message>
+    <message>
+        <source>One file per session</source>
+        <translation>每个架次一个文件</translation>
+    </message>
+    <message>
+        <source>Trajectories (TUM and CSV with latitude / longitude)</source>
+        <translation>轨迹（TUM 及含经纬度的 CSV）</translation>
+    </message>
+    <message>
+        <source>Export Folder</source>
+        <translation>导出文件夹</translation>
+    </message>
+    <message>
+        <source>Export</source>
+        <translation>导出</translation>
+    </message>
+    <message>
+        <source>Formats</source>
+        <translation>格式</translation>
+    </message>
+    <message>
+        <source>Coordinates</source>
+        <translation>坐标系</translation>
+    </message>
+    <message>
+        <source>Files</source>
+        <translation>文件</translation>
+    </message>
+    <message>
+        <source>Folder</source>
+        <translation>文件夹</translation>
+    </message>
+    <message>
+        <source>Export cancelled</source>
+        <translation>导出已取消</translation>
+    </message>
+    <message>
+        <source>Export failed: %1</source>
+        <translation>导出失败：%1</translation>
+    </message>
+    <message>
+        <source>Choose a folder first</source>
+        <translation>请先选择文件夹</translation>
+    </message>
+    <message>
+        <source>Nothing to export: choose a format</source>
+        <translation>没有可导出的内容：请选择格式</translation>
+    </message>
+    <message>
+        <source>Busy, or nothing computed yet: run the stages first</source>
+        <translation>正忙，或尚未计算：请先运行各阶段</translation>
+    </message>
+    <message numerus="yes">
+        <source>Wrote %n file(s), %1 points, CRS %2:
+%3</source>
+        <translation>
+            <numerusform>已写出 %n 个文件，%1 个点，坐标系 %2：
+%3</numerusform>
+        </translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::LoopsPanel</name>
+    <message>
+        <source>All loops</source>
+        <translation>全部回环</translation>
+    </message>
+    <message>
+        <source>Accepted</source>
+        <translation>已接受</translation>
+    </message>
+    <message>
+        <source>Rejected</source>
+        <translation>已拒绝</translation>
+    </message>
+    <message>
+        <source>Inter-session</source>
+        <translation>架次间</translation>
+    </message>
+    <message>
+        <source>Intra-session</source>
+        <translation>架次内</translation>
+    </message>
+    <message>
+        <source>Manual</source>
+        <translation>手动</translation>
+    </message>
+    <message>
+        <source>Decided by the user</source>
+        <translation>用户决定的</translation>
+    </message>
+    <message>
+        <source>Filter by session or reason…</source>
+        <translation>按架次或原因筛选…</translation>
+    </message>
+    <message>
+        <source>Reject</source>
+        <translation>拒绝</translation>
+    </message>
+    <message>
+        <source>Accept</source>
+        <translation>接受</translation>
+    </message>
+    <message>
+        <source>Re-verify</source>
+        <translation>重新验证</translation>
+    </message>
+    <message>
+        <source>Add Manual Loop…</source>
+        <translation>添加手动回环…</translation>
+    </message>
+    <message>
+        <source>Reject the selected loops: the optimiser will not use them</source>
+        <translation>拒绝所选回环：优化器将不使用它们</translation>
+    </message>
+    <message>
+        <source>Accept the selected loops even where RANSAC disagrees</source>
+        <translation>接受所选回环，即使 RANSAC 不同意</translation>
+    </message>
+    <message>
+        <source>Forget your decision: ICP&apos;s and RANSAC&apos;s verdicts apply again</source>
+        <translation>撤销您的决定：重新采用 ICP 和 RANSAC 的判定</translation>
+    </message>
+    <message>
+        <source>Add a loop between two keyframes, verified by ICP from their current relative pose</source>
+        <translation>在两个关键帧之间添加回环，由 ICP 从其当前相对位姿验证</translation>
+    </message>
+    <message>
+        <source>%1 loops</source>
+        <translation>%1 个回环</translation>
+    </message>
+    <message numerus="yes">
+        <source>Re-verify %n loop(s)</source>
+        <translation>
+            <numerusform>重新验证 %n 个回环</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Add manual loop %1 @%2 s ↔ %3 @%4 s</source>
+        <translation>添加手动回环 %1 @%2 s ↔ %3 @%4 s</translation>
+    </message>
+    <message>
+        <source>Add Manual Loop</source>
+        <translation>添加手动回环</translation>
+    </message>
+    <message>
+        <source>t = %1 s</source>
+        <translation>t = %1 s</translation>
+    </message>
+    <message>
+        <source>First session</source>
+        <translation>第一个架次</translation>
+    </message>
+    <message>
+        <source>First keyframe</source>
+        <translation>第一个关键帧</translation>
+    </message>
+    <message>
+        <source>Second session</source>
+        <translation>第二个架次</translation>
+    </message>
+    <message>
+        <source>Second keyframe</source>
+        <translation>第二个关键帧</translation>
     </message>
 </context>
 <context>
@@ -166,14 +449,6 @@
         <translation>%1：完成</translation>
     </message>
     <message>
-        <source>Generating the demo scene</source>
-        <translation>正在生成演示场景</translation>
-    </message>
-    <message>
-        <source>demo scene</source>
-        <translation>演示场景</translation>
-    </message>
-    <message>
         <source>Showing %1: %2 points</source>
         <translation>显示 %1：%2 个点</translation>
     </message>
@@ -186,8 +461,595 @@
         <translation>&lt;b&gt;点 %1&lt;/b&gt;&lt;br&gt;x %2 米&lt;br&gt;y %3 米&lt;br&gt;z %4 米&lt;br&gt;强度 %5</translation>
     </message>
     <message>
-        <source>&lt;br&gt;session %1</source>
-        <translation>&lt;br&gt;架次 %1</translation>
+        <source>&amp;New Project</source>
+        <translation>新建项目(&amp;N)</translation>
+    </message>
+    <message>
+        <source>&amp;Open Project…</source>
+        <translation>打开项目(&amp;O)…</translation>
+    </message>
+    <message>
+        <source>&amp;Save</source>
+        <translation>保存(&amp;S)</translation>
+    </message>
+    <message>
+        <source>Save &amp;As…</source>
+        <translation>另存为(&amp;A)…</translation>
+    </message>
+    <message>
+        <source>Add Session &amp;Folders…</source>
+        <translation>添加架次文件夹(&amp;F)…</translation>
+    </message>
+    <message>
+        <source>Remove Selected Session</source>
+        <translation>移除所选架次</translation>
+    </message>
+    <message>
+        <source>&amp;Export Map and Trajectories…</source>
+        <translation>导出地图和轨迹(&amp;E)…</translation>
+    </message>
+    <message>
+        <source>&amp;Edit</source>
+        <translation>编辑(&amp;E)</translation>
+    </message>
+    <message>
+        <source>&amp;Undo</source>
+        <translation>撤销(&amp;U)</translation>
+    </message>
+    <message>
+        <source>&amp;Redo</source>
+        <translation>重做(&amp;R)</translation>
+    </message>
+    <message>
+        <source>&amp;Pipeline</source>
+        <translation>处理流程(&amp;P)</translation>
+    </message>
+    <message>
+        <source>Run &amp;Scene Graph</source>
+        <translation>运行场景图(&amp;S)</translation>
+    </message>
+    <message>
+        <source>Run &amp;RTK Alignment</source>
+        <translation>运行 RTK 对齐(&amp;R)</translation>
+    </message>
+    <message>
+        <source>Run &amp;Coarse Optimisation</source>
+        <translation>运行粗优化(&amp;C)</translation>
+    </message>
+    <message>
+        <source>&amp;Fine: One Step</source>
+        <translation>精优化：单步(&amp;F)</translation>
+    </message>
+    <message>
+        <source>Fine: To Con&amp;vergence</source>
+        <translation>精优化：直至收敛(&amp;V)</translation>
+    </message>
+    <message>
+        <source>Cancel the Running Step</source>
+        <translation>取消正在运行的步骤</translation>
+    </message>
+    <message>
+        <source>Show &amp;Before the Last Step</source>
+        <translation>显示上一步之前(&amp;B)</translation>
+    </message>
+    <message>
+        <source>Toggle between the map before and after the last step</source>
+        <translation>在上一步之前和之后的地图间切换</translation>
+    </message>
+    <message>
+        <source>Trajectories and &amp;Loops</source>
+        <translation>轨迹和回环(&amp;L)</translation>
+    </message>
+    <message>
+        <source>Show the &amp;Map</source>
+        <translation>显示地图(&amp;M)</translation>
+    </message>
+    <message>
+        <source>Sessions</source>
+        <translation>架次</translation>
+    </message>
+    <message>
+        <source>Loop review</source>
+        <translation>回环审查</translation>
+    </message>
+    <message>
+        <source>Overlap QA</source>
+        <translation>重叠质检</translation>
+    </message>
+    <message>
+        <source>Optimisation</source>
+        <translation>优化</translation>
+    </message>
+    <message>
+        <source>Scene graph</source>
+        <translation>场景图</translation>
+    </message>
+    <message>
+        <source>RTK alignment</source>
+        <translation>RTK 对齐</translation>
+    </message>
+    <message>
+        <source>&lt;opened project&gt;</source>
+        <translation>&lt;已打开的项目&gt;</translation>
+    </message>
+    <message>
+        <source>History</source>
+        <translation>历史</translation>
+    </message>
+    <message>
+        <source>%1 …</source>
+        <translation>%1 …</translation>
+    </message>
+    <message>
+        <source>%1: cancelled; the previous results are kept</source>
+        <translation>%1：已取消；保留之前的结果</translation>
+    </message>
+    <message>
+        <source>autosaved to %1</source>
+        <translation>已自动保存到 %1</translation>
+    </message>
+    <message>
+        <source>untitled</source>
+        <translation>未命名</translation>
+    </message>
+    <message>
+        <source>%1[*] — UAV-MapFusion</source>
+        <translation>%1[*] — UAV-MapFusion</translation>
+    </message>
+    <message>
+        <source>Preparing the demo project</source>
+        <translation>正在准备演示项目</translation>
+    </message>
+    <message>
+        <source>Open Project</source>
+        <translation>打开项目</translation>
+    </message>
+    <message>
+        <source>UAV-MapFusion projects (*.umf.json *.json)</source>
+        <translation>UAV-MapFusion 项目 (*.umf.json *.json)</translation>
+    </message>
+    <message>
+        <source>Recover Unsaved Changes</source>
+        <translation>恢复未保存的更改</translation>
+    </message>
+    <message>
+        <source>%1 has unsaved changes from a session that did not end normally. Recover them?</source>
+        <translation>%1 有来自未正常结束的会话的未保存更改。要恢复吗？</translation>
+    </message>
+    <message>
+        <source>Opening %1</source>
+        <translation>正在打开 %1</translation>
+    </message>
+    <message>
+        <source>recovered the unsaved changes of %1</source>
+        <translation>已恢复 %1 的未保存更改</translation>
+    </message>
+    <message>
+        <source>Busy: %1 is still running</source>
+        <translation>正忙：%1 仍在运行</translation>
+    </message>
+    <message>
+        <source>New Project</source>
+        <translation>新建项目</translation>
+    </message>
+    <message>
+        <source>Discard the unsaved changes of the open project?</source>
+        <translation>放弃当前项目的未保存更改？</translation>
+    </message>
+    <message>
+        <source>Save Project</source>
+        <translation>保存项目</translation>
+    </message>
+    <message>
+        <source>UAV-MapFusion projects (*.umf.json)</source>
+        <translation>UAV-MapFusion 项目 (*.umf.json)</translation>
+    </message>
+    <message>
+        <source>Could not save: %1</source>
+        <translation>无法保存：%1</translation>
+    </message>
+    <message>
+        <source>saved %1</source>
+        <translation>已保存 %1</translation>
+    </message>
+    <message>
+        <source>Add Session Folder</source>
+        <translation>添加架次文件夹</translation>
+    </message>
+    <message>
+        <source>Select a session in the session table first</source>
+        <translation>请先在架次表中选择一个架次</translation>
+    </message>
+    <message>
+        <source>Importing the sessions</source>
+        <translation>正在导入架次</translation>
+    </message>
+    <message>
+        <source>warning: %1</source>
+        <translation>警告：%1</translation>
+    </message>
+    <message>
+        <source>%1: %2 loops accepted, %3 rejected, plane thickness %4 mm%5</source>
+        <translation>%1：接受 %2 个回环，拒绝 %3 个，平面厚度 %4 mm%5</translation>
+    </message>
+    <message>
+        <source>, ATE %1 m</source>
+        <translation>，ATE %1 m</translation>
+    </message>
+    <message>
+        <source>Showing the map before: %1</source>
+        <translation>显示之前的地图：%1</translation>
+    </message>
+    <message>
+        <source>Showing the map after: %1</source>
+        <translation>显示之后的地图：%1</translation>
+    </message>
+    <message>
+        <source>The loop&apos;s submaps are not available while a step runs</source>
+        <translation>步骤运行期间无法获取回环的子地图</translation>
+    </message>
+    <message>
+        <source>Loop submaps after ICP (View → Show the Map to return)</source>
+        <translation>ICP 之后的回环子地图（视图 → 显示地图 返回）</translation>
+    </message>
+    <message>
+        <source>Loop submaps before ICP (View → Show the Map to return)</source>
+        <translation>ICP 之前的回环子地图（视图 → 显示地图 返回）</translation>
+    </message>
+    <message>
+        <source>height difference (m)</source>
+        <translation>高差 (m)</translation>
+    </message>
+    <message>
+        <source>Draped: %1 − %2 height difference</source>
+        <translation>已叠加：%1 − %2 高差</translation>
+    </message>
+    <message>
+        <source>exported %1</source>
+        <translation>已导出 %1</translation>
+    </message>
+    <message>
+        <source>&lt;br&gt;session %1 %2</source>
+        <translation>&lt;br&gt;架次 %1 %2</translation>
+    </message>
+    <message>
+        <source>Unsaved Changes</source>
+        <translation>未保存的更改</translation>
+    </message>
+    <message>
+        <source>Save the changes to the project before closing?</source>
+        <translation>关闭前保存对项目的更改？</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::OptimisationPanel</name>
+    <message>
+        <source>Open a project, then run the stages in order.</source>
+        <translation>打开项目，然后依次运行各阶段。</translation>
+    </message>
+    <message>
+        <source>1. Scene Graph</source>
+        <translation>1. 场景图</translation>
+    </message>
+    <message>
+        <source>Keyframes, BTC place recognition, ICP-verified loops, session graph</source>
+        <translation>关键帧、BTC 场景识别、ICP 验证的回环、架次图</translation>
+    </message>
+    <message>
+        <source>2. RTK Alignment</source>
+        <translation>2. RTK 对齐</translation>
+    </message>
+    <message>
+        <source>Clock offset by DTW, local GP with uncertainty, RTK-to-scene transform</source>
+        <translation>DTW 时钟偏移、带不确定性的局部高斯过程、RTK 到场景的变换</translation>
+    </message>
+    <message>
+        <source>3. Coarse</source>
+        <translation>3. 粗优化</translation>
+    </message>
+    <message>
+        <source>Pose graph: odometry, loops and RTK, each weighted by its uncertainty</source>
+        <translation>位姿图：里程计、回环和 RTK，各按其不确定性加权</translation>
+    </message>
+    <message>
+        <source>4. Fine: One Step</source>
+        <translation>4. 精优化：单步</translation>
+    </message>
+    <message>
+        <source>One plane re-association iteration (with a tighter planarity test)</source>
+        <translation>一次平面重新关联迭代（平面性判据更严格）</translation>
+    </message>
+    <message>
+        <source>Fine: To Convergence</source>
+        <translation>精优化：直至收敛</translation>
+    </message>
+    <message>
+        <source>Iterate the fine stage until the map stops getting sharper</source>
+        <translation>迭代精优化直到地图不再变得更清晰</translation>
+    </message>
+    <message>
+        <source>Reset to %1</source>
+        <translation>重置到%1</translation>
+    </message>
+    <message>
+        <source>Discard every result after the chosen stage</source>
+        <translation>丢弃所选阶段之后的所有结果</translation>
+    </message>
+    <message>
+        <source>Reset</source>
+        <translation>重置</translation>
+    </message>
+    <message>
+        <source>Discard the results after that stage</source>
+        <translation>丢弃该阶段之后的结果</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>步骤</translation>
+    </message>
+    <message>
+        <source>Loops ✓ / ✗</source>
+        <translation>回环 ✓ / ✗</translation>
+    </message>
+    <message>
+        <source>Cost</source>
+        <translation>代价</translation>
+    </message>
+    <message>
+        <source>Plane thickness (mm)</source>
+        <translation>平面厚度 (mm)</translation>
+    </message>
+    <message>
+        <source>ATE (m)</source>
+        <translation>ATE (m)</translation>
+    </message>
+    <message>
+        <source>ATE aligned (m)</source>
+        <translation>对齐后 ATE (m)</translation>
+    </message>
+    <message>
+        <source>Overlap |dz| 95 % (m)</source>
+        <translation>重叠 |dz| 95 % (m)</translation>
+    </message>
+    <message>
+        <source>Results</source>
+        <translation>结果</translation>
+    </message>
+    <message>
+        <source>Parameters</source>
+        <translation>参数</translation>
+    </message>
+    <message>
+        <source>Scene graph</source>
+        <translation>场景图</translation>
+    </message>
+    <message>
+        <source>RTK alignment</source>
+        <translation>RTK 对齐</translation>
+    </message>
+    <message>
+        <source>Coarse</source>
+        <translation>粗优化</translation>
+    </message>
+    <message>
+        <source>Fine</source>
+        <translation>精优化</translation>
+    </message>
+    <message>
+        <source>
+Range %1 … %2; changing it redoes the %3 onwards.</source>
+        <translation>
+范围 %1 … %2；修改后将从%3起重新计算。</translation>
+    </message>
+    <message>
+        <source>Reached: &lt;b&gt;%1&lt;/b&gt;.</source>
+        <translation>已完成：&lt;b&gt;%1&lt;/b&gt;。</translation>
+    </message>
+    <message>
+        <source> The fine stage has converged.</source>
+        <translation> 精优化已收敛。</translation>
+    </message>
+    <message>
+        <source> More fine steps possible.</source>
+        <translation> 还可继续精优化。</translation>
+    </message>
+    <message>
+        <source>&lt;br&gt;scene %1: coarse cost %2 → %3 in %4 iterations</source>
+        <translation>&lt;br&gt;场景 %1：粗优化代价 %2 → %3，%4 次迭代</translation>
+    </message>
+    <message>
+        <source>; fine: %1 steps, %2 planes, last: %3</source>
+        <translation>；精优化：%1 步，%2 个平面，最后：%3</translation>
+    </message>
+    <message>
+        <source>Map sharpness</source>
+        <translation>地图清晰度</translation>
+    </message>
+    <message>
+        <source>step</source>
+        <translation>步骤</translation>
+    </message>
+    <message>
+        <source>plane thickness (mm)</source>
+        <translation>平面厚度 (mm)</translation>
+    </message>
+    <message>
+        <source>thickness</source>
+        <translation>厚度</translation>
+    </message>
+    <message>
+        <source>after the step</source>
+        <translation>该步之后</translation>
+    </message>
+    <message>
+        <source>Accuracy against the truth</source>
+        <translation>相对真值的精度</translation>
+    </message>
+    <message>
+        <source>ATE (cm)</source>
+        <translation>ATE (cm)</translation>
+    </message>
+    <message>
+        <source>ATE</source>
+        <translation>ATE</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::OverlapPanel</name>
+    <message>
+        <source>After the last step</source>
+        <translation>上一步之后</translation>
+    </message>
+    <message>
+        <source>Before it</source>
+        <translation>上一步之前</translation>
+    </message>
+    <message>
+        <source>Sessions</source>
+        <translation>架次</translation>
+    </message>
+    <message>
+        <source>Overlap (m²)</source>
+        <translation>重叠面积 (m²)</translation>
+    </message>
+    <message>
+        <source>Plane pairs</source>
+        <translation>平面对</translation>
+    </message>
+    <message>
+        <source>Separation mean (m)</source>
+        <translation>间距均值 (m)</translation>
+    </message>
+    <message>
+        <source>Separation 95 % (m)</source>
+        <translation>间距 95 % (m)</translation>
+    </message>
+    <message>
+        <source>dz mean (m)</source>
+        <translation>dz 均值 (m)</translation>
+    </message>
+    <message>
+        <source>|dz| 95 % (m)</source>
+        <translation>|dz| 95 % (m)</translation>
+    </message>
+    <message>
+        <source>Flagged</source>
+        <translation>标记</translation>
+    </message>
+    <message>
+        <source>Area (m²)</source>
+        <translation>面积 (m²)</translation>
+    </message>
+    <message>
+        <source>Centre E, N (m)</source>
+        <translation>中心 E, N (m)</translation>
+    </message>
+    <message>
+        <source>Mean dz (m)</source>
+        <translation>dz 均值 (m)</translation>
+    </message>
+    <message>
+        <source>Max |dz| (m)</source>
+        <translation>最大 |dz| (m)</translation>
+    </message>
+    <message>
+        <source>Select a session pair</source>
+        <translation>请选择一对架次</translation>
+    </message>
+    <message>
+        <source>blue: first session lower · white: equal · red: higher (±%1 m)</source>
+        <translation>蓝：第一个架次较低 · 白：相等 · 红：较高（±%1 m）</translation>
+    </message>
+    <message>
+        <source>Drape in Viewport</source>
+        <translation>叠加到视图</translation>
+    </message>
+    <message>
+        <source>Colour the map by this pair&apos;s height difference</source>
+        <translation>按这对架次的高差为地图着色</translation>
+    </message>
+    <message>
+        <source>Export CSV…</source>
+        <translation>导出 CSV…</translation>
+    </message>
+    <message>
+        <source>Export Overlap QA</source>
+        <translation>导出重叠质检</translation>
+    </message>
+    <message>
+        <source>CSV files (*.csv)</source>
+        <translation>CSV 文件 (*.csv)</translation>
+    </message>
+    <message>
+        <source>No overlap QA to export yet</source>
+        <translation>尚无可导出的重叠质检</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1：%2</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::PipelineController</name>
+    <message>
+        <source>import</source>
+        <translation>导入</translation>
+    </message>
+    <message>
+        <source>scene graph</source>
+        <translation>场景图</translation>
+    </message>
+    <message>
+        <source>RTK alignment</source>
+        <translation>RTK 对齐</translation>
+    </message>
+    <message>
+        <source>coarse optimisation</source>
+        <translation>粗优化</translation>
+    </message>
+    <message>
+        <source>fine optimisation</source>
+        <translation>精优化</translation>
+    </message>
+    <message>
+        <source>export</source>
+        <translation>导出</translation>
+    </message>
+    <message>
+        <source>Running the %1</source>
+        <translation>正在运行%1</translation>
+    </message>
+    <message>
+        <source>Fine iteration %1</source>
+        <translation>精优化第 %1 次迭代</translation>
+    </message>
+    <message>
+        <source>fine %1</source>
+        <translation>精优化 %1</translation>
+    </message>
+    <message>
+        <source>Reset to the %1</source>
+        <translation>重置到%1</translation>
+    </message>
+    <message>
+        <source>reset to %1</source>
+        <translation>重置到%1</translation>
+    </message>
+    <message>
+        <source>Recomputing from the %1</source>
+        <translation>从%1起重新计算</translation>
+    </message>
+    <message>
+        <source>recompute</source>
+        <translation>重新计算</translation>
+    </message>
+    <message>
+        <source>Exporting to %1</source>
+        <translation>正在导出到 %1</translation>
+    </message>
+    <message>
+        <source>%1: cannot create the folder</source>
+        <translation>%1：无法创建文件夹</translation>
     </message>
 </context>
 <context>
@@ -207,6 +1069,259 @@
     <message>
         <source>A language change takes effect at the next start.</source>
         <translation>语言更改将在下次启动时生效。</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::ProjectDocument</name>
+    <message>
+        <source>Undo: %1</source>
+        <translation>撤销：%1</translation>
+    </message>
+    <message>
+        <source>Set %1 to %2</source>
+        <translation>将%1设为 %2</translation>
+    </message>
+    <message>
+        <source>Hold session %1 fixed</source>
+        <translation>固定架次 %1</translation>
+    </message>
+    <message>
+        <source>Release session %1</source>
+        <translation>解除固定架次 %1</translation>
+    </message>
+    <message>
+        <source>Show session %1</source>
+        <translation>显示架次 %1</translation>
+    </message>
+    <message>
+        <source>Hide session %1</source>
+        <translation>隐藏架次 %1</translation>
+    </message>
+    <message numerus="yes">
+        <source>Add %n session(s)</source>
+        <translation>
+            <numerusform>添加 %n 个架次</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Remove session %1</source>
+        <translation>移除架次 %1</translation>
+    </message>
+    <message>
+        <source>Change export settings</source>
+        <translation>更改导出设置</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::RtkPanel</name>
+    <message>
+        <source>East</source>
+        <translation>东</translation>
+    </message>
+    <message>
+        <source>North</source>
+        <translation>北</translation>
+    </message>
+    <message>
+        <source>Up</source>
+        <translation>天</translation>
+    </message>
+    <message>
+        <source>Session:</source>
+        <translation>架次：</translation>
+    </message>
+    <message>
+        <source>Axis:</source>
+        <translation>轴：</translation>
+    </message>
+    <message>
+        <source>No RTK alignment: %1</source>
+        <translation>无 RTK 对齐：%1</translation>
+    </message>
+    <message>
+        <source>Δt (DTW) = %1 s, refined Δt = %2 s (t_rtk + Δt = t_odometry); GP ℓ = %3 s, σ_f = %4 m, λ = %5; RTK-to-scene RMSE %6 m over %7 pairs%8</source>
+        <translation>Δt (DTW) = %1 s，精化 Δt = %2 s（t_rtk + Δt = t_odometry）；GP ℓ = %3 s，σ_f = %4 m，λ = %5；RTK 到场景均方根误差 %6 m（%7 对）%8</translation>
+    </message>
+    <message>
+        <source> (yaw-only fit: straight start-up)</source>
+        <translation>（仅偏航拟合：起始段为直线）</translation>
+    </message>
+    <message>
+        <source>Start-up displacement: DTW clock alignment</source>
+        <translation>起始段位移：DTW 时钟对齐</translation>
+    </message>
+    <message>
+        <source>odometry time (s)</source>
+        <translation>里程计时间 (s)</translation>
+    </message>
+    <message>
+        <source>displacement (m)</source>
+        <translation>位移 (m)</translation>
+    </message>
+    <message>
+        <source>RTK, raw time</source>
+        <translation>RTK，原始时间</translation>
+    </message>
+    <message>
+        <source>RTK, aligned</source>
+        <translation>RTK，已对齐</translation>
+    </message>
+    <message>
+        <source>odometry</source>
+        <translation>里程计</translation>
+    </message>
+    <message>
+        <source>MOGP-RTK: mean and ±2σ at every scan time</source>
+        <translation>MOGP-RTK：每个扫描时刻的均值和 ±2σ</translation>
+    </message>
+    <message>
+        <source>RTK time since the first scan (s)</source>
+        <translation>自第一帧扫描起的 RTK 时间 (s)</translation>
+    </message>
+    <message>
+        <source>%1 (m)</source>
+        <translation>%1 (m)</translation>
+    </message>
+    <message>
+        <source>±2σ</source>
+        <translation>±2σ</translation>
+    </message>
+    <message>
+        <source>GP mean</source>
+        <translation>GP 均值</translation>
+    </message>
+    <message>
+        <source>RTK fixed</source>
+        <translation>RTK 固定解</translation>
+    </message>
+    <message>
+        <source>RTK float / single</source>
+        <translation>RTK 浮点解 / 单点解</translation>
+    </message>
+    <message>
+        <source>dropout</source>
+        <translation>信号中断</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::SceneGraphPanel</name>
+    <message>
+        <source>Sessions and their inter-session loops; click an edge to list them</source>
+        <translation>架次及其架次间回环；点击边以列出回环</translation>
+    </message>
+    <message>
+        <source>Click an edge of the graph, then a loop.</source>
+        <translation>点击图中的一条边，然后选择一个回环。</translation>
+    </message>
+    <message>
+        <source>Submaps before ICP</source>
+        <translation>ICP 之前的子地图</translation>
+    </message>
+    <message>
+        <source>Submaps after ICP</source>
+        <translation>ICP 之后的子地图</translation>
+    </message>
+    <message>
+        <source>Show the two submaps placed by the descriptor&apos;s transform</source>
+        <translation>显示按描述子变换放置的两个子地图</translation>
+    </message>
+    <message>
+        <source>Show the two submaps placed by ICP</source>
+        <translation>显示按 ICP 放置的两个子地图</translation>
+    </message>
+    <message>
+        <source>%1 ✓ / %2 ✗</source>
+        <translation>%1 ✓ / %2 ✗</translation>
+    </message>
+    <message>
+        <source>%1 loops between %2 and %3</source>
+        <translation>%2 与 %3 之间有 %1 个回环</translation>
+    </message>
+</context>
+<context>
+    <name>umf::ui::SessionsPanel</name>
+    <message>
+        <source>Show</source>
+        <translation>显示</translation>
+    </message>
+    <message>
+        <source>Fixed</source>
+        <translation>固定</translation>
+    </message>
+    <message>
+        <source>Session</source>
+        <translation>架次</translation>
+    </message>
+    <message>
+        <source>Id</source>
+        <translation>编号</translation>
+    </message>
+    <message>
+        <source>Scans</source>
+        <translation>扫描数</translation>
+    </message>
+    <message>
+        <source>Duration (s)</source>
+        <translation>时长 (s)</translation>
+    </message>
+    <message>
+        <source>Length (m)</source>
+        <translation>航程 (m)</translation>
+    </message>
+    <message>
+        <source>RTK fixed / float / single</source>
+        <translation>RTK 固定 / 浮点 / 单点</translation>
+    </message>
+    <message>
+        <source>Clock offset (s)</source>
+        <translation>时钟偏移 (s)</translation>
+    </message>
+    <message>
+        <source>RTK residual (m)</source>
+        <translation>RTK 残差 (m)</translation>
+    </message>
+    <message>
+        <source>Scene</source>
+        <translation>场景</translation>
+    </message>
+    <message>
+        <source>Drift (m)</source>
+        <translation>漂移 (m)</translation>
+    </message>
+    <message>
+        <source>Warnings</source>
+        <translation>警告</translation>
+    </message>
+    <message>
+        <source>Show the session in the viewport</source>
+        <translation>在视图中显示该架次</translation>
+    </message>
+    <message>
+        <source>Hold the session constant in the optimisation (e.g. a surveyed reference flight)</source>
+        <translation>在优化中保持该架次不变（例如已测量的参考航线）</translation>
+    </message>
+    <message>
+        <source>How far the optimisation moved the session&apos;s last pose from its RTK-georeferenced odometry</source>
+        <translation>优化将该架次最后一个位姿相对于其 RTK 地理配准里程计移动的距离</translation>
+    </message>
+    <message>
+        <source>no RTK</source>
+        <translation>无 RTK</translation>
+    </message>
+    <message>
+        <source>—</source>
+        <translation>—</translation>
+    </message>
+</context>
+<context>
+    <name>umf::widgets::GraphView</name>
+    <message>
+        <source>scene %1</source>
+        <translation>场景 %1</translation>
+    </message>
+    <message>
+        <source>%1 (root)</source>
+        <translation>%1（根）</translation>
     </message>
 </context>
 </TS>

@@ -31,5 +31,5 @@ if(UMF_BUILD_GUI)
     TS_FILES ${PROJECT_SOURCE_DIR}/translations/uav-mapfusion_zh_CN.ts
     SOURCES ${UMF_TR_SOURCES}
     RESOURCE_PREFIX /i18n
-    LUPDATE_OPTIONS -no-obsolete -locations none -I ${PROJECT_SOURCE_DIR} -I ${PROJECT_SOURCE_DIR}/core)
+    LUPDATE_OPTIONS -no-obsolete -locations none)
 endif()
