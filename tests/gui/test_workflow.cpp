@@ -339,6 +339,26 @@ class TestWorkflow : public QObject {
                           w.pipeline()->snapshot()->session_names[0] + QStringLiteral(".txt")));
     validateLas(out + QStringLiteral("/map.las"));
     test::grabAndSave(&w, QStringLiteral("workflow_main_window"));
+
+    // A manual loop between the keyframes of the loop chosen above: verified by ICP from the
+    // current relative pose, kept against RANSAC.
+    const auto& kfs = w.pipeline()->snapshot()->keyframes;
+    size_t kf_a = kfs.size(), kf_b = kfs.size();
+    for (size_t k = 0; k < kfs.size(); ++k) {
+      if (kfs[k].session == chosen.session_a && std::abs(kfs[k].t_s - chosen.time_a) < 1e-6)
+        kf_a = k;
+      if (kfs[k].session == chosen.session_b && std::abs(kfs[k].t_s - chosen.time_b) < 1e-6)
+        kf_b = k;
+    }
+    QVERIFY(kf_a < kfs.size() && kf_b < kfs.size());
+    const size_t history_manual = w.pipeline()->history().size();
+    loops->addManualLoop(kf_a, kf_b);
+    QTRY_VERIFY_WITH_TIMEOUT(w.pipeline()->history().size() > history_manual &&
+                                 reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+                             kStageTimeoutMs);
+    const auto& with_manual = w.pipeline()->snapshot()->loops;
+    QVERIFY(std::any_of(with_manual.begin(), with_manual.end(),
+                        [](const graph::Loop& l) { return l.manual && l.accepted; }));
     QVERIFY(ticks > 100);
   }
 

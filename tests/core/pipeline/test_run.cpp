@@ -169,6 +169,64 @@ class TestRun : public QObject {
     QVERIFY(warned);
   }
 
+  void stagedRunStepsResetsAndTakesDecisions() {
+    const auto sg = graph::buildSceneGraph(sessions_);
+    QVERIFY(sg.has_value());
+    pipeline::RunOptions o;
+    o.precomputed_scene_graph = &*sg;
+    pipeline::StagedRun run(sessions_, o);
+    QVERIFY(run.runUntil(pipeline::Stage::Rtk).has_value());
+    const double blurred = run.mapThickness(0.2);
+    QVERIFY(run.runCoarse().has_value());
+    const double coarse = run.mapThickness(0.2);
+    QVERIFY2(coarse < blurred, qPrintable(QString("%1 vs %2").arg(coarse).arg(blurred)));
+    // One fine step, then back to the coarse result, then to convergence.
+    auto more = run.stepFine();
+    QVERIFY(more.has_value());
+    QCOMPARE(run.reached(), pipeline::Stage::Fine);
+    QCOMPARE(run.result().scenes[0].fine.size(), size_t(1));
+    const auto coarse_poses = run.result().coarse_poses;
+    run.resetTo(pipeline::Stage::Coarse);
+    QCOMPARE(run.reached(), pipeline::Stage::Coarse);
+    QVERIFY(run.result().scenes[0].fine.empty());
+    QVERIFY(run.result().poses[1][10].T_world_body.isApprox(coarse_poses[1][10].T_world_body));
+    QVERIFY(run.runFine().has_value());
+    QVERIFY(run.fineDone());
+    QVERIFY(run.result().scenes[0].fine.size() >= 1);
+
+    // The user adds a loop by hand between the keyframes of an accepted inter loop.
+    const auto& loops = run.result().scene_graph.loops;
+    const auto it = std::find_if(loops.begin(), loops.end(), [](const graph::Loop& l) {
+      return l.accepted && l.kind == graph::LoopKind::Inter;
+    });
+    QVERIFY(it != loops.end());
+    const graph::Loop chosen = *it;
+    pipeline::ManualLoop manual;
+    manual.session_a = chosen.session_a, manual.session_b = chosen.session_b;
+    manual.time_a = chosen.time_a, manual.time_b = chosen.time_b;
+    manual.guess_T_a_b = chosen.T_a_b_guess;
+    QVERIFY(run.setLoopDecisions({}, {manual}).has_value());
+    QCOMPARE(run.reached(), pipeline::Stage::SceneGraph);  // RTK onwards dropped
+    const auto& after = run.result().scene_graph.loops;
+    const auto added = std::find_if(after.begin(), after.end(), [](auto& l) { return l.manual; });
+    QVERIFY(added != after.end());
+    QVERIFY(added->accepted && added->forced);
+    QVERIFY((added->T_a_b.translation() - chosen.T_a_b.translation()).norm() < 0.05);
+
+    // A fixed session keeps its poses through the coarse stage.
+    o.fixed_sessions = {1};
+    run.setOptions(o, pipeline::Stage::Coarse);
+    QVERIFY(run.runUntil(pipeline::Stage::Coarse).has_value());
+    const auto& r = run.result();
+    for (size_t i = 0; i < r.poses[1].size(); i += 50)
+      QVERIFY((r.poses[1][i].T_world_body.translation() -
+               r.initial_poses[1][i].T_world_body.translation())
+                  .norm() < 1e-6);
+    QVERIFY((r.poses[0].back().T_world_body.translation() -
+             r.initial_poses[0].back().T_world_body.translation())
+                .norm() > 1e-3);
+  }
+
   void cancellingStopsWithAClearError() {
     ProgressSink progress([&](double f, const std::string&) {
       if (f > 0.2) progress.cancel();
