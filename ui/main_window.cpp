@@ -26,6 +26,7 @@
 #include <QUndoStack>
 #include <QUndoView>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <set>
 
@@ -171,10 +172,12 @@ void MainWindow::createActions() {
   color_combo_->addItem(tr("RGB"), int(widgets::ColorMode::Rgb));
   color_combo_->addItem(tr("Intensity"), int(widgets::ColorMode::Intensity));
   color_combo_->addItem(tr("Session"), int(widgets::ColorMode::Session));
+  color_combo_->addItem(tr("RTK uncertainty σ"), int(widgets::ColorMode::Scalar));
+  color_combo_->setItemData(4, sigmaField(), Qt::UserRole + 1);
+  color_combo_->addItem(tr("RTK residual"), int(widgets::ColorMode::Scalar));
+  color_combo_->setItemData(5, residualField(), Qt::UserRole + 1);
   color_combo_->setToolTip(tr("Colour the points by this attribute"));
-  connect(color_combo_, &QComboBox::currentIndexChanged, this, [this](int) {
-    viewport_->setColorMode(widgets::ColorMode(color_combo_->currentData().toInt()));
-  });
+  connect(color_combo_, &QComboBox::currentIndexChanged, this, [this](int) { applyColorMode(); });
   toolbar->addWidget(new QLabel(tr(" Colour: ")));
   toolbar->addWidget(color_combo_);
   before_action_ = view_menu_->addAction(tr("Show &Before the Last Step"));
@@ -566,7 +569,8 @@ void MainWindow::refreshViewport() {
   }
   const bool first = viewport_->pointCount() == 0;
   viewport_->setCloud(shown, first);
-  viewport_->setColorMode(widgets::ColorMode(color_combo_->currentData().toInt()));
+  if (snapshot_) setPerScanScalars(shown);
+  applyColorMode();
   std::vector<widgets::Polyline> lines;
   if (snapshot_ && overlays_action_->isChecked()) {
     const auto& s = *snapshot_;
@@ -586,6 +590,42 @@ void MainWindow::refreshViewport() {
     }
   }
   viewport_->setOverlayLines(lines);
+}
+
+QString MainWindow::sigmaField() {
+  return tr("RTK sigma (m)");  // VTK's colour-bar font has no Greek
+}
+
+QString MainWindow::residualField() {
+  return tr("RTK residual (m)");
+}
+
+// Per-point copies of per-scan figures (RTK σ, RTK residual), found by the point's session
+// and scan time.
+void MainWindow::setPerScanScalars(const PointCloud& cloud) {
+  if (!cloud.hasTime() || !cloud.hasSession()) return;
+  const auto& s = *snapshot_;
+  std::map<uint16_t, size_t> index_of;
+  for (size_t k = 0; k < s.session_ids.size(); ++k) index_of[uint16_t(s.session_ids[k])] = k;
+  std::vector<float> sigma(cloud.size(), NAN), residual(cloud.size(), NAN);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const auto it = index_of.find(cloud.session_id[i]);
+    if (it == index_of.end() || it->second >= s.poses.size()) continue;
+    const auto& poses = s.poses[it->second];
+    const auto scan = std::lower_bound(poses.begin(), poses.end(), cloud.time_s[i],
+                                       [](const StampedPose& p, double t) { return p.t_s < t; });
+    if (scan == poses.end()) continue;
+    const size_t k = size_t(scan - poses.begin());
+    if (it->second < s.rtk_sigma_m.size() && k < s.rtk_sigma_m[it->second].size())
+      sigma[i] = s.rtk_sigma_m[it->second][k], residual[i] = s.rtk_residual_m[it->second][k];
+  }
+  viewport_->setScalarField(sigmaField(), sigma);
+  viewport_->setScalarField(residualField(), residual);
+}
+
+void MainWindow::applyColorMode() {
+  const auto mode = widgets::ColorMode(color_combo_->currentData().toInt());
+  viewport_->setColorMode(mode, color_combo_->currentData(Qt::UserRole + 1).toString());
 }
 
 void MainWindow::showBefore(bool before) {
@@ -645,7 +685,7 @@ ExportDialog* MainWindow::showExportDialog() {
 
 void MainWindow::showCloud(const PointCloud& cloud, const QString& title) {
   viewport_->setCloud(cloud);
-  viewport_->setColorMode(widgets::ColorMode(color_combo_->currentData().toInt()));
+  applyColorMode();
   logMessage(tr("Showing %1: %2 points").arg(title).arg(cloud.size()));
 }
 

@@ -114,6 +114,11 @@ class MainWindow : public QMainWindow {
   void onSnapshot(std::shared_ptr<const RunSnapshot> snapshot);
   /// The snapshot's (or the "before" state's) map with hidden sessions left out, and overlays.
   void refreshViewport();
+  void setPerScanScalars(const PointCloud& cloud);
+  void applyColorMode();
+  /// Names of the per-point scalar fields of the RTK colour modes (the colour bar's title).
+  static QString sigmaField();
+  static QString residualField();
   QDockWidget* addDock(QWidget* widget, const QString& title, const QString& name,
                        Qt::DockWidgetArea area);
 

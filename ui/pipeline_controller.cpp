@@ -74,6 +74,19 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   snap->poses = r.poses;
   snap->warnings = r.warnings;
   for (const auto& a : r.rtk) snap->time_offsets_s.push_back(a.ok ? a.offset_s : 0.0);
+  for (size_t s = 0; s < r.rtk.size(); ++s) {
+    const auto& a = r.rtk[s];
+    std::vector<float> sigma(r.poses[s].size(), NAN), residual(r.poses[s].size(), NAN);
+    if (a.ok)
+      for (size_t i = 0; i < a.predictions.size() && i < sigma.size(); ++i) {
+        const auto& p = a.predictions[i];
+        if (!p.valid) continue;
+        sigma[i] = float(std::sqrt(p.variance.mean()));
+        residual[i] = float((r.poses[s][i].T_world_body.translation() - p.mean).norm());
+      }
+    snap->rtk_sigma_m.push_back(std::move(sigma));
+    snap->rtk_residual_m.push_back(std::move(residual));
+  }
   snap->georeferenced = r.has_origin && !r.scenes.empty();
   for (const auto& scene : r.scenes) snap->georeferenced &= scene.georeferenced;
   for (const auto& kf : r.scene_graph.keyframes.keyframes)

@@ -62,7 +62,10 @@ struct RunSnapshot {
   MetricRow metrics;
   std::vector<std::string> warnings;
   std::vector<double> time_offsets_s;  ///< per session: t_rtk + offset = t_odometry
-  bool georeferenced = false;          ///< every scene is in the project ENU frame
+  /// Per session and scan: the RTK prediction's σ (m, RMS over the axes; NaN without RTK)
+  /// and the distance of the current pose from the RTK mean (m).
+  std::vector<std::vector<float>> rtk_sigma_m, rtk_residual_m;
+  bool georeferenced = false;  ///< every scene is in the project ENU frame
 };
 
 /// What the export writes and where; the summary lists the files.

@@ -58,6 +58,7 @@ PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
       out.points.push_back(p);
       out.intensity.push_back(scan->hasIntensity() ? scan->intensity[k] : 0.f);
       out.session_id.push_back(id);
+      out.time_s.push_back(poses[i].t_s);  // the scan's time: colours by per-scan figures
     }
     progress.report(double(i) / double(n), "preview of " + session.info.name);
   }

@@ -219,6 +219,16 @@ class TestWorkflow : public QObject {
     const QImage map = test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_fine"));
     QVERIFY(distinctColours(map, QColor(25, 28, 34)) >= 4);
     QVERIFY(w.viewport()->overlayLineCount() >= 4);  // trajectories and loop edges
+    // Colour by the RTK prediction's σ: a scalar per point, larger in dropouts.
+    auto* colour = w.findChild<QComboBox*>(QStringLiteral("colorMode"));
+    colour->setCurrentIndex(4);
+    QCOMPARE(w.viewport()->colorMode(), widgets::ColorMode::Scalar);
+    const auto range = w.viewport()->colorRange();
+    QVERIFY2(range.first > 0.0 && range.second < 5.0 && range.second > range.first,
+             qPrintable(QStringLiteral("%1 .. %2").arg(range.first).arg(range.second)));
+    QTest::qWait(200);
+    test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_rtk_sigma"));
+    colour->setCurrentIndex(3);  // session
 
     // Overlap QA: every overlapping pair, a drawn raster, the draped difference.
     w.findChild<QDockWidget*>(QStringLiteral("overlapDock"))->raise();
