@@ -62,12 +62,5 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
   return folders;
 }
 
-double peakRssMb() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return 0.0;
-}
 
 }  // namespace umf::cli

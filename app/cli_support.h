@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli_options.h"
+#include "common/memory.h"
 #include "io/session.h"
 #include "pipeline/progress.h"
 
@@ -21,8 +22,6 @@ ProgressSink terminalProgress(bool quiet, const std::string& prefix = "");
 tl::expected<std::vector<std::string>, std::string> presetSessions(const std::string& preset,
                                                                    uint32_t seed, bool quiet);
 
-/// Peak resident set size of this process, MB.
-double peakRssMb();
 
 int benchLoopsCommand(const Options& options);
 int runPipelineCommand(const Options& options);

@@ -2,6 +2,7 @@
 add_library(umf_core STATIC
   common/error.cpp
   common/point_cloud.cpp
+  common/memory.cpp
   common/pose.cpp
   common/versions.cpp
   pipeline/progress.cpp

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/memory.h"
 #include "export/trajectory_export.h"
 #include "io/tum.h"
 #include "rtk/rigid_align.h"
@@ -511,12 +512,8 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
     }
   }
   r.timings_s["export"] = since(t0);
-  std::ifstream status("/proc/self/status");
-  double peak = 0.0;
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmHWM:", 0) == 0) peak = std::stod(line.substr(6)) / 1024.0;
   std::ofstream report(out_dir + "/report.json");
-  report << reportJson(sessions, r, crs, peak);
+  report << reportJson(sessions, r, crs, peakRssMb());
   if (!report)
     return fail(ErrorCode::WriteFailed, "cannot write report.json", out_dir + "/report.json");
   return {};

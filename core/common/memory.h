@@ -1,0 +1,9 @@
+#pragma once
+// The process's memory use, for the timing reports (report.json, the CLI's summaries).
+
+namespace umf {
+
+/// Peak resident set size of this process in MB (VmHWM of /proc/self/status; 0 if unknown).
+double peakRssMb();
+
+}  // namespace umf
