@@ -720,6 +720,22 @@
         <source>Save the changes to the project before closing?</source>
         <translation>关闭前保存对项目的更改？</translation>
     </message>
+    <message>
+        <source>RTK uncertainty σ</source>
+        <translation>RTK 不确定度 σ</translation>
+    </message>
+    <message>
+        <source>RTK residual</source>
+        <translation>RTK 残差</translation>
+    </message>
+    <message>
+        <source>RTK sigma (m)</source>
+        <translation>RTK σ (m)</translation>
+    </message>
+    <message>
+        <source>RTK residual (m)</source>
+        <translation>RTK 残差 (m)</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::OptimisationPanel</name>
