@@ -316,7 +316,10 @@ double triangleSimilarity(const BtcDescriptor& a, const Triangle& ta, const BtcD
 struct BtcDatabase::Impl {
   BtcConfig config;
   std::vector<BtcDescriptor> frames;
+  // The sides are kept beside the reference: most entries of a bucket fail the side gate,
+  // and checking it here spares a cache miss into the frame's triangles.
   struct Ref {
+    Eigen::Vector3f sides;
     uint32_t frame, triangle;
   };
   std::unordered_map<VoxelKey, std::vector<Ref>> table;
@@ -333,7 +336,7 @@ size_t BtcDatabase::add(BtcDescriptor descriptor) {
   const size_t frame = impl_->frames.size();
   for (size_t t = 0; t < descriptor.triangles.size(); ++t)
     impl_->table[voxelKey(sideKey(descriptor.triangles[t].sides, impl_->config.key_resolution_m))]
-        .push_back({uint32_t(frame), uint32_t(t)});
+        .push_back({descriptor.triangles[t].sides, uint32_t(frame), uint32_t(t)});
   impl_->frames.push_back(std::move(descriptor));
   return frame;
 }
@@ -350,6 +353,9 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
   const auto& c = impl_->config;
   std::unordered_map<size_t, BtcCandidate> by_frame;
   constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
+  // The caller's filter, asked once per frame rather than once per triangle entry.
+  std::vector<int8_t> accepted(impl_->frames.size(), -1);
+  const float tolerance2 = float(c.side_tolerance_m * c.side_tolerance_m);
   for (size_t t = 0; t < q.triangles.size(); ++t) {
     const Triangle& qt = q.triangles[t];
     const Eigen::Vector3i key = sideKey(qt.sides, c.key_resolution_m);
@@ -359,10 +365,12 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
           const auto it = impl_->table.find(voxelKey(key + Eigen::Vector3i(dx, dy, dz)));
           if (it == impl_->table.end()) continue;
           for (const auto& ref : it->second) {
+            if ((ref.sides - qt.sides).squaredNorm() > tolerance2) continue;
+            int8_t& ok = accepted[ref.frame];
+            if (ok < 0) ok = accept(ref.frame) ? 1 : 0;
+            if (!ok) continue;
             const auto& frame = impl_->frames[ref.frame];
             const Triangle& dt = frame.triangles[ref.triangle];
-            if ((dt.sides - qt.sides).norm() > c.side_tolerance_m) continue;
-            if (!accept(ref.frame)) continue;
             if (triangleSimilarity(q, qt, frame, dt) < c.similarity_min) continue;
             auto& cand = by_frame[ref.frame];
             cand.frame = ref.frame;
