@@ -736,6 +736,14 @@
         <source>RTK residual (m)</source>
         <translation>RTK 残差 (m)</translation>
     </message>
+    <message>
+        <source>Colour of session %1</source>
+        <translation>架次 %1 的颜色</translation>
+    </message>
+    <message>
+        <source>&lt;br&gt;scan %1 (t = %2 s)</source>
+        <translation>&lt;br&gt;扫描 %1（t = %2 s）</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::OptimisationPanel</name>
@@ -917,10 +925,6 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
         <translation>上一步之后</translation>
     </message>
     <message>
-        <source>Before it</source>
-        <translation>上一步之前</translation>
-    </message>
-    <message>
         <source>Sessions</source>
         <translation>架次</translation>
     </message>
@@ -1003,6 +1007,14 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>%1: %2</source>
         <translation>%1：%2</translation>
+    </message>
+    <message>
+        <source>Before the last step</source>
+        <translation>上一步之前</translation>
+    </message>
+    <message>
+        <source>Before optimisation (RTK georeference)</source>
+        <translation>优化之前（RTK 地理配准）</translation>
     </message>
 </context>
 <context>
@@ -1126,6 +1138,10 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>Change export settings</source>
         <translation>更改导出设置</translation>
+    </message>
+    <message>
+        <source>Colour session %1</source>
+        <translation>设置架次 %1 的颜色</translation>
     </message>
 </context>
 <context>
@@ -1327,6 +1343,10 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>—</source>
         <translation>—</translation>
+    </message>
+    <message>
+        <source>Double-click a name to choose the session&apos;s colour</source>
+        <translation>双击名称以选择架次的颜色</translation>
     </message>
 </context>
 <context>

@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QColorDialog>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDir>
@@ -270,6 +271,11 @@ void MainWindow::createDocks() {
   connect(sessions_, &SessionsPanel::visibilityToggled, document_,
           &ProjectDocument::setSessionVisible);
   connect(sessions_, &SessionsPanel::fixedToggled, document_, &ProjectDocument::setSessionFixed);
+  connect(sessions_, &SessionsPanel::colorRequested, this, [this](int id) {
+    const QColor chosen = QColorDialog::getColor(viewport_->sessionColorOf(uint16_t(id)), this,
+                                                 tr("Colour of session %1").arg(id));
+    if (chosen.isValid()) document_->setSessionColor(id, chosen.rgb() & 0xffffff);
+  });
 }
 
 void MainWindow::createStatusBar() {
@@ -550,10 +556,14 @@ void MainWindow::refreshViewport() {
                                                                  : snapshot_->cloud;
   else if (workspace_)
     source = workspace_->preview;
-  // Hidden sessions are left out.
+  // Hidden sessions are left out; the user's colours replace the palette's.
   std::set<uint16_t> hidden;
-  for (const auto& s : document_->project().sessions)
+  std::map<uint16_t, QColor> colors;
+  for (const auto& s : document_->project().sessions) {
     if (!s.visible) hidden.insert(uint16_t(s.id));
+    if (s.color) colors[uint16_t(s.id)] = QColor(QRgb(s.color));
+  }
+  viewport_->setSessionColors(colors);
   PointCloud shown;
   if (hidden.empty() || !source.hasSession()) {
     shown = std::move(source);
@@ -577,7 +587,7 @@ void MainWindow::refreshViewport() {
     for (size_t k = 0; k < s.poses.size(); ++k) {
       if (hidden.count(uint16_t(s.session_ids[k]))) continue;
       widgets::Polyline line;
-      line.color = widgets::sessionColor(uint16_t(s.session_ids[k])).lighter(140);
+      line.color = viewport_->sessionColorOf(uint16_t(s.session_ids[k])).lighter(140);
       for (size_t i = 0; i < s.poses[k].size(); i += 10)
         line.points.push_back(s.poses[k][i].T_world_body.translation().cast<float>());
       lines.push_back(std::move(line));
@@ -717,6 +727,16 @@ void MainWindow::onPointPicked(const widgets::PickResult& r) {
       for (size_t s = 0; s < snapshot_->session_ids.size(); ++s)
         if (snapshot_->session_ids[s] == r.session_id) name = snapshot_->session_names[s];
     text += tr("<br>session %1 %2").arg(r.session_id).arg(name);
+    if (snapshot_ && !std::isnan(r.time_s))
+      for (size_t s = 0; s < snapshot_->session_ids.size(); ++s) {
+        if (snapshot_->session_ids[s] != r.session_id || s >= snapshot_->poses.size()) continue;
+        const auto& poses = snapshot_->poses[s];
+        const auto scan =
+            std::lower_bound(poses.begin(), poses.end(), r.time_s,
+                             [](const StampedPose& p, double t) { return p.t_s < t; });
+        if (scan != poses.end())
+          text += tr("<br>scan %1 (t = %2 s)").arg(scan - poses.begin()).arg(r.time_s, 0, 'f', 2);
+      }
   }
   for (const auto& [name, value] : r.scalars)
     text += QStringLiteral("<br>%1 %2").arg(name).arg(value);

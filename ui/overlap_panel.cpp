@@ -21,7 +21,8 @@ OverlapPanel::OverlapPanel(QWidget* parent) : QWidget(parent) {
   setObjectName(QStringLiteral("overlapPanel"));
   when_ = new QComboBox;
   when_->setObjectName(QStringLiteral("overlapWhen"));
-  when_->addItems({tr("After the last step"), tr("Before it")});
+  when_->addItems({tr("After the last step"), tr("Before the last step"),
+                   tr("Before optimisation (RTK georeference)")});
   pairs_ = new QTableWidget;
   pairs_->setObjectName(QStringLiteral("overlapPairs"));
   pairs_->setColumnCount(8);
@@ -67,7 +68,7 @@ OverlapPanel::OverlapPanel(QWidget* parent) : QWidget(parent) {
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addLayout(top);
   layout->addWidget(split, 1);
-  connect(when_, &QComboBox::currentIndexChanged, this, [this](int i) { showAfter(i == 0); });
+  connect(when_, &QComboBox::currentIndexChanged, this, [this](int i) { showWhen(When(i)); });
   connect(pairs_, &QTableWidget::itemSelectionChanged, this,
           [this] { selectPair(pairs_->currentRow()); });
   connect(drape_, &QPushButton::clicked, this, [this] {
@@ -86,7 +87,15 @@ OverlapPanel::OverlapPanel(QWidget* parent) : QWidget(parent) {
 
 const std::vector<eval::PairOverlap>* OverlapPanel::shown() const {
   if (!snapshot_) return nullptr;
-  return after_ ? &snapshot_->overlap : &snapshot_->overlap_before;
+  switch (when_state_) {
+    case When::AfterLastStep:
+      return &snapshot_->overlap;
+    case When::BeforeLastStep:
+      return &snapshot_->overlap_before;
+    case When::BeforeOptimisation:
+      return &snapshot_->overlap_unoptimised;
+  }
+  return nullptr;
 }
 
 void OverlapPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
@@ -94,10 +103,10 @@ void OverlapPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
   refill();
 }
 
-void OverlapPanel::showAfter(bool after) {
-  after_ = after;
+void OverlapPanel::showWhen(When when) {
+  when_state_ = when;
   const QSignalBlocker block(when_);
-  when_->setCurrentIndex(after ? 0 : 1);
+  when_->setCurrentIndex(int(when));
   refill();
 }
 

@@ -22,8 +22,9 @@ class OverlapPanel : public QWidget {
  public:
   explicit OverlapPanel(QWidget* parent = nullptr);
   void setSnapshot(std::shared_ptr<const RunSnapshot> snapshot);
-  /// Shows the QA after the last step (false: before it).
-  void showAfter(bool after);
+  enum class When { AfterLastStep, BeforeLastStep, BeforeOptimisation };
+  /// Which state's QA the panel shows.
+  void showWhen(When when);
   void selectPair(int row);
   QTableWidget* pairsTable() const { return pairs_; }
   QTableWidget* flaggedTable() const { return flagged_; }
@@ -41,7 +42,7 @@ class OverlapPanel : public QWidget {
   const std::vector<eval::PairOverlap>* shown() const;
   void refill();
   std::shared_ptr<const RunSnapshot> snapshot_;
-  bool after_ = true;
+  When when_state_ = When::AfterLastStep;
   QComboBox* when_ = nullptr;
   QTableWidget* pairs_ = nullptr;
   QTableWidget* flagged_ = nullptr;

@@ -102,6 +102,10 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   eval::OverlapConfig qa;
   qa.cell_m = 2.0, qa.min_points_cell = 3;
   snap->overlap = eval::overlapQa(clouds, qa);
+  if (r.reached == Stage::Rtk)
+    snap->overlap_unoptimised = snap->overlap;
+  else if (previous && atLeast(r.reached, Stage::Rtk))
+    snap->overlap_unoptimised = previous->overlap_unoptimised;
   if (previous) {
     snap->cloud_before = previous->cloud;
     snap->overlap_before = previous->overlap;

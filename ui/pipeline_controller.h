@@ -59,6 +59,8 @@ struct RunSnapshot {
   PointCloud cloud_before;                     ///< the preview before the last step
   QString before_label;
   std::vector<eval::PairOverlap> overlap, overlap_before;
+  /// The QA of the RTK-stage georeference, before any optimisation (kept across steps).
+  std::vector<eval::PairOverlap> overlap_unoptimised;
   MetricRow metrics;
   std::vector<std::string> warnings;
   std::vector<double> time_offsets_s;  ///< per session: t_rtk + offset = t_odometry

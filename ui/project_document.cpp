@@ -173,6 +173,14 @@ void ProjectDocument::setSessionVisible(int id, bool visible) {
             visible ? tr("Show session %1").arg(id) : tr("Hide session %1").arg(id));
 }
 
+void ProjectDocument::setSessionColor(int id, uint32_t rgb) {
+  project::Project after = project_;
+  for (auto& s : after.sessions)
+    if (s.id == id) s.color = rgb;
+  applyEdit(after, ProjectChange::Display, pipeline::Stage::Export,
+            tr("Colour session %1").arg(id));
+}
+
 void ProjectDocument::addSessions(const QStringList& folders) {
   project::Project after = project_;
   for (const QString& folder : folders) {

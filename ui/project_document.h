@@ -53,6 +53,8 @@ class ProjectDocument : public QObject {
   void resetParameter(const QString& group, const QString& name);
   void setSessionFixed(int id, bool fixed);
   void setSessionVisible(int id, bool visible);
+  /// 0x00RRGGBB; 0 returns the session to its palette colour.
+  void setSessionColor(int id, uint32_t rgb);
   void addSessions(const QStringList& folders);
   void removeSession(int id);
   void setExportSettings(const project::ExportSettings& settings);

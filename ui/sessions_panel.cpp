@@ -21,10 +21,14 @@ SessionsPanel::SessionsPanel(QWidget* parent) : QTableWidget(parent) {
   horizontalHeaderItem(Drift)->setToolTip(
       tr("How far the optimisation moved the session's last pose from its RTK-georeferenced "
          "odometry"));
+  horizontalHeaderItem(Name)->setToolTip(tr("Double-click a name to choose the session's colour"));
   horizontalHeader()->setStretchLastSection(true);
   setEditTriggers(QAbstractItemView::NoEditTriggers);
   setSelectionBehavior(QAbstractItemView::SelectRows);
   verticalHeader()->setVisible(false);
+  connect(this, &QTableWidget::cellDoubleClicked, this, [this](int row, int column) {
+    if (column == Name && row < int(ids_.size())) Q_EMIT colorRequested(ids_[size_t(row)]);
+  });
   connect(this, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
     if (filling_ || item->row() >= int(ids_.size())) return;
     const bool on = item->checkState() == Qt::Checked;
@@ -82,6 +86,8 @@ void SessionsPanel::setProjectFlags(const project::Project& project) {
     if (const auto* entry = project.session(ids_[size_t(r)])) {
       item(r, Visible)->setCheckState(entry->visible ? Qt::Checked : Qt::Unchecked);
       item(r, Fixed)->setCheckState(entry->fixed ? Qt::Checked : Qt::Unchecked);
+      item(r, Name)->setForeground(entry->color ? QColor(QRgb(entry->color))
+                                                : widgets::sessionColor(uint16_t(entry->id)));
     }
   filling_ = false;
 }

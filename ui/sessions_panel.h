@@ -43,6 +43,8 @@ class SessionsPanel : public QTableWidget {
  Q_SIGNALS:
   void visibilityToggled(int session_id, bool visible);
   void fixedToggled(int session_id, bool fixed);
+  /// The user double-clicked a session's name: choose its colour.
+  void colorRequested(int session_id);
 
  private:
   std::vector<int> ids_;

@@ -89,6 +89,7 @@ struct PointCloudViewport::Impl {
   PointCloud cloud;
   std::map<QString, std::vector<float>> scalars;
   std::map<QString, std::pair<double, double>> fixed_ranges;  ///< per scalar, else data range
+  std::map<uint16_t, QColor> session_colors;                  ///< the user's, over the palette
   std::vector<vtkIdType> lod_indices;  // empty: the LOD actor shows every point
   size_t lod_budget = 300000;          // llvmpipe draws ~1.6 M points/s: ~0.2 s per moving frame
 
@@ -184,8 +185,14 @@ void PointCloudViewport::Impl::colorize(vtkPolyData* data, const std::vector<vtk
       const uint32_t c = cloud.rgb[s];
       rgb[0] = (c >> 16) & 0xff, rgb[1] = (c >> 8) & 0xff, rgb[2] = c & 0xff;
     } else if (mode == ColorMode::Session && cloud.hasSession()) {
-      const auto& c = kSessionPalette[(std::max<int>(cloud.session_id[s], 1) - 1) % 12];
-      rgb[0] = c[0], rgb[1] = c[1], rgb[2] = c[2];
+      const auto custom = session_colors.find(cloud.session_id[s]);
+      if (custom != session_colors.end()) {
+        rgb[0] = uint8_t(custom->second.red()), rgb[1] = uint8_t(custom->second.green()),
+        rgb[2] = uint8_t(custom->second.blue());
+      } else {
+        const auto& c = kSessionPalette[(std::max<int>(cloud.session_id[s], 1) - 1) % 12];
+        rgb[0] = c[0], rgb[1] = c[1], rgb[2] = c[2];
+      }
     } else if (values && !std::isfinite((*values)[s])) {
       rgb[0] = rgb[1] = rgb[2] = 110;  // no value here (e.g. outside an overlap)
     } else if (values) {
@@ -350,6 +357,17 @@ void PointCloudViewport::setOverlayLines(const std::vector<Polyline>& lines, flo
   impl_->lines_actor->GetProperty()->SetLineWidth(width_px);
   impl_->overlay_lines = drawn;
   update();
+}
+
+void PointCloudViewport::setSessionColors(const std::map<uint16_t, QColor>& colors) {
+  impl_->session_colors = colors;
+  if (impl_->mode == ColorMode::Session) impl_->applyColors();
+  update();
+}
+
+QColor PointCloudViewport::sessionColorOf(uint16_t session_id) const {
+  const auto it = impl_->session_colors.find(session_id);
+  return it != impl_->session_colors.end() ? it->second : sessionColor(session_id);
 }
 
 size_t PointCloudViewport::overlayLineCount() const {
@@ -535,6 +553,7 @@ std::optional<PickResult> PointCloudViewport::pick(const QPoint& widget_pos,
   if (cloud.hasIntensity()) result.intensity = cloud.intensity[size_t(best)];
   if (cloud.hasRgb()) result.rgb = cloud.rgb[size_t(best)];
   if (cloud.hasSession()) result.session_id = cloud.session_id[size_t(best)];
+  if (cloud.hasTime()) result.time_s = cloud.time_s[size_t(best)];
   for (const auto& [name, values] : impl_->scalars) result.scalars[name] = values[size_t(best)];
   result.screen_distance_px = best_distance;
   return result;

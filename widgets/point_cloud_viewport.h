@@ -4,8 +4,10 @@
 // several colour modes, orbit / pan / zoom camera control, picking, eye-dome lighting and a
 // level-of-detail subset drawn while the camera moves.
 // VTK stays behind a pimpl: including this header pulls in no VTK header.
+#include <QColor>
 #include <QOpenGLWidget>
 #include <QString>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
@@ -25,6 +27,7 @@ struct PickResult {
   float intensity = 0.f;
   uint32_t rgb = 0;
   uint16_t session_id = 0;
+  double time_s = NAN;               ///< the point's time, when the cloud has times
   std::map<QString, float> scalars;  ///< every scalar field's value at that point
   double screen_distance_px = 0.0;
 };
@@ -50,6 +53,9 @@ class PointCloudViewport : public QOpenGLWidget {
   bool setScalarField(const QString& name, const std::vector<float>& values,
                       std::optional<std::pair<double, double>> fixed_range = std::nullopt);
   QStringList scalarFieldNames() const;
+  /// Colours of the Session mode for these ids (others keep the palette colour).
+  void setSessionColors(const std::map<uint16_t, QColor>& colors);
+  QColor sessionColorOf(uint16_t session_id) const;
   /// Replaces the overlay lines (empty: none); they keep their colours in every mode.
   void setOverlayLines(const std::vector<Polyline>& lines, float width_px = 2.0f);
   size_t overlayLineCount() const;

@@ -233,6 +233,11 @@ class TestWorkflow : public QObject {
     // Overlap QA: every overlapping pair, a drawn raster, the draped difference.
     w.findChild<QDockWidget*>(QStringLiteral("overlapDock"))->raise();
     QTest::qWait(100);
+    // A session's own colour, chosen by the user (undoable like every decision).
+    w.document()->setSessionColor(1, 0xffffff);
+    QCOMPARE(w.viewport()->sessionColorOf(1), QColor(255, 255, 255));
+    w.document()->undoStack()->undo();
+    QCOMPARE(w.viewport()->sessionColorOf(1), widgets::sessionColor(1));
     auto* pairs = w.overlapPanel()->pairsTable();
     QVERIFY(pairs->rowCount() >= 3);
     QVERIFY(!w.overlapPanel()->rasterView()->pixmap().isNull());
@@ -246,6 +251,19 @@ class TestWorkflow : public QObject {
     QFile csv_file(csv);
     QVERIFY(csv_file.open(QIODevice::ReadOnly));
     QCOMPARE(csv_file.readAll().count('\n'), pairs->rowCount() + 1);
+    // Against the RTK-only georeference, the optimisation has brought the surfaces together.
+    const auto& qa_now = w.pipeline()->snapshot()->overlap;
+    const auto& qa_rtk = w.pipeline()->snapshot()->overlap_unoptimised;
+    QCOMPARE(qa_rtk.size(), qa_now.size());
+    double worst_now = 0.0, worst_rtk = 0.0;
+    for (size_t k = 0; k < qa_now.size(); ++k)
+      worst_now = std::max(worst_now, qa_now[k].dz_abs_p95_m),
+      worst_rtk = std::max(worst_rtk, qa_rtk[k].dz_abs_p95_m);
+    QVERIFY2(worst_now < 0.5 * worst_rtk,
+             qPrintable(QStringLiteral("%1 vs %2").arg(worst_now).arg(worst_rtk)));
+    w.overlapPanel()->showWhen(OverlapPanel::When::BeforeOptimisation);
+    test::grabAndSave(w.overlapPanel(), QStringLiteral("workflow_overlap_qa_before_optimisation"));
+    w.overlapPanel()->showWhen(OverlapPanel::When::AfterLastStep);
     w.drapeOverlap(w.pipeline()->snapshot()->overlap.front());
     QCOMPARE(w.viewport()->colorMode(), widgets::ColorMode::Scalar);
     QTest::qWait(200);
