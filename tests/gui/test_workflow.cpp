@@ -131,6 +131,12 @@ class TestWorkflow : public QObject {
     QSettings().clear();
     qputenv("UMF_NO_DIALOGS", "1");
     QVERIFY(dir_.isValid());
+    // UMF_WORKFLOW_PROJECT runs the same walk on another project (e.g. the demo project).
+    if (qEnvironmentVariableIsSet("UMF_WORKFLOW_PROJECT")) {
+      project_path_ = qEnvironmentVariable("UMF_WORKFLOW_PROJECT");
+      QVERIFY(QFile::exists(project_path_));
+      return;
+    }
     auto preset = sim::preset("small");
     sim::SurveyOptions options;
     options.seed = 5, options.sessions = 4, options.write_reference_map = false;
