@@ -44,13 +44,26 @@ tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& a
 
 int runPipelineCommand(const Options& options) {
   const auto out = options.value("out");
-  if (!out || options.positional.empty()) {
-    std::fprintf(stderr, "run: a project file or session folders, and --out DIR, are required\n");
+  std::vector<std::string> inputs_given = options.positional;
+  if (auto preset = options.value("preset")) {
+    // A simulator preset: simulated once into the cache folder, then reused.
+    const auto seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
+    auto folders = presetSessions(*preset, seed, options.has("quiet"));
+    if (!folders) {
+      std::fprintf(stderr, "run: %s\n", folders.error().c_str());
+      return 1;
+    }
+    inputs_given = *folders;
+  }
+  if (!out || inputs_given.empty()) {
+    std::fprintf(stderr,
+                 "run: a project file, session folders or --preset NAME, and --out DIR, are "
+                 "required\n");
     return 2;
   }
   const bool quiet = options.has("quiet");
   const auto t0 = std::chrono::steady_clock::now();
-  auto inputs = runInputs(options.positional);
+  auto inputs = runInputs(inputs_given);
   if (!inputs) {
     std::fprintf(stderr, "run: %s\n", inputs.error().c_str());
     return 1;

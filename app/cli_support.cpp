@@ -62,5 +62,4 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
   return folders;
 }
 
-
 }  // namespace umf::cli
