@@ -205,7 +205,8 @@ class TestWorkflow : public QObject {
     QTest::mouseClick(button(w, "runCoarse"), Qt::LeftButton);
     QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Coarse), kStageTimeoutMs);
     const double ate_coarse = w.pipeline()->snapshot()->metrics.ate_m;
-    QVERIFY2(ate_coarse < 0.15 && ate_coarse < ate_rtk,
+    const bool small = !qEnvironmentVariableIsSet("UMF_WORKFLOW_PROJECT");
+    QVERIFY2(ate_coarse < 0.5 * ate_rtk && (!small || ate_coarse < 0.15),
              qPrintable(QStringLiteral("ATE rtk %1 coarse %2").arg(ate_rtk).arg(ate_coarse)));
     QTest::mouseClick(button(w, "stepFine"), Qt::LeftButton);
     QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Fine, QStringLiteral("fine 1")), kStageTimeoutMs);
