@@ -252,10 +252,6 @@
         <translation>接受</translation>
     </message>
     <message>
-        <source>Re-verify</source>
-        <translation>重新验证</translation>
-    </message>
-    <message>
         <source>Add Manual Loop…</source>
         <translation>添加手动回环…</translation>
     </message>
@@ -278,12 +274,6 @@
     <message>
         <source>%1 loops</source>
         <translation>%1 个回环</translation>
-    </message>
-    <message numerus="yes">
-        <source>Re-verify %n loop(s)</source>
-        <translation>
-            <numerusform>重新验证 %n 个回环</numerusform>
-        </translation>
     </message>
     <message>
         <source>Add manual loop %1 @%2 s ↔ %3 @%4 s</source>
@@ -312,6 +302,24 @@
     <message>
         <source>Second keyframe</source>
         <translation>第二个关键帧</translation>
+    </message>
+    <message>
+        <source>Clear Decision</source>
+        <translation>清除决定</translation>
+    </message>
+    <message>
+        <source>Re-verify (ICP)</source>
+        <translation>重新验证 (ICP)</translation>
+    </message>
+    <message>
+        <source>Run ICP again on the selected loops with the current parameters</source>
+        <translation>用当前参数对所选回环重新运行 ICP</translation>
+    </message>
+    <message numerus="yes">
+        <source>Clear the decision on %n loop(s)</source>
+        <translation>
+            <numerusform>清除 %n 个回环的决定</numerusform>
+        </translation>
     </message>
 </context>
 <context>
@@ -1078,6 +1086,18 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>%1: cannot create the folder</source>
         <translation>%1：无法创建文件夹</translation>
+    </message>
+    <message numerus="yes">
+        <source>Re-verifying %n loop(s) by ICP</source>
+        <translation>
+            <numerusform>正在用 ICP 重新验证 %n 个回环</numerusform>
+        </translation>
+    </message>
+    <message numerus="yes">
+        <source>re-verify %n loop(s)</source>
+        <translation>
+            <numerusform>重新验证 %n 个回环</numerusform>
+        </translation>
     </message>
 </context>
 <context>

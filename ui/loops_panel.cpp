@@ -42,7 +42,10 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   table_->setSortingEnabled(false);
   reject_ = new QPushButton(tr("Reject"));
   accept_ = new QPushButton(tr("Accept"));
-  clear_ = new QPushButton(tr("Re-verify"));
+  clear_ = new QPushButton(tr("Clear Decision"));
+  reverify_ = new QPushButton(tr("Re-verify (ICP)"));
+  reverify_->setObjectName(QStringLiteral("reverifyLoop"));
+  reverify_->setToolTip(tr("Run ICP again on the selected loops with the current parameters"));
   manual_ = new QPushButton(tr("Add Manual Loop…"));
   reject_->setObjectName(QStringLiteral("rejectLoop"));
   accept_->setObjectName(QStringLiteral("acceptLoop"));
@@ -56,7 +59,7 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   filters->addWidget(status_);
   filters->addWidget(search_, 1);
   auto* buttons = new QHBoxLayout;
-  for (auto* b : {reject_, accept_, clear_, manual_}) buttons->addWidget(b);
+  for (auto* b : {reject_, accept_, clear_, reverify_, manual_}) buttons->addWidget(b);
   buttons->addStretch();
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
@@ -68,6 +71,7 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   connect(reject_, &QPushButton::clicked, this, &LoopsPanel::rejectSelected);
   connect(accept_, &QPushButton::clicked, this, &LoopsPanel::acceptSelected);
   connect(clear_, &QPushButton::clicked, this, &LoopsPanel::clearSelected);
+  connect(reverify_, &QPushButton::clicked, this, &LoopsPanel::reverifySelected);
   connect(manual_, &QPushButton::clicked, this, &LoopsPanel::openManualLoopDialog);
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
     if (const int loop = loopAtRow(row); loop >= 0) Q_EMIT showLoopSubmaps(loop, true);
@@ -167,7 +171,13 @@ void LoopsPanel::clearSelected() {
   }
   if (after.loop_decisions.size() == document_->project().loop_decisions.size()) return;
   document_->applyEdit(after, ProjectChange::Loops, pipeline::Stage::SceneGraph,
-                       tr("Re-verify %n loop(s)", nullptr, int(loops.size())));
+                       tr("Clear the decision on %n loop(s)", nullptr, int(loops.size())));
+}
+
+void LoopsPanel::reverifySelected() {
+  const auto loops = selectedLoops();
+  std::vector<size_t> indices(loops.begin(), loops.end());
+  controller_->reverifyLoops(indices);
 }
 
 void LoopsPanel::addManualLoop(size_t kf_a, size_t kf_b) {

@@ -33,6 +33,7 @@ class LoopsPanel : public QWidget {
   void rejectSelected();
   void acceptSelected();
   void clearSelected();
+  void reverifySelected();
   /// Adds a manual loop between two keyframes; the guess is their current relative pose.
   void addManualLoop(size_t keyframe_a, size_t keyframe_b);
 
@@ -54,6 +55,7 @@ class LoopsPanel : public QWidget {
   QPushButton* reject_ = nullptr;
   QPushButton* accept_ = nullptr;
   QPushButton* clear_ = nullptr;
+  QPushButton* reverify_ = nullptr;
   QPushButton* manual_ = nullptr;
   std::vector<int> rows_;  ///< loop index per table row
 };

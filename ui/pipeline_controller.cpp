@@ -259,6 +259,17 @@ bool PipelineController::resetTo(Stage stage) {
                   });
 }
 
+bool PipelineController::reverifyLoops(const std::vector<size_t>& loops) {
+  if (loops.empty()) return false;
+  const Stage target = target_;
+  return startJob(tr("Re-verifying %n loop(s) by ICP", nullptr, int(loops.size())),
+                  tr("re-verify %n loop(s)", nullptr, int(loops.size())),
+                  [loops, target](pipeline::StagedRun& run, ProgressSink& progress) {
+                    if (auto ok = run.reverifyLoops(loops, progress); !ok) return ok;
+                    return run.runUntil(target, progress);
+                  });
+}
+
 void PipelineController::onDocumentChanged(ProjectChange change, Stage stage,
                                            const QString& description) {
   if (!run_ || change == ProjectChange::Display || change == ProjectChange::Export ||

@@ -98,6 +98,9 @@ class PipelineController : public QObject {
   bool runStage(pipeline::Stage stage);
   bool stepFine();
   bool resetTo(pipeline::Stage stage);
+  /// ICP again for these loops (snapshot indices) with the current parameters, then the
+  /// stages up to the target recomputed. Not an undoable decision: a fresh measurement.
+  bool reverifyLoops(const std::vector<size_t>& loops);
   /// The two submaps of a loop in keyframe a's body frame, b placed by ICP or by the
   /// descriptor's guess; session ids 1 (a) and 2 (b). Only while idle (else empty).
   PointCloud loopSubmaps(size_t loop, bool after_icp) const;

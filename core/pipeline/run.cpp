@@ -308,6 +308,31 @@ Expected<void> StagedRun::setLoopDecisions(const std::vector<graph::LoopOverride
   return {};
 }
 
+Expected<void> StagedRun::reverifyLoops(const std::vector<size_t>& indices,
+                                        ProgressSink& progress) {
+  if (static_cast<int>(result_.reached) < static_cast<int>(Stage::SceneGraph))
+    return fail(ErrorCode::InvalidArgument, "no scene graph yet: run it first");
+  auto& sg = result_.scene_graph;
+  for (size_t k = 0; k < indices.size(); ++k) {
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "re-verification cancelled");
+    const size_t i = indices[k];
+    if (i >= sg.loops.size())
+      return fail(ErrorCode::InvalidArgument, "no loop " + std::to_string(i));
+    progress.report(double(k) / double(indices.size()), "ICP re-verification");
+    const graph::Loop old = sg.loops[i];
+    graph::Loop fresh = graph::verifyLoop(sg.keyframes, old.kf_a, old.kf_b, old.T_a_b_guess,
+                                          options_.scene_graph.loops);
+    fresh.votes = old.votes, fresh.consistent_pairs = old.consistent_pairs;
+    fresh.plane_overlap = old.plane_overlap, fresh.manual = old.manual;
+    sg.loops[i] = std::move(fresh);
+  }
+  std::vector<int> ids;
+  for (const auto& s : *sessions_) ids.push_back(s.info.id);
+  graph::reresolveSceneGraph(sg, ids, options_.loop_overrides, options_.scene_graph.graph);
+  adoptSceneGraph();
+  return {};
+}
+
 Expected<void> StagedRun::runRtk(ProgressSink& progress) {
   if (static_cast<int>(result_.reached) < static_cast<int>(Stage::SceneGraph))
     if (auto ok = runSceneGraph(progress); !ok) return ok;

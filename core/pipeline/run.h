@@ -101,6 +101,11 @@ class StagedRun {
   /// (manual loops are verified by ICP); RTK onwards is dropped.
   Expected<void> setLoopDecisions(const std::vector<graph::LoopOverride>& overrides,
                                   const std::vector<ManualLoop>& manual);
+  /// Runs ICP again for these loops (indices into the scene graph's loops) from their
+  /// descriptor guess with the current ICP parameters, keeps the descriptor scores, and
+  /// re-resolves the scene graph; RTK onwards is dropped.
+  Expected<void> reverifyLoops(const std::vector<size_t>& loops,
+                               ProgressSink& progress = nullProgress());
   Expected<void> runRtk(ProgressSink& progress = nullProgress());
   Expected<void> runCoarse(ProgressSink& progress = nullProgress());
   /// One fine iteration in every scene not yet converged; true while more steps remain.

@@ -375,6 +375,22 @@ class TestWorkflow : public QObject {
     validateLas(out + QStringLiteral("/map.las"));
     test::grabAndSave(&w, QStringLiteral("workflow_main_window"));
 
+    // Re-verify the chosen loop by ICP: a fresh measurement, the same verdict on the same data.
+    {
+      const auto snap_before = w.pipeline()->snapshot();
+      const int i = findLoop(*snap_before, chosen.time_a, chosen.time_b);
+      QVERIFY(i >= 0);
+      const size_t history_reverify = w.pipeline()->history().size();
+      QVERIFY(w.pipeline()->reverifyLoops({size_t(i)}));
+      QTRY_VERIFY_WITH_TIMEOUT(
+          w.pipeline()->history().size() > history_reverify && !w.engine()->busy(),
+          kStageTimeoutMs);
+      const auto& again = w.pipeline()->snapshot()->loops[size_t(i)];
+      QCOMPARE(again.verified, snap_before->loops[size_t(i)].verified);
+      QVERIFY(std::abs(again.icp_rmse_m - snap_before->loops[size_t(i)].icp_rmse_m) < 1e-3);
+      QCOMPARE(again.votes, snap_before->loops[size_t(i)].votes);
+    }
+
     // A manual loop between the keyframes of the loop chosen above: verified by ICP from the
     // current relative pose, kept against RANSAC.
     const auto& kfs = w.pipeline()->snapshot()->keyframes;
