@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include <QDir>
-#include <QUndoStack>
 
 #include "eval/ground_truth.h"
 #include "eval/trajectory_eval.h"

@@ -4,6 +4,7 @@
 #include <QTimer>
 #include <QUndoCommand>
 #include <QUndoStack>
+#include <functional>
 
 #include "pipeline/parameters.h"
 
@@ -151,34 +152,33 @@ void ProjectDocument::setParameter(const QString& group, const QString& name, do
             tr("Set %1 to %2").arg(QString::fromStdString(spec->label)).arg(value), merge_id);
 }
 
-void ProjectDocument::resetParameter(const QString& group, const QString& name) {
-  const auto* spec = pipeline::findParameter(group.toStdString(), name.toStdString());
-  if (!spec) return;
-  setParameter(group, name, pipeline::parameterValue(*spec, pipeline::RunOptions{}), spec->flag);
+// One session entry changed as one decision.
+void ProjectDocument::editSession(int id, const std::function<void(project::SessionEntry&)>& edit,
+                                  ProjectChange change, pipeline::Stage stage,
+                                  const QString& text) {
+  project::Project after = project_;
+  for (auto& s : after.sessions)
+    if (s.id == id) edit(s);
+  applyEdit(after, change, stage, text);
 }
 
 void ProjectDocument::setSessionFixed(int id, bool fixed) {
-  project::Project after = project_;
-  for (auto& s : after.sessions)
-    if (s.id == id) s.fixed = fixed;
-  applyEdit(after, ProjectChange::Fixed, pipeline::Stage::Coarse,
-            fixed ? tr("Hold session %1 fixed").arg(id) : tr("Release session %1").arg(id));
+  editSession(
+      id, [fixed](auto& s) { s.fixed = fixed; }, ProjectChange::Fixed, pipeline::Stage::Coarse,
+      fixed ? tr("Hold session %1 fixed").arg(id) : tr("Release session %1").arg(id));
 }
 
 void ProjectDocument::setSessionVisible(int id, bool visible) {
-  project::Project after = project_;
-  for (auto& s : after.sessions)
-    if (s.id == id) s.visible = visible;
-  applyEdit(after, ProjectChange::Display, pipeline::Stage::Export,
-            visible ? tr("Show session %1").arg(id) : tr("Hide session %1").arg(id));
+  editSession(
+      id, [visible](auto& s) { s.visible = visible; }, ProjectChange::Display,
+      pipeline::Stage::Export,
+      visible ? tr("Show session %1").arg(id) : tr("Hide session %1").arg(id));
 }
 
 void ProjectDocument::setSessionColor(int id, uint32_t rgb) {
-  project::Project after = project_;
-  for (auto& s : after.sessions)
-    if (s.id == id) s.color = rgb;
-  applyEdit(after, ProjectChange::Display, pipeline::Stage::Export,
-            tr("Colour session %1").arg(id));
+  editSession(
+      id, [rgb](auto& s) { s.color = rgb; }, ProjectChange::Display, pipeline::Stage::Export,
+      tr("Colour session %1").arg(id));
 }
 
 void ProjectDocument::addSessions(const QStringList& folders) {

@@ -7,6 +7,7 @@
 #include <QObject>
 #include <QString>
 #include <QStringList>
+#include <functional>
 
 #include "pipeline/run.h"
 #include "project/project.h"
@@ -50,7 +51,6 @@ class ProjectDocument : public QObject {
   void setLoopDecision(const project::LoopDecision& decision, const QString& text);
   void clearLoopDecision(const project::LoopDecision& loop, const QString& text);
   void setParameter(const QString& group, const QString& name, double value, bool flag);
-  void resetParameter(const QString& group, const QString& name);
   void setSessionFixed(int id, bool fixed);
   void setSessionVisible(int id, bool visible);
   /// 0x00RRGGBB; 0 returns the session to its palette colour.
@@ -73,6 +73,8 @@ class ProjectDocument : public QObject {
 
  private:
   friend class ProjectEditCommand;
+  void editSession(int id, const std::function<void(project::SessionEntry&)>& edit,
+                   ProjectChange change, pipeline::Stage stage, const QString& text);
   void setContent(const project::Project& content, ProjectChange change, pipeline::Stage stage,
                   const QString& description);
 

@@ -227,10 +227,7 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
   const auto t0 = Clock::now();
   if (options_.precomputed_scene_graph) {
     r.scene_graph = *options_.precomputed_scene_graph;
-    std::vector<int> ids;
-    for (const auto& s : sessions) ids.push_back(s.info.id);
-    graph::reresolveSceneGraph(r.scene_graph, ids, options_.loop_overrides,
-                               options_.scene_graph.graph);
+    reresolve();
   } else {
     auto sg =
         graph::buildSceneGraph(sessions, options_.scene_graph, options_.loop_overrides, progress);
@@ -239,10 +236,7 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
   }
   if (!options_.manual_loops.empty()) {
     addManualLoops();
-    std::vector<int> ids;
-    for (const auto& s : sessions) ids.push_back(s.info.id);
-    graph::reresolveSceneGraph(r.scene_graph, ids, options_.loop_overrides,
-                               options_.scene_graph.graph);
+    reresolve();
   }
   r.timings_s["scene_graph"] = since(t0);
   adoptSceneGraph();
@@ -265,6 +259,14 @@ void StagedRun::adoptSceneGraph() {
   r.rtk.assign(sessions.size(), {});
   fine_.reset();
   r.reached = Stage::SceneGraph;
+}
+
+// RANSAC per session pair and BFS again over the current loops and the user's verdicts.
+void StagedRun::reresolve() {
+  std::vector<int> ids;
+  for (const auto& s : *sessions_) ids.push_back(s.info.id);
+  graph::reresolveSceneGraph(result_.scene_graph, ids, options_.loop_overrides,
+                             options_.scene_graph.graph);
 }
 
 // Replaces the manual loops in the scene graph by those of the options, each verified by ICP
@@ -301,9 +303,7 @@ Expected<void> StagedRun::setLoopDecisions(const std::vector<graph::LoopOverride
   options_.manual_loops = manual;
   if (static_cast<int>(result_.reached) < static_cast<int>(Stage::SceneGraph)) return {};
   addManualLoops();
-  std::vector<int> ids;
-  for (const auto& s : *sessions_) ids.push_back(s.info.id);
-  graph::reresolveSceneGraph(result_.scene_graph, ids, overrides, options_.scene_graph.graph);
+  reresolve();
   adoptSceneGraph();
   return {};
 }
@@ -326,9 +326,7 @@ Expected<void> StagedRun::reverifyLoops(const std::vector<size_t>& indices,
     fresh.plane_overlap = old.plane_overlap, fresh.manual = old.manual;
     sg.loops[i] = std::move(fresh);
   }
-  std::vector<int> ids;
-  for (const auto& s : *sessions_) ids.push_back(s.info.id);
-  graph::reresolveSceneGraph(sg, ids, options_.loop_overrides, options_.scene_graph.graph);
+  reresolve();
   adoptSceneGraph();
   return {};
 }

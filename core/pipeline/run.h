@@ -120,6 +120,7 @@ class StagedRun {
   struct FineState;
   void adoptSceneGraph();
   void addManualLoops();
+  void reresolve();
   optim::CoarseConfig coarseConfig(size_t scene) const;
   optim::FineConfig fineConfig(size_t scene) const;
   const std::vector<io::Session>* sessions_;
