@@ -24,6 +24,7 @@
 #include "project/project.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
+#include "support/copc_validator.h"
 #include "support/screenshot.h"
 #include "ui/engine_controller.h"
 #include "ui/export_dialog.h"
@@ -85,13 +86,8 @@ class TestWorkflow : public QObject {
     return -1;
   }
 
+  // Our reader gives the expected header and three points; copc must read the same.
   void validateLas(const QString& las_path) {
-    const QString validators = QStringLiteral(UMF_SOURCE_DIR "/tests/validators");
-    if (!QFile::exists(validators + "/node_modules/copc/package.json")) {
-      if (qEnvironmentVariableIsSet("CI"))
-        QFAIL("npm package copc missing: run scripts/install-deps.sh");
-      QSKIP("npm package copc not installed (scripts/install-deps.sh installs it)");
-    }
     auto las = exporter::readLas(las_path.toStdString());
     QVERIFY2(las.has_value(), las ? "" : las.error().describe().c_str());
     const auto& h = las->header;
@@ -112,15 +108,7 @@ class TestWorkflow : public QObject {
                                     {"source_id", p.source_id},
                                     {"gps_time", p.gps_time}});
     }
-    const QString expected_path = las_path + QStringLiteral(".expected.json");
-    std::ofstream(expected_path.toStdString()) << expected.dump();
-    QProcess node;
-    node.setProcessChannelMode(QProcess::MergedChannels);
-    node.start(QStringLiteral("node"), {validators + "/check_las.mjs", las_path, expected_path});
-    QVERIFY(node.waitForFinished(120000));
-    const QString output = QString::fromUtf8(node.readAll());
-    qInfo().noquote() << "copc:" << output.trimmed();
-    QVERIFY2(node.exitCode() == 0, qPrintable(output));
+    test::validateWithCopc(las_path.toStdString(), expected);
   }
 
  private Q_SLOTS:

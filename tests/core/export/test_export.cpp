@@ -15,6 +15,7 @@
 #include "io/session.h"
 #include "io/tum.h"
 #include "sim/survey.h"
+#include "support/copc_validator.h"
 
 using namespace umf;
 using namespace umf::exporter;
@@ -24,26 +25,6 @@ class TestExport : public QObject {
   QTemporaryDir tmp_;
   std::string dir() const { return tmp_.path().toStdString(); }
   std::string real_ = std::string(UMF_SHARED_DIR) + "/data/real/";
-
-  // Runs the independent npm LAS reader; fails the test with its output on a mismatch.
-  void validateWithCopc(const std::string& las, const nlohmann::json& expected) {
-    const QString validators = QStringLiteral(UMF_SOURCE_DIR "/tests/validators");
-    if (!QFile::exists(validators + "/node_modules/copc/package.json")) {
-      if (qEnvironmentVariableIsSet("CI"))
-        QFAIL("npm package copc missing: run scripts/install-deps.sh");
-      QSKIP("npm package copc not installed (scripts/install-deps.sh installs it)");
-    }
-    const std::string expected_path = las + ".expected.json";
-    std::ofstream(expected_path) << expected.dump();
-    QProcess node;
-    node.setProcessChannelMode(QProcess::MergedChannels);
-    node.start(QStringLiteral("node"), {validators + "/check_las.mjs", QString::fromStdString(las),
-                                        QString::fromStdString(expected_path)});
-    QVERIFY(node.waitForFinished(120000));
-    const QString output = QString::fromUtf8(node.readAll());
-    qInfo().noquote() << "copc:" << output.trimmed();
-    QVERIFY2(node.exitCode() == 0, qPrintable(output));
-  }
 
  private Q_SLOTS:
   void lasRoundTripThroughOurReader() {
@@ -196,7 +177,7 @@ class TestExport : public QObject {
          {"gps_time",
           unixToAdjustedGps(inputs[1].poses_enu[(inputs[1].poses_enu.size() - 1) / 10 * 10].t_s -
                             inputs[1].time_offset_s)}});
-    validateWithCopc(dir() + "/map.las", expected);
+    test::validateWithCopc(dir() + "/map.las", expected);
   }
 
   void plyWriterStreamsAndPatchesTheCount() {
