@@ -1,15 +1,20 @@
 // bench-loops: the scene-graph stage on simulated presets, scored against their truth.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
 
 #include "cli_support.h"
 #include "eval/ground_truth.h"
 #include "eval/loop_eval.h"
 #include "graph/scene_graph.h"
 #include "io/geo.h"
+#include "place/btc.h"
 #include "rtk/time_alignment.h"
 #include "sim/presets.h"
 
@@ -36,6 +41,44 @@ double interSessionAte(const std::vector<Trajectory>& estimate,
                  .squaredNorm();
   }
   return n ? std::sqrt(sum / double(n)) : 0.0;
+}
+
+// Retrieval time per query against databases of growing size: random subsets (fixed seed)
+// of the preset's keyframes, the same query keyframes each time. The slope of log(time)
+// over log(size) is 1 for linear growth and tends to 0 for logarithmic growth.
+nlohmann::json retrievalGrowth(const graph::KeyframeSet& set) {
+  const size_t n = set.keyframes.size();
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::mt19937 rng(7);
+  std::shuffle(order.begin(), order.end(), rng);
+  const size_t queries = std::min<size_t>(40, n);
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<double> log_size, log_ms;
+  for (size_t size = std::max<size_t>(16, n / 16); size <= n; size *= 2) {
+    place::BtcDatabase db;
+    for (size_t k = 0; k < size; ++k) db.add(set.keyframes[order[k]].descriptor);
+    db.query(set.keyframes[order[0]].descriptor, [](size_t) { return true; });  // builds the index
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t q = 0; q < queries; ++q)
+      db.query(set.keyframes[order[n - 1 - q]].descriptor, [](size_t) { return true; });
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        double(queries);
+    rows.push_back({{"database_frames", size}, {"ms_per_query", ms}});
+    log_size.push_back(std::log(double(size))), log_ms.push_back(std::log(std::max(ms, 1e-6)));
+    if (size < n && size * 2 > n) size = n / 2;  // end on the whole database
+  }
+  double slope = 0.0;
+  if (log_size.size() >= 2) {
+    const double mx = std::accumulate(log_size.begin(), log_size.end(), 0.0) / log_size.size();
+    const double my = std::accumulate(log_ms.begin(), log_ms.end(), 0.0) / log_ms.size();
+    double sxy = 0.0, sxx = 0.0;
+    for (size_t i = 0; i < log_size.size(); ++i)
+      sxy += (log_size[i] - mx) * (log_ms[i] - my), sxx += (log_size[i] - mx) * (log_size[i] - mx);
+    slope = sxx > 0.0 ? sxy / sxx : 0.0;
+  }
+  return {{"points", rows}, {"log_log_slope", slope}};
 }
 
 nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet) {
@@ -94,6 +137,28 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet) {
     std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
     return v[v.size() / 2];
   };
+  // Every loop that reached ICP with its scores and its error against the truth, so that a
+  // precision below 1 can be looked into and the gates tuned on evidence.
+  nlohmann::json loops = nlohmann::json::array();
+  for (size_t i = 0; i < r->loops.size(); ++i) {
+    const auto& l = r->loops[i];
+    loops.push_back({{"kf_a", l.kf_a},
+                     {"kf_b", l.kf_b},
+                     {"kind", l.kind == graph::LoopKind::Intra ? "intra" : "inter"},
+                     {"translation_error_m", lt.translation_error_m[i]},
+                     {"rotation_error_deg", lt.rotation_error_deg[i]},
+                     {"votes", l.votes},
+                     {"plane_overlap", l.plane_overlap},
+                     {"icp_fitness", l.icp_fitness},
+                     {"icp_rmse_m", l.icp_rmse_m},
+                     {"ransac_residual_m", l.ransac_residual_m},
+                     {"odometry_disagreement_m", l.odometry_disagreement_m},
+                     {"true", bool(lt.loop_true[i])},
+                     {"verified", l.verified},
+                     {"accepted", l.accepted}});
+  }
+  row["loops"] = loops;
+  row["retrieval_growth"] = retrievalGrowth(r->keyframes);
   row["keypoints_median"] = median(keypoints);
   row["triangles_median"] = median(triangles);
   row["submap_points_median"] = median(cloud);
@@ -162,6 +227,15 @@ int benchLoopsCommand(const Options& options) {
         row["retrieval_ms_per_query"].get<double>(), row["icp_ms_per_loop"].get<double>(),
         row["inter_ate_raw_m"].get<double>(), row["inter_ate_rtk_only_m"].get<double>(),
         row["inter_ate_root_frame_m"].get<double>());
+  }
+  std::printf("\nretrieval ms/query (one thread) versus database frames:\n");
+  for (const auto& row : table) {
+    if (!row.contains("retrieval_growth")) continue;
+    std::printf("%-10s", row["preset"].get<std::string>().c_str());
+    for (const auto& point : row["retrieval_growth"]["points"])
+      std::printf("  %zu: %.2f", point["database_frames"].get<size_t>(),
+                  point["ms_per_query"].get<double>());
+    std::printf("   log-log slope %.2f\n", row["retrieval_growth"]["log_log_slope"].get<double>());
   }
   const std::string json_path = options.valueOr("out", "bench-loops.json");
   std::ofstream(json_path) << table.dump(2) << "\n";

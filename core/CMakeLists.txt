@@ -34,6 +34,7 @@ add_library(umf_core STATIC
   rtk/time_alignment.cpp
   place/voxel_grid.cpp
   place/btc.cpp
+  place/side_tree.cpp
   place/icp.cpp
   graph/keyframes.cpp
   graph/loops.cpp

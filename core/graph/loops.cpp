@@ -19,6 +19,25 @@ struct Verified {
   place::BtcMatch match;
 };
 
+place::BtcMatch invertedMatch(place::BtcMatch match) {
+  match.T_db_query = match.T_db_query.inverse();
+  return match;
+}
+
+// One entry per keyframe pair: the one with the larger plane overlap when both keyframes
+// found each other.
+std::vector<Verified> uniquePairs(const std::vector<std::vector<Verified>>& per_query) {
+  std::map<std::pair<size_t, size_t>, Verified> by_pair;
+  for (const auto& list : per_query)
+    for (const auto& v : list) {
+      const auto [it, inserted] = by_pair.try_emplace({v.kf_a, v.kf_b}, v);
+      if (!inserted && v.match.plane_overlap > it->second.match.plane_overlap) it->second = v;
+    }
+  std::vector<Verified> out;
+  for (auto& [pair, v] : by_pair) out.push_back(v);
+  return out;
+}
+
 // Fills the ICP part of a loop from the submap-frame guess T_sa_sb.
 void runIcp(const KeyframeSet& set, const place::IcpTarget& target, Loop& loop,
             const Eigen::Isometry3d& T_sa_sb_guess, const LoopConfig& c) {
@@ -71,7 +90,8 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
   for (const auto& kf : set.keyframes) db.add(kf.descriptor);
   const size_t n = set.keyframes.size();
 
-  // Retrieval and descriptor verification, every keyframe against the older ones.
+  // Retrieval and descriptor verification, every keyframe against all the others except its
+  // own session's neighbours in time; a pair found from both ends is kept once, below.
   std::vector<std::vector<Verified>> verified(n);
   std::atomic<long> retrieval_ns{0}, verify_ns{0};
   std::atomic<size_t> candidates{0}, done{0};
@@ -81,7 +101,7 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
     const Keyframe& query = set.keyframes[q];
     const auto t0 = Clock::now();
     const auto found = db.query(query.descriptor, [&](size_t f) {
-      if (f >= q) return false;
+      if (f == q) return false;
       const Keyframe& other = set.keyframes[f];
       return other.session != query.session ||
              std::abs(other.t_s - query.t_s) >= c.intra_min_separation_s;
@@ -91,7 +111,11 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
     candidates += found.size();
     for (const auto& cand : found) {
       auto match = db.verify(query.descriptor, cand);
-      if (match.ok) verified[q].push_back({cand.frame, q, cand.votes, match});
+      if (!match.ok) continue;
+      if (cand.frame < q)
+        verified[q].push_back({cand.frame, q, cand.votes, match});
+      else  // the loop runs from the older keyframe: invert the descriptor's transform
+        verified[q].push_back({q, cand.frame, cand.votes, invertedMatch(match)});
     }
     std::sort(verified[q].begin(), verified[q].end(), [](const Verified& x, const Verified& y) {
       return x.match.plane_overlap > y.match.plane_overlap;
@@ -112,8 +136,7 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
 
   // ICP, grouped by target keyframe so that each target's k-d tree and normals are built once.
   std::map<size_t, std::vector<Verified>> by_target;
-  for (auto& list : verified)
-    for (auto& v : list) by_target[v.kf_a].push_back(v);
+  for (auto& v : uniquePairs(verified)) by_target[v.kf_a].push_back(v);
   std::vector<std::pair<size_t, std::vector<Verified>>> groups(by_target.begin(), by_target.end());
   std::vector<std::vector<Loop>> group_loops(groups.size());
   std::atomic<long> icp_ns{0};

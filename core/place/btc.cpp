@@ -3,11 +3,14 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
+#include <mutex>
 #include <set>
 #include <unordered_map>
 
+#include "place/side_tree.h"
 #include "place/voxel_grid.h"
 #include "rtk/rigid_align.h"
 
@@ -221,7 +224,7 @@ double smallestAngleDeg(double a, double b, double c) {
   return std::acos(cos_a) * 180.0 / kPi;
 }
 
-std::vector<Triangle> triangles(const std::vector<Keypoint>& kp, const BtcConfig& c) {
+std::vector<Triangle> buildTriangles(const std::vector<Keypoint>& kp, const BtcConfig& c) {
   std::set<std::array<int, 3>> seen;
   std::vector<Triangle> out;
   const int n = int(kp.size());
@@ -264,12 +267,27 @@ double dice(uint64_t a, uint64_t b) {
   return total ? 2.0 * std::popcount(a & b) / total : 0.0;
 }
 
-Eigen::Vector3i sideKey(const Eigen::Vector3f& sides, double resolution) {
-  return {int(std::lround(sides[0] / resolution)), int(std::lround(sides[1] / resolution)),
-          int(std::lround(sides[2] / resolution))};
+// Mean index of the occupied height bins, in metres above the image's lowest bin.
+float meanHeight(uint64_t bits, double bin_m) {
+  int sum = 0;
+  for (uint64_t b = bits; b; b &= b - 1) sum += std::countr_zero(b);
+  const int n = std::popcount(bits);
+  return n ? float(bin_m * double(sum) / double(n)) : 0.0f;
+}
+
+TriangleKey triangleKey(const Eigen::Vector3f& sides, const uint64_t bits[3], const BtcConfig& c) {
+  const double w = c.height_key_weight;
+  TriangleKey key;
+  key.head<3>() = sides;
+  for (int k = 0; k < 3; ++k) key[3 + k] = float(w) * meanHeight(bits[k], c.height_bin_m);
+  return key;
 }
 
 }  // namespace
+
+std::vector<Triangle> btcTriangles(const std::vector<Keypoint>& keypoints, const BtcConfig& c) {
+  return buildTriangles(keypoints, c);
+}
 
 BtcDescriptor extractBtc(const std::vector<Eigen::Vector3f>& points, const BtcConfig& c) {
   BtcDescriptor d;
@@ -301,7 +319,7 @@ BtcDescriptor extractBtc(const std::vector<Eigen::Vector3f>& points, const BtcCo
     d.projection_planes = int(planes.size());
   }
   d.keypoints = suppressAndCut(std::move(candidates), c);
-  d.triangles = triangles(d.keypoints, c);
+  d.triangles = btcTriangles(d.keypoints, c);
   return d;
 }
 
@@ -316,13 +334,22 @@ double triangleSimilarity(const BtcDescriptor& a, const Triangle& ta, const BtcD
 struct BtcDatabase::Impl {
   BtcConfig config;
   std::vector<BtcDescriptor> frames;
-  // The sides are kept beside the reference: most entries of a bucket fail the side gate,
-  // and checking it here spares a cache miss into the frame's triangles.
-  struct Ref {
-    Eigen::Vector3f sides;
-    uint32_t frame, triangle;
-  };
-  std::unordered_map<VoxelKey, std::vector<Ref>> table;
+  std::vector<SideEntry> pending;  // every triangle added, in frame order
+  // Built on the first query after an add; queries may then run concurrently.
+  mutable std::mutex tree_mutex;
+  mutable std::atomic<bool> tree_current{false};
+  mutable SideTree tree;
+
+  const SideTree& currentTree() const {
+    if (!tree_current.load(std::memory_order_acquire)) {
+      std::lock_guard lock(tree_mutex);
+      if (!tree_current.load(std::memory_order_relaxed)) {
+        tree = SideTree(pending);
+        tree_current.store(true, std::memory_order_release);
+      }
+    }
+    return tree;
+  }
 };
 
 BtcDatabase::BtcDatabase(BtcConfig config) : impl_(std::make_unique<Impl>()) {
@@ -334,10 +361,16 @@ BtcDatabase& BtcDatabase::operator=(BtcDatabase&&) noexcept = default;
 
 size_t BtcDatabase::add(BtcDescriptor descriptor) {
   const size_t frame = impl_->frames.size();
-  for (size_t t = 0; t < descriptor.triangles.size(); ++t)
-    impl_->table[voxelKey(sideKey(descriptor.triangles[t].sides, impl_->config.key_resolution_m))]
-        .push_back({descriptor.triangles[t].sides, uint32_t(frame), uint32_t(t)});
+  for (size_t t = 0; t < descriptor.triangles.size(); ++t) {
+    const Triangle& tri = descriptor.triangles[t];
+    SideEntry entry;
+    entry.sides = tri.sides, entry.frame = uint32_t(frame), entry.triangle = uint32_t(t);
+    for (int k = 0; k < 3; ++k) entry.bits[k] = descriptor.keypoints[size_t(tri.vertex[k])].bits;
+    entry.key = triangleKey(tri.sides, entry.bits, impl_->config);
+    impl_->pending.push_back(entry);
+  }
   impl_->frames.push_back(std::move(descriptor));
+  impl_->tree_current.store(false, std::memory_order_release);
   return frame;
 }
 
@@ -351,34 +384,46 @@ const BtcDescriptor& BtcDatabase::descriptor(size_t frame) const {
 std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
                                                  const std::function<bool(size_t)>& accept) const {
   const auto& c = impl_->config;
+  const SideTree& tree = impl_->currentTree();
   std::unordered_map<size_t, BtcCandidate> by_frame;
   constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
-  // The caller's filter, asked once per frame rather than once per triangle entry.
-  std::vector<int8_t> accepted(impl_->frames.size(), -1);
+  // The caller's filter, asked once per frame rather than once per triangle entry. The
+  // per-thread cache is reset only where it was written, so a query costs nothing per
+  // database frame it does not touch.
+  thread_local std::vector<int8_t> accepted;
+  thread_local std::vector<uint32_t> touched;
+  if (accepted.size() < impl_->frames.size()) accepted.resize(impl_->frames.size(), -1);
+  const std::function<bool(uint32_t)> accept_frame = [&](uint32_t frame) {
+    int8_t& ok = accepted[frame];
+    if (ok < 0) ok = accept(frame) ? 1 : 0, touched.push_back(frame);
+    return ok > 0;
+  };
+  std::vector<SideNeighbour> near;
+  // The search ball: the side tolerance and, weighted, the heights' tolerance.
+  const double height_radius = c.height_key_weight * c.height_key_tolerance_m;
+  const double radius = std::hypot(c.side_tolerance_m, height_radius);
   const float tolerance2 = float(c.side_tolerance_m * c.side_tolerance_m);
   for (size_t t = 0; t < q.triangles.size(); ++t) {
     const Triangle& qt = q.triangles[t];
-    const Eigen::Vector3i key = sideKey(qt.sides, c.key_resolution_m);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = impl_->table.find(voxelKey(key + Eigen::Vector3i(dx, dy, dz)));
-          if (it == impl_->table.end()) continue;
-          for (const auto& ref : it->second) {
-            if ((ref.sides - qt.sides).squaredNorm() > tolerance2) continue;
-            int8_t& ok = accepted[ref.frame];
-            if (ok < 0) ok = accept(ref.frame) ? 1 : 0;
-            if (!ok) continue;
-            const auto& frame = impl_->frames[ref.frame];
-            const Triangle& dt = frame.triangles[ref.triangle];
-            if (triangleSimilarity(q, qt, frame, dt) < c.similarity_min) continue;
-            auto& cand = by_frame[ref.frame];
-            cand.frame = ref.frame;
-            ++cand.votes;
-            if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({uint32_t(t), ref.triangle});
-          }
-        }
+    uint64_t bits[3];
+    for (int k = 0; k < 3; ++k) bits[k] = q.keypoints[size_t(qt.vertex[k])].bits;
+    tree.nearest(triangleKey(qt.sides, bits, c), float(radius), c.neighbours_per_triangle,
+                 accept_frame, near);
+    for (const auto& n : near) {
+      const SideEntry& ref = tree.entries()[n.entry];
+      if ((ref.sides - qt.sides).squaredNorm() > tolerance2) continue;
+      const double similarity =
+          (dice(bits[0], ref.bits[0]) + dice(bits[1], ref.bits[1]) + dice(bits[2], ref.bits[2])) /
+          3.0;
+      if (similarity < c.similarity_min) continue;
+      auto& cand = by_frame[ref.frame];
+      cand.frame = ref.frame;
+      ++cand.votes;
+      if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({uint32_t(t), ref.triangle});
+    }
   }
+  for (uint32_t frame : touched) accepted[frame] = -1;
+  touched.clear();
   std::vector<BtcCandidate> out;
   for (auto& [f, cand] : by_frame)
     if (cand.votes >= c.min_votes) out.push_back(std::move(cand));

@@ -57,11 +57,18 @@ struct BtcConfig {
   int triangle_neighbours = 10;
   double side_min_m = 3.0, side_max_m = 50.0;
   double min_angle_deg = 5.0;  ///< triangles with a smaller angle are degenerate
-  double key_resolution_m = 0.5;
-  // Retrieval.
-  double side_tolerance_m = 0.75;  ///< norm of the sorted-sides difference
-  double similarity_min = 0.5;     ///< mean Dice similarity of the three vertices' bits
-  int candidates_per_query = 10;   ///< database frames verified per query
+  // Retrieval: a k-d tree over each triangle's key — its sorted sides and, weighted, its
+  // vertices' mean occupied heights (side_tree.h). Each query triangle takes the nearest
+  // `neighbours_per_triangle` entries within the ball, then the side and similarity gates:
+  // bounded work per triangle, so a query grows with log(database), not with bucket sizes.
+  // The height part makes the nearest entries likely to pass the similarity gate (only
+  // ~0.3 % of the entries within the side tolerance do on the `small` preset).
+  double side_tolerance_m = 0.75;       ///< norm of the sorted-sides difference
+  int neighbours_per_triangle = 128;    ///< nearest database triangles voted per query triangle
+  double height_key_weight = 1.0;       ///< weight of the vertices' mean heights in the key
+  double height_key_tolerance_m = 2.0;  ///< the mean heights' part of the search ball
+  double similarity_min = 0.5;          ///< mean Dice similarity of the three vertices' bits
+  int candidates_per_query = 10;        ///< database frames verified per query
   int min_votes = 3;
   // Verification.
   bool gravity_aligned = true;      ///< triangle transforms are yaw + translation
@@ -95,6 +102,10 @@ struct BtcDescriptor {
   std::vector<Triangle> triangles;
   int projection_planes = 0;
 };
+
+/// Triangles from each keypoint and pairs of its nearest neighbours (sides sorted, bounded,
+/// degenerate ones dropped); the last step of extractBtc, public for tests and benchmarks.
+std::vector<Triangle> btcTriangles(const std::vector<Keypoint>& keypoints, const BtcConfig& config);
 
 /// The descriptor of a submap given in a gravity-aligned frame (x, y horizontal, z up).
 BtcDescriptor extractBtc(const std::vector<Eigen::Vector3f>& points, const BtcConfig& config);

@@ -38,7 +38,7 @@ double pairingResidual(const SessionRtkInput& in, const std::vector<GpSample>& s
 // own, interpolated between the matched sample and its neighbour inside the window, so that
 // the 10 Hz / 5 Hz sampling does not bias the mean by up to half an RTK interval. Pairs on
 // the nearly stationary start of the ramp (displacement change under 5 cm per sample) carry
-// no timing information and are left out.
+// no timing information and are left out, and so are the window-boundary matches.
 double pathOffset(const DtwResult& result, const MotionWindow& odom, const MotionWindow& rtk) {
   std::vector<double> offsets;
   int last_i = -1;
@@ -51,7 +51,10 @@ double pathOffset(const DtwResult& result, const MotionWindow& odom, const Motio
         (j > 0 && (d < rd[size_t(j)] || size_t(j) + 1 >= rd.size())) ? size_t(j) - 1 : size_t(j);
     const size_t b = std::min(a + 1, rd.size() - 1);
     if (b == a || rd[b] - rd[a] < 0.05) continue;
-    const double w = std::clamp((d - rd[a]) / (rd[b] - rd[a]), -0.5, 1.5);
+    // A match far outside its RTK interval is a window-boundary artefact (the path must end
+    // at both windows' last samples), not a timing measurement.
+    const double w = (d - rd[a]) / (rd[b] - rd[a]);
+    if (w < -0.5 || w > 1.5) continue;
     const double t_rtk = rtk.t_s[a] + w * (rtk.t_s[b] - rtk.t_s[a]);
     offsets.push_back(odom.t_s[size_t(i)] - t_rtk);
   }

@@ -1,0 +1,87 @@
+#include "place/side_tree.h"
+
+#include <algorithm>
+
+namespace umf::place {
+namespace {
+
+constexpr uint32_t kLeafSize = 8;
+
+// The k best so far as a max-heap on distance: the root is the current k-th nearest.
+struct BoundedNearest {
+  std::vector<SideNeighbour>& best;
+  size_t k;
+  float radius2;
+
+  static bool closer(const SideNeighbour& a, const SideNeighbour& b) {
+    return a.distance2 < b.distance2;
+  }
+  float worst() const { return best.size() < k ? radius2 : best.front().distance2; }
+  void offer(uint32_t entry, float distance2) {
+    if (distance2 > worst()) return;
+    if (best.size() == k) std::pop_heap(best.begin(), best.end(), closer), best.pop_back();
+    best.push_back({entry, distance2});
+    std::push_heap(best.begin(), best.end(), closer);
+  }
+  void finish() { std::sort_heap(best.begin(), best.end(), closer); }
+};
+
+}  // namespace
+
+SideTree::SideTree(std::vector<SideEntry> entries) : entries_(std::move(entries)) {
+  if (entries_.empty()) return;
+  nodes_.reserve(2 * entries_.size() / kLeafSize + 2);
+  build(0, uint32_t(entries_.size()));
+}
+
+uint32_t SideTree::build(uint32_t begin, uint32_t end) {
+  const auto index = uint32_t(nodes_.size());
+  nodes_.push_back({-1, 0.0f, begin, end});
+  if (end - begin <= kLeafSize) return index;
+  TriangleKey lo = entries_[begin].key, hi = lo;
+  for (uint32_t i = begin + 1; i < end; ++i)
+    lo = lo.cwiseMin(entries_[i].key), hi = hi.cwiseMax(entries_[i].key);
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const uint32_t mid = begin + (end - begin) / 2;
+  std::nth_element(
+      entries_.begin() + begin, entries_.begin() + mid, entries_.begin() + end,
+      [axis](const SideEntry& a, const SideEntry& b) { return a.key[axis] < b.key[axis]; });
+  const float split = entries_[mid].key[axis];
+  const uint32_t left = build(begin, mid);
+  const uint32_t right = build(mid, end);
+  nodes_[index] = {axis, split, left, right};
+  return index;
+}
+
+void SideTree::nearest(const TriangleKey& key, float radius, int k,
+                       const std::function<bool(uint32_t)>& accept,
+                       std::vector<SideNeighbour>& out) const {
+  out.clear();
+  if (nodes_.empty() || k <= 0) return;
+  BoundedNearest best{out, size_t(k), radius * radius};
+  // Depth-first, nearer child first; a far child is entered only when the splitting plane
+  // is closer than the current k-th distance.
+  std::vector<std::pair<uint32_t, float>> stack{{0u, 0.0f}};
+  while (!stack.empty()) {
+    const auto [index, plane_distance2] = stack.back();
+    stack.pop_back();
+    if (plane_distance2 > best.worst()) continue;
+    const Node& node = nodes_[index];
+    if (node.axis < 0) {
+      for (uint32_t i = node.begin; i < node.end; ++i) {
+        const float d2 = (entries_[i].key - key).squaredNorm();
+        if (d2 <= best.worst() && accept(entries_[i].frame)) best.offer(i, d2);
+      }
+      continue;
+    }
+    const float diff = key[node.axis] - node.split;
+    const uint32_t near_child = diff < 0.0f ? node.begin : node.end;
+    const uint32_t far_child = diff < 0.0f ? node.end : node.begin;
+    stack.push_back({far_child, std::max(plane_distance2, diff * diff)});
+    stack.push_back({near_child, plane_distance2});
+  }
+  best.finish();
+}
+
+}  // namespace umf::place

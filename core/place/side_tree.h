@@ -1,0 +1,58 @@
+#pragma once
+// A static k-d tree over BTC triangle keys (sorted sides, weighted vertex heights). Retrieval
+// asks it for a bounded number of nearest triangles per query triangle, so a query costs
+// about O(k log N) in the number N of database triangles instead of scanning hash buckets
+// whose occupancy grows linearly with the database.
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace umf::place {
+
+/// The index key of a triangle: its sorted sides, then its vertices' mean occupied heights
+/// scaled by a weight (the similarity gate's proxy; see BtcConfig::height_key_weight).
+using TriangleKey = Eigen::Matrix<float, 6, 1>;
+
+struct SideEntry {
+  TriangleKey key = TriangleKey::Zero();
+  Eigen::Vector3f sides;
+  uint32_t frame = 0, triangle = 0;
+  /// The vertices' occupancy bits, kept inline: the similarity gate then needs no access to
+  /// the frame's keypoints (a cache miss per neighbour otherwise).
+  uint64_t bits[3] = {0, 0, 0};
+};
+
+struct SideNeighbour {
+  uint32_t entry = 0;  ///< index into the tree's entries()
+  float distance2 = 0.0f;
+};
+
+class SideTree {
+ public:
+  SideTree() = default;
+  explicit SideTree(std::vector<SideEntry> entries);
+
+  /// The `k` entries nearest to `key` within `radius` whose frame passes `accept`, nearest
+  /// first. Rejected frames are skipped without taking a slot, so excluded neighbours of the
+  /// query cannot crowd out the others.
+  void nearest(const TriangleKey& key, float radius, int k,
+               const std::function<bool(uint32_t frame)>& accept,
+               std::vector<SideNeighbour>& out) const;
+
+  const std::vector<SideEntry>& entries() const { return entries_; }
+  size_t size() const { return entries_.size(); }
+
+ private:
+  struct Node {
+    int axis = -1;  ///< split axis; -1 for a leaf
+    float split = 0.0f;
+    uint32_t begin = 0, end = 0;  ///< leaf: entry range; inner: children indices
+  };
+  uint32_t build(uint32_t begin, uint32_t end);
+
+  std::vector<SideEntry> entries_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace umf::place
