@@ -1,8 +1,10 @@
 #include <Eigen/Eigenvalues>
 #include <QtTest>
+#include <random>
 
 #include "place/btc.h"
 #include "place/icp.h"
+#include "place/side_tree.h"
 #include "place/voxel_grid.h"
 #include "sim/scene_sampler.h"
 
@@ -91,6 +93,35 @@ class TestPlace : public QObject {
     const auto all = db.query(d, [](size_t) { return true; });
     QVERIFY(!all.empty() && all.front().frame == id);
     QVERIFY(db.query(d, [&](size_t f) { return f != id; }).empty());
+  }
+
+  void sideTreeFindsTheBruteForceNearestAndSkipsRejectedFrames() {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 20.0f);
+    std::vector<place::SideEntry> entries(5000);
+    for (uint32_t i = 0; i < entries.size(); ++i) {
+      for (int k = 0; k < 6; ++k) entries[i].key[k] = u(rng);
+      entries[i].frame = i % 50;
+    }
+    const place::SideTree tree(entries);
+    const auto accept = [](uint32_t frame) { return frame % 3 != 0; };
+    std::vector<place::SideNeighbour> found;
+    for (int q = 0; q < 20; ++q) {
+      place::TriangleKey key;
+      for (int k = 0; k < 6; ++k) key[k] = u(rng);
+      const float radius = 6.0f;
+      tree.nearest(key, radius, 16, accept, found);
+      std::vector<float> brute;  // squared distances of every accepted entry in the ball
+      for (const auto& e : entries)
+        if (accept(e.frame) && (e.key - key).squaredNorm() <= radius * radius)
+          brute.push_back((e.key - key).squaredNorm());
+      std::sort(brute.begin(), brute.end());
+      QCOMPARE(found.size(), std::min<size_t>(16, brute.size()));
+      for (size_t k = 0; k < found.size(); ++k) {
+        QCOMPARE(found[k].distance2, brute[k]);  // nearest first, the same distances
+        QVERIFY(accept(tree.entries()[found[k].entry].frame));
+      }
+    }
   }
 
   void icpConvergesFromAPerturbedGuessWithInformation() {
