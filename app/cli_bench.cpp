@@ -152,6 +152,7 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet) {
                      {"icp_fitness", l.icp_fitness},
                      {"icp_rmse_m", l.icp_rmse_m},
                      {"ransac_residual_m", l.ransac_residual_m},
+                     {"local_disagreement_m", l.local_disagreement_m},
                      {"odometry_disagreement_m", l.odometry_disagreement_m},
                      {"true", bool(lt.loop_true[i])},
                      {"verified", l.verified},

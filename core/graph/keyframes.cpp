@@ -40,6 +40,18 @@ struct SessionKeyframes {
   std::vector<std::string> warnings;
 };
 
+// Scans on each side of a keyframe: enough for `submap_min_points`, judged from the
+// session's first readable scans.
+long submapHalfScans(const io::Session& s, const KeyframeConfig& c) {
+  size_t points = 0, scans = 0;
+  for (size_t i = 0; i < s.poses.size() && scans < 5; i += std::max<size_t>(1, s.poses.size() / 5))
+    if (auto scan = io::loadScan(s, i)) points += scan->points.size(), ++scans;
+  if (!scans || !points) return c.submap_half_scans;
+  const double per_scan = double(points) / double(scans);
+  const long needed = long(std::ceil(double(c.submap_min_points) / (2.0 * per_scan)));
+  return std::clamp<long>(needed, c.submap_half_scans, c.submap_max_half_scans);
+}
+
 // One pass over a session's scans; each scan is added to the submaps of the keyframes within
 // ±N scans, and a submap is finished as soon as the pass leaves its range.
 SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const KeyframeConfig& c,
@@ -52,7 +64,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
     path[i] =
         path[i - 1] +
         (s.poses[i].T_world_body.translation() - s.poses[i - 1].T_world_body.translation()).norm();
-  const long n = long(s.poses.size()), half = c.submap_half_scans;
+  const long n = long(s.poses.size()), half = submapHalfScans(s, c);
   std::vector<place::VoxelAccumulator> acc;
   acc.reserve(chosen.size());
   for (size_t k = 0; k < chosen.size(); ++k) {

@@ -16,9 +16,14 @@
 namespace umf::graph {
 
 struct KeyframeConfig {
-  double translation_m = 10.0;       ///< a new keyframe after this much travel …
-  double rotation_deg = 20.0;        ///< … or this much rotation
-  int submap_half_scans = 20;        ///< scans on each side of the keyframe in its submap
+  double translation_m = 10.0;  ///< a new keyframe after this much travel …
+  double rotation_deg = 20.0;   ///< … or this much rotation
+  int submap_half_scans = 20;   ///< scans on each side of the keyframe in its submap, at least …
+  /// … and more on sparse sensors, until a submap holds about this many returns: BTC keypoints
+  /// are repeatable only on dense submaps (on the 4 k-point scans of `small`, ±31 scans
+  /// found 5× the loops of ±20); a Livox Avia (24 k points a scan) keeps ±20.
+  size_t submap_min_points = 250'000;
+  int submap_max_half_scans = 60;
   double descriptor_voxel_m = 0.25;  ///< accumulation voxel the descriptor reads
   double cloud_voxel_m = 0.75;       ///< voxel of the kept submap (ICP, plane map)
   double min_range_m = 1.0;          ///< returns closer than this are the platform itself

@@ -28,6 +28,7 @@ struct Loop {
   double plane_overlap = 0.0, icp_fitness = 0.0, icp_rmse_m = 0.0;
   double odometry_disagreement_m = 0.0;  ///< intra loops: |loop − odometry| translation
   double ransac_residual_m = 0.0;        ///< inter loops: distance to the pair's transform
+  double local_disagreement_m = 0.0;     ///< > 0: median disagreement with the loops beside it
   Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();        ///< body b in body a
   Eigen::Isometry3d T_a_b_guess = Eigen::Isometry3d::Identity();  ///< before ICP (descriptor)
   place::Matrix6d information = place::Matrix6d::Zero();  ///< of T_a_b, [translation; rotation]

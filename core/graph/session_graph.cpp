@@ -33,6 +33,40 @@ void applyOverrides(std::vector<Loop>& loops, const std::vector<LoopOverride>& o
     }
 }
 
+// Drift lets loops far apart along the flights disagree by metres, so the pair-wide RANSAC
+// tolerance is loose; loops close together must agree closely. An inlier whose median
+// disagreement with its neighbours (within local_window_m of path on both sessions) exceeds
+// local_tolerance_m plus the drift rate over the gap leaves the inliers, with the reason kept.
+void dropLocallyInconsistent(const KeyframeSet& set, std::vector<Loop*>& inliers,
+                             const SessionGraphConfig& c) {
+  auto path_gap = [&](const Loop& x, const Loop& y) {
+    return std::abs(set.keyframes[x.kf_a].path_m - set.keyframes[y.kf_a].path_m) +
+           std::abs(set.keyframes[x.kf_b].path_m - set.keyframes[y.kf_b].path_m);
+  };
+  std::vector<Loop*> kept;
+  for (Loop* l : inliers) {
+    const Eigen::Vector3d p_b = set.keyframes[l->kf_b].T_odom_body.translation();
+    const Eigen::Vector3d placed = impliedTransform(set, *l) * p_b;
+    std::vector<double> excess;  // disagreement beyond the tolerance, per neighbour
+    for (Loop* n : inliers) {
+      const double gap = path_gap(*l, *n);
+      if (n == l || gap > c.local_window_m) continue;
+      const double disagreement = (impliedTransform(set, *n) * p_b - placed).norm();
+      excess.push_back(disagreement - c.local_tolerance_m - c.ransac_tolerance_rate * gap);
+    }
+    if (excess.size() >= 2) {
+      std::nth_element(excess.begin(), excess.begin() + long(excess.size() / 2), excess.end());
+      const double median = excess[excess.size() / 2];
+      if (median > 0.0) {
+        l->local_disagreement_m = median + c.local_tolerance_m;
+        continue;
+      }
+    }
+    kept.push_back(l);
+  }
+  inliers = std::move(kept);
+}
+
 // RANSAC over one session pair's loops: every loop's implied transform is a hypothesis; the
 // one that places the most loops' keyframes within tolerance wins.
 SessionEdge ransacPair(const KeyframeSet& set, std::vector<Loop*>& pair_loops, int a, int b,
@@ -68,6 +102,7 @@ SessionEdge ransacPair(const KeyframeSet& set, std::vector<Loop*>& pair_loops, i
         (inliers.size() == best_inliers.size() && cost < best_cost))
       best_inliers = inliers, best = T, best_cost = cost;
   }
+  dropLocallyInconsistent(set, best_inliers, c);
   // Refine: align where the inlier loops put keyframe b in frame a with where b is in frame b.
   if (best_inliers.size() >= 2) {
     std::vector<Eigen::Vector3d> src, dst;
@@ -91,7 +126,11 @@ SessionEdge ransacPair(const KeyframeSet& set, std::vector<Loop*>& pair_loops, i
     const bool inlier =
         std::find(best_inliers.begin(), best_inliers.end(), l) != best_inliers.end();
     if (l->forced) continue;
-    if (!inlier) {
+    if (!inlier && l->local_disagreement_m > 0.0) {
+      l->accepted = false;
+      l->reason = "RANSAC: " + std::to_string(l->local_disagreement_m).substr(0, 4) +
+                  " m from the loops next to it";
+    } else if (!inlier) {
       l->accepted = false;
       l->reason = "RANSAC: " + std::to_string(l->ransac_residual_m).substr(0, 5) +
                   " m from the session-pair transform";
@@ -121,6 +160,7 @@ SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
     l.accepted = l.verified;
     l.reason = l.accepted ? "" : l.verification_reason;
     l.forced = l.manual && l.verified;
+    l.local_disagreement_m = 0.0;
   }
   applyOverrides(loops, overrides);
   std::map<std::pair<int, int>, std::vector<Loop*>> by_pair;

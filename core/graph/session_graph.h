@@ -18,6 +18,11 @@ struct SessionGraphConfig {
   double ransac_tolerance_m = 3.0;      ///< where two loops place a keyframe may differ by this …
   double ransac_tolerance_rate = 0.01;  ///< … plus this share of the path flown to both keyframes
   double ransac_rotation_deg = 5.0;
+  /// Loops within this much path of each other (both sessions together) are neighbours …
+  double local_window_m = 100.0;
+  /// … and must agree within this (plus the rate above over their gap); measured on
+  /// riverside, true loops' errors are 0.16 m median, 0.62 m at the 95th percentile.
+  double local_tolerance_m = 1.2;
   int min_pair_loops = 2;  ///< consistent loops a session pair needs to become an edge
 };
 
