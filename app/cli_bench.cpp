@@ -81,7 +81,8 @@ nlohmann::json retrievalGrowth(const graph::KeyframeSet& set) {
   return {{"points", rows}, {"log_log_slope", slope}};
 }
 
-nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet) {
+nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
+                           const graph::SceneGraphConfig& config) {
   nlohmann::json row{{"preset", name}};
   auto folders = presetSessions(name, seed, quiet);
   if (!folders) return row["error"] = folders.error(), row;
@@ -97,7 +98,7 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet) {
   }
   auto progress = terminalProgress(quiet, name + " ");
   const auto t0 = std::chrono::steady_clock::now();
-  auto r = graph::buildSceneGraph(*sessions, {}, {}, progress);
+  auto r = graph::buildSceneGraph(*sessions, config, {}, progress);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r) return row["error"] = r.error().describe(), row;
@@ -204,7 +205,18 @@ int benchLoopsCommand(const Options& options) {
     names.push_back(which);
   const bool quiet = options.has("quiet");
   nlohmann::json table = nlohmann::json::array();
-  for (const auto& name : names) table.push_back(benchPreset(name, seed, quiet));
+  graph::SceneGraphConfig config;
+  // The paper's projection (the largest merged planes) or ours (horizontal, heights above a
+  // local ground model), for an A/B on the same data.
+  const std::string projection = options.valueOr("projection", "ground");
+  if (projection == "largest-planes")
+    config.btc.projection = place::ProjectionMode::LargestPlanes;
+  else if (projection != "ground") {
+    std::fprintf(stderr, "--projection: '%s' is neither 'ground' nor 'largest-planes'\n",
+                 projection.c_str());
+    return 2;
+  }
+  for (const auto& name : names) table.push_back(benchPreset(name, seed, quiet, config));
   std::printf("%-10s %5s %6s %6s %6s %6s %7s %7s %6s %6s %7s %5s %8s %8s %7s %7s %7s %7s\n",
               "preset", "kf", "cand", "desc", "icp", "kept", "P_icp", "P_kept", "recall", "q_rec",
               "pairs", "scn", "desc_ms", "retr_ms", "icp_ms", "ate_raw", "ate_rtk", "ate_root");

@@ -47,7 +47,8 @@ void printUsage(std::FILE* out) {
       "                                   RTK-only / true poses: AWD, SCS, ATE, RPE, time\n"
       "  eval <session folders...> --poses DIR\n"
       "                                   a run's poses against ground_truth/\n"
-      "  bench-loops --preset NAME|all [--seed N] [--out FILE.json]\n"
+      "  bench-loops --preset NAME|all [--seed N] [--projection ground|largest-planes]\n"
+      "              [--out FILE.json]\n"
       "                                   the scene graph on simulated presets vs their truth\n"
       "  --version                        versions of the engine's libraries\n");
 }
