@@ -24,23 +24,54 @@ namespace {
 // Inter-session ATE: the root session's estimate aligned rigidly to its truth, the same
 // transform applied to every other session, RMSE of the other sessions' positions. It holds
 // each session's drift as well as the error of its placement relative to the root.
-double interSessionAte(const std::vector<Trajectory>& estimate,
-                       const std::vector<Trajectory>& truth, size_t root) {
+// The rigid transform that takes the root session's estimate onto its truth.
+Eigen::Isometry3d rootToTruth(const std::vector<Trajectory>& estimate,
+                              const std::vector<Trajectory>& truth, size_t root) {
   std::vector<Eigen::Vector3d> src, dst;
   for (size_t i = 0; i < estimate[root].size(); ++i)
     src.push_back(estimate[root][i].T_world_body.translation()),
         dst.push_back(truth[root][i].T_world_body.translation());
-  const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+  return rtk::rigidAlign(src, dst, rtk::AlignMode::Full).T_dst_src;
+}
+
+double interSessionAte(const std::vector<Trajectory>& estimate,
+                       const std::vector<Trajectory>& truth, size_t root) {
+  const Eigen::Isometry3d T = rootToTruth(estimate, truth, root);
   double sum = 0.0;
   size_t n = 0;
   for (size_t s = 0; s < estimate.size(); ++s) {
     if (s == root) continue;
     for (size_t i = 0; i < estimate[s].size(); ++i, ++n)
-      sum += (fit.T_dst_src * estimate[s][i].T_world_body.translation() -
-              truth[s][i].T_world_body.translation())
-                 .squaredNorm();
+      sum +=
+          (T * estimate[s][i].T_world_body.translation() - truth[s][i].T_world_body.translation())
+              .squaredNorm();
   }
   return n ? std::sqrt(sum / double(n)) : 0.0;
+}
+
+// The sessions' mutual offset where they meet, without the drift elsewhere: at every
+// accepted true inter-session loop, how far the estimate's relative position of the two
+// keyframes is from the true one (median, m).
+double offsetWhereSessionsMeet(const std::vector<Trajectory>& estimate,
+                               const std::vector<Trajectory>& truth, size_t root,
+                               const graph::KeyframeSet& set, const std::vector<graph::Loop>& loops,
+                               const eval::LoopTruth& lt) {
+  const Eigen::Matrix3d R = rootToTruth(estimate, truth, root).linear();
+  std::vector<double> errors;
+  for (size_t i = 0; i < loops.size(); ++i) {
+    const auto& l = loops[i];
+    if (l.kind != graph::LoopKind::Inter || !l.accepted || !lt.loop_true[i]) continue;
+    const auto& a = set.keyframes[l.kf_a];
+    const auto& b = set.keyframes[l.kf_b];
+    auto relative = [&](const std::vector<Trajectory>& poses) {
+      return poses[size_t(b.session)][b.scan].T_world_body.translation() -
+             poses[size_t(a.session)][a.scan].T_world_body.translation();
+    };
+    errors.push_back((R * relative(estimate) - relative(truth)).norm());
+  }
+  if (errors.empty()) return 0.0;
+  std::nth_element(errors.begin(), errors.begin() + long(errors.size() / 2), errors.end());
+  return errors[errors.size() / 2];
 }
 
 // Retrieval time per query against databases of growing size: random subsets (fixed seed)
@@ -125,6 +156,10 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   const double ate_raw = interSessionAte(raw, truth, root_session);
   const double ate_rtk = interSessionAte(rtk_only, truth, root_session);
   const double ate_root = interSessionAte(root, truth, root_session);
+  const double offset_raw =
+      offsetWhereSessionsMeet(raw, truth, root_session, r->keyframes, r->loops, lt);
+  const double offset_root =
+      offsetWhereSessionsMeet(root, truth, root_session, r->keyframes, r->loops, lt);
   size_t pairs_connected = 0;
   for (const auto& [a, b] : lt.overlapping_session_pairs)
     pairs_connected += r->graph.scene_of_session[size_t(a)] == r->graph.scene_of_session[size_t(b)];
@@ -187,6 +222,8 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   row["inter_ate_raw_m"] = ate_raw;
   row["inter_ate_rtk_only_m"] = ate_rtk;
   row["inter_ate_root_frame_m"] = ate_root;
+  row["offset_where_sessions_meet_raw_m"] = offset_raw;
+  row["offset_where_sessions_meet_root_m"] = offset_root;
   row["seconds"] = seconds;
   row["keyframes_s"] = r->keyframes_s;
   row["loops_s"] = r->loops_s;
@@ -241,6 +278,13 @@ int benchLoopsCommand(const Options& options) {
         row["inter_ate_raw_m"].get<double>(), row["inter_ate_rtk_only_m"].get<double>(),
         row["inter_ate_root_frame_m"].get<double>());
   }
+  std::printf("\nsessions' mutual offset where they meet (median at true inter loops):\n");
+  for (const auto& row : table)
+    if (row.contains("offset_where_sessions_meet_root_m"))
+      std::printf("%-10s raw odometry frames %.2f m -> root frame %.2f m\n",
+                  row["preset"].get<std::string>().c_str(),
+                  row["offset_where_sessions_meet_raw_m"].get<double>(),
+                  row["offset_where_sessions_meet_root_m"].get<double>());
   std::printf("\nretrieval ms/query (one thread) versus database frames:\n");
   for (const auto& row : table) {
     if (!row.contains("retrieval_growth")) continue;
