@@ -86,7 +86,10 @@ nlohmann::json retrievalGrowth(const graph::KeyframeSet& set) {
   const size_t queries = std::min<size_t>(40, n);
   nlohmann::json rows = nlohmann::json::array();
   std::vector<double> log_size, log_ms;
-  for (size_t size = std::max<size_t>(16, n / 16); size <= n; size *= 2) {
+  std::vector<size_t> sizes;  // n/16, n/8, n/4, n/2, n, none below 16 frames
+  for (size_t divisor : {16, 8, 4, 2, 1})
+    if (n / divisor >= 16 || divisor == 1) sizes.push_back(n / divisor);
+  for (const size_t size : sizes) {
     place::BtcDatabase db;
     for (size_t k = 0; k < size; ++k) db.add(set.keyframes[order[k]].descriptor);
     db.query(set.keyframes[order[0]].descriptor, [](size_t) { return true; });  // builds the index
@@ -98,7 +101,6 @@ nlohmann::json retrievalGrowth(const graph::KeyframeSet& set) {
         double(queries);
     rows.push_back({{"database_frames", size}, {"ms_per_query", ms}});
     log_size.push_back(std::log(double(size))), log_ms.push_back(std::log(std::max(ms, 1e-6)));
-    if (size < n && size * 2 > n) size = n / 2;  // end on the whole database
   }
   double slope = 0.0;
   if (log_size.size() >= 2) {
