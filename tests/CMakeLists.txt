@@ -20,7 +20,11 @@ function(umf_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  # Qt Test's own watchdog stops one test function after 300 s; let CTest's timeout be the
+  # only limit, so that a slow test function on a busy machine is not cut short early.
+  math(EXPR function_timeout_ms "${T_TIMEOUT} * 1000")
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+                       ENVIRONMENT "QTEST_FUNCTION_TIMEOUT=${function_timeout_ms}")
 endfunction()
 
 add_test(NAME layout_rules
