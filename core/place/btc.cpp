@@ -323,14 +323,6 @@ BtcDescriptor extractBtc(const std::vector<Eigen::Vector3f>& points, const BtcCo
   return d;
 }
 
-double triangleSimilarity(const BtcDescriptor& a, const Triangle& ta, const BtcDescriptor& b,
-                          const Triangle& tb) {
-  double sum = 0.0;
-  for (int q = 0; q < 3; ++q)
-    sum += dice(a.keypoints[size_t(ta.vertex[q])].bits, b.keypoints[size_t(tb.vertex[q])].bits);
-  return sum / 3.0;
-}
-
 struct BtcDatabase::Impl {
   BtcConfig config;
   std::vector<BtcDescriptor> frames;

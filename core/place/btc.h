@@ -154,8 +154,4 @@ class BtcDatabase {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Mean Dice similarity of the bit vectors of two triangles' corresponding vertices.
-double triangleSimilarity(const BtcDescriptor& a, const Triangle& ta, const BtcDescriptor& b,
-                          const Triangle& tb);
-
 }  // namespace umf::place
