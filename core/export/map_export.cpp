@@ -11,14 +11,28 @@
 namespace umf::exporter {
 namespace {
 
-// Converts project-ENU points to the output CRS.
+// Converts project-ENU points to the output CRS. UTM goes through GeographicLib (ENU ->
+// geodetic -> transverse Mercator), about a microsecond a point; a scan spans at most a few
+// hundred metres, over which the map is smooth, so each scan gets a quadratic fitted to exact
+// conversions on a 3×3×3 grid over its bounding box, checked at eight more points, and the
+// exact path when the check fails.
 class CrsConverter {
  public:
+  /// Largest error the per-scan quadratic may have against the exact conversion: a tenth of
+  /// the LAS millimetre quantum.
+  static constexpr double kFitTolerance = 1e-4;
+
   CrsConverter(const io::EnuFrame& frame, CrsChoice choice)
       : frame_(frame), choice_(choice), zone_(io::utmZoneOf(frame.origin())) {}
   Eigen::Vector3d operator()(const Eigen::Vector3d& enu) const {
     if (choice_ == CrsChoice::LocalEnu) return enu;
     return io::toUtm(frame_.toGeodetic(enu), zone_);
+  }
+  /// Converts a whole scan's ENU points in place.
+  void convert(std::vector<Eigen::Vector3d>& points) const {
+    if (choice_ == CrsChoice::LocalEnu || points.empty()) return;
+    if (!fitScan(points))
+      for (auto& p : points) p = (*this)(p);
   }
   std::string wkt() const {
     return choice_ == CrsChoice::Utm ? zone_.wkt() : localEnuWkt(frame_.origin());
@@ -28,6 +42,47 @@ class CrsConverter {
   }
 
  private:
+  using Basis = Eigen::Matrix<double, 10, 1>;
+  static Basis basis(const Eigen::Vector3d& u) {
+    Basis b;
+    b << 1, u.x(), u.y(), u.z(), u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), u.x() * u.y(),
+        u.x() * u.z(), u.y() * u.z();
+    return b;
+  }
+
+  // Fits, checks and applies the quadratic; false (points untouched) when it is not accurate.
+  bool fitScan(std::vector<Eigen::Vector3d>& points) const {
+    Eigen::Vector3d lo = points.front(), hi = lo;
+    for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const Eigen::Vector3d centre = 0.5 * (lo + hi);
+    const Eigen::Vector3d half = (0.5 * (hi - lo)).cwiseMax(Eigen::Vector3d::Constant(0.5));
+    const Eigen::Vector3d at_centre = (*this)(centre);
+    // Samples relative to the centre's value keep the fit's precision at the millimetre.
+    Eigen::Matrix<double, 27, 10> A;
+    Eigen::Matrix<double, 27, 3> b;
+    int row = 0;
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        for (int k = -1; k <= 1; ++k, ++row) {
+          const Eigen::Vector3d u(i, j, k);
+          A.row(row) = basis(u).transpose();
+          b.row(row) = ((*this)(centre + half.cwiseProduct(u)) - at_centre).transpose();
+        }
+    const Eigen::Matrix<double, 10, 3> coefficients = A.colPivHouseholderQr().solve(b);
+    auto fitted = [&](const Eigen::Vector3d& enu) -> Eigen::Vector3d {
+      const Eigen::Vector3d u = (enu - centre).cwiseQuotient(half);
+      return at_centre + coefficients.transpose() * basis(u);
+    };
+    for (int i = -1; i <= 1; i += 2)
+      for (int j = -1; j <= 1; j += 2)
+        for (int k = -1; k <= 1; k += 2) {
+          const Eigen::Vector3d probe = centre + 0.5 * half.cwiseProduct(Eigen::Vector3d(i, j, k));
+          if (((*this)(probe)-fitted(probe)).cwiseAbs().maxCoeff() > kFitTolerance) return false;
+        }
+    for (auto& p : points) p = fitted(p);
+    return true;
+  }
+
   const io::EnuFrame& frame_;
   CrsChoice choice_;
   io::UtmZone zone_;
@@ -38,28 +93,46 @@ struct Sink {
   std::unique_ptr<PlyWriter> ply;
 };
 
-// Visits every exported point of `input` in the output CRS.
+// Visits every exported point of `input` in the output CRS: visit(point, scan, index in the
+// scan, scan time).
 template <class Visit>
 Expected<void> forEachPoint(const SessionMapInput& input, const CrsConverter& crs,
                             const MapExportOptions& options, ProgressSink& progress,
                             double progress_from, double progress_span, Visit visit) {
   const auto& session = *input.session;
   const size_t n = std::min(session.scan_paths.size(), input.poses_enu.size());
+  std::vector<Eigen::Vector3d> placed;
+  std::vector<size_t> index_in_scan;
   for (size_t i = 0; i < n; i += size_t(std::max(1, options.scan_stride))) {
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "export cancelled", session.folder);
     if (session.scan_paths[i].empty()) continue;
     auto scan = io::loadScan(session, i);
     if (!scan) return tl::unexpected(scan.error());
     const Eigen::Isometry3d& T = input.poses_enu[i].T_world_body;
+    placed.clear(), index_in_scan.clear();
     for (size_t k = 0; k < scan->size(); ++k) {
       const Eigen::Vector3d body = scan->points[k].cast<double>();
       if (body.norm() < options.min_range_m) continue;
-      if (auto ok = visit(crs(T * body), *scan, k, input.poses_enu[i].t_s); !ok) return ok;
+      placed.push_back(T * body), index_in_scan.push_back(k);
     }
+    crs.convert(placed);
+    for (size_t k = 0; k < placed.size(); ++k)
+      if (auto ok = visit(placed[k], *scan, index_in_scan[k], input.poses_enu[i].t_s); !ok)
+        return ok;
     progress.report(progress_from + progress_span * double(i + 1) / double(n),
                     "exporting " + session.info.name);
   }
   return {};
+}
+
+// The LAS offset: below the flight paths, on whole metres. Points within ±2 000 km of it fit
+// the millimetre int32 coordinates, so the scans need no pass of their own to find it.
+Eigen::Vector3d lasOffset(const std::vector<const SessionMapInput*>& group,
+                          const CrsConverter& crs) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY);
+  for (const auto* in : group)
+    for (const auto& pose : in->poses_enu) lo = lo.cwiseMin(crs(pose.T_world_body.translation()));
+  return lo.allFinite() ? Eigen::Vector3d(lo.array().floor()) : Eigen::Vector3d::Zero();
 }
 
 }  // namespace
@@ -88,29 +161,15 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
     groups.emplace_back();
     for (const auto& in : inputs) groups.back().push_back(&in);
   }
-  const double passes = 2.0 * double(inputs.size());
+  const double passes = double(inputs.size());
   double done = 0.0;
   for (const auto& group : groups) {
     const std::string stem =
         options.per_session ? out_stem + "_" + group.front()->session->info.name : out_stem;
-    // Pass 1: the data minimum, so the LAS offset keeps full precision.
-    Eigen::Vector3d min_corner = Eigen::Vector3d::Constant(INFINITY);
-    for (const auto* in : group) {
-      auto ok = forEachPoint(
-          *in, crs, options, progress, done / passes, 1.0 / passes,
-          [&](const Eigen::Vector3d& p, const PointCloud&, size_t, double) -> Expected<void> {
-            min_corner = min_corner.cwiseMin(p);
-            return {};
-          });
-      if (!ok) return tl::unexpected(ok.error());
-      done += 1.0;
-    }
-    if (!min_corner.allFinite()) min_corner.setZero();
-    // Pass 2: write.
     Sink sink;
     if (options.write_las) {
       LasOptions las;
-      las.offset = (min_corner / 0.001).array().floor() * 0.001;
+      las.offset = lasOffset(group, crs);
       las.wkt = crs.wkt();
       las.file_source_id = options.per_session ? uint16_t(group.front()->session->info.id) : 0;
       las.system_identifier = options.per_session ? "UAV-MapFusion" : "MERGE";

@@ -88,6 +88,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
   };
   const float min_r2 = float(c.min_range_m * c.min_range_m);
   int missing = 0;
+  std::vector<Eigen::Vector3f> world;  // the scan in the odometry frame
   for (long i = 0; i < n && !cancelled.load(); ++i) {
     while (first_open < chosen.size() && long(chosen[first_open]) + half < i) finish(first_open++);
     bool needed = false;
@@ -105,10 +106,12 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
       return out;
     }
     const Eigen::Isometry3f T = s.poses[size_t(i)].T_world_body.cast<float>();
+    world.clear();
+    for (const auto& p : scan->points)
+      if (p.squaredNorm() >= min_r2) world.push_back(T * p);
     for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= i; ++k) {
       const Eigen::Vector3f origin = out.keyframes[k].T_odom_submap.translation().cast<float>();
-      for (const auto& p : scan->points)
-        if (p.squaredNorm() >= min_r2) acc[k].add(T * p - origin);
+      for (const auto& p : world) acc[k].add(p - origin);
     }
   }
   while (first_open < chosen.size()) finish(first_open++);

@@ -32,6 +32,8 @@ SideTree::SideTree(std::vector<SideEntry> entries) : entries_(std::move(entries)
   if (entries_.empty()) return;
   nodes_.reserve(2 * entries_.size() / kLeafSize + 2);
   build(0, uint32_t(entries_.size()));
+  keys_.reserve(entries_.size());
+  for (const auto& e : entries_) keys_.push_back(e.key);
 }
 
 uint32_t SideTree::build(uint32_t begin, uint32_t end) {
@@ -60,17 +62,25 @@ void SideTree::nearest(const TriangleKey& key, float radius, int k,
   out.clear();
   if (nodes_.empty() || k <= 0) return;
   BoundedNearest best{out, size_t(k), radius * radius};
-  // Depth-first, nearer child first; a far child is entered only when the splitting plane
-  // is closer than the current k-th distance.
-  std::vector<std::pair<uint32_t, float>> stack{{0u, 0.0f}};
+  // Depth-first, nearer child first. Each pending node carries the query's offset from its
+  // cell along every split axis so far, whose squared sum bounds the distance to anything in
+  // the cell (tighter than the last plane alone, which matters in six dimensions).
+  struct Pending {
+    uint32_t node;
+    float distance2;
+    TriangleKey offset;
+  };
+  thread_local std::vector<Pending> stack;
+  stack.clear();
+  stack.push_back({0u, 0.0f, TriangleKey::Zero()});
   while (!stack.empty()) {
-    const auto [index, plane_distance2] = stack.back();
+    const Pending pending = stack.back();
     stack.pop_back();
-    if (plane_distance2 > best.worst()) continue;
-    const Node& node = nodes_[index];
+    if (pending.distance2 > best.worst()) continue;
+    const Node& node = nodes_[pending.node];
     if (node.axis < 0) {
       for (uint32_t i = node.begin; i < node.end; ++i) {
-        const float d2 = (entries_[i].key - key).squaredNorm();
+        const float d2 = (keys_[i] - key).squaredNorm();
         if (d2 <= best.worst() && accept(entries_[i].frame)) best.offer(i, d2);
       }
       continue;
@@ -78,8 +88,11 @@ void SideTree::nearest(const TriangleKey& key, float radius, int k,
     const float diff = key[node.axis] - node.split;
     const uint32_t near_child = diff < 0.0f ? node.begin : node.end;
     const uint32_t far_child = diff < 0.0f ? node.end : node.begin;
-    stack.push_back({far_child, std::max(plane_distance2, diff * diff)});
-    stack.push_back({near_child, plane_distance2});
+    Pending far{far_child, pending.distance2, pending.offset};
+    far.distance2 += diff * diff - far.offset[node.axis] * far.offset[node.axis];
+    far.offset[node.axis] = diff;
+    stack.push_back(far);
+    stack.push_back({near_child, pending.distance2, pending.offset});
   }
   best.finish();
 }

@@ -52,6 +52,7 @@ class SideTree {
   uint32_t build(uint32_t begin, uint32_t end);
 
   std::vector<SideEntry> entries_;
+  std::vector<TriangleKey> keys_;  ///< entries_' keys, contiguous for the leaf scans
   std::vector<Node> nodes_;
 };
 

@@ -163,10 +163,20 @@ class TestExport : public QObject {
     for (const auto& p : ply->xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     expected["min"] = {lo.x(), lo.y(), lo.z()};
     expected["max"] = {hi.x(), hi.y(), hi.z()};
-    for (const auto& p : expected["points"]) {
-      const auto& q = ply->xyz[size_t(p["index"])];
-      QVERIFY((q - Eigen::Vector3d(p["x"], p["y"], p["z"])).norm() < 1e-6);
+    // The exporter converts each scan through a quadratic fitted to GeographicLib; every
+    // point of scan 0 must lie within a tenth of the LAS millimetre of the exact conversion.
+    double worst_m = 0.0;
+    size_t at = 0;
+    for (size_t k = 0; k < scan->size(); ++k) {
+      if (scan->points[k].norm() < 1.0f) continue;
+      const Eigen::Vector3d exact = io::toUtm(
+          frame.toGeodetic(inputs[0].poses_enu[0].T_world_body * scan->points[k].cast<double>()),
+          zone);
+      worst_m = std::max(worst_m, (ply->xyz[at++] - exact).cwiseAbs().maxCoeff());
     }
+    qInfo("scan 0: %zu points, largest deviation from GeographicLib %.2e m", at, worst_m);
+    QVERIFY(at > 1000);
+    QVERIFY(worst_m < 1e-4);
     // The last point is session 2's: its source id.
     expected["points"].push_back(
         {{"index", result->points - 1},
