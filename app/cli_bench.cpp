@@ -1,4 +1,5 @@
 // bench-loops: the scene-graph stage on simulated presets, scored against their truth.
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -52,6 +53,13 @@ double interSessionAte(const std::vector<Trajectory>& estimate,
 // The sessions' mutual offset where they meet, without the drift elsewhere: at every
 // accepted true inter-session loop, how far the estimate's relative position of the two
 // keyframes is from the true one (median, m).
+// sqrt(trace) of the translation block of information⁻¹: the loop's own 3-D position σ.
+double translationSigma(const place::Matrix6d& information) {
+  const Eigen::FullPivLU<place::Matrix6d> lu(information);
+  if (!lu.isInvertible()) return INFINITY;
+  return std::sqrt(lu.inverse().topLeftCorner<3, 3>().trace());
+}
+
 double offsetWhereSessionsMeet(const std::vector<Trajectory>& estimate,
                                const std::vector<Trajectory>& truth, size_t root,
                                const graph::KeyframeSet& set, const std::vector<graph::Loop>& loops,
@@ -192,6 +200,8 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
                      {"ransac_residual_m", l.ransac_residual_m},
                      {"local_disagreement_m", l.local_disagreement_m},
                      {"odometry_disagreement_m", l.odometry_disagreement_m},
+                     {"chi2_icp", lt.error_twist[i].dot(l.information * lt.error_twist[i])},
+                     {"sigma_t_icp_m", translationSigma(l.information)},
                      {"true", bool(lt.loop_true[i])},
                      {"verified", l.verified},
                      {"accepted", l.accepted}});

@@ -38,6 +38,10 @@ LoopTruth evaluateLoops(const graph::KeyframeSet& set, const std::vector<graph::
     const double te = E.translation().norm(),
                  re = Eigen::AngleAxisd(E.linear()).angle() * kRadToDeg;
     out.translation_error_m.push_back(te), out.rotation_error_deg.push_back(re);
+    const Eigen::AngleAxisd rotation(E.linear());
+    Eigen::Matrix<double, 6, 1> twist;
+    twist << E.translation(), rotation.angle() * rotation.axis();
+    out.error_twist.push_back(twist);
     out.loop_true.push_back(te < c.max_translation_m && re < c.max_rotation_deg);
   }
   std::set<std::pair<size_t, size_t>> found;

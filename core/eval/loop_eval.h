@@ -20,6 +20,9 @@ struct LoopTruthConfig {
 struct LoopTruth {
   std::vector<bool> loop_true;  ///< per loop
   std::vector<double> translation_error_m, rotation_error_deg;
+  /// The error as a right-perturbation twist [translation; rotation vector] of the loop's
+  /// T_a_b: T_a_b = T_true · exp(error), the convention of the loop's information matrix.
+  std::vector<Eigen::Matrix<double, 6, 1>> error_twist;
   size_t positives = 0;        ///< keyframe pairs that truly overlap
   size_t positives_found = 0;  ///< … with an accepted true loop
   size_t inter_positives = 0, inter_found = 0;

@@ -59,6 +59,27 @@ ceres::CostFunction* relativeCost(const Eigen::Isometry3d& T_ab,
 
 }  // namespace
 
+// Per RTK observation of the track: how many observations of its kind (wandering or not)
+// lie within its correlation window (see CoarseConfig::rtk_fixed_correlation_s).
+std::vector<double> rtkCorrelationCounts(const Track& track, const CoarseConfig& c) {
+  const Trajectory& odom = *track.odometry;
+  std::vector<double> counts(track.rtk.size(), 1.0);
+  for (bool wandering : {false, true}) {
+    std::vector<size_t> of_kind;
+    for (size_t i = 0; i < track.rtk.size(); ++i)
+      if (track.rtk[i].wandering == wandering) of_kind.push_back(i);
+    const double half = 0.5 * (wandering ? c.rtk_wander_correlation_s : c.rtk_fixed_correlation_s);
+    auto time = [&](size_t i) { return odom[track.rtk[of_kind[i]].scan].t_s; };
+    size_t lo = 0, hi = 0;  // [lo, hi): the window around observation j
+    for (size_t j = 0; j < of_kind.size(); ++j) {
+      while (time(lo) < time(j) - half) ++lo;
+      while (hi < of_kind.size() && time(hi) <= time(j) + half) ++hi;
+      counts[of_kind[j]] = double(hi - lo);
+    }
+  }
+  return counts;
+}
+
 void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
                          const std::vector<Eigen::Isometry3d>& initial, const CoarseConfig& c,
                          std::vector<PoseBlock>& poses, TypedBlocks& blocks) {
@@ -79,12 +100,14 @@ void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
     }
     if (!c.use_rtk) continue;
     size_t k = 0;
-    for (const auto& obs : track.rtk) {
+    const std::vector<double> counts = rtkCorrelationCounts(track, c);
+    for (size_t i = 0; i < track.rtk.size(); ++i) {
+      const RtkObservation& obs = track.rtk[i];
       while (k + 1 < track.keyframe_scans.size() && track.keyframe_scans[k + 1] <= obs.scan) ++k;
       const Eigen::Isometry3d T_k_s =
           odom[track.keyframe_scans[k]].T_world_body.inverse() * odom[obs.scan].T_world_body;
-      auto* f =
-          new RtkCost{T_k_s * c.lever_arm, obs.mean, sqrtInformation(obs.covariance.inverse())};
+      auto* f = new RtkCost{T_k_s * c.lever_arm, obs.mean,
+                            sqrtInformation((counts[i] * obs.covariance).inverse())};
       blocks["rtk"].push_back(problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<RtkCost, 3, 7>(f), new ceres::HuberLoss(c.rtk_huber),
           poses[track.keyframes[k]].data()));

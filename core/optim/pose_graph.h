@@ -10,7 +10,10 @@
 //   every ICP point as independent, which residuals correlated along a surface are not), with
 //   a Cauchy loss;
 // - RTK: the MOGP predictive covariance at the scan time (already in W), Huber loss, one factor
-//   per scan, attached to the keyframe before it through the odometry in between;
+//   per scan, attached to the keyframe before it through the odometry in between; the
+//   covariance multiplied by the number of factors sharing one correlated receiver error
+//   (CoarseConfig::rtk_wander_correlation_s), so a float episode weighs as the few independent
+//   measurements it holds, not as hundreds;
 // - planes (fine): σ_k = sqrt(mean over the frame's planar points of h(π)²), h(π) = sqrt(λ3) of
 //   the plane cluster.
 #include <Eigen/Geometry>
@@ -27,6 +30,8 @@ struct RtkObservation {
   size_t scan = 0;                                 ///< pose index in the session
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< antenna position in W
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  /// Float, single or DGNSS solution: its error wanders over seconds instead of being white.
+  bool wandering = false;
 };
 
 struct Track {  ///< one session of the scene
@@ -67,7 +72,15 @@ struct CoarseConfig {
   double loop_information_scale = 0.02;
   double loop_cauchy = 1.0;  ///< in whitened units
   bool use_rtk = true;
-  double rtk_huber = 3.0;                               ///< in whitened units (3σ)
+  double rtk_huber = 3.0;  ///< in whitened units (3σ)
+  /// How long the receiver error stays correlated. One RTK factor per scan would count the
+  /// same error many times over (10 scans a second against a float solution that wanders for
+  /// seconds), so each factor's covariance is multiplied by the number of the session's
+  /// factors of its kind within this window around it: the factors of one window then weigh
+  /// as one measurement. Fixed: one receiver epoch (5 Hz); float / single: the seconds-long
+  /// wander of an unresolved solution (the simulator's Gauss-Markov τ = 5 s).
+  double rtk_fixed_correlation_s = 0.2;
+  double rtk_wander_correlation_s = 5.0;
   Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  ///< antenna in the body frame
   int max_iterations = 50;
 };

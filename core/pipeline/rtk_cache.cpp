@@ -77,7 +77,7 @@ std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const
     // Rebuild what is cheap: the per-scan GP predictions and their root-frame form.
     std::vector<rtk::GpSample> samples;
     for (const auto& x : s.rtk)
-      samples.push_back({x.t_s, frame.toEnu(x.position), x.sigma_h_m, x.sigma_v_m});
+      samples.push_back({x.t_s, frame.toEnu(x.position), x.sigma_h_m, x.sigma_v_m, x.fix});
     std::vector<double> queries;
     for (const auto& p : s.poses) queries.push_back(p.t_s - r.offset_s);
     r.predictions = rtk::predict(samples, r.gp.hyper, queries, c.gp);

@@ -74,7 +74,8 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
     if (use_rtk && scene.georeferenced && a.ok)
       for (size_t i = 0; i < a.predictions.size(); ++i)
         if (a.predictions[i].valid)
-          track.rtk.push_back({i, a.predictions[i].mean, a.predictions[i].variance.asDiagonal()});
+          track.rtk.push_back({i, a.predictions[i].mean, a.predictions[i].variance.asDiagonal(),
+                               a.predictions[i].fix != io::FixType::RtkFixed});
     problem.tracks.push_back(std::move(track));
   }
   for (const auto& loop : r.scene_graph.loops) {

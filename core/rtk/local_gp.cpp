@@ -226,6 +226,7 @@ GpPrediction predictFromWindow(const std::vector<GpSample>& window, const GpHype
                                     closest->sigma_h_m * closest->sigma_h_m,
                                     closest->sigma_v_m * closest->sigma_v_m);
   out.variance = out.latent_variance + lambda2 * measurement;
+  out.fix = closest->fix;
   out.in_gap = nearest > 0;  // refined by predict() with the configured tolerance
   out.valid = true;
   return out;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "io/rtk.h"
 
 namespace umf::rtk {
 
@@ -27,6 +28,7 @@ struct GpSample {
   double t_s = 0.0;          ///< on the clock the queries use
   Eigen::Vector3d position;  ///< metres
   double sigma_h_m = 0.02, sigma_v_m = 0.03;
+  io::FixType fix = io::FixType::RtkFixed;
 };
 
 struct GpHyper {
@@ -52,8 +54,9 @@ struct GpPrediction {
   /// so the RTK factor's covariance keeps the measurement's own variance.
   Eigen::Vector3d variance = Eigen::Vector3d::Zero();
   Eigen::Vector3d latent_variance = Eigen::Vector3d::Zero();  ///< the GP's alone, m²
-  bool in_gap = false;  ///< farther than max_gap_s from the nearest sample
-  bool valid = false;   ///< false when there are fewer than 3 samples in all
+  io::FixType fix = io::FixType::RtkFixed;  ///< the nearest sample's solution type
+  bool in_gap = false;                      ///< farther than max_gap_s from the nearest sample
+  bool valid = false;                       ///< false when there are fewer than 3 samples in all
 };
 
 /// Indices of the local window of `t`: up to n samples before and n after (topped up from

@@ -95,7 +95,7 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   TimedPositions rtk_line, odom_line;
   for (const auto& r : in.rtk) {
     const Eigen::Vector3d enu = frame.toEnu(r.position);
-    samples.push_back({r.t_s, enu, r.sigma_h_m, r.sigma_v_m});
+    samples.push_back({r.t_s, enu, r.sigma_h_m, r.sigma_v_m, r.fix});
     rtk_line.t_s.push_back(r.t_s), rtk_line.p.push_back(enu);
   }
   for (const auto& p : in.poses)

@@ -16,3 +16,4 @@ umf_add_test(test_overlap_qa SOURCES eval/test_overlap_qa.cpp LIBS umf_core LABE
 umf_add_test(test_place SOURCES place/test_place.cpp LIBS umf_core LABELS core)
 umf_add_test(test_parameters SOURCES pipeline/test_parameters.cpp LIBS umf_core LABELS core)
 umf_add_test(test_run SOURCES pipeline/test_run.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS "pipeline;slow" TIMEOUT 900)
+umf_add_test(test_coarse SOURCES optim/test_coarse.cpp LIBS umf_core LABELS core)
