@@ -71,9 +71,11 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
       problem.frames.push_back(frame);
     }
     const auto& a = r.rtk[size_t(s)];
+    // Inside a dropout the GP only interpolates between the fixes on either side, and its
+    // predictions there are one correlated guess, not measurements; the odometry bridges it.
     if (use_rtk && scene.georeferenced && a.ok)
       for (size_t i = 0; i < a.predictions.size(); ++i)
-        if (a.predictions[i].valid)
+        if (a.predictions[i].valid && !a.predictions[i].in_gap)
           track.rtk.push_back({i, a.predictions[i].mean, a.predictions[i].variance.asDiagonal(),
                                a.predictions[i].fix != io::FixType::RtkFixed});
     problem.tracks.push_back(std::move(track));
