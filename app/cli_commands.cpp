@@ -178,6 +178,14 @@ int exportMapCommand(const Options& options) {
   return 0;
 }
 
+nlohmann::json coverageByKind(const std::map<std::string, int>& inside,
+                              const std::map<std::string, int>& axes) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [kind, n] : axes)
+    out[kind] = {{"coverage", double(inside.at(kind)) / n}, {"scans", n / 3}};
+  return out;
+}
+
 int rtkAlignCommand(const Options& options) {
   auto sessions = loadSessions(options.positional);
   if (!sessions) {
@@ -192,6 +200,8 @@ int rtkAlignCommand(const Options& options) {
   const io::EnuFrame frame(*origin);
   rtk::TimeAlignmentConfig config;
   config.estimate_offset = !options.has("no-time-alignment");
+  if (const auto window = options.value("refine-window"))
+    config.refine_window_s = std::stod(*window);
   nlohmann::json report = nlohmann::json::array();
   std::printf("%-10s %9s %12s %12s %12s %9s %9s %8s %8s %9s %9s %8s\n", "session", "samples",
               "offset_dtw", "offset_ref", "truth", "dtw_err_ms", "ref_err_ms", "rmse_m", "fixed_m",
@@ -209,6 +219,7 @@ int rtkAlignCommand(const Options& options) {
     const bool truth_present = gt.has_value();
     const eval::GroundTruth truth = gt ? *gt : eval::GroundTruth{};
     double coverage = NAN, var_gap = 0, var_ok = 0;
+    std::map<std::string, int> inside_by_kind, axes_by_kind;  // fixed / float_or_single / dropout
     int n_gap = 0, n_ok = 0;
     if (truth_present && truth.poses.size() == r.predictions.size()) {
       // Truth positions expressed in the project ENU frame, compared with the GP's 2σ band.
@@ -219,7 +230,14 @@ int rtkAlignCommand(const Options& options) {
         const Eigen::Vector3d t =
             frame.toEnu(truth_frame.toGeodetic(truth.poses[i].T_world_body.translation()));
         const Eigen::Vector3d z = (t - p.mean).cwiseQuotient(p.variance.cwiseSqrt());
-        for (int a = 0; a < 3; ++a) inside += std::abs(z[a]) <= 2.0 ? 1 : 0;
+        const std::string kind = p.in_gap                         ? "dropout"
+                                 : p.fix == io::FixType::RtkFixed ? "fixed"
+                                                                  : "float_or_single";
+        for (int a = 0; a < 3; ++a) {
+          const bool in_band = std::abs(z[a]) <= 2.0;
+          inside += in_band;
+          inside_by_kind[kind] += in_band, axes_by_kind[kind] += 1;
+        }
         const double v = p.variance.head<2>().mean();
         if (p.in_gap)
           var_gap += v, ++n_gap;
@@ -248,6 +266,7 @@ int rtkAlignCommand(const Options& options) {
                       {"rtk_to_scene_fixed_rmse_m", r.residual_fixed_rmse_m},
                       {"yaw_only", r.yaw_only},
                       {"coverage_2sigma", coverage},
+                      {"coverage_2sigma_by_kind", coverageByKind(inside_by_kind, axes_by_kind)},
                       {"seconds", seconds}});
   }
   if (options.has("json")) std::printf("%s\n", report.dump(2).c_str());

@@ -65,6 +65,16 @@ std::vector<ParameterSpec> makeSpecs() {
       number("coarse", "rtk_huber", "RTK robust scale", "σ",
              "Huber loss scale of the RTK factors, in whitened units", S::Coarse, 0.1, 100,
              [](RunOptions& o) -> double& { return o.coarse.rtk_huber; }),
+      number("coarse", "rtk_fixed_correlation_s", "RTK fixed error correlation", "s",
+             "RTK factors of a fixed solution within this window share one receiver error and "
+             "weigh as one measurement",
+             S::Coarse, 0, 60,
+             [](RunOptions& o) -> double& { return o.coarse.rtk_fixed_correlation_s; }),
+      number("coarse", "rtk_wander_correlation_s", "RTK float error correlation", "s",
+             "How long a float / single solution's error stays correlated; its factors within "
+             "this window weigh as one measurement",
+             S::Coarse, 0, 600,
+             [](RunOptions& o) -> double& { return o.coarse.rtk_wander_correlation_s; }),
       number("fine", "planarity_start_m", "Planarity, first iteration", "m",
              "A voxel is a plane when sqrt(λ3) of its points is below this", S::Fine, 0.005, 1,
              [](RunOptions& o) -> double& { return o.fine.planarity_start_m; }),

@@ -31,7 +31,7 @@ std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
        << "," << o.lon_deg << "," << o.alt_m << "|" << c.window.speed_threshold_mps << ","
        << c.window.window_s << "," << c.dtw_window_s << "," << c.dtw.band << ","
        << c.estimate_offset << "," << c.refine << "," << c.refine_half_range_s << ","
-       << c.gp.neighbours_each_side << "," << int(c.align_mode);
+       << c.refine_window_s << "," << c.gp.neighbours_each_side << "," << int(c.align_mode);
   return project::hashText(text.str());
 }
 

@@ -135,7 +135,11 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
     progress.report(0.5, in.name + ": sub-sample offset refinement");
     // Timing information is in the speed changes: the hover-to-ramp start carries most of it,
     // and the short DTW window keeps the odometry's slow drift out of the comparison.
-    const auto refine_scans = pairingScans(in.poses, out.odometry_window, c.hover_lead_s);
+    MotionWindowConfig refine_window = c.window;
+    refine_window.window_s = c.refine_window_s;
+    const auto odom_refine = motionWindow(odom_line, refine_window);
+    const auto refine_scans =
+        pairingScans(in.poses, odom_refine ? *odom_refine : out.odometry_window, c.hover_lead_s);
     auto residual = [&](double offset) {
       return pairingResidual(in, samples, out.gp.hyper, refine_scans, offset, c);
     };

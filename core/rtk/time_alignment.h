@@ -33,7 +33,8 @@ struct TimeAlignmentConfig {
   double nominal_offset_s = 0.0;  ///< … plus this known offset (GPS−UTC leap seconds)
   bool refine = true;             ///< sub-sample refinement of the DTW offset
   double refine_half_range_s = 0.12;
-  double hover_lead_s = 3.0;  ///< samples before the motion start in the refinement / SVD
+  double refine_window_s = 8.0;  ///< seconds of motion the refinement compares
+  double hover_lead_s = 3.0;     ///< samples before the motion start in the refinement / SVD
   AlignMode align_mode = AlignMode::Auto;
 };
 
