@@ -90,7 +90,9 @@ class TestRun : public QObject {
     const auto raw = eval::trajectoryError(r->initial_poses, truth);
     const auto coarse = eval::trajectoryError(r->coarse_poses, truth);
     const auto fine = eval::trajectoryError(r->poses, truth);
-    QVERIFY2(coarse.ate_m < 0.15, qPrintable(QString::number(coarse.ate_m)));
+    qInfo("ATE raw %.3f m, coarse %.3f m, fine %.3f m", raw.ate_m, coarse.ate_m, fine.ate_m);
+    // Measured 0.031 m (RTK factors weighted by their correlated errors, none in dropouts).
+    QVERIFY2(coarse.ate_m < 0.06, qPrintable(QString::number(coarse.ate_m)));
     QVERIFY(coarse.ate_m < 0.5 * raw.ate_m);
     QVERIFY2(fine.ate_m < coarse.ate_m + 0.01,
              qPrintable(QString("%1 %2").arg(fine.ate_m).arg(coarse.ate_m)));
