@@ -1,5 +1,6 @@
 #include <ceres/product_manifold.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -41,13 +42,23 @@ Eigen::MatrixXd sqrtInformation(const Eigen::MatrixXd& information) {
 
 namespace {
 
+// Information of one odometry step from keyframe a, twist [translation; rotation] in a's
+// body frame. The rotation model is set in the world frame (tilt about east / north, yaw
+// about up) and turned into a's frame: Σ_a = R_wᵀ Σ_w R_w with R_w a's orientation in W.
 Eigen::Matrix<double, 6, 6> odometryInformation(const Eigen::Isometry3d& step,
+                                                const Eigen::Matrix3d& R_world_a,
                                                 const OdometryNoise& n) {
   const double d = step.translation().norm();
-  const double st = n.sigma_t0_m + n.sigma_t_per_m * d, sr = n.sigma_r0_rad + n.sigma_r_per_m * d;
-  Eigen::Matrix<double, 6, 1> diag;
-  diag << 1 / (st * st), 1 / (st * st), 1 / (st * st), 1 / (sr * sr), 1 / (sr * sr), 1 / (sr * sr);
-  return diag.asDiagonal();
+  const double st = n.sigma_t0_m + n.sigma_t_per_m * d;
+  const double yaw = n.sigma_r0_rad + n.sigma_r_per_m * d;
+  const double tilt = n.gravity_aligned ? std::min(n.sigma_tilt_rad, yaw) : yaw;
+  const Eigen::Vector3d rotation_information_world(1 / (tilt * tilt), 1 / (tilt * tilt),
+                                                   1 / (yaw * yaw));
+  Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Zero();
+  info.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() / (st * st);
+  info.bottomRightCorner<3, 3>() =
+      R_world_a.transpose() * rotation_information_world.asDiagonal() * R_world_a;
+  return info;
 }
 
 ceres::CostFunction* relativeCost(const Eigen::Isometry3d& T_ab,
@@ -94,10 +105,21 @@ void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
     for (size_t k = 0; k + 1 < track.keyframes.size(); ++k) {
       const Eigen::Isometry3d step = odom[track.keyframe_scans[k]].T_world_body.inverse() *
                                      odom[track.keyframe_scans[k + 1]].T_world_body;
+      const Eigen::Matrix3d R_world_a = initial[track.keyframes[k]].linear();
       blocks["odometry"].push_back(problem.AddResidualBlock(
-          relativeCost(step, odometryInformation(step, c.odometry)), nullptr,
+          relativeCost(step, odometryInformation(step, R_world_a, c.odometry)), nullptr,
           poses[track.keyframes[k]].data(), poses[track.keyframes[k + 1]].data()));
     }
+    if (c.odometry.gravity_aligned)
+      for (size_t k = 0; k < track.keyframes.size(); ++k) {
+        const Eigen::Vector3d up_in_body =
+            odom[track.keyframe_scans[k]].T_world_body.linear().transpose() *
+            Eigen::Vector3d::UnitZ();
+        blocks["gravity"].push_back(problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<GravityCost, 3, 7>(
+                new GravityCost{up_in_body, 1.0 / c.odometry.sigma_gravity_rad}),
+            nullptr, poses[track.keyframes[k]].data()));
+      }
     if (!c.use_rtk) continue;
     size_t k = 0;
     const std::vector<double> counts = rtkCorrelationCounts(track, c);

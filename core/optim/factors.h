@@ -39,6 +39,23 @@ struct RelativePoseCost {
   }
 };
 
+/// Gravity factor: the keyframe's up axis seen in its body frame against the one the
+/// IMU-aided odometry reports (its frame is gravity-aligned, as W is). Residual 3-vector,
+/// whitened by 1/σ; its component along the up axis is second order, so in effect two.
+struct GravityCost {
+  Eigen::Vector3d up_in_body;  ///< R_odom_bodyᵀ · e_z
+  double inverse_sigma;
+
+  template <typename T>
+  bool operator()(const T* k, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(k);
+    const Eigen::Matrix<T, 3, 1> up = q.conjugate() * Eigen::Matrix<T, 3, 1>(T(0), T(0), T(1));
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
+    out = T(inverse_sigma) * (up - up_in_body.template cast<T>());
+    return true;
+  }
+};
+
 /// RTK position factor: the antenna of a scan, placed from its keyframe through the odometry
 /// in between (T_k_s) and the lever arm, against the GP mean.
 struct RtkCost {

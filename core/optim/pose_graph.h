@@ -5,7 +5,9 @@
 //
 // Uncertainty models (each factor weighted by its own):
 // - odometry between consecutive keyframes: the front end gives no covariance, so
-//   σ_t = σ_t0 + k_t·d and σ_r = σ_r0 + k_r·d for a step of d metres (drift grows with travel);
+//   σ_t = σ_t0 + k_t·d and, about gravity, σ_yaw = σ_r0 + k_r·d for a step of d metres (drift
+//   grows with travel); roll and pitch a constant σ_tilt (an IMU-aided front end sees gravity),
+//   and a gravity factor per keyframe holds its up axis to the odometry's within σ_gravity;
 // - loops: the ICP information matrix, scaled by `loop_information_scale` (the Hessian counts
 //   every ICP point as independent, which residuals correlated along a surface are not), with
 //   a Cauchy loss;
@@ -64,7 +66,20 @@ struct Problem {
 
 struct OdometryNoise {
   double sigma_t0_m = 0.02, sigma_t_per_m = 0.004;
+  /// Rotation about gravity (yaw), which LIO cannot observe and which drifts with travel.
   double sigma_r0_rad = 3e-4, sigma_r_per_m = 1e-4;
+  /// Roll and pitch between two keyframes. An IMU-aided front end (FAST-LIO / FAST-LIVO2)
+  /// observes gravity, so its tilt error stays bounded instead of growing with distance;
+  /// without this, RTK position noise leaks into the keyframes' tilt (0.1–0.2° measured on
+  /// `small`), which at 100 m range moves points by decimetres. A front end without an IMU
+  /// should set it to the yaw model: `gravity_aligned = false`.
+  bool gravity_aligned = true;
+  double sigma_tilt_rad = 2e-4;
+  /// The same front end's absolute roll / pitch error against gravity (FAST-LIO class:
+  /// 0.05–0.1°). With it each keyframe keeps the odometry's up axis: RTK positions cannot see
+  /// a tilt of the body, and a vertical velocity bias of the odometry would otherwise be
+  /// explained as one (0.2° measured on `small` without it).
+  double sigma_gravity_rad = 1e-3;
 };
 
 struct CoarseConfig {
@@ -86,7 +101,7 @@ struct CoarseConfig {
 };
 
 struct FactorStatistics {
-  std::string type;  ///< "odometry", "loop", "rtk", "plane"
+  std::string type;  ///< "odometry", "gravity", "loop", "rtk", "plane"
   size_t count = 0;
   double cost_before = 0.0, cost_after = 0.0;
   double rms_before = 0.0, rms_after = 0.0;  ///< whitened residual RMS

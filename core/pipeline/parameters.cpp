@@ -65,6 +65,18 @@ std::vector<ParameterSpec> makeSpecs() {
       number("coarse", "rtk_huber", "RTK robust scale", "σ",
              "Huber loss scale of the RTK factors, in whitened units", S::Coarse, 0.1, 100,
              [](RunOptions& o) -> double& { return o.coarse.rtk_huber; }),
+      flag("coarse", "odometry_gravity_aligned", "Odometry sees gravity (IMU)",
+           "On: roll and pitch between keyframes held to the tilt σ below (LIO front ends); "
+           "off: they drift like yaw",
+           S::Coarse, [](RunOptions& o) -> bool& { return o.coarse.odometry.gravity_aligned; }),
+      number("coarse", "odometry_sigma_tilt_rad", "Odometry tilt σ", "rad",
+             "Roll / pitch uncertainty between two keyframes of an IMU-aided front end", S::Coarse,
+             1e-6, 0.1, [](RunOptions& o) -> double& { return o.coarse.odometry.sigma_tilt_rad; }),
+      number("coarse", "odometry_sigma_gravity_rad", "Odometry gravity σ", "rad",
+             "Absolute roll / pitch error of an IMU-aided front end; each keyframe keeps its up "
+             "axis within it",
+             S::Coarse, 1e-6, 0.5,
+             [](RunOptions& o) -> double& { return o.coarse.odometry.sigma_gravity_rad; }),
       number("coarse", "rtk_fixed_correlation_s", "RTK fixed error correlation", "s",
              "RTK factors of a fixed solution within this window share one receiver error and "
              "weigh as one measurement",

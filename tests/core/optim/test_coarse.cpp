@@ -111,6 +111,35 @@ class TestCoarse : public QObject {
     QVERIFY(rms < 0.03);
     QVERIFY(worst < 0.06);
   }
+
+  // The odometry climbs 3 mm per metre that the vehicle does not (a vertical velocity bias)
+  // while its attitude is right; RTK sees the true height. The relative-translation factors
+  // can explain the slope by pitching every keyframe: only the gravity factor says no.
+  void gravityKeepsTheTiltAVerticalBiasWouldCause() {
+    auto largestTiltDeg = [](bool gravity_aligned) {
+      Scenario s = makeScenario();
+      for (size_t i = 0; i < kScans; ++i)
+        s.odometry[i].T_world_body.translation().z() += 0.003 * truePosition(i).x();
+      for (size_t k = 0; k < s.problem.keyframe_poses.size(); ++k)
+        s.problem.keyframe_poses[k] =
+            s.odometry[s.problem.tracks[0].keyframe_scans[k]].T_world_body;
+      for (auto& obs : s.problem.tracks[0].rtk) obs.wandering = false;  // all fixed here
+      optim::CoarseConfig config;
+      config.odometry.gravity_aligned = gravity_aligned;
+      const auto result = optim::optimizeCoarse(s.problem, config);
+      double worst = 0.0;
+      for (const auto& T : result.keyframe_poses) {
+        const Eigen::Vector3d up = T.linear().transpose() * Eigen::Vector3d::UnitZ();
+        worst = std::max(worst, std::acos(std::min(1.0, up.z())) * 180.0 / M_PI);
+      }
+      return worst;
+    };
+    const double with_gravity = largestTiltDeg(true), without = largestTiltDeg(false);
+    qInfo("largest keyframe tilt: %.3f° with the gravity factor, %.3f° without (slope 0.17°)",
+          with_gravity, without);
+    QVERIFY(without > 0.05);
+    QVERIFY(with_gravity < 0.3 * without);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestCoarse)
