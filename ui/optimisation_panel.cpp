@@ -85,9 +85,11 @@ OptimisationPanel::OptimisationPanel(ProjectDocument* document, PipelineControll
   metrics_->horizontalHeader()->setStretchLastSection(true);
   curve_ = new widgets::SeriesPlot;
   curve_->setObjectName(QStringLiteral("metricsCurve"));
+  curve_->setIntegerX(true);
   curve_->setMinimumHeight(180);
   ate_curve_ = new widgets::SeriesPlot;
   ate_curve_->setObjectName(QStringLiteral("ateCurve"));
+  ate_curve_->setIntegerX(true);
   ate_curve_->setMinimumHeight(180);
 
   auto* tabs = new QTabWidget;

@@ -6,6 +6,7 @@
 #include <QLineSeries>
 #include <QScatterSeries>
 #include <QValueAxis>
+#include <cmath>
 #include <limits>
 
 namespace umf {
@@ -74,6 +75,7 @@ void SeriesPlot::addLine(const QString& name, const QVector<QPointF>& points, co
   series->setPen(pen);
   attach(chart(), series, property("xLabel").toString(), property("yLabel").toString());
   cover(chart(), points);
+  applyIntegerX();
 }
 
 void SeriesPlot::addScatter(const QString& name, const QVector<QPointF>& points,
@@ -86,6 +88,7 @@ void SeriesPlot::addScatter(const QString& name, const QVector<QPointF>& points,
   series->setMarkerSize(size);
   attach(chart(), series, property("xLabel").toString(), property("yLabel").toString());
   cover(chart(), points);
+  applyIntegerX();
 }
 
 void SeriesPlot::addBand(const QString& name, const QVector<QPointF>& lower,
@@ -123,6 +126,20 @@ void SeriesPlot::addSpans(const QString& name, const QVector<std::pair<qreal, qr
     if (!first) chart()->legend()->markers(area).value(0)->setVisible(false);
     first = false;
   }
+}
+
+void SeriesPlot::setIntegerX(bool on) {
+  integer_x_ = on;
+  applyIntegerX();
+}
+
+void SeriesPlot::applyIntegerX() {
+  if (!integer_x_ || chart()->axes(Qt::Horizontal).isEmpty()) return;
+  auto* x = static_cast<QValueAxis*>(chart()->axes(Qt::Horizontal).first());
+  x->setLabelFormat("%d");
+  x->setTickType(QValueAxis::TicksDynamic);
+  x->setTickAnchor(std::floor(x->min()));
+  x->setTickInterval(std::max(1.0, std::ceil((x->max() - x->min()) / 8.0)));
 }
 
 int SeriesPlot::seriesCount() const {

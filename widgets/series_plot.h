@@ -30,6 +30,12 @@ class SeriesPlot : public QChartView {
   void addSpans(const QString& name, const QVector<std::pair<qreal, qreal>>& spans,
                 const QColor& color);
   int seriesCount() const;
+  /// Whole-number x ticks (steps, iterations) instead of fractional ones.
+  void setIntegerX(bool on);
+
+ private:
+  void applyIntegerX();
+  bool integer_x_ = false;
 };
 
 }  // namespace widgets
