@@ -50,7 +50,10 @@ void runIcp(const KeyframeSet& set, const place::IcpTarget& target, Loop& loop,
   // T_a_b = (T_bodyA_submapA) · T_sa_sb · (T_submapB_bodyB).
   loop.information =
       place::informationOfProduct(icp.information, b.T_odom_submap.inverse() * b.T_odom_body);
-  loop.accepted = icp.accepted;
+  const bool sparse_but_consistent = icp.fitness >= c.sparse_min_fitness &&
+                                     icp.rmse_m <= c.icp.max_rmse_m &&
+                                     loop.plane_overlap >= c.sparse_min_plane_overlap;
+  loop.accepted = icp.accepted || sparse_but_consistent;
   if (!icp.accepted)
     loop.reason = "ICP: fitness " + std::to_string(icp.fitness).substr(0, 4) + ", RMSE " +
                   std::to_string(icp.rmse_m).substr(0, 5) + " m";

@@ -42,6 +42,13 @@ struct LoopConfig {
   double intra_min_separation_s = 30.0;  ///< same-session keyframes closer in time are skipped
   int loops_per_query = 3;               ///< verified database frames kept per query
   place::IcpConfig icp;
+  /// Where few surfaces are planar (forest), only the ground gives the ICP usable normals and
+  /// true loops reach a fitness of 0.2–0.3. Such a loop is still verified when its RMSE
+  /// passes and the descriptor's plane voxels agree strongly: measured on six presets, true
+  /// forest loops in that band have plane overlaps 0.42–0.95 (most above 0.6), every false
+  /// loop in it 0.41–0.54.
+  double sparse_min_fitness = 0.2;
+  double sparse_min_plane_overlap = 0.6;
   double intra_tolerance_m = 3.0;      ///< odometry-consistency of intra loops: base …
   double intra_tolerance_rate = 0.02;  ///< … plus this share of the path between the keyframes
 };
