@@ -22,6 +22,7 @@ add_library(umf_core STATIC
   io/rosbag.cpp
   io/session.cpp
   io/ply_reader.cpp
+  export/crs_converter.cpp
   export/las.cpp
   export/ply.cpp
   export/map_export.cpp

@@ -7,13 +7,12 @@
 
 #include "common/error.h"
 #include "common/pose.h"
+#include "export/crs_converter.h"
 #include "io/geo.h"
 #include "io/session.h"
 #include "pipeline/progress.h"
 
 namespace umf::exporter {
-
-enum class CrsChoice { Utm, LocalEnu };
 
 struct MapExportOptions {
   CrsChoice crs = CrsChoice::Utm;
@@ -41,8 +40,5 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
                                     const io::EnuFrame& project_frame,
                                     const MapExportOptions& options, const std::string& out_stem,
                                     ProgressSink& progress = nullProgress());
-
-/// OGC WKT of the local ENU frame (a local engineering CRS named after its origin).
-std::string localEnuWkt(const io::Geodetic& origin);
 
 }  // namespace umf::exporter

@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 
+#include "export/crs_converter.h"
 #include "export/las.h"
 #include "export/map_export.h"
 #include "export/ply.h"
@@ -188,6 +190,35 @@ class TestExport : public QObject {
           unixToAdjustedGps(inputs[1].poses_enu[(inputs[1].poses_enu.size() - 1) / 10 * 10].t_s -
                             inputs[1].time_offset_s)}});
     test::validateWithCopc(dir() + "/map.las", expected);
+  }
+
+  // A scan-sized box is converted through its fitted quadratic within the tolerance; a box
+  // kilometres wide fails the check and is converted point by point, exactly.
+  void crsConverterFitsScansAndFallsBackOnWideOnes() {
+    const io::EnuFrame frame(io::Geodetic{47.3, 8.5, 420.0});
+    const CrsConverter crs(frame, CrsChoice::Utm);
+    std::mt19937 rng(3);
+    auto scan = [&](double extent_m) {
+      std::uniform_real_distribution<double> u(-extent_m, extent_m), h(-30.0, 60.0);
+      std::vector<Eigen::Vector3d> points;
+      for (int i = 0; i < 4000; ++i) points.push_back({300.0 + u(rng), -200.0 + u(rng), h(rng)});
+      return points;
+    };
+    auto worstError = [&](const std::vector<Eigen::Vector3d>& enu) {
+      auto converted = enu;
+      crs.convert(converted);
+      double worst = 0.0;
+      for (size_t i = 0; i < enu.size(); ++i)
+        worst = std::max(worst, (converted[i] - crs(enu[i])).cwiseAbs().maxCoeff());
+      return worst;
+    };
+    const double scan_error = worstError(scan(150.0));
+    QCOMPARE(crs.exactScans(), size_t(0));
+    QVERIFY2(scan_error < CrsConverter::kFitTolerance, qPrintable(QString::number(scan_error)));
+    const double wide_error = worstError(scan(40000.0));
+    QCOMPARE(crs.exactScans(), size_t(1));
+    QCOMPARE(wide_error, 0.0);
+    qInfo("300 m scan: %.1e m from GeographicLib; an 80 km box is converted exactly", scan_error);
   }
 
   void plyWriterStreamsAndPatchesTheCount() {
