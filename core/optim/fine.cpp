@@ -1,6 +1,7 @@
 #include "optim/fine.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -229,6 +230,7 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
     struct Assoc {
       Eigen::Vector3d p, n;
       double offset, h;
+      int cluster;
     };
     std::vector<Assoc> assoc;
     for (const auto& [i, leaf] : map.frame_leaf[f]) {
@@ -236,7 +238,8 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
       const Eigen::Vector3d& n = map.cluster_normal[size_t(cl)];
       const double offset = n.dot(map.cluster_centre[size_t(cl)]);
       if (std::abs(n.dot(world[f][i]) - offset) > c.association_m) continue;
-      assoc.push_back({frames[f][i].cast<double>(), n, offset, map.cluster_thickness[size_t(cl)]});
+      assoc.push_back(
+          {frames[f][i].cast<double>(), n, offset, map.cluster_thickness[size_t(cl)], cl});
     }
     if (assoc.size() < 10) continue;
     const size_t step = std::max<size_t>(1, assoc.size() / size_t(c.factor_points_per_frame));
@@ -246,7 +249,11 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
     for (const auto& a : used) h2 += a.h * a.h;
     const double sigma = std::max(c.sigma_floor_m, std::sqrt(h2 / double(used.size())));
     // Σ_i (d_i / (σ √n))² = RMSE² / σ²: the frame-level factor r_k, spread over its points.
-    const double w = 1.0 / (sigma * std::sqrt(double(used.size())));
+    std::vector<int> clusters;
+    for (const auto& a : used) clusters.push_back(a.cluster);
+    std::sort(clusters.begin(), clusters.end());
+    const double m = double(std::unique(clusters.begin(), clusters.end()) - clusters.begin());
+    const double w = std::sqrt(c.per_cluster ? m : 1.0) / (sigma * std::sqrt(double(used.size())));
     out.plane_points += used.size();
     for (size_t s = 0; s < used.size(); s += kChunk) {
       auto* cost = new PlaneChunkCost;

@@ -17,7 +17,8 @@
 //   (CoarseConfig::rtk_wander_correlation_s), so a float episode weighs as the few independent
 //   measurements it holds, not as hundreds;
 // - planes (fine): σ_k = sqrt(mean over the frame's planar points of h(π)²), h(π) = sqrt(λ3) of
-//   the plane cluster.
+//   the plane cluster; the frame factor counted once per plane cluster the frame touches
+//   (FineConfig::per_cluster).
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>

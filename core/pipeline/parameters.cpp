@@ -87,6 +87,10 @@ std::vector<ParameterSpec> makeSpecs() {
              "this window weigh as one measurement",
              S::Coarse, 0, 600,
              [](RunOptions& o) -> double& { return o.coarse.rtk_wander_correlation_s; }),
+      flag("fine", "plane_factor_per_cluster", "Plane factor per cluster",
+           "On: a frame's plane factor counts every plane cluster it touches; off: one "
+           "measurement per frame, as the paper writes it",
+           S::Fine, [](RunOptions& o) -> bool& { return o.fine.per_cluster; }),
       number("fine", "planarity_start_m", "Planarity, first iteration", "m",
              "A voxel is a plane when sqrt(λ3) of its points is below this", S::Fine, 0.005, 1,
              [](RunOptions& o) -> double& { return o.fine.planarity_start_m; }),
