@@ -248,7 +248,8 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
     double h2 = 0.0;
     for (const auto& a : used) h2 += a.h * a.h;
     const double sigma = std::max(c.sigma_floor_m, std::sqrt(h2 / double(used.size())));
-    // Σ_i (d_i / (σ √n))² = RMSE² / σ²: the frame-level factor r_k, spread over its points.
+    // Σ_i (d_i / (σ √n))² = RMSE² / σ²: the frame-level factor r_k, spread over its points,
+    // counted once per plane cluster the frame touches (×m) when per_cluster is on.
     std::vector<int> clusters;
     for (const auto& a : used) clusters.push_back(a.cluster);
     std::sort(clusters.begin(), clusters.end());
