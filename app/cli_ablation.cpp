@@ -81,7 +81,8 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet) {
+nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet,
+                              const pipeline::RunOptions& base) {
   nlohmann::json out{{"preset", name}, {"seed", seed}, {"columns", nlohmann::json::array()}};
   auto folders = presetSessions(name, seed, quiet);
   if (!folders) return out["error"] = folders.error(), out;
@@ -89,7 +90,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   if (!sessions) return out["error"] = sessions.error(), out;
   auto progress = terminalProgress(quiet, name + " ");
   auto t0 = Clock::now();
-  pipeline::RunOptions full;
+  pipeline::RunOptions full = base;
   auto with_st = pipeline::runPipeline(*sessions, full, progress);
   if (!with_st) return out["error"] = with_st.error().describe(), out;
   const double full_s = since(t0);
@@ -100,7 +101,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   if (!cache) return out["error"] = cache.error().describe(), out;
   const double sg_s = with_st->timings_s["scene_graph"];
 
-  pipeline::RunOptions no_st;
+  pipeline::RunOptions no_st = base;
   no_st.time_alignment = false, no_st.until = pipeline::Stage::Coarse;
   // Raw timestamps with the whole leap seconds a user would correct by hand: the preset's
   // nominal GNSS-minus-LiDAR epoch shift, not the per-session clock offset.
@@ -109,7 +110,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   t0 = Clock::now();
   auto without_st = pipeline::runPipeline(*sessions, no_st, progress);
   const double no_st_s = since(t0) + sg_s;
-  pipeline::RunOptions lidar;
+  pipeline::RunOptions lidar = base;
   lidar.use_rtk = false, lidar.until = pipeline::Stage::Coarse;
   lidar.precomputed_scene_graph = &with_st->scene_graph;
   t0 = Clock::now();
@@ -171,9 +172,14 @@ int ablationCommand(const Options& options) {
   else
     names.push_back(which);
   const bool quiet = options.has("quiet");
+  pipeline::RunOptions base;  // every column's parameters: the defaults and --set
+  if (auto set = applySetOption(options, base); !set) {
+    std::fprintf(stderr, "ablation: %s\n", set.error().c_str());
+    return 2;
+  }
   nlohmann::json table = nlohmann::json::array();
   for (const auto& name : names) {
-    table.push_back(ablationPreset(name, seed, quiet));
+    table.push_back(ablationPreset(name, seed, quiet, base));
     printAblation(table.back());
     std::fflush(stdout);
   }

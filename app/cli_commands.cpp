@@ -37,12 +37,12 @@ void printUsage(std::FILE* out) {
       "                                   session (each in its own odometry frame); compares\n"
       "                                   with ground_truth/ when present\n"
       "  run <project.json | session folders... | --preset NAME [--seed N]> --out DIR\n"
-      "      [--until STAGE] [--no-rtk]\n"
+      "      [--until STAGE] [--no-rtk] [--set group.name=value,...]\n"
       "      [--no-time-alignment] [--no-map] [--crs utm|enu] [--stride N] [--quiet] [--json]\n"
       "                                   the whole pipeline: scene graph, RTK alignment,\n"
       "                                   coarse and fine optimisation, map and report.json;\n"
       "                                   STAGE: import|scene_graph|rtk|coarse|fine\n"
-      "  ablation --preset NAME|all [--seed N] [--out FILE.json]\n"
+      "  ablation --preset NAME|all [--seed N] [--set group.name=value,...] [--out FILE.json]\n"
       "                                   Raw / coarse w/o ST / w/ ST / +fine / LiDAR-only /\n"
       "                                   RTK-only / true poses: AWD, SCS, ATE, RPE, time\n"
       "  eval <session folders...> --poses DIR\n"
@@ -50,7 +50,10 @@ void printUsage(std::FILE* out) {
       "  bench-loops --preset NAME|all [--seed N] [--projection ground|largest-planes]\n"
       "              [--out FILE.json]\n"
       "                                   the scene graph on simulated presets vs their truth\n"
-      "  --version                        versions of the engine's libraries\n");
+      "  --version                        versions of the engine's libraries\n"
+      "\n"
+      "--set takes the parameter names of the project file and the GUI's parameter tab,\n"
+      "e.g. --set fine.max_iterations=3,coarse.rtk_wander_correlation_s=10\n");
 }
 
 namespace {

@@ -80,6 +80,10 @@ int runPipelineCommand(const Options& options) {
     }
     ro.until = *stage;
   }
+  if (auto set = applySetOption(options, ro); !set) {
+    std::fprintf(stderr, "run: %s\n", set.error().c_str());
+    return 2;
+  }
   if (options.has("no-rtk")) ro.use_rtk = false;
   if (options.has("no-time-alignment")) ro.time_alignment = false;
   ro.nominal_clock_offset_s = std::stod(options.valueOr("clock-offset", "0"));

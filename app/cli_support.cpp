@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "pipeline/parameters.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
 
@@ -60,6 +61,38 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
     if (entry.is_directory()) folders.push_back(entry.path().string());
   std::sort(folders.begin(), folders.end());
   return folders;
+}
+
+tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::RunOptions& options) {
+  const auto list = cli.value("set");
+  if (!list) return {};
+  project::Parameters parameters;
+  size_t start = 0;
+  while (start <= list->size()) {
+    const size_t comma = std::min(list->find(',', start), list->size());
+    const std::string entry = list->substr(start, comma - start);
+    start = comma + 1;
+    if (entry.empty()) continue;
+    const size_t dot = entry.find('.'), equals = entry.find('=');
+    if (dot == std::string::npos || equals == std::string::npos || dot > equals)
+      return tl::unexpected("--set " + entry + ": expected group.name=value");
+    const std::string group = entry.substr(0, dot), name = entry.substr(dot + 1, equals - dot - 1);
+    const std::string text = entry.substr(equals + 1);
+    const pipeline::ParameterSpec* spec = pipeline::findParameter(group, name);
+    if (!spec) return tl::unexpected("--set " + entry + ": no parameter " + group + "." + name);
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (spec->flag && (text == "true" || text == "false"))
+      parameters[group][name] = text == "true";
+    else if (end && *end == '\0' && !text.empty())
+      parameters[group][name] =
+          spec->flag ? project::ParameterValue(value != 0.0) : project::ParameterValue(value);
+    else
+      return tl::unexpected("--set " + entry + ": " + text + " is not a number");
+  }
+  if (auto ok = pipeline::applyParameters(parameters, options); !ok)
+    return tl::unexpected("--set: " + ok.error().message);
+  return {};
 }
 
 }  // namespace umf::cli

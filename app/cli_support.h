@@ -8,6 +8,7 @@
 #include "common/memory.h"
 #include "io/session.h"
 #include "pipeline/progress.h"
+#include "pipeline/run.h"
 
 namespace umf::cli {
 
@@ -22,6 +23,9 @@ ProgressSink terminalProgress(bool quiet, const std::string& prefix = "");
 tl::expected<std::vector<std::string>, std::string> presetSessions(const std::string& preset,
                                                                    uint32_t seed, bool quiet);
 
+/// Applies `--set group.name=value[,group.name=value…]` (the parameter registry's names, as in
+/// the project file and the GUI's parameter tab) to `options`; an error names the bad entry.
+tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::RunOptions& options);
 
 int benchLoopsCommand(const Options& options);
 int runPipelineCommand(const Options& options);

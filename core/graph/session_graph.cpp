@@ -38,7 +38,8 @@ void applyOverrides(std::vector<Loop>& loops, const std::vector<LoopOverride>& o
 // disagreement with its neighbours (within local_window_m of path on both sessions) exceeds
 // local_tolerance_m plus the drift rate over the gap leaves the inliers, with the reason kept.
 void dropLocallyInconsistent(const KeyframeSet& set, std::vector<Loop*>& inliers,
-                             const SessionGraphConfig& c) {
+                             const SessionGraphConfig& c, size_t min_neighbours = 2,
+                             bool drop_isolated = false) {
   auto path_gap = [&](const Loop& x, const Loop& y) {
     return std::abs(set.keyframes[x.kf_a].path_m - set.keyframes[y.kf_a].path_m) +
            std::abs(set.keyframes[x.kf_b].path_m - set.keyframes[y.kf_b].path_m);
@@ -54,13 +55,16 @@ void dropLocallyInconsistent(const KeyframeSet& set, std::vector<Loop*>& inliers
       const double disagreement = (impliedTransform(set, *n) * p_b - placed).norm();
       excess.push_back(disagreement - c.local_tolerance_m - c.ransac_tolerance_rate * gap);
     }
-    if (excess.size() >= 2) {
+    if (excess.size() >= min_neighbours && !excess.empty()) {
       std::nth_element(excess.begin(), excess.begin() + long(excess.size() / 2), excess.end());
       const double median = excess[excess.size() / 2];
       if (median > 0.0) {
         l->local_disagreement_m = median + c.local_tolerance_m;
         continue;
       }
+    } else if (drop_isolated && excess.empty()) {
+      l->local_disagreement_m = -1.0;  // no neighbour to confirm it
+      continue;
     }
     kept.push_back(l);
   }
@@ -146,6 +150,30 @@ SessionEdge ransacPair(const KeyframeSet& set, std::vector<Loop*>& pair_loops, i
   return edge;
 }
 
+// Intra-session loops have no session-pair transform to agree with, only the odometry check
+// at verification; loops close together along the flight must still agree on the drift
+// correction. Repetitive structure (factory bays) gives ICP minima a bay off that the
+// odometry tolerance, which grows with the path between the keyframes, lets through.
+void rejectLocallyInconsistentIntra(const KeyframeSet& set, std::vector<Loop>& loops,
+                                    const SessionGraphConfig& c) {
+  std::map<int, std::vector<Loop*>> by_session;
+  for (auto& l : loops)
+    if (l.kind == LoopKind::Intra && l.accepted && !l.forced) by_session[l.session_a].push_back(&l);
+  for (auto& [session, list] : by_session) {
+    std::vector<Loop*> kept = list;
+    dropLocallyInconsistent(set, kept, c, 1, c.intra_need_neighbour);
+    for (Loop* l : list) {
+      if (std::find(kept.begin(), kept.end(), l) != kept.end()) continue;
+      l->accepted = false;
+      l->reason = l->local_disagreement_m < 0.0
+                      ? "local check: no intra-session loop next to it confirms it"
+                      : "local check: " + std::to_string(l->local_disagreement_m).substr(0, 4) +
+                            " m from the intra-session loops next to it";
+      l->local_disagreement_m = std::max(0.0, l->local_disagreement_m);
+    }
+  }
+}
+
 }  // namespace
 
 SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
@@ -182,6 +210,7 @@ SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
       }
     g.edges.push_back(ransacPair(set, list, pair.first, pair.second, c));
   }
+  rejectLocallyInconsistentIntra(set, loops, c);
 
   // Scenes: BFS over connected edges, started from the smallest unvisited session id.
   std::vector<int> order(static_cast<size_t>(n));

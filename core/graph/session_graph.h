@@ -24,6 +24,10 @@ struct SessionGraphConfig {
   /// riverside, true loops' errors are 0.16 m median, 0.62 m at the 95th percentile.
   double local_tolerance_m = 1.2;
   int min_pair_loops = 2;  ///< consistent loops a session pair needs to become an edge
+  /// Intra-session loops must agree with the intra loops next to them; with this on, one
+  /// that has none is dropped too. Factory's repeated bays give ICP minima a bay off that
+  /// pass the odometry check (bench-loops factory: 10 such loops kept, 0 with both checks).
+  bool intra_need_neighbour = true;
 };
 
 /// A user's verdict on one loop (from the project file), matched by keyframe times.

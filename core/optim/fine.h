@@ -37,8 +37,10 @@ struct FineConfig {
   int max_iterations = 5;
   double convergence = 2e-3;  ///< relative change of the mean plane thickness
   int solver_iterations = 15;
-  double thicker_tolerance =
-      0.01;            ///< a step that thickens the map by more than this share is dropped
+  /// A step that thickens the map by more than this share is dropped. With 1 % a step that
+  /// thickened rural-town's map a little was kept and +Fine AWD came out 0.1476 against the
+  /// coarse 0.1468 (ablation, seed 5); with 0 it is 0.1467.
+  double thicker_tolerance = 0.0;
   CoarseConfig graph;  ///< odometry, loop and RTK weights (the coarse graph's factors stay)
 };
 

@@ -54,6 +54,10 @@ std::vector<ParameterSpec> makeSpecs() {
       number("rtk", "dtw_window_s", "DTW window", "s",
              "Seconds of motion the DTW compares (longer windows pick up odometry scale error)",
              S::Rtk, 2, 120, [](RunOptions& o) -> double& { return o.rtk.dtw_window_s; }),
+      number("rtk", "refined_offset_sigma_s", "Clock offset uncertainty", "s",
+             "σ of the refined clock offset, carried into the RTK covariance along the track "
+             "(σ² v²)",
+             S::Rtk, 0, 0.1, [](RunOptions& o) -> double& { return o.rtk.refined_offset_sigma_s; }),
       flag("rtk", "time_alignment", "Estimate the clock offset",
            "Off: RTK is used with its raw timestamps", S::Rtk,
            [](RunOptions& o) -> bool& { return o.time_alignment; }),
@@ -97,6 +101,10 @@ std::vector<ParameterSpec> makeSpecs() {
       number("fine", "planarity_end_m", "Planarity, last iteration", "m",
              "The planarity test tightens down to this", S::Fine, 0.005, 1,
              [](RunOptions& o) -> double& { return o.fine.planarity_end_m; }),
+      number("fine", "thicker_tolerance", "Thicker-step tolerance", "",
+             "A fine step that makes the plane map thicker than this share is dropped and "
+             "ends the stage",
+             S::Fine, 0, 0.5, [](RunOptions& o) -> double& { return o.fine.thicker_tolerance; }),
       number("fine", "root_voxel_m", "Plane map voxel", "m",
              "Root voxel of the plane map (split up to twice)", S::Fine, 0.5, 20,
              [](RunOptions& o) -> double& { return o.fine.root_voxel_m; }),

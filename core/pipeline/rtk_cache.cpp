@@ -81,6 +81,7 @@ std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const
     std::vector<double> queries;
     for (const auto& p : s.poses) queries.push_back(p.t_s - r.offset_s);
     r.predictions = rtk::predict(samples, r.gp.hyper, queries, c.gp);
+    rtk::addTimingVariance(r.predictions, rtk::offsetSigma(c));
     const Eigen::Matrix3d R = r.T_root_enu.linear();
     for (const auto& p : r.predictions) {
       r.mean_root.push_back(r.T_root_enu * p.mean);

@@ -83,6 +83,24 @@ double goldenSection(const std::function<double(double)>& f, double a, double b,
 
 }  // namespace
 
+void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s) {
+  if (sigma_s <= 0.0 || predictions.size() < 2) return;
+  std::vector<Eigen::Vector3d> velocity(predictions.size(), Eigen::Vector3d::Zero());
+  for (size_t i = 0; i < predictions.size(); ++i) {
+    const size_t a = i > 0 ? i - 1 : i, b = std::min(i + 1, predictions.size() - 1);
+    const double dt = predictions[b].t_s - predictions[a].t_s;
+    if (dt > 0.0 && predictions[a].valid && predictions[b].valid)
+      velocity[i] = (predictions[b].mean - predictions[a].mean) / dt;
+  }
+  for (size_t i = 0; i < predictions.size(); ++i)
+    predictions[i].variance += sigma_s * sigma_s * velocity[i].cwiseAbs2();
+}
+
+double offsetSigma(const TimeAlignmentConfig& c) {
+  if (!c.estimate_offset) return 0.0;
+  return c.refine ? c.refined_offset_sigma_s : c.dtw_offset_sigma_s;
+}
+
 SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& frame,
                                  const TimeAlignmentConfig& c, ProgressSink& progress) {
   SessionRtkResult out;
@@ -158,6 +176,7 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   std::vector<double> queries;
   for (const auto& p : in.poses) queries.push_back(p.t_s - out.offset_s);
   out.predictions = predict(samples, out.gp.hyper, queries, c.gp);
+  addTimingVariance(out.predictions, offsetSigma(c));
   std::vector<Eigen::Vector3d> src, dst;
   std::vector<bool> fixed;
   for (size_t i : scans)

@@ -35,6 +35,12 @@ struct TimeAlignmentConfig {
   double refine_half_range_s = 0.12;
   double refine_window_s = 8.0;  ///< seconds of motion the refinement compares
   double hover_lead_s = 3.0;     ///< samples before the motion start in the refinement / SVD
+  /// The estimated offset's own uncertainty, carried into every prediction as σ_Δt² v vᵀ
+  /// (diagonal part; v the GP mean's velocity): at 10 m/s a 2 ms clock error moves the RTK
+  /// position 2 cm along the track, as much as a fixed solution's own noise. Measured RMS of
+  /// the offset errors on the ten presets (seed 5, `rtk-align`): refined 1.6 ms, DTW 8.6 ms.
+  double refined_offset_sigma_s = 0.002;
+  double dtw_offset_sigma_s = 0.010;
   AlignMode align_mode = AlignMode::Auto;
 };
 
@@ -59,6 +65,13 @@ struct SessionRtkResult {
   double residual_rmse_m = 0.0, residual_max_m = 0.0, residual_fixed_rmse_m = 0.0;
   size_t samples_used = 0, pairs_used = 0;
 };
+
+/// Adds σ_Δt² v_a² per axis to each prediction's variance, v from the neighbouring
+/// predictions' means (central differences; predictions ordered by time).
+void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s);
+
+/// σ_Δt for a result: refined, DTW-only, or 0 when the offset was given, not estimated.
+double offsetSigma(const TimeAlignmentConfig& config);
 
 SessionRtkResult alignSessionRtk(const SessionRtkInput& input, const io::EnuFrame& project_frame,
                                  const TimeAlignmentConfig& config = {},

@@ -1,0 +1,158 @@
+// The session graph on hand-made keyframes and loops: RANSAC picks the session-pair transform
+// and rejects the loop that disagrees; intra-session loops are checked against the loops next
+// to them (a loop a factory bay off, an unconfirmed one); a session that overlaps nothing is a
+// scene of its own; the root is the smallest session id.
+#include <QtTest>
+
+#include "graph/session_graph.h"
+
+using namespace umf;
+using graph::Loop;
+using graph::LoopKind;
+
+namespace {
+
+constexpr int kLine = 20;       // keyframes per flight line
+constexpr double kStep = 10.0;  // m between keyframes
+
+Eigen::Isometry3d poseAt(double x, double y, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, 80.0);
+  return T;
+}
+
+// Odometry frame of session 1 in session 0's (= the world here).
+Eigen::Isometry3d trueT01() {
+  Eigen::Isometry3d T = poseAt(100.0, -50.0, 0.5);
+  T.translation().z() = 3.0;
+  return T;
+}
+
+struct Scenario {
+  graph::KeyframeSet set;
+  std::vector<Eigen::Isometry3d> world;  // true body pose of every keyframe
+  std::vector<Loop> loops;
+};
+
+void addKeyframe(Scenario& s, int session, const Eigen::Isometry3d& world,
+                 const Eigen::Isometry3d& T_world_odom, double path_m) {
+  graph::Keyframe kf;
+  kf.session = session, kf.path_m = path_m, kf.t_s = path_m / 8.0;
+  kf.T_odom_body = T_world_odom.inverse() * world;
+  if (s.set.by_session.size() <= size_t(session)) s.set.by_session.resize(size_t(session) + 1);
+  s.set.by_session[size_t(session)].push_back(s.set.keyframes.size());
+  s.set.keyframes.push_back(kf), s.world.push_back(world);
+}
+
+Loop trueLoop(const Scenario& s, size_t a, size_t b) {
+  Loop l;
+  l.kf_a = a, l.kf_b = b;
+  l.session_a = s.set.keyframes[a].session, l.session_b = s.set.keyframes[b].session;
+  l.time_a = s.set.keyframes[a].t_s, l.time_b = s.set.keyframes[b].t_s;
+  l.kind = l.session_a == l.session_b ? LoopKind::Intra : LoopKind::Inter;
+  l.T_a_b = s.world[a].inverse() * s.world[b];
+  l.information = place::Matrix6d::Identity() * 100.0;
+  l.verified = l.accepted = true;
+  return l;
+}
+
+// Session 0 flies out along y = 0 and back along y = 30 (keyframe i faces 39 − i across the
+// strip); session 1 flies along y = 10 in its own, turned and shifted, odometry frame;
+// session 2 is far away.
+Scenario makeScenario() {
+  Scenario s;
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 2 * kLine; ++i) {
+    const bool out = i < kLine;
+    const double x = kStep * (out ? i : 2 * kLine - 1 - i);
+    addKeyframe(s, 0, poseAt(x, out ? 0.0 : 30.0, out ? 0.0 : M_PI), identity, kStep * i);
+  }
+  for (int i = 0; i < kLine; ++i)
+    addKeyframe(s, 1, poseAt(kStep * i + 5.0, 10.0, 0.1), trueT01(), kStep * i);
+  for (int i = 0; i < kLine; ++i)
+    addKeyframe(s, 2, poseAt(5000.0 + kStep * i, 0.0, 0.0), poseAt(4000.0, 0, 0), kStep * i);
+  const size_t s1 = 2 * kLine;  // session 1's first keyframe
+  for (size_t i = 4; i < 10; ++i) s.loops.push_back(trueLoop(s, i, s1 + i));
+  Loop wrong = trueLoop(s, 12, s1 + 12);  // a false inter loop, 10 m off
+  wrong.T_a_b.translation() += Eigen::Vector3d(10.0, 0.0, 0.0);
+  s.loops.push_back(wrong);
+  for (size_t i = 2; i <= 6; ++i) s.loops.push_back(trueLoop(s, i, 2 * kLine - 1 - i));
+  s.loops[s.loops.size() - 3].T_a_b.translation() += Eigen::Vector3d(6.0, 0.0, 0.0);  // (4, 35)
+  s.loops.push_back(trueLoop(s, 15, 24));  // intra, far from the others along both flights
+  return s;
+}
+
+const Loop& findLoop(const std::vector<Loop>& loops, size_t a, size_t b) {
+  for (const auto& l : loops)
+    if ((l.kf_a == a && l.kf_b == b) || (l.kf_a == b && l.kf_b == a)) return l;
+  throw std::runtime_error("no such loop");
+}
+
+}  // namespace
+
+class TestSessionGraph : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void ransacFindsThePairTransformAndRejectsTheFalseLoop() {
+    auto s = makeScenario();
+    const auto g = graph::buildSessionGraph(s.set, s.loops, {3, 1, 7});
+    QCOMPARE(int(g.edges.size()), 1);
+    const auto& edge = g.edges[0];
+    QVERIFY(edge.connected);
+    QCOMPARE(edge.loops_accepted, 6);
+    QCOMPARE(edge.loops_rejected, 1);
+    const Eigen::Isometry3d error = trueT01().inverse() * edge.T_a_b;
+    QVERIFY2(error.translation().norm() < 1e-6,
+             qPrintable(QString::number(error.translation().norm())));
+    const Loop& wrong = findLoop(s.loops, 12, 2 * kLine + 12);
+    QVERIFY(!wrong.accepted);
+    QVERIFY2(wrong.reason.find("RANSAC") != std::string::npos, wrong.reason.c_str());
+  }
+
+  void intraLoopsAgreeWithTheirNeighbours() {
+    auto s = makeScenario();
+    graph::buildSessionGraph(s.set, s.loops, {3, 1, 7});
+    for (size_t i : {2u, 3u, 5u, 6u}) QVERIFY(findLoop(s.loops, i, 2 * kLine - 1 - i).accepted);
+    const Loop& bay_off = findLoop(s.loops, 4, 2 * kLine - 5);
+    QVERIFY(!bay_off.accepted);
+    QVERIFY2(bay_off.reason.find("next to it") != std::string::npos, bay_off.reason.c_str());
+    QVERIFY(bay_off.local_disagreement_m > 5.0);
+    const Loop& lone = findLoop(s.loops, 15, 24);
+    QVERIFY(!lone.accepted);
+    QVERIFY2(lone.reason.find("confirms") != std::string::npos, lone.reason.c_str());
+    // With the neighbour rule off, the lone loop stays (it passed the odometry check).
+    auto again = makeScenario();
+    graph::SessionGraphConfig c;
+    c.intra_need_neighbour = false;
+    graph::buildSessionGraph(again.set, again.loops, {3, 1, 7}, {}, c);
+    QVERIFY(findLoop(again.loops, 15, 24).accepted);
+    QVERIFY(!findLoop(again.loops, 4, 2 * kLine - 5).accepted);
+  }
+
+  void aSessionThatOverlapsNothingIsItsOwnSceneAndTheRootIsTheSmallestId() {
+    auto s = makeScenario();
+    const auto g = graph::buildSessionGraph(s.set, s.loops, {3, 1, 7});
+    QCOMPARE(int(g.scenes.size()), 2);
+    QCOMPARE(g.scene_of_session[0], g.scene_of_session[1]);
+    QVERIFY(g.scene_of_session[2] != g.scene_of_session[0]);
+    const auto& joined = g.scenes[size_t(g.scene_of_session[0])];
+    QCOMPARE(joined.root, 1);  // session index 1 has the smallest id
+    QVERIFY(g.T_root_odom[1].isApprox(Eigen::Isometry3d::Identity()));
+    const Eigen::Isometry3d error = g.T_root_odom[0] * trueT01();  // should be identity
+    QVERIFY(error.translation().norm() < 1e-6);
+    QCOMPARE(g.scenes[size_t(g.scene_of_session[2])].root, 2);
+  }
+
+  void aUserAcceptedLoopBypassesTheChecks() {
+    auto s = makeScenario();
+    const Loop& lone = findLoop(s.loops, 15, 24);
+    graph::LoopOverride keep{0, 0, lone.time_a, lone.time_b, true};
+    graph::buildSessionGraph(s.set, s.loops, {3, 1, 7}, {keep});
+    QVERIFY(findLoop(s.loops, 15, 24).accepted);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestSessionGraph)
+#include "test_session_graph.moc"
