@@ -201,6 +201,10 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
                      {"local_disagreement_m", l.local_disagreement_m},
                      {"odometry_disagreement_m", l.odometry_disagreement_m},
                      {"chi2_icp", lt.error_twist[i].dot(l.information * lt.error_twist[i])},
+                     {"rtk_disagreement_m", l.rtk_disagreement_m},
+                     {"tilt_deg", l.tilt_deg},
+                     {"rtk_proposed", l.rtk_proposed},
+                     {"reason", l.reason},
                      {"sigma_t_icp_m", translationSigma(l.information)},
                      {"true", bool(lt.loop_true[i])},
                      {"verified", l.verified},
@@ -213,6 +217,7 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   row["submap_points_median"] = median(cloud);
   row["keyframes"] = r->keyframes.keyframes.size();
   row["candidates"] = r->stats.candidates;
+  row["rtk_proposed"] = r->stats.rtk_proposed;
   row["descriptor_verified"] = r->stats.descriptor_verified;
   row["icp_verified"] = icp.total;
   row["kept_after_ransac"] = kept.total;
@@ -265,6 +270,13 @@ int benchLoopsCommand(const Options& options) {
                  projection.c_str());
     return 2;
   }
+  pipeline::RunOptions set_options;  // --set: the registry's scene_graph parameters
+  set_options.scene_graph = config;
+  if (auto set = applySetOption(options, set_options); !set) {
+    std::fprintf(stderr, "bench-loops: %s\n", set.error().c_str());
+    return 2;
+  }
+  config = set_options.scene_graph;
   for (const auto& name : names) table.push_back(benchPreset(name, seed, quiet, config));
   std::printf("%-10s %5s %6s %6s %6s %6s %7s %7s %6s %6s %7s %5s %8s %8s %7s %7s %7s %7s\n",
               "preset", "kf", "cand", "desc", "icp", "kept", "P_icp", "P_kept", "recall", "q_rec",

@@ -70,6 +70,10 @@ QString loopScores(const RunSnapshot& s, size_t i) {
         LoopText::tr("odometry disagreement %1 m<br>").arg(l.odometry_disagreement_m, 0, 'f', 2);
   else
     text += LoopText::tr("RANSAC residual %1 m<br>").arg(l.ransac_residual_m, 0, 'f', 2);
+  text += LoopText::tr("tilt between the odometry frames %1°<br>").arg(l.tilt_deg, 0, 'f', 2);
+  if (l.rtk_disagreement_m >= 0.0)
+    text += LoopText::tr("disagreement with the RTK-only placement %1 m<br>")
+                .arg(l.rtk_disagreement_m, 0, 'f', 1);
   text += l.accepted ? LoopText::tr("<b>accepted</b>")
                      : LoopText::tr("<b>rejected</b>: %1").arg(QString::fromStdString(l.reason));
   return text;

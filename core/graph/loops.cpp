@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <mutex>
 
@@ -57,6 +58,15 @@ void runIcp(const KeyframeSet& set, const place::IcpTarget& target, Loop& loop,
   if (!icp.accepted)
     loop.reason = "ICP: fitness " + std::to_string(icp.fitness).substr(0, 4) + ", RMSE " +
                   std::to_string(icp.rmse_m).substr(0, 5) + " m";
+  // The vertical of frame b, carried into frame a by the transform the loop implies.
+  const Eigen::Matrix3d R_odom =
+      a.T_odom_body.linear() * loop.T_a_b.linear() * b.T_odom_body.linear().transpose();
+  loop.tilt_deg = std::acos(std::clamp(R_odom(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
+  if (loop.accepted && loop.tilt_deg > c.max_tilt_deg) {
+    loop.accepted = false;
+    loop.reason = "tilts the odometry frames by " + std::to_string(loop.tilt_deg).substr(0, 4) +
+                  "° (the odometry is level)";
+  }
   if (loop.accepted && loop.kind == LoopKind::Intra) {
     // The loop and odometry must agree on how far apart the keyframes are, up to drift.
     const Eigen::Isometry3d odom = a.T_odom_body.inverse() * b.T_odom_body;

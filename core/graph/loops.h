@@ -21,14 +21,20 @@ struct Loop {
   int session_a = 0, session_b = 0;  ///< session indices
   double time_a = 0.0, time_b = 0.0;
   LoopKind kind = LoopKind::Inter;
-  bool manual = false;  ///< added by the user
-  bool forced = false;  ///< accepted by the user: RANSAC does not overrule it
+  bool manual = false;        ///< added by the user
+  bool rtk_proposed = false;  ///< proposed from the RTK placements, not by the descriptor
+  bool forced = false;        ///< accepted by the user: RANSAC does not overrule it
   // Scores of every stage.
   int votes = 0, consistent_pairs = 0;
   double plane_overlap = 0.0, icp_fitness = 0.0, icp_rmse_m = 0.0;
   double odometry_disagreement_m = 0.0;  ///< intra loops: |loop − odometry| translation
-  double ransac_residual_m = 0.0;        ///< inter loops: distance to the pair's transform
-  double local_disagreement_m = 0.0;     ///< > 0: median disagreement with the loops beside it
+  double tilt_deg = 0.0;  ///< angle between the two odometry frames' vertical the loop implies
+  double ransac_residual_m = 0.0;     ///< inter loops: distance to the pair's transform
+  double local_disagreement_m = 0.0;  ///< > 0: median disagreement with the loops beside it
+  /// Inter loops: where the loop puts keyframe b against where the two sessions' own RTK
+  /// puts it, m; negative when not checked (no RTK on either session).
+  double rtk_disagreement_m = -1.0;
+  bool rtk_confirmed = false;  ///< within the local gate of RTK fixed at both keyframes
   Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();        ///< body b in body a
   Eigen::Isometry3d T_a_b_guess = Eigen::Isometry3d::Identity();  ///< before ICP (descriptor)
   place::Matrix6d information = place::Matrix6d::Zero();  ///< of T_a_b, [translation; rotation]
@@ -51,10 +57,16 @@ struct LoopConfig {
   double sparse_min_plane_overlap = 0.6;
   double intra_tolerance_m = 3.0;      ///< odometry-consistency of intra loops: base …
   double intra_tolerance_rate = 0.02;  ///< … plus this share of the path between the keyframes
+  /// Odometry aided by an IMU keeps every session's frame level, so a true loop turns one
+  /// frame into the other about the vertical only. Loops tilting the frames more than this
+  /// are rejected; 180 = off. Measured (bench-loops, seed 5): true loops tilt at most 0.2° on
+  /// small, farmland and airfield, false ones up to 0.74°.
+  double max_tilt_deg = 1.0;
 };
 
 struct LoopStatistics {
   size_t queries = 0, candidates = 0, descriptor_verified = 0, icp_verified = 0;
+  size_t rtk_proposed = 0;  ///< loops proposed from the RTK placements (verified by ICP too)
   double retrieval_ms_per_query = 0.0, verification_ms_per_candidate = 0.0, icp_ms_per_loop = 0.0;
 };
 

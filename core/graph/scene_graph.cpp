@@ -1,6 +1,13 @@
 #include "graph/scene_graph.h"
 
+#include <oneapi/tbb/parallel_for.h>
+
+#include <atomic>
 #include <chrono>
+#include <mutex>
+
+#include "rtk/rigid_align.h"
+#include "rtk/time_alignment.h"
 
 namespace umf::graph {
 namespace {
@@ -19,6 +26,105 @@ std::vector<std::string> isolationWarnings(const std::vector<int>& ids,
       out.push_back(names[size_t(scene.root)] +
                     ": overlaps no other session (no verified loop); it forms scene " +
                     std::to_string(scene.id) + " on its own");
+  return out;
+}
+
+// Each session's odometry fitted to its own RTK (the clock offset and GP of the RTK stage),
+// in the ENU frame of the first RTK fix: the whole flight in one rigid fit to the RTK-fixed
+// predictions (to the odometry's drift: 8–12 m where airfield's sessions meet), and every
+// keyframe by a fit over the scans around it (centimetres where RTK is fixed).
+RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
+                       double local_window_s) {
+  RtkPrior out;
+  out.T_enu_odom.resize(sessions.size());
+  out.T_enu_keyframe.resize(set.keyframes.size());
+  const auto origin = io::defaultProjectOrigin(sessions);
+  if (!origin) return out;
+  const io::EnuFrame frame(*origin);
+  oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t s) {
+    if (!sessions[s].hasRtk()) return;
+    const auto& poses = sessions[s].poses;
+    const auto a = rtk::alignSessionRtk({sessions[s].info.name, poses, sessions[s].rtk}, frame, {});
+    if (!a.ok) return;
+    auto usable = [&](size_t i) {
+      const auto& p = a.predictions[i];
+      return p.valid && !p.in_gap && p.fix == io::FixType::RtkFixed;
+    };
+    auto fit = [&](double t0, double t1) -> std::optional<Eigen::Isometry3d> {
+      std::vector<Eigen::Vector3d> odometry, rtk;
+      for (size_t i = 0; i < poses.size(); ++i)
+        if (poses[i].t_s >= t0 && poses[i].t_s <= t1 && usable(i))
+          odometry.push_back(poses[i].T_world_body.translation()),
+              rtk.push_back(a.predictions[i].mean);
+      if (odometry.size() < 20) return std::nullopt;
+      const auto f = rtk::rigidAlign(odometry, rtk, rtk::AlignMode::Auto);
+      if (!f.ok) return std::nullopt;
+      return f.T_dst_src;
+    };
+    out.T_enu_odom[s] = fit(-1e300, 1e300);
+    if (!out.T_enu_odom[s]) out.T_enu_odom[s] = a.T_root_enu.inverse();
+    if (s < set.by_session.size())
+      for (size_t k : set.by_session[s]) {
+        const auto& kf = set.keyframes[k];
+        if (auto local = fit(kf.t_s - local_window_s, kf.t_s + local_window_s))
+          out.T_enu_keyframe[k] = *local * kf.T_odom_body;
+      }
+  });
+  return out;
+}
+
+// Keyframe pairs of weakly connected session pairs that RTK places within radius_m of each
+// other, nearest first per keyframe, spread along the first session's flight.
+std::vector<std::pair<size_t, size_t>> proposalPairs(const KeyframeSet& set,
+                                                     const std::vector<Loop>& loops,
+                                                     const RtkPrior& placement,
+                                                     const RtkProposalConfig& c) {
+  const size_t sessions = set.by_session.size();
+  std::vector<std::vector<int>> verified(sessions, std::vector<int>(sessions, 0));
+  for (const auto& l : loops)
+    if (l.kind == LoopKind::Inter && l.verified)
+      ++verified[size_t(l.session_a)][size_t(l.session_b)],
+          ++verified[size_t(l.session_b)][size_t(l.session_a)];
+  std::vector<std::pair<size_t, size_t>> out;
+  for (size_t i = 0; i < sessions; ++i)
+    for (size_t j = i + 1; j < sessions; ++j) {
+      if (verified[i][j] >= c.below_loops) continue;
+      std::vector<std::pair<size_t, size_t>> pair_list;
+      for (size_t a : set.by_session[i]) {
+        if (!placement.T_enu_keyframe[a]) continue;
+        size_t best = SIZE_MAX;
+        double best_d = c.radius_m;
+        for (size_t b : set.by_session[j]) {
+          if (!placement.T_enu_keyframe[b]) continue;
+          const Eigen::Vector3d d = placement.T_enu_keyframe[a]->translation() -
+                                    placement.T_enu_keyframe[b]->translation();
+          if (d.head<2>().norm() < best_d) best_d = d.head<2>().norm(), best = b;
+        }
+        if (best != SIZE_MAX) pair_list.push_back({a, best});
+      }
+      const size_t n = pair_list.size(), keep = std::min(n, size_t(std::max(0, c.per_pair)));
+      for (size_t k = 0; k < keep; ++k) out.push_back(pair_list[k * n / keep]);
+    }
+  return out;
+}
+
+std::vector<Loop> verifyProposals(const KeyframeSet& set, const RtkPrior& placement,
+                                  const std::vector<std::pair<size_t, size_t>>& pairs,
+                                  const LoopConfig& c, ProgressSink& progress) {
+  std::vector<Loop> out(pairs.size());
+  std::atomic<size_t> done{0};
+  std::mutex report_mutex;
+  oneapi::tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
+    if (progress.cancelled()) return;
+    const auto [a, b] = pairs[k];
+    const Eigen::Isometry3d guess =
+        placement.T_enu_keyframe[a]->inverse() * *placement.T_enu_keyframe[b];
+    out[k] = verifyLoop(set, a, b, guess, c);
+    out[k].rtk_proposed = true;
+    const size_t d = ++done;
+    std::lock_guard lock(report_mutex);
+    progress.report(double(d) / double(pairs.size()), "ICP on RTK-proposed loops");
+  });
   return out;
 }
 
@@ -52,6 +158,17 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   r.loops = std::move(detection.loops);
   r.stats = detection.stats;
   r.loops_s = secondsSince(t0);
+  if (c.graph.rtk_gate || c.proposals.enabled) {
+    auto placement = rtkPlacements(sessions, r.keyframes, c.proposals.local_window_s);
+    if (c.proposals.enabled) {
+      const auto pairs = proposalPairs(r.keyframes, r.loops, placement, c.proposals);
+      auto proposed = verifyProposals(r.keyframes, placement, pairs, c.loops, loop_progress);
+      if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+      for (auto& l : proposed) r.loops.push_back(std::move(l));
+      r.stats.rtk_proposed = proposed.size();
+    }
+    if (c.graph.rtk_gate) r.rtk_prior = std::move(placement);
+  }
   std::vector<int> ids;
   for (const auto& s : sessions) ids.push_back(s.info.id);
   reresolveSceneGraph(r, ids, overrides, c.graph);
@@ -65,7 +182,7 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
 
 void reresolveSceneGraph(SceneGraphResult& r, const std::vector<int>& ids,
                          const std::vector<LoopOverride>& overrides, const SessionGraphConfig& c) {
-  r.graph = buildSessionGraph(r.keyframes, r.loops, ids, overrides, c);
+  r.graph = buildSessionGraph(r.keyframes, r.loops, ids, overrides, c, r.rtk_prior);
 }
 
 }  // namespace umf::graph

@@ -2,6 +2,7 @@
 // Stage 1 of the pipeline: keyframes and submaps, BTC loops verified by ICP, RANSAC per
 // session pair, scene graphs and every session's odometry frame in its scene's root frame.
 // Plain data in (sessions, parameters, the user's loop decisions), plain data out.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,11 +15,24 @@
 
 namespace umf::graph {
 
+/// Beyond the paper: where the descriptor finds too few loops between two sessions (flat
+/// fields and runways give BTC no keypoints), keyframes that the sessions' own RTK places
+/// close together are proposed as loops, with the RTK placement as the ICP guess, and then
+/// verified, checked and RANSAC-ed like any other loop.
+struct RtkProposalConfig {
+  bool enabled = true;
+  int below_loops = 4;     ///< a session pair with fewer verified descriptor loops gets proposals
+  double radius_m = 12.0;  ///< horizontal distance of the two keyframes' RTK positions
+  int per_pair = 24;       ///< at most this many, spread along the first session's flight
+  double local_window_s = 10.0;  ///< RTK placement of a keyframe: rigid fit over ± this
+};
+
 struct SceneGraphConfig {
   KeyframeConfig keyframes;
   place::BtcConfig btc;
   LoopConfig loops;
   SessionGraphConfig graph;
+  RtkProposalConfig proposals;
 };
 
 struct SceneGraphResult {
@@ -28,6 +42,7 @@ struct SceneGraphResult {
   SessionGraph graph;
   double keyframes_s = 0.0, loops_s = 0.0;
   std::vector<std::string> warnings;  ///< e.g. sessions that overlap nothing
+  RtkPrior rtk_prior;  ///< the sessions' RTK-only placement; empty when the gate is off
 
   /// Poses of session s in its scene's root frame.
   Trajectory rootPoses(const io::Session& session, int s) const;

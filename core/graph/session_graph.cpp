@@ -46,6 +46,10 @@ void dropLocallyInconsistent(const KeyframeSet& set, std::vector<Loop*>& inliers
   };
   std::vector<Loop*> kept;
   for (Loop* l : inliers) {
+    if (l->rtk_confirmed) {  // RTK fixed at both keyframes agrees: no neighbour needed
+      kept.push_back(l);
+      continue;
+    }
     const Eigen::Vector3d p_b = set.keyframes[l->kf_b].T_odom_body.translation();
     const Eigen::Vector3d placed = impliedTransform(set, *l) * p_b;
     std::vector<double> excess;  // disagreement beyond the tolerance, per neighbour
@@ -71,6 +75,27 @@ void dropLocallyInconsistent(const KeyframeSet& set, std::vector<Loop*>& inliers
   inliers = std::move(kept);
 }
 
+// Least-squares pair transform from loops: where each puts keyframe b (and two points 20 m
+// beside it, for the rotation) in frame a against where b is in frame b.
+std::optional<Eigen::Isometry3d> fitPairTransform(const KeyframeSet& set,
+                                                  const std::vector<Loop*>& loops) {
+  if (loops.size() < 2) return std::nullopt;
+  std::vector<Eigen::Vector3d> src, dst;
+  for (Loop* l : loops) {
+    const Keyframe& ka = set.keyframes[l->kf_a];
+    const Keyframe& kb = set.keyframes[l->kf_b];
+    for (const Eigen::Vector3d& offset :
+         {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 0, 0), Eigen::Vector3d(0, 20, 0)}) {
+      src.push_back(kb.T_odom_body.translation() + offset);
+      dst.push_back(ka.T_odom_body * l->T_a_b *
+                    (kb.T_odom_body.inverse() * (kb.T_odom_body.translation() + offset)));
+    }
+  }
+  const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+  if (!fit.ok) return std::nullopt;
+  return fit.T_dst_src;
+}
+
 // RANSAC over one session pair's loops: every loop's implied transform is a hypothesis; the
 // one that places the most loops' keyframes within tolerance wins.
 SessionEdge ransacPair(const KeyframeSet& set, std::vector<Loop*>& pair_loops, int a, int b,
@@ -93,35 +118,41 @@ SessionEdge ransacPair(const KeyframeSet& set, std::vector<Loop*>& pair_loops, i
   std::vector<Loop*> best_inliers;
   Eigen::Isometry3d best = Eigen::Isometry3d::Identity();
   double best_cost = 1e300;
-  for (Loop* h : candidates) {
-    const Eigen::Isometry3d T = impliedTransform(set, *h);
+  auto inliersOf = [&](const Eigen::Isometry3d& T, double& cost) {
     std::vector<Loop*> inliers;
-    double cost = 0.0;
+    cost = 0.0;
     for (Loop* l : candidates) {
       double rot = 0.0;
       const double r = residual(T, *l, rot);
       if (r < tolerance(*l) && rot < c.ransac_rotation_deg) inliers.push_back(l), cost += r;
+    }
+    return inliers;
+  };
+  for (Loop* h : candidates) {
+    Eigen::Isometry3d T = impliedTransform(set, *h);
+    double cost = 0.0;
+    auto inliers = inliersOf(T, cost);
+    // One local-optimisation step (LO-RANSAC): a single loop's degree of rotation error,
+    // carried a kilometre along the flights, misplaces far loops by more than the tolerance.
+    if (auto refit = fitPairTransform(set, inliers)) {
+      double refit_cost = 0.0;
+      auto more = inliersOf(*refit, refit_cost);
+      if (more.size() > inliers.size()) inliers = std::move(more), T = *refit, cost = refit_cost;
     }
     if (inliers.size() > best_inliers.size() ||
         (inliers.size() == best_inliers.size() && cost < best_cost))
       best_inliers = inliers, best = T, best_cost = cost;
   }
   dropLocallyInconsistent(set, best_inliers, c);
-  // Refine: align where the inlier loops put keyframe b in frame a with where b is in frame b.
-  if (best_inliers.size() >= 2) {
-    std::vector<Eigen::Vector3d> src, dst;
-    for (Loop* l : best_inliers) {
-      const Keyframe& ka = set.keyframes[l->kf_a];
-      const Keyframe& kb = set.keyframes[l->kf_b];
-      for (const Eigen::Vector3d& offset :
-           {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 0, 0), Eigen::Vector3d(0, 20, 0)}) {
-        src.push_back(kb.T_odom_body.translation() + offset);
-        dst.push_back(ka.T_odom_body * l->T_a_b *
-                      (kb.T_odom_body.inverse() * (kb.T_odom_body.translation() + offset)));
-      }
-    }
-    const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
-    if (fit.ok) best = fit.T_dst_src;
+  if (auto refit = fitPairTransform(set, best_inliers)) {
+    best = *refit;
+    // The inliers again against the refined transform: a hypothesis that is itself a degree
+    // or two off lets a loop turned by 6° pass (farmland, bench-loops seed 5).
+    std::erase_if(best_inliers, [&](Loop* l) {
+      double rot = 0.0;
+      const double r = residual(best, *l, rot);
+      return r >= tolerance(*l) || rot >= c.ransac_rotation_deg;
+    });
   }
   const bool enough = int(best_inliers.size()) >= c.min_pair_loops;
   for (Loop* l : candidates) {
@@ -174,12 +205,49 @@ void rejectLocallyInconsistentIntra(const KeyframeSet& set, std::vector<Loop>& l
   }
 }
 
+// Inter loops against the sessions' RTK-only placements, before RANSAC sees them.
+void rejectAgainstRtk(const KeyframeSet& set, std::vector<Loop>& loops, const RtkPrior& rtk,
+                      const SessionGraphConfig& c) {
+  auto get = [](const std::vector<std::optional<Eigen::Isometry3d>>& list,
+                size_t i) -> const Eigen::Isometry3d* {
+    return i < list.size() && list[i] ? &*list[i] : nullptr;
+  };
+  for (auto& l : loops) {
+    l.rtk_disagreement_m = -1.0, l.rtk_confirmed = false;
+    if (l.kind != LoopKind::Inter) continue;
+    const Keyframe& b = set.keyframes[l.kf_b];
+    double tolerance = 0.0;
+    const auto* kf_a = get(rtk.T_enu_keyframe, l.kf_a);
+    const auto* kf_b = get(rtk.T_enu_keyframe, l.kf_b);
+    const auto* enu_a = get(rtk.T_enu_odom, size_t(l.session_a));
+    const auto* enu_b = get(rtk.T_enu_odom, size_t(l.session_b));
+    if (kf_a && kf_b) {
+      const Eigen::Vector3d rtk_t = (kf_a->inverse() * *kf_b).translation();
+      l.rtk_disagreement_m = (l.T_a_b.translation() - rtk_t).norm();
+      tolerance = c.rtk_gate_local_m;
+    } else if (enu_a && enu_b) {
+      const Eigen::Vector3d p_b = b.T_odom_body.translation();
+      const Eigen::Vector3d via_loop = *enu_a * (impliedTransform(set, l) * p_b);
+      l.rtk_disagreement_m = (via_loop - *enu_b * p_b).norm();
+      tolerance = c.rtk_gate_m + c.rtk_gate_rate * (set.keyframes[l.kf_a].path_m + b.path_m);
+    } else {
+      continue;
+    }
+    l.rtk_confirmed = kf_a && kf_b && l.rtk_disagreement_m <= tolerance;
+    if (l.accepted && !l.forced && l.rtk_disagreement_m > tolerance) {
+      l.accepted = false;
+      l.reason = "disagrees with the sessions' RTK placement by " +
+                 std::to_string(l.rtk_disagreement_m).substr(0, 5) + " m";
+    }
+  }
+}
+
 }  // namespace
 
 SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
                                const std::vector<int>& session_ids,
                                const std::vector<LoopOverride>& overrides,
-                               const SessionGraphConfig& c) {
+                               const SessionGraphConfig& c, const RtkPrior& rtk) {
   SessionGraph g;
   const int n = int(session_ids.size());
   // RANSAC verdicts are recomputed from the ICP verdicts; a manual loop that ICP verified is
@@ -191,6 +259,7 @@ SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
     l.local_disagreement_m = 0.0;
   }
   applyOverrides(loops, overrides);
+  if (c.rtk_gate) rejectAgainstRtk(set, loops, rtk, c);
   std::map<std::pair<int, int>, std::vector<Loop*>> by_pair;
   for (auto& l : loops)
     if (l.kind == LoopKind::Inter)

@@ -6,6 +6,7 @@
 // odometry frame is placed in the root frame along the BFS tree. A session that overlaps
 // nothing is a scene of its own: a reported result, not an error.
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,29 @@ struct SessionGraphConfig {
   /// that has none is dropped too. Factory's repeated bays give ICP minima a bay off that
   /// pass the odometry check (bench-loops factory: 10 such loops kept, 0 with both checks).
   bool intra_need_neighbour = true;
+  /// Inter loops must agree with the sessions' RTK-only placement (RtkPrior): where both
+  /// keyframes have a local placement, the loop's translation within rtk_gate_local_m of
+  /// theirs; else where the loop puts keyframe b within rtk_gate_m plus rtk_gate_rate of the
+  /// path flown to both keyframes of where the session fits put it (to the odometry's drift:
+  /// 8–12 m at airfield's true loops). A place that looks like another (airfield's hangars)
+  /// is hundreds of metres off, and two such loops from neighbouring keyframes agree with
+  /// each other under RANSAC.
+  bool rtk_gate = true;
+  /// The local placement is good to a few decimetres where RTK is fixed (airfield: a proposed
+  /// loop's disagreement equals its true error to 0.3 m), so a loop farther off is the ICP's
+  /// error (on flat ground ICP slides 3–4 m from a right guess). 1.5 m: a loop within it is
+  /// within 2 m of the truth (bench-loops' definition of a true loop).
+  double rtk_gate_local_m = 1.5;
+  double rtk_gate_m = 30.0;
+  double rtk_gate_rate = 0.02;
+};
+
+/// The sessions' placement from their own RTK alone, the gate on inter loops: per session its
+/// odometry frame in a common ENU frame (one fit over the flight), per keyframe its body there
+/// (a fit over the scans around it). nullopt where there is no usable RTK; empty: no gate.
+struct RtkPrior {
+  std::vector<std::optional<Eigen::Isometry3d>> T_enu_odom;      ///< per session
+  std::vector<std::optional<Eigen::Isometry3d>> T_enu_keyframe;  ///< per keyframe
 };
 
 /// A user's verdict on one loop (from the project file), matched by keyframe times.
@@ -64,6 +88,6 @@ struct SessionGraph {
 SessionGraph buildSessionGraph(const KeyframeSet& keyframes, std::vector<Loop>& loops,
                                const std::vector<int>& session_ids,
                                const std::vector<LoopOverride>& overrides = {},
-                               const SessionGraphConfig& config = {});
+                               const SessionGraphConfig& config = {}, const RtkPrior& rtk = {});
 
 }  // namespace umf::graph

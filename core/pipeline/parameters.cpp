@@ -41,6 +41,15 @@ std::vector<ParameterSpec> makeSpecs() {
       number("scene_graph", "icp_max_rmse_m", "ICP maximum RMSE", "m",
              "Point-to-plane RMSE a verified loop may have", S::SceneGraph, 0.01, 2,
              [](RunOptions& o) -> double& { return o.scene_graph.loops.icp.max_rmse_m; }),
+      flag("scene_graph", "rtk_gate", "RTK gate on inter loops",
+           "Inter-session loops must agree with the sessions' RTK-only placement (within "
+           "30 m plus 2 % of the path)",
+           S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.graph.rtk_gate; }),
+      number("scene_graph", "loop_max_tilt_deg", "Loop tilt limit", "°",
+             "A loop may turn one level odometry frame into the other by at most this about a "
+             "horizontal axis (180: off, for odometry without an IMU)",
+             S::SceneGraph, 0.1, 180,
+             [](RunOptions& o) -> double& { return o.scene_graph.loops.max_tilt_deg; }),
       number("scene_graph", "ransac_tolerance_m", "RANSAC tolerance", "m",
              "Two loops agree on a session pair's transform within this (plus 1 % of the path)",
              S::SceneGraph, 0.1, 50,
@@ -120,6 +129,12 @@ std::vector<ParameterSpec> makeSpecs() {
   pair_loops.integer = true;
   pair_loops.whole = [](RunOptions& o) -> int& { return o.scene_graph.graph.min_pair_loops; };
   specs.push_back(pair_loops);
+  auto summary =
+      number("scene_graph", "keypoint_min_bins", "Keypoint height bins", "",
+             "Occupied 0.25 m height bins a BTC keypoint cell needs", S::SceneGraph, 1, 60, {});
+  summary.integer = true;
+  summary.whole = [](RunOptions& o) -> int& { return o.scene_graph.btc.summary_min; };
+  specs.push_back(summary);
   return specs;
 }
 

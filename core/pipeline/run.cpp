@@ -232,8 +232,9 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     r.scene_graph = *options_.precomputed_scene_graph;
     reresolve();
   } else {
-    auto sg =
-        graph::buildSceneGraph(sessions, options_.scene_graph, options_.loop_overrides, progress);
+    graph::SceneGraphConfig config = options_.scene_graph;
+    config.graph.rtk_gate = config.graph.rtk_gate && options_.use_rtk;  // LiDAR-only: no RTK
+    auto sg = graph::buildSceneGraph(sessions, config, options_.loop_overrides, progress);
     if (!sg) return tl::unexpected(sg.error());
     r.scene_graph = std::move(*sg);
   }
@@ -638,6 +639,11 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
                           {"plane_overlap", l.plane_overlap},
                           {"icp_fitness", l.icp_fitness},
                           {"icp_rmse_m", l.icp_rmse_m},
+                          {"odometry_disagreement_m", l.odometry_disagreement_m},
+                          {"ransac_residual_m", l.ransac_residual_m},
+                          {"local_disagreement_m", l.local_disagreement_m},
+                          {"rtk_disagreement_m", l.rtk_disagreement_m},
+                          {"tilt_deg", l.tilt_deg},
                           {"T_a_b", matrixJson(l.T_a_b.matrix())}});
   }
   j["loop_statistics"] = {{"keyframes", sg.keyframes.keyframes.size()},
