@@ -112,7 +112,12 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   const double no_st_s = since(t0) + sg_s;
   pipeline::RunOptions lidar = base;
   lidar.use_rtk = false, lidar.until = pipeline::Stage::Coarse;
-  lidar.precomputed_scene_graph = &with_st->scene_graph;
+  // LiDAR-only: the scene graph without what RTK gave it (proposed loops, the RTK gate),
+  // RANSAC and the session graph resolved again from the descriptor's loops alone.
+  graph::SceneGraphResult lidar_graph = with_st->scene_graph;
+  std::erase_if(lidar_graph.loops, [](const graph::Loop& l) { return l.rtk_proposed; });
+  lidar_graph.rtk_prior = {};
+  lidar.precomputed_scene_graph = &lidar_graph;
   t0 = Clock::now();
   auto lidar_only = pipeline::runPipeline(*sessions, lidar, progress);
   const double lidar_s = since(t0) + sg_s;
