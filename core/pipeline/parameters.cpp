@@ -45,6 +45,10 @@ std::vector<ParameterSpec> makeSpecs() {
            "Inter-session loops must agree with the sessions' RTK-only placement (within "
            "30 m plus 2 % of the path)",
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.graph.rtk_gate; }),
+      flag("scene_graph", "rtk_proposals", "RTK-proposed loops",
+           "Where the descriptor links two sessions by fewer than 4 loops, keyframes their RTK "
+           "places within 12 m are proposed as loops and verified by ICP",
+           S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.proposals.enabled; }),
       number("scene_graph", "loop_max_tilt_deg", "Loop tilt limit", "°",
              "A loop may turn one level odometry frame into the other by at most this about a "
              "horizontal axis (180: off, for odometry without an IMU)",

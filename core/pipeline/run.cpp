@@ -234,6 +234,7 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
   } else {
     graph::SceneGraphConfig config = options_.scene_graph;
     config.graph.rtk_gate = config.graph.rtk_gate && options_.use_rtk;  // LiDAR-only: no RTK
+    config.proposals.enabled = config.proposals.enabled && options_.use_rtk;
     auto sg = graph::buildSceneGraph(sessions, config, options_.loop_overrides, progress);
     if (!sg) return tl::unexpected(sg.error());
     r.scene_graph = std::move(*sg);

@@ -83,6 +83,27 @@ Scenario makeScenario() {
   return s;
 }
 
+// Two loops from neighbouring keyframes that place session 2 (4 km away) beside session 0, a
+// place that looks like another: they agree with each other, so RANSAC alone joins them.
+void addAliasedLoops(Scenario& s) {
+  const size_t s2 = 3 * kLine;
+  for (size_t i : {3u, 4u}) {
+    Loop l = trueLoop(s, i, s2 + i);
+    l.T_a_b = Eigen::Isometry3d::Identity();
+    l.T_a_b.translation() = Eigen::Vector3d(0.0, 5.0, 0.0);
+    s.loops.push_back(l);
+  }
+}
+
+// Every keyframe placed where it is (the RTK-only placement, here exact); per session the
+// odometry frame where it is.
+graph::RtkPrior exactPrior(const Scenario& s) {
+  graph::RtkPrior prior;
+  for (const auto& w : s.world) prior.T_enu_keyframe.push_back(w);
+  prior.T_enu_odom = {Eigen::Isometry3d::Identity(), trueT01(), poseAt(4000.0, 0, 0)};
+  return prior;
+}
+
 const Loop& findLoop(const std::vector<Loop>& loops, size_t a, size_t b) {
   for (const auto& l : loops)
     if ((l.kf_a == a && l.kf_b == b) || (l.kf_a == b && l.kf_b == a)) return l;
@@ -143,6 +164,36 @@ class TestSessionGraph : public QObject {
     const Eigen::Isometry3d error = g.T_root_odom[0] * trueT01();  // should be identity
     QVERIFY(error.translation().norm() < 1e-6);
     QCOMPARE(g.scenes[size_t(g.scene_of_session[2])].root, 2);
+  }
+
+  void theRtkPriorRejectsAnAliasedPlace() {
+    auto without = makeScenario();
+    addAliasedLoops(without);
+    graph::SessionGraphConfig c;
+    const auto joined = graph::buildSessionGraph(without.set, without.loops, {3, 1, 7}, {}, c);
+    QCOMPARE(joined.scene_of_session[2], joined.scene_of_session[0]);  // RANSAC alone is fooled
+
+    auto with = makeScenario();
+    addAliasedLoops(with);
+    const auto g =
+        graph::buildSessionGraph(with.set, with.loops, {3, 1, 7}, {}, c, exactPrior(with));
+    QVERIFY(g.scene_of_session[2] != g.scene_of_session[0]);
+    const Loop& aliased = findLoop(with.loops, 3, 3 * kLine + 3);
+    QVERIFY(!aliased.accepted);
+    QVERIFY2(aliased.reason.find("RTK placement") != std::string::npos, aliased.reason.c_str());
+    QVERIFY(aliased.rtk_disagreement_m > 3000.0);
+    // The true loops agree with RTK to the metre and are confirmed by it.
+    const Loop& good = findLoop(with.loops, 5, 2 * kLine + 5);
+    QVERIFY(good.accepted && good.rtk_confirmed);
+    QVERIFY(good.rtk_disagreement_m < 1e-6);
+    // Without keyframe placements the whole-flight fit gates, with its looser tolerance.
+    auto coarse = makeScenario();
+    addAliasedLoops(coarse);
+    auto prior = exactPrior(coarse);
+    prior.T_enu_keyframe.clear();
+    graph::buildSessionGraph(coarse.set, coarse.loops, {3, 1, 7}, {}, c, prior);
+    QVERIFY(!findLoop(coarse.loops, 4, 3 * kLine + 4).accepted);
+    QVERIFY(findLoop(coarse.loops, 5, 2 * kLine + 5).accepted);
   }
 
   void aUserAcceptedLoopBypassesTheChecks() {
