@@ -41,6 +41,12 @@ struct FineConfig {
   /// thickened rural-town's map a little was kept and +Fine AWD came out 0.1476 against the
   /// coarse 0.1468 (ablation, seed 5); with 0 it is 0.1467.
   double thicker_tolerance = 0.0;
+  /// The RTK factors' fixed-solution correlation window in this stage (the coarse graph's is
+  /// rtk_fixed_correlation_s): longer lets the planes, not RTK, set the sessions' relative
+  /// alignment while RTK still holds the georeference. Measured on small (ablation, seed 5):
+  /// 0.2 s gives +Fine AWD 0.1463 against the coarse 0.1462, 5 s gives 0.1449 (RPE 0.132 →
+  /// 0.123 %); not yet the default, for want of the eight scene presets' measurement.
+  double rtk_fixed_correlation_s = 0.2;
   CoarseConfig graph;  ///< odometry, loop and RTK weights (the coarse graph's factors stay)
 };
 

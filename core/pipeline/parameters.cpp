@@ -114,6 +114,11 @@ std::vector<ParameterSpec> makeSpecs() {
       number("fine", "planarity_end_m", "Planarity, last iteration", "m",
              "The planarity test tightens down to this", S::Fine, 0.005, 1,
              [](RunOptions& o) -> double& { return o.fine.planarity_end_m; }),
+      number("fine", "rtk_fixed_correlation_s", "RTK fixed correlation, fine stage", "s",
+             "The fine stage's RTK factors of a fixed solution within this window weigh as one "
+             "measurement; longer lets the planes set the sessions' relative alignment",
+             S::Fine, 0, 600,
+             [](RunOptions& o) -> double& { return o.fine.rtk_fixed_correlation_s; }),
       number("fine", "thicker_tolerance", "Thicker-step tolerance", "",
              "A fine step that makes the plane map thicker than this share is dropped and "
              "ends the stage",

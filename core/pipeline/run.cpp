@@ -386,6 +386,7 @@ optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
 optim::FineConfig StagedRun::fineConfig(size_t scene) const {
   optim::FineConfig fc = options_.fine;
   fc.graph = coarseConfig(scene);
+  fc.graph.rtk_fixed_correlation_s = fc.rtk_fixed_correlation_s;
   return fc;
 }
 
