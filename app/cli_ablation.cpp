@@ -81,8 +81,52 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// What each scene's fine stage did, step by step (why a step was dropped, the thickness).
+nlohmann::json fineSteps(const pipeline::RunResult& run) {
+  nlohmann::json scenes = nlohmann::json::array();
+  for (const auto& scene : run.scenes) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const auto& step : scene.fine)
+      steps.push_back({{"ok", step.ok},
+                       {"message", step.message},
+                       {"planes", step.planes},
+                       {"mean_thickness_m", step.mean_thickness_m},
+                       {"cost_before", step.cost_before},
+                       {"cost_after", step.cost_after}});
+    scenes.push_back({{"scene", scene.id}, {"steps", steps}});
+  }
+  return scenes;
+}
+
+/// A named parameter variant of the full method ("name:group.k=v,group.k=v").
+struct Variant {
+  std::string name;
+  pipeline::RunOptions options;
+};
+
+tl::expected<std::vector<Variant>, std::string> parseVariants(const std::string& text,
+                                                              const pipeline::RunOptions& base) {
+  std::vector<Variant> out;
+  size_t start = 0;
+  while (start < text.size()) {
+    const size_t end = std::min(text.find(';', start), text.size());
+    const std::string entry = text.substr(start, end - start);
+    start = end + 1;
+    if (entry.empty()) continue;
+    const size_t colon = entry.find(':');
+    if (colon == std::string::npos || colon == 0)
+      return tl::unexpected("--variants " + entry + ": expected name:group.name=value,...");
+    Variant v{entry.substr(0, colon), base};
+    if (auto ok = applySetList(entry.substr(colon + 1), v.options); !ok)
+      return tl::unexpected("--variants " + v.name + ": " + ok.error());
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet,
-                              const pipeline::RunOptions& base) {
+                              const pipeline::RunOptions& base,
+                              const std::vector<Variant>& variants) {
   nlohmann::json out{{"preset", name}, {"seed", seed}, {"columns", nlohmann::json::array()}};
   auto folders = presetSessions(name, seed, quiet);
   if (!folders) return out["error"] = folders.error(), out;
@@ -142,10 +186,27 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   cols.push_back(column("coarse_with_st", with_st->coarse_poses, *truth, *cache,
                         raw_s + with_st->timings_s["coarse"]));
   cols.push_back(column("coarse_fine", with_st->poses, *truth, *cache, full_s));
+  cols.back()["fine_steps"] = fineSteps(*with_st);
   cols.push_back(
       column("lidar_only", alignedToTruth(lidar_only->poses, *truth), *truth, *cache, lidar_s));
   cols.push_back(column("rtk_only", rtk_only, *truth, *cache, rtk_s));
   cols.push_back(column("truth_poses", truth->poses, *truth, *cache, 0.0));
+  // Variants of the full method on the same scene graph: RTK alignment, coarse and fine again.
+  for (const auto& v : variants) {
+    pipeline::RunOptions options = v.options;
+    options.until = pipeline::Stage::Fine;
+    options.precomputed_scene_graph = &with_st->scene_graph;
+    t0 = Clock::now();
+    auto run = pipeline::runPipeline(*sessions, options, progress);
+    if (!run) {
+      out["variant_errors"][v.name] = run.error().describe();
+      continue;
+    }
+    cols.push_back(column("fine[" + v.name + "]", run->poses, *truth, *cache, since(t0) + sg_s));
+    cols.back()["fine_steps"] = fineSteps(*run);
+    cols.push_back(
+        column("coarse[" + v.name + "]", run->coarse_poses, *truth, *cache, since(t0) + sg_s));
+  }
   return out;
 }
 
@@ -182,9 +243,14 @@ int ablationCommand(const Options& options) {
     std::fprintf(stderr, "ablation: %s\n", set.error().c_str());
     return 2;
   }
+  auto variants = parseVariants(options.valueOr("variants", ""), base);
+  if (!variants) {
+    std::fprintf(stderr, "ablation: %s\n", variants.error().c_str());
+    return 2;
+  }
   nlohmann::json table = nlohmann::json::array();
   for (const auto& name : names) {
-    table.push_back(ablationPreset(name, seed, quiet, base));
+    table.push_back(ablationPreset(name, seed, quiet, base, *variants));
     printAblation(table.back());
     std::fflush(stdout);
   }

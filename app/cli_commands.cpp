@@ -43,6 +43,8 @@ void printUsage(std::FILE* out) {
       "                                   coarse and fine optimisation, map and report.json;\n"
       "                                   STAGE: import|scene_graph|rtk|coarse|fine\n"
       "  ablation --preset NAME|all [--seed N] [--set group.name=value,...] [--out FILE.json]\n"
+      "           [--variants \"NAME:group.name=value,...;NAME:...\"] (extra columns: the full\n"
+      "           method with these parameters on the same scene graph)\n"
       "                                   Raw / coarse w/o ST / w/ ST / +fine / LiDAR-only /\n"
       "                                   RTK-only / true poses: AWD, SCS, ATE, RPE, time\n"
       "  eval <session folders...> --poses DIR\n"

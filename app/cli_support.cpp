@@ -66,6 +66,12 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
 tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::RunOptions& options) {
   const auto list = cli.value("set");
   if (!list) return {};
+  return applySetList(*list, options);
+}
+
+tl::expected<void, std::string> applySetList(const std::string& text_list,
+                                             pipeline::RunOptions& options) {
+  const std::string* list = &text_list;
   project::Parameters parameters;
   size_t start = 0;
   while (start <= list->size()) {

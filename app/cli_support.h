@@ -26,6 +26,9 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
 /// Applies `--set group.name=value[,group.name=value…]` (the parameter registry's names, as in
 /// the project file and the GUI's parameter tab) to `options`; an error names the bad entry.
 tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::RunOptions& options);
+/// The same for the list itself ("group.name=value,group.name=value").
+tl::expected<void, std::string> applySetList(const std::string& list,
+                                             pipeline::RunOptions& options);
 
 int benchLoopsCommand(const Options& options);
 int runPipelineCommand(const Options& options);

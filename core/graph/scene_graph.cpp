@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <set>
 
 #include "rtk/rigid_align.h"
 #include "rtk/time_alignment.h"
@@ -34,17 +35,22 @@ std::vector<std::string> isolationWarnings(const std::vector<int>& ids,
 // predictions (to the odometry's drift: 8–12 m where airfield's sessions meet), and every
 // keyframe by a fit over the scans around it (centimetres where RTK is fixed).
 RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
-                       double local_window_s) {
+                       double local_window_s, const rtk::TimeAlignmentConfig& config,
+                       std::vector<rtk::SessionRtkResult>& own_rtk, io::Geodetic& own_origin) {
   RtkPrior out;
+  own_rtk.assign(sessions.size(), {});
   out.T_enu_odom.resize(sessions.size());
   out.T_enu_keyframe.resize(set.keyframes.size());
   const auto origin = io::defaultProjectOrigin(sessions);
   if (!origin) return out;
+  own_origin = *origin;
   const io::EnuFrame frame(*origin);
   oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t s) {
     if (!sessions[s].hasRtk()) return;
     const auto& poses = sessions[s].poses;
-    const auto a = rtk::alignSessionRtk({sessions[s].info.name, poses, sessions[s].rtk}, frame, {});
+    own_rtk[s] =
+        rtk::alignSessionRtk({sessions[s].info.name, poses, sessions[s].rtk}, frame, config);
+    const auto& a = own_rtk[s];
     if (!a.ok) return;
     auto usable = [&](size_t i) {
       const auto& p = a.predictions[i];
@@ -85,6 +91,11 @@ std::vector<std::pair<size_t, size_t>> proposalPairs(const KeyframeSet& set,
     if (l.kind == LoopKind::Inter && l.verified)
       ++verified[size_t(l.session_a)][size_t(l.session_b)],
           ++verified[size_t(l.session_b)][size_t(l.session_a)];
+  // Keyframe pairs the descriptor already verified: a proposal there would double the loop.
+  // (One it tried and ICP rejected is still proposed: the RTK guess may converge.)
+  std::set<std::pair<size_t, size_t>> tried;
+  for (const auto& l : loops)
+    if (l.verified) tried.insert(std::minmax(l.kf_a, l.kf_b));
   std::vector<std::pair<size_t, size_t>> out;
   for (size_t i = 0; i < sessions; ++i)
     for (size_t j = i + 1; j < sessions; ++j) {
@@ -100,7 +111,7 @@ std::vector<std::pair<size_t, size_t>> proposalPairs(const KeyframeSet& set,
                                     placement.T_enu_keyframe[b]->translation();
           if (d.head<2>().norm() < best_d) best_d = d.head<2>().norm(), best = b;
         }
-        if (best != SIZE_MAX) pair_list.push_back({a, best});
+        if (best != SIZE_MAX && !tried.count(std::minmax(a, best))) pair_list.push_back({a, best});
       }
       const size_t n = pair_list.size(), keep = std::min(n, size_t(std::max(0, c.per_pair)));
       for (size_t k = 0; k < keep; ++k) out.push_back(pair_list[k * n / keep]);
@@ -149,20 +160,30 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   r.keyframes = std::move(*keyframes);
   r.keyframes_s = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
+  // Loop detection 70–95 %, then the RTK prior and its proposed loops.
+  const bool with_rtk = c.graph.rtk_gate || c.proposals.enabled;
+  const double detection_end = with_rtk ? 0.95 : 1.0;
   ProgressSink loop_progress([&](double f, const std::string& m) {
-    progress.report(0.7 + 0.3 * f, m);
+    progress.report(0.7 + (detection_end - 0.7) * f, m);
     if (progress.cancelled()) loop_progress.cancel();
+  });
+  ProgressSink proposal_progress([&](double f, const std::string& m) {
+    progress.report(detection_end + (1.0 - detection_end) * f, m);
+    if (progress.cancelled()) proposal_progress.cancel();
   });
   auto detection = detectLoops(r.keyframes, c.btc, c.loops, loop_progress);
   if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
   r.loops = std::move(detection.loops);
   r.stats = detection.stats;
   r.loops_s = secondsSince(t0);
-  if (c.graph.rtk_gate || c.proposals.enabled) {
-    auto placement = rtkPlacements(sessions, r.keyframes, c.proposals.local_window_s);
+  if (with_rtk) {
+    progress.report(detection_end, "aligning each session's RTK for the prior");
+    auto placement = rtkPlacements(sessions, r.keyframes, c.proposals.local_window_s,
+                                   c.rtk_alignment, r.own_rtk, r.own_rtk_origin);
+    r.own_rtk_config = c.rtk_alignment;
     if (c.proposals.enabled) {
       const auto pairs = proposalPairs(r.keyframes, r.loops, placement, c.proposals);
-      auto proposed = verifyProposals(r.keyframes, placement, pairs, c.loops, loop_progress);
+      auto proposed = verifyProposals(r.keyframes, placement, pairs, c.loops, proposal_progress);
       if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
       for (auto& l : proposed) r.loops.push_back(std::move(l));
       r.stats.rtk_proposed = proposed.size();

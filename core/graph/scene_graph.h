@@ -12,6 +12,7 @@
 #include "graph/session_graph.h"
 #include "io/session.h"
 #include "pipeline/progress.h"
+#include "rtk/time_alignment.h"
 
 namespace umf::graph {
 
@@ -33,6 +34,9 @@ struct SceneGraphConfig {
   LoopConfig loops;
   SessionGraphConfig graph;
   RtkProposalConfig proposals;
+  /// How each session's own RTK is aligned for the RTK prior (the run passes its RTK stage's
+  /// options, so that stage can reuse the result instead of aligning again).
+  rtk::TimeAlignmentConfig rtk_alignment;
 };
 
 struct SceneGraphResult {
@@ -43,6 +47,11 @@ struct SceneGraphResult {
   double keyframes_s = 0.0, loops_s = 0.0;
   std::vector<std::string> warnings;  ///< e.g. sessions that overlap nothing
   RtkPrior rtk_prior;  ///< the sessions' RTK-only placement; empty when the gate is off
+  /// Per session: its RTK aligned in its own odometry frame with `own_rtk_config` (ok =
+  /// false where not computed: no RTK, or neither the gate nor the proposals on).
+  std::vector<rtk::SessionRtkResult> own_rtk;
+  rtk::TimeAlignmentConfig own_rtk_config;
+  io::Geodetic own_rtk_origin;  ///< the ENU frame of own_rtk's predictions
 
   /// Poses of session s in its scene's root frame.
   Trajectory rootPoses(const io::Session& session, int s) const;

@@ -282,6 +282,20 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
   return out;
 }
 
+std::vector<Eigen::Isometry3d> interpolatePoses(const std::vector<Eigen::Isometry3d>& from,
+                                                const std::vector<Eigen::Isometry3d>& to,
+                                                double fraction) {
+  std::vector<Eigen::Isometry3d> out(from.size());
+  for (size_t i = 0; i < from.size(); ++i) {
+    const Eigen::Quaterniond q0(from[i].linear()), q1(to[i].linear());
+    out[i].setIdentity();
+    out[i].linear() = q0.slerp(fraction, q1).normalized().toRotationMatrix();
+    out[i].translation() =
+        (1.0 - fraction) * from[i].translation() + fraction * to[i].translation();
+  }
+  return out;
+}
+
 FineStepper::FineStepper(const Problem& problem, std::vector<Eigen::Isometry3d> start,
                          FineConfig config)
     : problem_(&problem), config_(std::move(config)), poses_(std::move(start)) {
@@ -305,9 +319,18 @@ StepResult FineStepper::step(ProgressSink& progress) {
     result.keyframe_poses = poses_;
     return result;
   }
-  // Judge the step on the map it produces, at the same planarity threshold.
-  const double after = planeMapThickness(*problem_, result.keyframe_poses, planarity_, config_);
-  if (after > thickness_ * (1.0 + config_.thicker_tolerance)) {
+  // Judge the step on the map it produces, at the same planarity threshold; a thicker one is
+  // shortened before it is given up.
+  const double limit = thickness_ * (1.0 + config_.thicker_tolerance);
+  const auto full_step = result.keyframe_poses;
+  double after = planeMapThickness(*problem_, full_step, planarity_, config_);
+  double fraction = 1.0;
+  for (int b = 0; b < config_.backtrack_steps && after > limit; ++b) {
+    fraction *= 0.5;
+    result.keyframe_poses = interpolatePoses(poses_, full_step, fraction);
+    after = planeMapThickness(*problem_, result.keyframe_poses, planarity_, config_);
+  }
+  if (after > limit) {
     result.ok = false;
     result.message = "the map got thicker (" + std::to_string(after) + " m > " +
                      std::to_string(thickness_) + " m): step dropped, the previous poses kept";
@@ -315,6 +338,9 @@ StepResult FineStepper::step(ProgressSink& progress) {
     done_ = true;
     return result;
   }
+  if (fraction < 1.0)
+    result.message += (result.message.empty() ? "" : "; ") + std::string("step shortened to ") +
+                      std::to_string(fraction) + " of the solver's";
   const double change = std::abs(thickness_ - after) / std::max(1e-9, thickness_);
   poses_ = result.keyframe_poses;
   result.mean_thickness_m = after;

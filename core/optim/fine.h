@@ -41,6 +41,10 @@ struct FineConfig {
   /// thickened rural-town's map a little was kept and +Fine AWD came out 0.1476 against the
   /// coarse 0.1468 (ablation, seed 5); with 0 it is 0.1467.
   double thicker_tolerance = 0.0;
+  /// A step that thickens the map is retried at half its length this many times (each
+  /// keyframe moved part of the way from its start to the solver's pose) before it is
+  /// dropped: next to dense RTK the solver's step can overshoot the plane optimum a little.
+  int backtrack_steps = 2;
   /// The RTK factors' fixed-solution correlation window in this stage (the coarse graph's is
   /// rtk_fixed_correlation_s): longer lets the planes, not RTK, set the sessions' relative
   /// alignment while RTK still holds the georeference. Measured on small (ablation, seed 5):
@@ -58,7 +62,8 @@ StepResult fineIteration(const Problem& problem, const std::vector<Eigen::Isomet
 /// The fine stage one iteration at a time (for the GUI's step button): each step rebuilds the
 /// plane map at the current planarity threshold, solves, judges the step on the map it
 /// produces and tightens the threshold. A step that thickens the map by more than
-/// `thicker_tolerance` is dropped (its result carries the previous poses) and ends the stage.
+/// `thicker_tolerance` is shortened (`backtrack_steps` halvings) and, if still thicker,
+/// dropped (its result carries the previous poses), which ends the stage.
 class FineStepper {
  public:
   FineStepper(const Problem& problem, std::vector<Eigen::Isometry3d> start, FineConfig config);
@@ -85,6 +90,11 @@ std::vector<StepResult> optimizeFine(const Problem& problem,
                                      const std::vector<Eigen::Isometry3d>& start,
                                      const FineConfig& config,
                                      ProgressSink& progress = nullProgress());
+
+/// Each keyframe `fraction` of the way from `from` to `to` (slerp, linear translation).
+std::vector<Eigen::Isometry3d> interpolatePoses(const std::vector<Eigen::Isometry3d>& from,
+                                                const std::vector<Eigen::Isometry3d>& to,
+                                                double fraction);
 
 /// Mean plane thickness of the map the poses give (the sharpness metric).
 double planeMapThickness(const Problem& problem, const std::vector<Eigen::Isometry3d>& poses,

@@ -127,6 +127,13 @@ std::vector<ParameterSpec> makeSpecs() {
              "Root voxel of the plane map (split up to twice)", S::Fine, 0.5, 20,
              [](RunOptions& o) -> double& { return o.fine.root_voxel_m; }),
   };
+  auto backtrack = number("fine", "backtrack_steps", "Step halvings", "",
+                          "A fine step that thickens the map is halved this many times before "
+                          "it is dropped",
+                          S::Fine, 0, 10, {});
+  backtrack.integer = true;
+  backtrack.whole = [](RunOptions& o) -> int& { return o.fine.backtrack_steps; };
+  specs.push_back(backtrack);
   auto iterations = number("fine", "max_iterations", "Fine iterations", "",
                            "Most re-association iterations", S::Fine, 1, 20, {});
   iterations.integer = true;

@@ -235,6 +235,9 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     graph::SceneGraphConfig config = options_.scene_graph;
     config.graph.rtk_gate = config.graph.rtk_gate && options_.use_rtk;  // LiDAR-only: no RTK
     config.proposals.enabled = config.proposals.enabled && options_.use_rtk;
+    // The prior aligns each session's RTK as the RTK stage will (which then reuses it).
+    config.rtk_alignment = options_.rtk;
+    config.rtk_alignment.estimate_offset = true, config.rtk_alignment.nominal_offset_s = 0.0;
     auto sg = graph::buildSceneGraph(sessions, config, options_.loop_overrides, progress);
     if (!sg) return tl::unexpected(sg.error());
     r.scene_graph = std::move(*sg);
@@ -336,6 +339,17 @@ Expected<void> StagedRun::reverifyLoops(const std::vector<size_t>& indices,
   return {};
 }
 
+// The scene graph's RTK prior aligned session s in its odometry frame with the same options and
+// origin: the RTK stage then only moves that result into the root frame.
+bool StagedRun::reusableOwnRtk(size_t s, const rtk::TimeAlignmentConfig& config) const {
+  const auto& sg = result_.scene_graph;
+  const auto& o = sg.own_rtk_origin;
+  return config.estimate_offset && s < sg.own_rtk.size() && sg.own_rtk[s].ok &&
+         s < sg.graph.T_root_odom.size() && sg.own_rtk_config == config &&
+         o.lat_deg == result_.origin.lat_deg && o.lon_deg == result_.origin.lon_deg &&
+         o.alt_m == result_.origin.alt_m;
+}
+
 Expected<void> StagedRun::runRtk(ProgressSink& progress) {
   if (static_cast<int>(result_.reached) < static_cast<int>(Stage::SceneGraph))
     if (auto ok = runSceneGraph(progress); !ok) return ok;
@@ -357,8 +371,10 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
         r.warnings.push_back(sessions[s].info.name + ": no RTK fix: runs LiDAR-only");
         continue;
       }
-      r.rtk[s] =
-          rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk}, frame, rc);
+      r.rtk[s] = reusableOwnRtk(s, rc)
+                     ? rtk::reframeRtk(r.scene_graph.own_rtk[s], r.scene_graph.graph.T_root_odom[s])
+                     : rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk},
+                                            frame, rc);
       if (!r.rtk[s].ok) r.warnings.push_back(r.rtk[s].message);
     }
   }

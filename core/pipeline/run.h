@@ -122,6 +122,7 @@ class StagedRun {
   void addManualLoops();
   void reresolve();
   optim::CoarseConfig coarseConfig(size_t scene) const;
+  bool reusableOwnRtk(size_t session, const rtk::TimeAlignmentConfig& config) const;
   optim::FineConfig fineConfig(size_t scene) const;
   const std::vector<io::Session>* sessions_;
   RunOptions options_;

@@ -11,6 +11,7 @@ namespace umf::rtk {
 struct DtwConfig {
   int band = -1;           ///< band half-width in samples of the longer sequence; < 0: auto
   int display_size = 160;  ///< side of the downsampled cost matrix kept for plots
+  bool operator==(const DtwConfig&) const = default;
 };
 
 struct DtwResult {

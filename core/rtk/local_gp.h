@@ -44,6 +44,7 @@ struct GpConfig {
   double lambda_min = 0.2, lambda_max = 10.0;
   int fit_windows = 60;    ///< local windows used to fit θ
   double max_gap_s = 0.5;  ///< a query farther than this from both neighbours is "in a gap"
+  bool operator==(const GpConfig&) const = default;
 };
 
 struct GpPrediction {

@@ -101,6 +101,16 @@ double offsetSigma(const TimeAlignmentConfig& c) {
   return c.refine ? c.refined_offset_sigma_s : c.dtw_offset_sigma_s;
 }
 
+SessionRtkResult reframeRtk(const SessionRtkResult& result, const Eigen::Isometry3d& T_new_old) {
+  SessionRtkResult out = result;
+  if (!out.ok) return out;
+  out.T_root_enu = T_new_old * result.T_root_enu;
+  const Eigen::Matrix3d R = T_new_old.linear();
+  for (auto& m : out.mean_root) m = T_new_old * m;
+  for (auto& c : out.cov_root) c = R * c * R.transpose();
+  return out;
+}
+
 SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& frame,
                                  const TimeAlignmentConfig& c, ProgressSink& progress) {
   SessionRtkResult out;

@@ -42,6 +42,7 @@ struct TimeAlignmentConfig {
   double refined_offset_sigma_s = 0.002;
   double dtw_offset_sigma_s = 0.010;
   AlignMode align_mode = AlignMode::Auto;
+  bool operator==(const TimeAlignmentConfig&) const = default;
 };
 
 struct SessionRtkInput {
@@ -72,6 +73,11 @@ void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s);
 
 /// σ_Δt for a result: refined, DTW-only, or 0 when the offset was given, not estimated.
 double offsetSigma(const TimeAlignmentConfig& config);
+
+/// A result computed on the session's poses in one frame, expressed for the same poses moved
+/// rigidly by T_new_old: the clock offset and GP do not depend on the frame, and the rigid fit
+/// is equivariant, so only the transform and the per-scan means / covariances change.
+SessionRtkResult reframeRtk(const SessionRtkResult& result, const Eigen::Isometry3d& T_new_old);
 
 SessionRtkResult alignSessionRtk(const SessionRtkInput& input, const io::EnuFrame& project_frame,
                                  const TimeAlignmentConfig& config = {},

@@ -84,6 +84,32 @@ class TestTimeAlignment : public QObject {
     QVERIFY(r.residual_rmse_m > 1.0);
   }
 
+  // The RTK stage reuses the scene graph's own-frame alignment, moved into the root frame:
+  // the same as aligning the moved poses again (the offset and GP do not see the frame).
+  void aResultMovesWithItsFrame() {
+    const auto s = *io::loadSession(survey_.sessions[1].folder);
+    const io::EnuFrame frame(*io::defaultProjectOrigin({s}));
+    const auto own = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame);
+    QVERIFY2(own.ok, own.message.c_str());
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(250, -40, 12);
+    Trajectory moved = s.poses;
+    for (auto& p : moved) p.T_world_body = T * p.T_world_body;
+    const auto again = rtk::alignSessionRtk({s.info.name, moved, s.rtk}, frame);
+    const auto reframed = rtk::reframeRtk(own, T);
+    QVERIFY(again.ok && reframed.ok);
+    QCOMPARE(reframed.offset_s, again.offset_s);
+    QVERIFY((reframed.T_root_enu.matrix() - again.T_root_enu.matrix()).norm() < 1e-6);
+    double worst_mean = 0.0, worst_cov = 0.0;
+    for (size_t i = 0; i < again.mean_root.size(); ++i) {
+      worst_mean = std::max(worst_mean, (reframed.mean_root[i] - again.mean_root[i]).norm());
+      worst_cov = std::max(worst_cov, (reframed.cov_root[i] - again.cov_root[i]).norm());
+    }
+    QVERIFY2(worst_mean < 1e-6, std::to_string(worst_mean).c_str());
+    QVERIFY2(worst_cov < 1e-9, std::to_string(worst_cov).c_str());
+  }
+
   void noRtkIsAReportedResultNotACrash() {
     const auto r = rtk::alignSessionRtk({"empty", {}, {}}, io::EnuFrame(io::Geodetic{}));
     QVERIFY(!r.ok);
