@@ -324,4 +324,87 @@ int benchLoopsCommand(const Options& options) {
   return 0;
 }
 
+// bench-retrieval: one database pooled from the keyframes of several presets (thousands of
+// real descriptors, where one preset has a few hundred), the query time per size. The queries
+// are held out of the database, so none finds itself.
+int benchRetrievalCommand(const Options& options) {
+  const uint32_t seed = uint32_t(std::stoul(options.valueOr("seed", "5")));
+  const std::string which = options.valueOr("preset", "all");
+  std::vector<std::string> names;
+  if (which == "all") {
+    names = sim::scenePresetNames();
+  } else {
+    for (size_t start = 0; start <= which.size();) {
+      const size_t comma = std::min(which.find(',', start), which.size());
+      if (comma > start) names.push_back(which.substr(start, comma - start));
+      start = comma + 1;
+    }
+  }
+  const bool quiet = options.has("quiet");
+  const graph::SceneGraphConfig config;
+  std::vector<place::BtcDescriptor> pool;
+  for (const auto& name : names) {
+    auto folders = presetSessions(name, seed, quiet);
+    if (!folders) return std::fprintf(stderr, "%s: %s\n", name.c_str(), folders.error().c_str()), 1;
+    auto sessions = loadSessions(*folders);
+    if (!sessions)
+      return std::fprintf(stderr, "%s: %s\n", name.c_str(), sessions.error().c_str()), 1;
+    auto progress = terminalProgress(quiet, name + " keyframes ");
+    auto set = graph::buildKeyframes(*sessions, config.keyframes, config.btc, progress);
+    if (!quiet) std::fprintf(stderr, "\n");
+    if (!set)
+      return std::fprintf(stderr, "%s: %s\n", name.c_str(), set.error().describe().c_str()), 1;
+    for (auto& kf : set->keyframes) pool.push_back(std::move(kf.descriptor));
+  }
+  std::mt19937 rng(7);
+  std::shuffle(pool.begin(), pool.end(), rng);
+  const size_t queries = std::min<size_t>(40, pool.size() / 4);
+  const size_t n = pool.size() - queries;  // database frames at full size
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<double> log_size, log_ms;
+  std::printf("retrieval over %zu pooled keyframes of %zu presets, %zu held-out queries\n", n,
+              names.size(), queries);
+  std::printf("%10s %12s %14s\n", "frames", "ms/query", "candidates");
+  for (size_t divisor : {32, 16, 8, 4, 2, 1}) {
+    const size_t size = n / divisor;
+    if (size < 16) continue;
+    place::BtcDatabase db(config.btc);
+    for (size_t k = 0; k < size; ++k) db.add(pool[k]);
+    db.query(pool[n], [](size_t) { return true; });  // builds the index
+    size_t candidates = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t q = 0; q < queries; ++q)
+      candidates += db.query(pool[n + q], [](size_t) { return true; }).size();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        double(queries);
+    std::printf("%10zu %12.2f %14.1f\n", size, ms, double(candidates) / double(queries));
+    rows.push_back({{"database_frames", size},
+                    {"ms_per_query", ms},
+                    {"candidates_per_query", double(candidates) / double(queries)}});
+    log_size.push_back(std::log(double(size))), log_ms.push_back(std::log(std::max(ms, 1e-6)));
+  }
+  // Slopes of log(time) over log(size): the whole range and its upper half (1 = linear).
+  auto slope = [&](size_t from) {
+    const size_t m = log_size.size() - from;
+    if (m < 2) return 0.0;
+    double mx = 0, my = 0, sxy = 0, sxx = 0;
+    for (size_t i = from; i < log_size.size(); ++i) mx += log_size[i] / m, my += log_ms[i] / m;
+    for (size_t i = from; i < log_size.size(); ++i)
+      sxy += (log_size[i] - mx) * (log_ms[i] - my), sxx += (log_size[i] - mx) * (log_size[i] - mx);
+    return sxx > 0 ? sxy / sxx : 0.0;
+  };
+  const double all = slope(0), upper = slope(log_size.size() / 2);
+  std::printf("log-log slope %.2f over the whole range, %.2f over its upper half\n", all, upper);
+  nlohmann::json out{{"presets", names},
+                     {"seed", seed},
+                     {"points", rows},
+                     {"log_log_slope", all},
+                     {"log_log_slope_upper", upper}};
+  const std::string json_path = options.valueOr("out", "bench-retrieval.json");
+  std::ofstream(json_path) << out.dump(2) << "\n";
+  std::printf("written %s\n", json_path.c_str());
+  return 0;
+}
+
 }  // namespace umf::cli

@@ -52,6 +52,9 @@ void printUsage(std::FILE* out) {
       "  bench-loops --preset NAME|all [--seed N] [--projection ground|largest-planes]\n"
       "              [--out FILE.json]\n"
       "                                   the scene graph on simulated presets vs their truth\n"
+      "  bench-retrieval [--preset NAME,NAME,...|all] [--seed N] [--out FILE.json]\n"
+      "                                   BTC query time versus database size over the pooled\n"
+      "                                   keyframes of several presets\n"
       "  --version                        versions of the engine's libraries\n"
       "\n"
       "--set takes the parameter names of the project file and the GUI's parameter tab,\n"
@@ -282,10 +285,15 @@ int rtkAlignCommand(const Options& options) {
 
 int runCommand(const std::string& command, const std::vector<std::string>& args) {
   const std::map<std::string, int (*)(const Options&)> commands = {
-      {"presets", &listPresets},           {"simulate", &simulate},
-      {"export", &exportMapCommand},       {"rtk-align", &rtkAlignCommand},
-      {"bench-loops", &benchLoopsCommand}, {"run", &runPipelineCommand},
-      {"ablation", &ablationCommand},      {"eval", &evalCommand},
+      {"presets", &listPresets},
+      {"simulate", &simulate},
+      {"export", &exportMapCommand},
+      {"rtk-align", &rtkAlignCommand},
+      {"bench-loops", &benchLoopsCommand},
+      {"bench-retrieval", &benchRetrievalCommand},
+      {"run", &runPipelineCommand},
+      {"ablation", &ablationCommand},
+      {"eval", &evalCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

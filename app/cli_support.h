@@ -31,6 +31,7 @@ tl::expected<void, std::string> applySetList(const std::string& list,
                                              pipeline::RunOptions& options);
 
 int benchLoopsCommand(const Options& options);
+int benchRetrievalCommand(const Options& options);
 int runPipelineCommand(const Options& options);
 int evalCommand(const Options& options);
 int ablationCommand(const Options& options);

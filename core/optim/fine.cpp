@@ -87,13 +87,20 @@ int findRoot(std::vector<int>& parent, int i) {
   return i;
 }
 
-// Region growing: leaves in the same or neighbouring root voxels merge when coplanar.
-void growClusters(PlaneMap& map, const FineConfig& c) {
+// Region growing: leaves in the same or neighbouring root voxels merge when coplanar and the
+// merged cluster is still a plane at the iteration's threshold. Without that last test gently
+// curved ground (farmland, valleys) grows into one "plane" metres off the local surface, and
+// the plane factors bend the trajectories onto it (farmland +Fine AWD 0.1125 against the
+// coarse 0.1021, ablation seed 5).
+void growClusters(PlaneMap& map, const FineConfig& c, double planarity) {
   const int n = int(map.leaves.size());
   std::vector<int> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), 0);
   std::unordered_map<place::VoxelKey, std::vector<int>> by_root;
   for (int i = 0; i < n; ++i) by_root[map.leaves[size_t(i)].root].push_back(i);
+  std::vector<Moments> cluster(static_cast<size_t>(n));  // valid at union-find roots
+  for (int i = 0; i < n; ++i) cluster[size_t(i)] = map.leaves[size_t(i)].m;
+  const double planarity2 = planarity * planarity;
   const double cos_max = std::cos(c.merge_normal_deg * 3.14159265358979323846 / 180.0);
   auto unpack = [](place::VoxelKey k, int shift) { return int(int64_t((k >> shift) << 43) >> 43); };
   for (int i = 0; i < n; ++i) {
@@ -111,7 +118,14 @@ void growClusters(PlaneMap& map, const FineConfig& c) {
             if (std::abs(a.normal.dot(b.centre - a.centre)) > c.merge_distance_m ||
                 std::abs(b.normal.dot(a.centre - b.centre)) > c.merge_distance_m)
               continue;
-            parent[size_t(findRoot(parent, i))] = findRoot(parent, j);
+            const int ri = findRoot(parent, i), rj = findRoot(parent, j);
+            if (ri == rj) continue;
+            Moments merged = cluster[size_t(ri)];
+            merged.add(cluster[size_t(rj)]);
+            Eigen::Vector3d values, normal;
+            merged.eigen(values, normal);
+            if (values[0] >= planarity2) continue;  // the union would not be a plane
+            parent[size_t(ri)] = rj, cluster[size_t(rj)] = merged;
           }
         }
   }
@@ -170,7 +184,7 @@ PlaneMap buildPlaneMap(const std::vector<std::vector<Eigen::Vector3f>>& frames,
     const Eigen::Vector3d lo = (p / c.root_voxel_m).array().floor() * c.root_voxel_m;
     builder.split(refs, lo, c.root_voxel_m, 0, k);
   }
-  growClusters(map, c);
+  growClusters(map, c, planarity);
   return map;
 }
 
