@@ -11,13 +11,17 @@ using namespace umf;
 
 namespace {
 
-// Points on the floor z = 0 and the walls x = 0 and y = 60 of a 60 m square, 0.01 m noise.
-std::vector<Eigen::Vector3d> scenePoints() {
+// Points on the floor and the walls x = 0 and y = 60 of a 60 m square, 0.01 m noise; the
+// floor z = curvature · r², r from the square's centre (0: flat).
+std::vector<Eigen::Vector3d> scenePoints(double curvature) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.0, 60.0), h(0.0, 20.0);
   std::normal_distribution<double> noise(0.0, 0.01);
   std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < 60000; ++i) points.emplace_back(u(rng), u(rng), noise(rng));
+  for (int i = 0; i < 60000; ++i) {
+    const double x = u(rng), y = u(rng);
+    points.emplace_back(x, y, curvature * ((x - 30) * (x - 30) + (y - 30) * (y - 30)) + noise(rng));
+  }
   for (int i = 0; i < 20000; ++i) points.emplace_back(noise(rng), u(rng), h(rng));
   for (int i = 0; i < 20000; ++i) points.emplace_back(u(rng), 60.0 + noise(rng), h(rng));
   return points;
@@ -31,9 +35,9 @@ struct Scene {
 };
 
 // Session s flies a line at 30 m height; its keyframes see the points within 35 m.
-Scene makeScene(const Eigen::Vector3d& second_session_error) {
+Scene makeScene(const Eigen::Vector3d& second_session_error, double curvature = 0.0) {
   Scene scene;
-  const auto points = scenePoints();
+  const auto points = scenePoints(curvature);
   scene.odometry.resize(2);
   for (int s = 0; s < 2; ++s) {
     optim::Track track;
@@ -114,6 +118,31 @@ class TestFine : public QObject {
     QVERIFY(kept >= 1);
     QVERIFY(after < 0.01);
     QVERIFY(thickness < 0.5 * start_thickness);
+  }
+
+  // Gently curved ground (1.8 m higher at the corners than in the middle) is many planes,
+  // not one: region growing must not merge it into a single tilted plane the frames would be
+  // bent onto. Sessions that start at the truth stay there.
+  void curvedGroundDoesNotBendTheSessions() {
+    const Scene scene = makeScene(Eigen::Vector3d::Zero(), 0.001);
+    optim::FineConfig config;
+    config.map_points_per_frame = 8000;
+    size_t planes = 0;
+    optim::planeMapThickness(scene.problem, scene.problem.keyframe_poses, config.planarity_end_m,
+                             config, &planes);
+    const auto steps = optim::optimizeFine(scene.problem, scene.problem.keyframe_poses, config);
+    QVERIFY(!steps.empty());
+    const auto& poses = steps.back().keyframe_poses;
+    double worst = 0.0;
+    for (size_t k = 0; k < poses.size(); ++k)
+      worst = std::max(worst, (poses[k].translation() - scene.truth[k].translation()).norm());
+    qInfo(
+        "curved ground: %zu plane clusters at %.2f m; largest keyframe move %.4f m after %zu steps",
+        planes, config.planarity_end_m, worst, steps.size());
+    // Merged only while the union stays a plane: 17 clusters (5 when any coplanar neighbours
+    // merged: the floor one curved "plane", 1.8 m thick).
+    QVERIFY(planes >= 10);
+    QVERIFY(worst < 0.01);
   }
 
   void stepHalvingInterpolatesThePoses() {
