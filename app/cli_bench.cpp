@@ -82,6 +82,19 @@ double offsetWhereSessionsMeet(const std::vector<Trajectory>& estimate,
   return errors[errors.size() / 2];
 }
 
+// The least-squares slope of y over x from element `from` on (0 with fewer than two points).
+double leastSquaresSlope(const std::vector<double>& x, const std::vector<double>& y,
+                         size_t from = 0) {
+  const size_t m = x.size() > from ? x.size() - from : 0;
+  if (m < 2) return 0.0;
+  const double mx = std::accumulate(x.begin() + long(from), x.end(), 0.0) / double(m);
+  const double my = std::accumulate(y.begin() + long(from), y.end(), 0.0) / double(m);
+  double sxy = 0.0, sxx = 0.0;
+  for (size_t i = from; i < x.size(); ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  return sxx > 0.0 ? sxy / sxx : 0.0;
+}
+
 // Retrieval time per query against databases of growing size: random subsets (fixed seed)
 // of the preset's keyframes, the same query keyframes each time. The slope of log(time)
 // over log(size) is 1 for linear growth and tends to 0 for logarithmic growth.
@@ -110,16 +123,7 @@ nlohmann::json retrievalGrowth(const graph::KeyframeSet& set) {
     rows.push_back({{"database_frames", size}, {"ms_per_query", ms}});
     log_size.push_back(std::log(double(size))), log_ms.push_back(std::log(std::max(ms, 1e-6)));
   }
-  double slope = 0.0;
-  if (log_size.size() >= 2) {
-    const double mx = std::accumulate(log_size.begin(), log_size.end(), 0.0) / log_size.size();
-    const double my = std::accumulate(log_ms.begin(), log_ms.end(), 0.0) / log_ms.size();
-    double sxy = 0.0, sxx = 0.0;
-    for (size_t i = 0; i < log_size.size(); ++i)
-      sxy += (log_size[i] - mx) * (log_ms[i] - my), sxx += (log_size[i] - mx) * (log_size[i] - mx);
-    slope = sxx > 0.0 ? sxy / sxx : 0.0;
-  }
-  return {{"points", rows}, {"log_log_slope", slope}};
+  return {{"points", rows}, {"log_log_slope", leastSquaresSlope(log_size, log_ms)}};
 }
 
 nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
@@ -324,37 +328,58 @@ int benchLoopsCommand(const Options& options) {
   return 0;
 }
 
+namespace {
+
+// The BTC descriptors of a preset's keyframes (keyframes and descriptors only, no loops).
+tl::expected<std::vector<place::BtcDescriptor>, std::string> presetDescriptors(
+    const std::string& name, uint32_t seed, bool quiet, const graph::SceneGraphConfig& config) {
+  auto folders = presetSessions(name, seed, quiet);
+  if (!folders) return tl::unexpected(folders.error());
+  auto sessions = loadSessions(*folders);
+  if (!sessions) return tl::unexpected(sessions.error());
+  auto progress = terminalProgress(quiet, name + " keyframes ");
+  auto set = graph::buildKeyframes(*sessions, config.keyframes, config.btc, progress);
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (!set) return tl::unexpected(set.error().describe());
+  std::vector<place::BtcDescriptor> out;
+  for (auto& kf : set->keyframes) out.push_back(std::move(kf.descriptor));
+  return out;
+}
+
+std::vector<std::string> presetList(const std::string& which) {
+  if (which == "all") return sim::scenePresetNames();
+  std::vector<std::string> names;
+  for (size_t start = 0; start <= which.size();) {
+    const size_t comma = std::min(which.find(',', start), which.size());
+    if (comma > start) names.push_back(which.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return names;
+}
+
+}  // namespace
+
 // bench-retrieval: one database pooled from the keyframes of several presets (thousands of
 // real descriptors, where one preset has a few hundred), the query time per size. The queries
 // are held out of the database, so none finds itself.
 int benchRetrievalCommand(const Options& options) {
   const uint32_t seed = uint32_t(std::stoul(options.valueOr("seed", "5")));
-  const std::string which = options.valueOr("preset", "all");
-  std::vector<std::string> names;
-  if (which == "all") {
-    names = sim::scenePresetNames();
-  } else {
-    for (size_t start = 0; start <= which.size();) {
-      const size_t comma = std::min(which.find(',', start), which.size());
-      if (comma > start) names.push_back(which.substr(start, comma - start));
-      start = comma + 1;
-    }
-  }
+  const auto names = presetList(options.valueOr("preset", "all"));
   const bool quiet = options.has("quiet");
   const graph::SceneGraphConfig config;
   std::vector<place::BtcDescriptor> pool;
   for (const auto& name : names) {
-    auto folders = presetSessions(name, seed, quiet);
-    if (!folders) return std::fprintf(stderr, "%s: %s\n", name.c_str(), folders.error().c_str()), 1;
-    auto sessions = loadSessions(*folders);
-    if (!sessions)
-      return std::fprintf(stderr, "%s: %s\n", name.c_str(), sessions.error().c_str()), 1;
-    auto progress = terminalProgress(quiet, name + " keyframes ");
-    auto set = graph::buildKeyframes(*sessions, config.keyframes, config.btc, progress);
-    if (!quiet) std::fprintf(stderr, "\n");
-    if (!set)
-      return std::fprintf(stderr, "%s: %s\n", name.c_str(), set.error().describe().c_str()), 1;
-    for (auto& kf : set->keyframes) pool.push_back(std::move(kf.descriptor));
+    auto descriptors = presetDescriptors(name, seed, quiet, config);
+    if (!descriptors) {
+      std::fprintf(stderr, "bench-retrieval: %s: %s\n", name.c_str(), descriptors.error().c_str());
+      return 1;
+    }
+    for (auto& d : *descriptors) pool.push_back(std::move(d));
+  }
+  if (pool.size() < 64) {
+    std::fprintf(stderr, "bench-retrieval: %zu keyframes, too few to measure growth\n",
+                 pool.size());
+    return 1;
   }
   std::mt19937 rng(7);
   std::shuffle(pool.begin(), pool.end(), rng);
@@ -378,29 +403,21 @@ int benchRetrievalCommand(const Options& options) {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
         double(queries);
-    std::printf("%10zu %12.2f %14.1f\n", size, ms, double(candidates) / double(queries));
-    rows.push_back({{"database_frames", size},
-                    {"ms_per_query", ms},
-                    {"candidates_per_query", double(candidates) / double(queries)}});
+    const double per_query = double(candidates) / double(queries);
+    std::printf("%10zu %12.2f %14.1f\n", size, ms, per_query);
+    rows.push_back(
+        {{"database_frames", size}, {"ms_per_query", ms}, {"candidates_per_query", per_query}});
     log_size.push_back(std::log(double(size))), log_ms.push_back(std::log(std::max(ms, 1e-6)));
   }
-  // Slopes of log(time) over log(size): the whole range and its upper half (1 = linear).
-  auto slope = [&](size_t from) {
-    const size_t m = log_size.size() - from;
-    if (m < 2) return 0.0;
-    double mx = 0, my = 0, sxy = 0, sxx = 0;
-    for (size_t i = from; i < log_size.size(); ++i) mx += log_size[i] / m, my += log_ms[i] / m;
-    for (size_t i = from; i < log_size.size(); ++i)
-      sxy += (log_size[i] - mx) * (log_ms[i] - my), sxx += (log_size[i] - mx) * (log_size[i] - mx);
-    return sxx > 0 ? sxy / sxx : 0.0;
-  };
-  const double all = slope(0), upper = slope(log_size.size() / 2);
+  // log(time) over log(size): the whole range and its upper half (1 = linear growth).
+  const double all = leastSquaresSlope(log_size, log_ms);
+  const double upper = leastSquaresSlope(log_size, log_ms, log_size.size() / 2);
   std::printf("log-log slope %.2f over the whole range, %.2f over its upper half\n", all, upper);
-  nlohmann::json out{{"presets", names},
-                     {"seed", seed},
-                     {"points", rows},
-                     {"log_log_slope", all},
-                     {"log_log_slope_upper", upper}};
+  const nlohmann::json out{{"presets", names},
+                           {"seed", seed},
+                           {"points", rows},
+                           {"log_log_slope", all},
+                           {"log_log_slope_upper", upper}};
   const std::string json_path = options.valueOr("out", "bench-retrieval.json");
   std::ofstream(json_path) << out.dump(2) << "\n";
   std::printf("written %s\n", json_path.c_str());
