@@ -1,10 +1,11 @@
 #pragma once
 // The fine stage: a voxel plane map of the scene (root voxels split into octants up to
 // `max_depth` times until their points are planar), neighbouring coplanar leaves merged by
-// region growing into plane clusters, each keyframe's points associated with the cluster of
-// their voxel, and the frame-level plane factor r_k = RMSE of its point-to-plane distances
-// over σ_k, solved jointly with the coarse graph's odometry, loop and RTK factors. Each iteration
-// rebuilds the map with the updated poses and tightens the planarity test.
+// region growing into plane clusters (a merge only while the union is still a plane), each
+// keyframe's points associated with the cluster of their voxel, and the frame-level plane factor
+// r_k = RMSE of its point-to-plane distances over σ_k, solved jointly with the coarse graph's
+// odometry, loop and RTK factors. Each iteration rebuilds the map with the updated poses and
+// tightens the planarity test.
 //
 // The RTK factors are kept (the paper fixes the root's first pose instead): without them the
 // plane factors alone would let the georeferenced scene slide along its dominant planes, and
@@ -43,13 +44,13 @@ struct FineConfig {
   double thicker_tolerance = 0.0;
   /// A step that thickens the map is retried at half its length this many times (each
   /// keyframe moved part of the way from its start to the solver's pose) before it is
-  /// dropped: next to dense RTK the solver's step can overshoot the plane optimum a little.
+  /// dropped: next to dense RTK the solver's step can overshoot the plane optimum a little
+  /// (factory, ablation seed 5: the first step kept at half its length).
   int backtrack_steps = 2;
   /// The RTK factors' fixed-solution correlation window in this stage (the coarse graph's is
   /// rtk_fixed_correlation_s): longer lets the planes, not RTK, set the sessions' relative
-  /// alignment while RTK still holds the georeference. Measured on small (ablation, seed 5):
-  /// 0.2 s gives +Fine AWD 0.1463 against the coarse 0.1462, 5 s gives 0.1449 (RPE 0.132 →
-  /// 0.123 %); not yet the default, for want of the eight scene presets' measurement.
+  /// alignment while RTK still holds the georeference. Measured (ablation, seed 5, +Fine AWD
+  /// with 0.2 s / 5 s): farmland 0.0840 / 0.0866, airfield 0.0849 / 0.0886, so 0.2 s stays.
   double rtk_fixed_correlation_s = 0.2;
   CoarseConfig graph;  ///< odometry, loop and RTK weights (the coarse graph's factors stay)
 };
