@@ -13,6 +13,7 @@
 #include "io/pcd.h"
 #include "io/tum.h"
 #include "pipeline/run.h"
+#include "pipeline/step_json.h"
 #include "rtk/rigid_align.h"
 #include "sim/presets.h"
 
@@ -86,13 +87,7 @@ nlohmann::json fineSteps(const pipeline::RunResult& run) {
   nlohmann::json scenes = nlohmann::json::array();
   for (const auto& scene : run.scenes) {
     nlohmann::json steps = nlohmann::json::array();
-    for (const auto& step : scene.fine)
-      steps.push_back({{"ok", step.ok},
-                       {"message", step.message},
-                       {"planes", step.planes},
-                       {"mean_thickness_m", step.mean_thickness_m},
-                       {"cost_before", step.cost_before},
-                       {"cost_after", step.cost_after}});
+    for (const auto& step : scene.fine) steps.push_back(pipeline::stepJson(step));
     scenes.push_back({{"scene", scene.id}, {"steps", steps}});
   }
   return scenes;

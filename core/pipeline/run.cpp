@@ -1,5 +1,7 @@
 #include "pipeline/run.h"
 
+#include "pipeline/step_json.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -573,6 +575,8 @@ nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
   return a;
 }
 
+}  // namespace
+
 nlohmann::json stepJson(const optim::StepResult& s) {
   nlohmann::json f = nlohmann::json::array();
   for (const auto& t : s.factors)
@@ -593,8 +597,6 @@ nlohmann::json stepJson(const optim::StepResult& s) {
           {"mean_thickness_m", s.mean_thickness_m},
           {"factors", f}};
 }
-
-}  // namespace
 
 std::string reportJson(const std::vector<io::Session>& sessions, const RunResult& r,
                        const std::string& crs, double peak_rss_mb) {
