@@ -25,6 +25,14 @@ ParameterSpec flag(std::string group, std::string name, std::string label, std::
   return s;
 }
 
+ParameterSpec whole(std::string group, std::string name, std::string label, std::string help,
+                    Stage stage, int min, int max, std::function<int&(RunOptions&)> field) {
+  ParameterSpec s = number(std::move(group), std::move(name), std::move(label), "", std::move(help),
+                           stage, min, max, {});
+  s.integer = true, s.whole = std::move(field);
+  return s;
+}
+
 std::vector<ParameterSpec> makeSpecs() {
   using S = Stage;
   std::vector<ParameterSpec> specs = {
@@ -126,31 +134,18 @@ std::vector<ParameterSpec> makeSpecs() {
       number("fine", "root_voxel_m", "Plane map voxel", "m",
              "Root voxel of the plane map (split up to twice)", S::Fine, 0.5, 20,
              [](RunOptions& o) -> double& { return o.fine.root_voxel_m; }),
+      whole("fine", "backtrack_steps", "Step halvings",
+            "A fine step that thickens the map is halved this many times before it is dropped",
+            S::Fine, 0, 10, [](RunOptions& o) -> int& { return o.fine.backtrack_steps; }),
+      whole("fine", "max_iterations", "Fine iterations", "Most re-association iterations", S::Fine,
+            1, 20, [](RunOptions& o) -> int& { return o.fine.max_iterations; }),
+      whole("scene_graph", "min_pair_loops", "Loops per session pair",
+            "Consistent loops a session pair needs to be joined", S::SceneGraph, 1, 20,
+            [](RunOptions& o) -> int& { return o.scene_graph.graph.min_pair_loops; }),
+      whole("scene_graph", "keypoint_min_bins", "Keypoint height bins",
+            "Occupied 0.25 m height bins a BTC keypoint cell needs", S::SceneGraph, 1, 60,
+            [](RunOptions& o) -> int& { return o.scene_graph.btc.summary_min; }),
   };
-  auto backtrack = number("fine", "backtrack_steps", "Step halvings", "",
-                          "A fine step that thickens the map is halved this many times before "
-                          "it is dropped",
-                          S::Fine, 0, 10, {});
-  backtrack.integer = true;
-  backtrack.whole = [](RunOptions& o) -> int& { return o.fine.backtrack_steps; };
-  specs.push_back(backtrack);
-  auto iterations = number("fine", "max_iterations", "Fine iterations", "",
-                           "Most re-association iterations", S::Fine, 1, 20, {});
-  iterations.integer = true;
-  iterations.whole = [](RunOptions& o) -> int& { return o.fine.max_iterations; };
-  specs.push_back(iterations);
-  auto pair_loops =
-      number("scene_graph", "min_pair_loops", "Loops per session pair", "",
-             "Consistent loops a session pair needs to be joined", S::SceneGraph, 1, 20, {});
-  pair_loops.integer = true;
-  pair_loops.whole = [](RunOptions& o) -> int& { return o.scene_graph.graph.min_pair_loops; };
-  specs.push_back(pair_loops);
-  auto summary =
-      number("scene_graph", "keypoint_min_bins", "Keypoint height bins", "",
-             "Occupied 0.25 m height bins a BTC keypoint cell needs", S::SceneGraph, 1, 60, {});
-  summary.integer = true;
-  summary.whole = [](RunOptions& o) -> int& { return o.scene_graph.btc.summary_min; };
-  specs.push_back(summary);
   return specs;
 }
 
