@@ -154,7 +154,7 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   // Mutual offsets: RTK-only georeference (each session alone) versus the root frame, both
   // compared in the truth's ENU frame after one rigid alignment of the root session.
   const io::EnuFrame truth_frame(*truth_origin);
-  std::vector<Trajectory> rtk_only, root;
+  std::vector<Trajectory> rtk_only, root, rigid;
   for (size_t s = 0; s < sessions->size(); ++s) {
     const auto& session = (*sessions)[s];
     auto a = rtk::alignSessionRtk({session.info.name, session.poses, session.rtk}, truth_frame);
@@ -163,6 +163,7 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
       for (auto& p : enu) p.T_world_body = a.T_root_enu.inverse() * p.T_world_body;
     rtk_only.push_back(enu);
     root.push_back(r->rootPoses(session, int(s)));
+    rigid.push_back(r->rigidRootPoses(session, int(s)));
   }
   std::vector<Trajectory> raw;
   for (const auto& session : *sessions) raw.push_back(session.poses);
@@ -174,6 +175,9 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
       offsetWhereSessionsMeet(raw, truth, root_session, r->keyframes, r->loops, lt);
   const double offset_root =
       offsetWhereSessionsMeet(root, truth, root_session, r->keyframes, r->loops, lt);
+  const double ate_rigid = interSessionAte(rigid, truth, root_session);
+  const double offset_rigid =
+      offsetWhereSessionsMeet(rigid, truth, root_session, r->keyframes, r->loops, lt);
   size_t pairs_connected = 0;
   for (const auto& [a, b] : lt.overlapping_session_pairs)
     pairs_connected += r->graph.scene_of_session[size_t(a)] == r->graph.scene_of_session[size_t(b)];
@@ -243,6 +247,9 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   row["inter_ate_raw_m"] = ate_raw;
   row["inter_ate_rtk_only_m"] = ate_rtk;
   row["inter_ate_root_frame_m"] = ate_root;
+  row["inter_ate_rigid_root_m"] = ate_rigid;
+  row["offset_where_sessions_meet_rigid_m"] = offset_rigid;
+  row["root_frame_refinement_s"] = r->root_frame.seconds;
   row["offset_where_sessions_meet_raw_m"] = offset_raw;
   row["offset_where_sessions_meet_root_m"] = offset_root;
   row["seconds"] = seconds;
@@ -309,10 +316,15 @@ int benchLoopsCommand(const Options& options) {
   std::printf("\nsessions' mutual offset where they meet (median at true inter loops):\n");
   for (const auto& row : table)
     if (row.contains("offset_where_sessions_meet_root_m"))
-      std::printf("%-10s raw odometry frames %.2f m -> root frame %.2f m\n",
-                  row["preset"].get<std::string>().c_str(),
-                  row["offset_where_sessions_meet_raw_m"].get<double>(),
-                  row["offset_where_sessions_meet_root_m"].get<double>());
+      std::printf(
+          "%-10s raw odometry frames %.2f m -> rigid root frame %.2f m -> refined %.2f m "
+          "(inter-session ATE %.2f -> %.2f -> %.2f m)\n",
+          row["preset"].get<std::string>().c_str(),
+          row["offset_where_sessions_meet_raw_m"].get<double>(),
+          row["offset_where_sessions_meet_rigid_m"].get<double>(),
+          row["offset_where_sessions_meet_root_m"].get<double>(),
+          row["inter_ate_raw_m"].get<double>(), row["inter_ate_rigid_root_m"].get<double>(),
+          row["inter_ate_root_frame_m"].get<double>());
   std::printf("\nretrieval ms/query (one thread) versus database frames:\n");
   for (const auto& row : table) {
     if (!row.contains("retrieval_growth")) continue;

@@ -40,6 +40,7 @@ add_library(umf_core STATIC
   graph/keyframes.cpp
   graph/loops.cpp
   graph/session_graph.cpp
+  graph/root_frame.cpp
   graph/scene_graph.cpp
   eval/ground_truth.cpp
   eval/loop_eval.cpp

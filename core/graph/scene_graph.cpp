@@ -7,6 +7,7 @@
 #include <mutex>
 #include <set>
 
+#include "optim/pose_graph.h"
 #include "rtk/rigid_align.h"
 #include "rtk/time_alignment.h"
 
@@ -141,10 +142,25 @@ std::vector<Loop> verifyProposals(const KeyframeSet& set, const RtkPrior& placem
 
 }  // namespace
 
-Trajectory SceneGraphResult::rootPoses(const io::Session& session, int s) const {
+Trajectory SceneGraphResult::rigidRootPoses(const io::Session& session, int s) const {
   Trajectory out = session.poses;
   for (auto& p : out) p.T_world_body = graph.T_root_odom[size_t(s)] * p.T_world_body;
   return out;
+}
+
+Trajectory SceneGraphResult::rootPoses(const io::Session& session, int s) const {
+  if (graph.T_root_keyframe.size() != keyframes.keyframes.size() ||
+      size_t(s) >= keyframes.by_session.size() || keyframes.by_session[size_t(s)].empty())
+    return rigidRootPoses(session, s);
+  optim::Track track;
+  track.odometry = &session.poses;
+  std::vector<Eigen::Isometry3d> poses;
+  for (size_t g : keyframes.by_session[size_t(s)]) {
+    track.keyframe_scans.push_back(keyframes.keyframes[g].scan);
+    track.keyframes.push_back(poses.size());
+    poses.push_back(graph.T_root_keyframe[g]);
+  }
+  return optim::correctedScanPoses(track, poses);
 }
 
 Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessions,
@@ -204,6 +220,10 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
 void reresolveSceneGraph(SceneGraphResult& r, const std::vector<int>& ids,
                          const std::vector<LoopOverride>& overrides, const SessionGraphConfig& c) {
   r.graph = buildSessionGraph(r.keyframes, r.loops, ids, overrides, c, r.rtk_prior);
+  r.root_frame = {};
+  if (c.refine_root_frame)
+    r.graph.T_root_keyframe =
+        refineRootFrame(r.keyframes, r.loops, r.graph, c.refine_iterations, &r.root_frame);
 }
 
 }  // namespace umf::graph

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "graph/keyframes.h"
 #include "graph/loops.h"
+#include "graph/root_frame.h"
 #include "graph/session_graph.h"
 #include "io/session.h"
 #include "pipeline/progress.h"
@@ -53,8 +54,13 @@ struct SceneGraphResult {
   rtk::TimeAlignmentConfig own_rtk_config;
   io::Geodetic own_rtk_origin;  ///< the ENU frame of own_rtk's predictions
 
-  /// Poses of session s in its scene's root frame.
+  RootFrameStatistics root_frame;  ///< the loop-only pose graph of the root-frame refinement
+
+  /// Poses of session s in its scene's root frame: the keyframes' refined poses, the scans
+  /// between them moved with them (blended by time); rigid where there is no refinement.
   Trajectory rootPoses(const io::Session& session, int s) const;
+  /// Session s placed by its rigid BFS transform alone (T_root_odom).
+  Trajectory rigidRootPoses(const io::Session& session, int s) const;
 };
 
 Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessions,
@@ -62,7 +68,8 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
                                            const std::vector<LoopOverride>& overrides = {},
                                            ProgressSink& progress = nullProgress());
 
-/// Re-runs only RANSAC and the scenes after a change of the user's decisions.
+/// Re-runs only RANSAC, the scenes and the root-frame refinement after a change of the
+/// user's decisions.
 void reresolveSceneGraph(SceneGraphResult& result, const std::vector<int>& session_ids,
                          const std::vector<LoopOverride>& overrides,
                          const SessionGraphConfig& config = {});

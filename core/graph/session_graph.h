@@ -44,6 +44,10 @@ struct SessionGraphConfig {
   double rtk_gate_local_m = 1.5;
   double rtk_gate_m = 30.0;
   double rtk_gate_rate = 0.02;
+  /// After the rigid BFS placement, a loop-only pose graph per scene bends the sessions onto
+  /// each other where they meet (graph/root_frame.h); off: the rigid placement alone.
+  bool refine_root_frame = true;
+  int refine_iterations = 50;
 };
 
 /// The sessions' placement from their own RTK alone, the gate on inter loops: per session its
@@ -81,6 +85,9 @@ struct SessionGraph {
   std::vector<int> scene_of_session;
   std::vector<Eigen::Isometry3d>
       T_root_odom;  ///< per session: its odometry frame in its root frame
+  /// Per keyframe: its body in its scene's root frame after the loop-only pose graph; empty
+  /// when that refinement is off (then T_root_odom · T_odom_body).
+  std::vector<Eigen::Isometry3d> T_root_keyframe;
 };
 
 /// Applies the user's overrides, runs RANSAC per session pair (marking loops), then builds

@@ -150,7 +150,8 @@ void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& c,
   for (const auto& loop : in.loops)
     blocks["loop"].push_back(problem.AddResidualBlock(
         relativeCost(loop.T_a_b, c.loop_information_scale * loop.information),
-        new ceres::CauchyLoss(c.loop_cauchy), poses[loop.a].data(), poses[loop.b].data()));
+        c.loop_cauchy > 0 ? new ceres::CauchyLoss(c.loop_cauchy) : nullptr, poses[loop.a].data(),
+        poses[loop.b].data()));
 }
 
 void evaluateTypes(ceres::Problem& problem, const TypedBlocks& blocks,

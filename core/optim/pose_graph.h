@@ -86,7 +86,7 @@ struct OdometryNoise {
 struct CoarseConfig {
   OdometryNoise odometry;
   double loop_information_scale = 0.02;
-  double loop_cauchy = 1.0;  ///< in whitened units
+  double loop_cauchy = 1.0;  ///< in whitened units; 0: no robust loss
   bool use_rtk = true;
   double rtk_huber = 3.0;  ///< in whitened units (3σ)
   /// How long the receiver error stays correlated. One RTK factor per scan would count the

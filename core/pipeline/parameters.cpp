@@ -57,6 +57,11 @@ std::vector<ParameterSpec> makeSpecs() {
            "Where the descriptor links two sessions by fewer than 4 loops, keyframes their RTK "
            "places within 12 m are proposed as loops and verified by ICP",
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.proposals.enabled; }),
+      flag("scene_graph", "refine_root_frame", "Bend sessions onto each other",
+           "After the rigid placement in the root frame, a pose graph of the odometry and the "
+           "accepted loops (no RTK) closes the drift where the sessions meet",
+           S::SceneGraph,
+           [](RunOptions& o) -> bool& { return o.scene_graph.graph.refine_root_frame; }),
       number("scene_graph", "loop_max_tilt_deg", "Loop tilt limit", "°",
              "A loop may turn one level odometry frame into the other by at most this about a "
              "horizontal axis (180: off, for odometry without an IMU)",

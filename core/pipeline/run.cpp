@@ -91,6 +91,28 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
   return problem;
 }
 
+// Where the RTK-to-scene SVD of a session's own-frame RTK alignment looked (its start-up
+// window), how its root-frame poses sit on its odometry: the rigid BFS transform when the root
+// frame is rigid, the best rigid fit of the odometry onto the loop-refined poses otherwise.
+Eigen::Isometry3d startWindowFrameChange(const Trajectory& odometry, const Trajectory& root,
+                                         const rtk::SessionRtkResult& own,
+                                         const rtk::TimeAlignmentConfig& config,
+                                         const Eigen::Isometry3d& rigid) {
+  const auto& window = own.odometry_window;
+  const double t0 = window.t_start_s - config.hover_lead_s,
+               t1 = window.t_s.empty() ? t0 : window.t_s.back();
+  std::vector<Eigen::Vector3d> src, dst, all_src, all_dst;
+  for (size_t i = 0; i < odometry.size() && i < root.size(); ++i) {
+    all_src.push_back(odometry[i].T_world_body.translation());
+    all_dst.push_back(root[i].T_world_body.translation());
+    if (odometry[i].t_s >= t0 && odometry[i].t_s <= t1)
+      src.push_back(all_src.back()), dst.push_back(all_dst.back());
+  }
+  auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Auto);
+  if (!fit.ok) fit = rtk::rigidAlign(all_src, all_dst, rtk::AlignMode::Auto);
+  return fit.ok ? fit.T_dst_src : rigid;
+}
+
 void applyScenePoses(const optim::Problem& problem, const std::vector<Eigen::Isometry3d>& kf_poses,
                      std::vector<Trajectory>& poses) {
   for (const auto& track : problem.tracks)
@@ -374,7 +396,10 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
         continue;
       }
       r.rtk[s] = reusableOwnRtk(s, rc)
-                     ? rtk::reframeRtk(r.scene_graph.own_rtk[s], r.scene_graph.graph.T_root_odom[s])
+                     ? rtk::reframeRtk(r.scene_graph.own_rtk[s],
+                                       startWindowFrameChange(sessions[s].poses, root_poses[s],
+                                                              r.scene_graph.own_rtk[s], rc,
+                                                              r.scene_graph.graph.T_root_odom[s]))
                      : rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk},
                                             frame, rc);
       if (!r.rtk[s].ok) r.warnings.push_back(r.rtk[s].message);
@@ -673,6 +698,11 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
                           {"descriptor_ms_per_keyframe", sg.keyframes.descriptor_ms_per_keyframe},
                           {"retrieval_ms_per_query", sg.stats.retrieval_ms_per_query},
                           {"icp_ms_per_loop", sg.stats.icp_ms_per_loop}};
+  j["root_frame_refinement"] = {{"enabled", !sg.graph.T_root_keyframe.empty()},
+                                {"scenes_refined", sg.root_frame.scenes_refined},
+                                {"loops_used", sg.root_frame.loops_used},
+                                {"iterations", sg.root_frame.iterations},
+                                {"seconds", sg.root_frame.seconds}};
   j["timings_s"] = nlohmann::json::object();
   for (const auto& [k, v] : r.timings_s) j["timings_s"][k] = v;
   j["peak_rss_mb"] = peak_rss_mb;

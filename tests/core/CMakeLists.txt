@@ -18,4 +18,5 @@ umf_add_test(test_parameters SOURCES pipeline/test_parameters.cpp LIBS umf_core 
 umf_add_test(test_run SOURCES pipeline/test_run.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS "pipeline;slow" TIMEOUT 900)
 umf_add_test(test_coarse SOURCES optim/test_coarse.cpp LIBS umf_core LABELS core)
 umf_add_test(test_session_graph SOURCES graph/test_session_graph.cpp LIBS umf_core LABELS core)
+umf_add_test(test_root_frame SOURCES graph/test_root_frame.cpp LIBS umf_core LABELS core)
 umf_add_test(test_fine SOURCES optim/test_fine.cpp LIBS umf_core LABELS core)

@@ -1,0 +1,31 @@
+#pragma once
+// The non-rigid part of the root-frame initialisation. The BFS places each session's odometry
+// frame rigidly, and a rigid transform cannot undo the odometry's drift: where two sessions
+// meet they stay 0.6–4.2 m apart (bench-loops, seed 5, eight scene presets), the drift inside
+// the overlap. A loop-only pose graph per scene (odometry between consecutive keyframes and
+// the accepted loops, intra and inter, weighted as in the coarse stage; no RTK) then bends
+// the sessions onto each other where they meet. The root session's first keyframe is held,
+// so the root frame stays the root session's odometry frame.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "graph/keyframes.h"
+#include "graph/loops.h"
+#include "graph/session_graph.h"
+
+namespace umf::graph {
+
+struct RootFrameStatistics {
+  size_t scenes_refined = 0, loops_used = 0;
+  int iterations = 0;
+  double seconds = 0.0;
+};
+
+/// Per keyframe its body in its scene's root frame: rigid (T_root_odom · T_odom_body), then
+/// moved by its scene's loop-only pose graph where the scene has accepted loops.
+std::vector<Eigen::Isometry3d> refineRootFrame(const KeyframeSet& keyframes,
+                                               const std::vector<Loop>& loops,
+                                               const SessionGraph& graph, int max_iterations,
+                                               RootFrameStatistics* statistics = nullptr);
+
+}  // namespace umf::graph
