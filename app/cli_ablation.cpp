@@ -149,6 +149,11 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   t0 = Clock::now();
   auto without_st = pipeline::runPipeline(*sessions, no_st, progress);
   const double no_st_s = since(t0) + sg_s;
+  // Raw: the sessions merged by their rigid session-pair transforms alone, as the paper's
+  // baseline has them (the same scene graph without the loop-only root-frame refinement).
+  pipeline::RunOptions rigid = no_st;
+  rigid.scene_graph.graph.refine_root_frame = false, rigid.until = pipeline::Stage::Rtk;
+  auto rigid_root = pipeline::runPipeline(*sessions, rigid, progress);
   pipeline::RunOptions lidar = base;
   lidar.use_rtk = false, lidar.until = pipeline::Stage::Coarse;
   // LiDAR-only: the scene graph without what RTK gave it (proposed loops, the RTK gate),
@@ -161,7 +166,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   auto lidar_only = pipeline::runPipeline(*sessions, lidar, progress);
   const double lidar_s = since(t0) + sg_s;
   if (!quiet) std::fprintf(stderr, "\n");
-  if (!without_st || !lidar_only) return out["error"] = "a baseline run failed", out;
+  if (!without_st || !lidar_only || !rigid_root) return out["error"] = "a baseline run failed", out;
   // RTK-only: each session alone, its odometry fitted to its own RTK (start-up window).
   t0 = Clock::now();
   std::vector<Trajectory> rtk_only;
@@ -175,8 +180,10 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   const double rtk_s = since(t0);
   const double raw_s = sg_s + with_st->timings_s["rtk"];
   auto& cols = out["columns"];
-  // Raw: the scene-graph initialisation georeferenced by the SVD on raw timestamps.
-  cols.push_back(column("raw", without_st->initial_poses, *truth, *cache, raw_s));
+  // Raw: the rigid scene-graph placement, georeferenced by the SVD on raw timestamps; then
+  // the product's initialisation (rigid, then bent by the loops) georeferenced the same way.
+  cols.push_back(column("raw", rigid_root->initial_poses, *truth, *cache, raw_s));
+  cols.push_back(column("root_frame", without_st->initial_poses, *truth, *cache, raw_s));
   cols.push_back(column("coarse_without_st", without_st->poses, *truth, *cache, no_st_s));
   cols.push_back(column("coarse_with_st", with_st->coarse_poses, *truth, *cache,
                         raw_s + with_st->timings_s["coarse"]));

@@ -22,64 +22,11 @@
 namespace umf::cli {
 namespace {
 
-// Inter-session ATE: the root session's estimate aligned rigidly to its truth, the same
-// transform applied to every other session, RMSE of the other sessions' positions. It holds
-// each session's drift as well as the error of its placement relative to the root.
-// The rigid transform that takes the root session's estimate onto its truth.
-Eigen::Isometry3d rootToTruth(const std::vector<Trajectory>& estimate,
-                              const std::vector<Trajectory>& truth, size_t root) {
-  std::vector<Eigen::Vector3d> src, dst;
-  for (size_t i = 0; i < estimate[root].size(); ++i)
-    src.push_back(estimate[root][i].T_world_body.translation()),
-        dst.push_back(truth[root][i].T_world_body.translation());
-  return rtk::rigidAlign(src, dst, rtk::AlignMode::Full).T_dst_src;
-}
-
-double interSessionAte(const std::vector<Trajectory>& estimate,
-                       const std::vector<Trajectory>& truth, size_t root) {
-  const Eigen::Isometry3d T = rootToTruth(estimate, truth, root);
-  double sum = 0.0;
-  size_t n = 0;
-  for (size_t s = 0; s < estimate.size(); ++s) {
-    if (s == root) continue;
-    for (size_t i = 0; i < estimate[s].size(); ++i, ++n)
-      sum +=
-          (T * estimate[s][i].T_world_body.translation() - truth[s][i].T_world_body.translation())
-              .squaredNorm();
-  }
-  return n ? std::sqrt(sum / double(n)) : 0.0;
-}
-
-// The sessions' mutual offset where they meet, without the drift elsewhere: at every
-// accepted true inter-session loop, how far the estimate's relative position of the two
-// keyframes is from the true one (median, m).
 // sqrt(trace) of the translation block of information⁻¹: the loop's own 3-D position σ.
 double translationSigma(const place::Matrix6d& information) {
   const Eigen::FullPivLU<place::Matrix6d> lu(information);
   if (!lu.isInvertible()) return INFINITY;
   return std::sqrt(lu.inverse().topLeftCorner<3, 3>().trace());
-}
-
-double offsetWhereSessionsMeet(const std::vector<Trajectory>& estimate,
-                               const std::vector<Trajectory>& truth, size_t root,
-                               const graph::KeyframeSet& set, const std::vector<graph::Loop>& loops,
-                               const eval::LoopTruth& lt) {
-  const Eigen::Matrix3d R = rootToTruth(estimate, truth, root).linear();
-  std::vector<double> errors;
-  for (size_t i = 0; i < loops.size(); ++i) {
-    const auto& l = loops[i];
-    if (l.kind != graph::LoopKind::Inter || !l.accepted || !lt.loop_true[i]) continue;
-    const auto& a = set.keyframes[l.kf_a];
-    const auto& b = set.keyframes[l.kf_b];
-    auto relative = [&](const std::vector<Trajectory>& poses) {
-      return poses[size_t(b.session)][b.scan].T_world_body.translation() -
-             poses[size_t(a.session)][a.scan].T_world_body.translation();
-    };
-    errors.push_back((R * relative(estimate) - relative(truth)).norm());
-  }
-  if (errors.empty()) return 0.0;
-  std::nth_element(errors.begin(), errors.begin() + long(errors.size() / 2), errors.end());
-  return errors[errors.size() / 2];
 }
 
 // The least-squares slope of y over x from element `from` on (0 with fewer than two points).
@@ -168,16 +115,16 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   std::vector<Trajectory> raw;
   for (const auto& session : *sessions) raw.push_back(session.poses);
   const size_t root_session = size_t(r->graph.scenes.front().root);
-  const double ate_raw = interSessionAte(raw, truth, root_session);
-  const double ate_rtk = interSessionAte(rtk_only, truth, root_session);
-  const double ate_root = interSessionAte(root, truth, root_session);
+  const double ate_raw = eval::interSessionAte(raw, truth, root_session);
+  const double ate_rtk = eval::interSessionAte(rtk_only, truth, root_session);
+  const double ate_root = eval::interSessionAte(root, truth, root_session);
   const double offset_raw =
-      offsetWhereSessionsMeet(raw, truth, root_session, r->keyframes, r->loops, lt);
+      eval::offsetWhereSessionsMeet(raw, truth, root_session, r->keyframes, r->loops, lt);
   const double offset_root =
-      offsetWhereSessionsMeet(root, truth, root_session, r->keyframes, r->loops, lt);
-  const double ate_rigid = interSessionAte(rigid, truth, root_session);
+      eval::offsetWhereSessionsMeet(root, truth, root_session, r->keyframes, r->loops, lt);
+  const double ate_rigid = eval::interSessionAte(rigid, truth, root_session);
   const double offset_rigid =
-      offsetWhereSessionsMeet(rigid, truth, root_session, r->keyframes, r->loops, lt);
+      eval::offsetWhereSessionsMeet(rigid, truth, root_session, r->keyframes, r->loops, lt);
   size_t pairs_connected = 0;
   for (const auto& [a, b] : lt.overlapping_session_pairs)
     pairs_connected += r->graph.scene_of_session[size_t(a)] == r->graph.scene_of_session[size_t(b)];

@@ -1,10 +1,12 @@
 #include "eval/loop_eval.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <unordered_set>
 
 #include "place/voxel_grid.h"
+#include "rtk/rigid_align.h"
 
 namespace umf::eval {
 namespace {
@@ -13,6 +15,16 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 Eigen::Isometry3d truePose(const graph::Keyframe& kf, const std::vector<Trajectory>& truth) {
   return truth[size_t(kf.session)][kf.scan].T_world_body;
+}
+
+// The rigid transform that takes the root session's estimate onto its truth.
+Eigen::Isometry3d rootToTruth(const std::vector<Trajectory>& estimate,
+                              const std::vector<Trajectory>& truth, size_t root) {
+  std::vector<Eigen::Vector3d> src, dst;
+  for (size_t i = 0; i < estimate[root].size(); ++i)
+    src.push_back(estimate[root][i].T_world_body.translation()),
+        dst.push_back(truth[root][i].T_world_body.translation());
+  return rtk::rigidAlign(src, dst, rtk::AlignMode::Full).T_dst_src;
 }
 
 // Occupied voxels of a keyframe's submap placed with its true pose.
@@ -88,6 +100,43 @@ LoopTruth evaluateLoops(const graph::KeyframeSet& set, const std::vector<graph::
   out.queries_with_positive = with_positive.size(), out.queries_found = with_found.size();
   out.overlapping_session_pairs.assign(session_pairs.begin(), session_pairs.end());
   return out;
+}
+
+double interSessionAte(const std::vector<Trajectory>& estimate,
+                       const std::vector<Trajectory>& truth, size_t root) {
+  const Eigen::Isometry3d T = rootToTruth(estimate, truth, root);
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t s = 0; s < estimate.size(); ++s) {
+    if (s == root) continue;
+    for (size_t i = 0; i < estimate[s].size(); ++i, ++n)
+      sum +=
+          (T * estimate[s][i].T_world_body.translation() - truth[s][i].T_world_body.translation())
+              .squaredNorm();
+  }
+  return n ? std::sqrt(sum / double(n)) : 0.0;
+}
+
+double offsetWhereSessionsMeet(const std::vector<Trajectory>& estimate,
+                               const std::vector<Trajectory>& truth, size_t root,
+                               const graph::KeyframeSet& set, const std::vector<graph::Loop>& loops,
+                               const LoopTruth& lt) {
+  const Eigen::Matrix3d R = rootToTruth(estimate, truth, root).linear();
+  std::vector<double> errors;
+  for (size_t i = 0; i < loops.size(); ++i) {
+    const auto& l = loops[i];
+    if (l.kind != graph::LoopKind::Inter || !l.accepted || !lt.loop_true[i]) continue;
+    const auto& a = set.keyframes[l.kf_a];
+    const auto& b = set.keyframes[l.kf_b];
+    auto relative = [&](const std::vector<Trajectory>& poses) {
+      return poses[size_t(b.session)][b.scan].T_world_body.translation() -
+             poses[size_t(a.session)][a.scan].T_world_body.translation();
+    };
+    errors.push_back((R * relative(estimate) - relative(truth)).norm());
+  }
+  if (errors.empty()) return 0.0;
+  std::nth_element(errors.begin(), errors.begin() + long(errors.size() / 2), errors.end());
+  return errors[errors.size() / 2];
 }
 
 }  // namespace umf::eval

@@ -50,4 +50,18 @@ LoopScore scoreLoops(const std::vector<graph::Loop>& loops, const LoopTruth& tru
   return s;
 }
 
+/// Inter-session ATE: the root session's estimate aligned rigidly to its truth, the same
+/// transform applied to every other session, RMSE of the other sessions' positions (m). It
+/// holds each session's drift as well as the error of its placement relative to the root.
+double interSessionAte(const std::vector<Trajectory>& estimate,
+                       const std::vector<Trajectory>& truth, size_t root);
+
+/// The sessions' mutual offset where they meet, without the drift elsewhere: at every
+/// accepted true inter-session loop, how far the estimate's relative position of the two
+/// keyframes is from the true one (median, m; 0 without such loops).
+double offsetWhereSessionsMeet(const std::vector<Trajectory>& estimate,
+                               const std::vector<Trajectory>& truth, size_t root,
+                               const graph::KeyframeSet& keyframes,
+                               const std::vector<graph::Loop>& loops, const LoopTruth& truth_loops);
+
 }  // namespace umf::eval

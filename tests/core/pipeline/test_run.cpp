@@ -73,6 +73,31 @@ class TestRun : public QObject {
     // Every rejected loop says why.
     for (const auto& l : r->loops)
       if (!l.accepted) QVERIFY(!l.reason.empty());
+
+    // The root-frame initialisation: the rigid BFS placement leaves the odometry's drift
+    // between the sessions where they meet; the loop-only pose graph closes it.
+    std::vector<Trajectory> rigid, refined;
+    for (size_t s = 0; s < sessions_.size(); ++s)
+      rigid.push_back(r->rigidRootPoses(sessions_[s], int(s))),
+          refined.push_back(r->rootPoses(sessions_[s], int(s)));
+    const double offset_rigid =
+        eval::offsetWhereSessionsMeet(rigid, truth, 0, r->keyframes, r->loops, lt);
+    const double offset_refined =
+        eval::offsetWhereSessionsMeet(refined, truth, 0, r->keyframes, r->loops, lt);
+    const double ate_rigid = eval::interSessionAte(rigid, truth, 0);
+    const double ate_refined = eval::interSessionAte(refined, truth, 0);
+    qInfo(
+        "offset where the sessions meet: rigid %.3f m, refined %.3f m; inter-session ATE %.2f "
+        "-> %.2f m",
+        offset_rigid, offset_refined, ate_rigid, ate_refined);
+    QVERIFY2(offset_refined < 0.3, qPrintable(QString::number(offset_refined)));
+    QVERIFY(offset_refined < 0.5 * offset_rigid);
+    QVERIFY(ate_refined < ate_rigid);
+    QCOMPARE(r->root_frame.scenes_refined, size_t(1));
+    // The root session's first keyframe holds the root frame where it was.
+    const size_t first = r->keyframes.by_session[0].front();
+    QVERIFY(
+        r->graph.T_root_keyframe[first].isApprox(r->keyframes.keyframes[first].T_odom_body, 1e-9));
   }
 
   void fullRunMeetsTheTruth() {
