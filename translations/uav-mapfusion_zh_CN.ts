@@ -87,6 +87,14 @@
         <source>&lt;b&gt;rejected&lt;/b&gt;: %1</source>
         <translation>&lt;b&gt;已拒绝&lt;/b&gt;：%1</translation>
     </message>
+    <message>
+        <source>tilt between the odometry frames %1°&lt;br&gt;</source>
+        <translation>里程计坐标系之间的倾角 %1°&lt;br&gt;</translation>
+    </message>
+    <message>
+        <source>disagreement with the RTK-only placement %1 m&lt;br&gt;</source>
+        <translation>与仅 RTK 定位的偏差 %1 m&lt;br&gt;</translation>
+    </message>
 </context>
 <context>
     <name>main</name>
@@ -751,6 +759,10 @@
     <message>
         <source>&lt;br&gt;scan %1 (t = %2 s)</source>
         <translation>&lt;br&gt;扫描 %1（t = %2 s）</translation>
+    </message>
+    <message>
+        <source>root frame: the rigid placement bent onto %1 accepted loops in %2 scene(s) (%3 s)</source>
+        <translation>根坐标系：刚性放置已按 %2 个场景中的 %1 个已接受回环进行形变校正（%3 秒）</translation>
     </message>
 </context>
 <context>

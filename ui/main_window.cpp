@@ -533,6 +533,12 @@ void MainWindow::onSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
   for (const auto& w : snapshot->warnings)
     if (w.find("overlaps no other session") != std::string::npos)
       logMessage(tr("warning: %1").arg(QString::fromStdString(w)));
+  if (snapshot->reached == pipeline::Stage::SceneGraph && snapshot->root_frame.scenes_refined > 0)
+    logMessage(tr("root frame: the rigid placement bent onto %1 accepted loops in %2 scene(s) "
+                  "(%3 s)")
+                   .arg(snapshot->root_frame.loops_used)
+                   .arg(snapshot->root_frame.scenes_refined)
+                   .arg(snapshot->root_frame.seconds, 0, 'f', 2));
   const auto& m = snapshot->metrics;
   logMessage(tr("%1: %2 loops accepted, %3 rejected, plane thickness %4 mm%5")
                  .arg(m.label)

@@ -68,6 +68,7 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
     snap->session_ids.push_back(s.info.id);
   }
   snap->graph = r.scene_graph.graph;
+  snap->root_frame = r.scene_graph.root_frame;
   snap->loops = r.scene_graph.loops;
   snap->scenes = r.scenes;
   snap->poses = r.poses;

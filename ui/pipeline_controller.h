@@ -16,6 +16,7 @@
 #include "common/point_cloud.h"
 #include "eval/overlap_qa.h"
 #include "graph/loops.h"
+#include "graph/root_frame.h"
 #include "graph/session_graph.h"
 #include "pipeline/run.h"
 #include "pipeline/workspace.h"
@@ -51,6 +52,7 @@ struct RunSnapshot {
   std::vector<QString> session_names;
   std::vector<int> session_ids;
   graph::SessionGraph graph;
+  graph::RootFrameStatistics root_frame;  ///< the loop-only pose graph after the rigid BFS
   std::vector<graph::Loop> loops;
   std::vector<KeyframeView> keyframes;
   std::vector<pipeline::SceneOutcome> scenes;  ///< statistics of every optimisation step
