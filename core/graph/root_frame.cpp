@@ -47,21 +47,44 @@ ScenePoseGraph scenePoseGraph(const KeyframeSet& set, const std::vector<Loop>& l
   return out;
 }
 
-// Two passes. From the rigid placement the loops are metres off, tens of their σ (ICP
-// Hessians), where the coarse stage's Cauchy loss would all but ignore them and close 90 % of
-// the gap at best (test_root_frame: 4.2 m -> 0.41 m). The loops have passed RANSAC and the
-// gates, so the first pass trusts them (plain least squares); the second, with the Cauchy
-// loss, starts where the loops agree and lets one that still disagrees with the others go.
-optim::StepResult closeLoops(optim::Problem problem, optim::CoarseConfig config) {
-  const double cauchy = config.loop_cauchy;
-  config.loop_cauchy = 0.0;
-  const auto trusting = optim::optimizeCoarse(problem, config);
-  if (!trusting.ok) return trusting;
-  problem.keyframe_poses = trusting.keyframe_poses;
-  config.loop_cauchy = cauchy;
-  auto robust = optim::optimizeCoarse(problem, config);
-  robust.iterations += trusting.iterations;
-  return robust;
+// Where a loop's relative position and the one the poses give differ (m).
+double loopDisagreement(const optim::LoopConstraint& loop,
+                        const std::vector<Eigen::Isometry3d>& poses) {
+  const Eigen::Isometry3d placed = poses[loop.a].inverse() * poses[loop.b];
+  return (placed.translation() - loop.T_a_b.translation()).norm();
+}
+
+// Plain least squares; while the solution misses a loop by more than the gate, the loop it
+// misses most is left out and the rest solved again (a wrong loop drags its neighbours past
+// the gate too, so only the worst goes each round). Not the coarse stage's Cauchy loss: from
+// the rigid placement the loops are metres off, tens of their σ (ICP Hessians), where Cauchy
+// all but ignores them (test_root_frame: 4.2 m -> 0.41 m with it, 0.04 m without; farmland,
+// whose flat-field loops are 0.4–1.2 m off the truth at a claimed σ of 5 cm: 0.92 -> 0.90 m
+// with it, 0.46 m without).
+optim::StepResult closeLoops(optim::Problem problem, const optim::CoarseConfig& config,
+                             double gate_m, size_t& dropped) {
+  constexpr int kMaxDropped = 10;
+  optim::CoarseConfig plain = config;
+  plain.loop_cauchy = 0.0;
+  const std::vector<Eigen::Isometry3d> start = problem.keyframe_poses;
+  optim::StepResult step;
+  int iterations = 0;
+  for (int round = 0; round <= kMaxDropped; ++round) {
+    problem.keyframe_poses = start;
+    step = optim::optimizeCoarse(problem, plain);
+    iterations += step.iterations;
+    if (!step.ok || problem.loops.size() < 2) break;
+    auto worst = problem.loops.end();
+    double worst_m = gate_m;
+    for (auto it = problem.loops.begin(); it != problem.loops.end(); ++it)
+      if (const double d = loopDisagreement(*it, step.keyframe_poses); d > worst_m)
+        worst_m = d, worst = it;
+    if (worst == problem.loops.end() || round == kMaxDropped) break;
+    problem.loops.erase(worst);
+    ++dropped;
+  }
+  step.iterations = iterations;
+  return step;
 }
 
 }  // namespace
@@ -69,7 +92,7 @@ optim::StepResult closeLoops(optim::Problem problem, optim::CoarseConfig config)
 std::vector<Eigen::Isometry3d> refineRootFrame(const KeyframeSet& set,
                                                const std::vector<Loop>& loops,
                                                const SessionGraph& graph, int max_iterations,
-                                               RootFrameStatistics* statistics) {
+                                               double gate_m, RootFrameStatistics* statistics) {
   const auto t0 = std::chrono::steady_clock::now();
   RootFrameStatistics stats;
   std::vector<Eigen::Isometry3d> out(set.keyframes.size());
@@ -85,10 +108,12 @@ std::vector<Eigen::Isometry3d> refineRootFrame(const KeyframeSet& set,
     const ScenePoseGraph pg = scenePoseGraph(set, loops, graph, scene);
     if (pg.problem.loops.empty()) continue;  // nothing to bend the sessions with
     // The root comes first in BFS order, so its first keyframe is the one held constant.
-    const auto step = closeLoops(pg.problem, config);
+    size_t dropped = 0;
+    const auto step = closeLoops(pg.problem, config, gate_m, dropped);
     if (!step.ok) continue;  // keep the rigid placement
     for (size_t k = 0; k < pg.global.size(); ++k) out[pg.global[k]] = step.keyframe_poses[k];
-    ++stats.scenes_refined, stats.loops_used += pg.problem.loops.size();
+    ++stats.scenes_refined, stats.loops_used += pg.problem.loops.size() - dropped;
+    stats.loops_dropped += dropped;
     stats.iterations += step.iterations;
   }
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -17,15 +17,19 @@ namespace umf::graph {
 
 struct RootFrameStatistics {
   size_t scenes_refined = 0, loops_used = 0;
+  size_t loops_dropped = 0;  ///< accepted loops the pose graph could not fit within the gate
   int iterations = 0;
   double seconds = 0.0;
 };
 
 /// Per keyframe its body in its scene's root frame: rigid (T_root_odom · T_odom_body), then
-/// moved by its scene's loop-only pose graph where the scene has accepted loops.
+/// moved by its scene's loop-only pose graph where the scene has accepted loops. A loop the
+/// solution still misses by more than gate_m is left out of it (not rejected: the coarse
+/// stage still weighs it).
 std::vector<Eigen::Isometry3d> refineRootFrame(const KeyframeSet& keyframes,
                                                const std::vector<Loop>& loops,
                                                const SessionGraph& graph, int max_iterations,
+                                               double gate_m = 2.0,
                                                RootFrameStatistics* statistics = nullptr);
 
 }  // namespace umf::graph

@@ -222,8 +222,8 @@ void reresolveSceneGraph(SceneGraphResult& r, const std::vector<int>& ids,
   r.graph = buildSessionGraph(r.keyframes, r.loops, ids, overrides, c, r.rtk_prior);
   r.root_frame = {};
   if (c.refine_root_frame)
-    r.graph.T_root_keyframe =
-        refineRootFrame(r.keyframes, r.loops, r.graph, c.refine_iterations, &r.root_frame);
+    r.graph.T_root_keyframe = refineRootFrame(r.keyframes, r.loops, r.graph, c.refine_iterations,
+                                              c.refine_gate_m, &r.root_frame);
 }
 
 }  // namespace umf::graph

@@ -48,6 +48,9 @@ struct SessionGraphConfig {
   /// each other where they meet (graph/root_frame.h); off: the rigid placement alone.
   bool refine_root_frame = true;
   int refine_iterations = 50;
+  /// A loop the refined poses still miss by more than this is left out of the refinement
+  /// (bench-loops' true loop: within 2 m of the truth).
+  double refine_gate_m = 2.0;
 };
 
 /// The sessions' placement from their own RTK alone, the gate on inter loops: per session its

@@ -701,6 +701,7 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
   j["root_frame_refinement"] = {{"enabled", !sg.graph.T_root_keyframe.empty()},
                                 {"scenes_refined", sg.root_frame.scenes_refined},
                                 {"loops_used", sg.root_frame.loops_used},
+                                {"loops_dropped", sg.root_frame.loops_dropped},
                                 {"iterations", sg.root_frame.iterations},
                                 {"seconds", sg.root_frame.seconds}};
   j["timings_s"] = nlohmann::json::object();

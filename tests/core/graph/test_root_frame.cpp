@@ -96,13 +96,13 @@ class TestRootFrame : public QObject {
   void loopsCloseTheDriftWhereTheSessionsMeet() {
     const Scenario s = twoDriftingSessions(4);
     graph::RootFrameStatistics stats;
-    const auto refined = graph::refineRootFrame(s.set, s.loops, s.graph, 50, &stats);
+    const auto refined = graph::refineRootFrame(s.set, s.loops, s.graph, 50, 2.0, &stats);
     const double rigid_offset = worstOffset(s, rigidPlacement(s));
     const double refined_offset = worstOffset(s, refined);
     qInfo("mutual offset where the sessions meet: rigid %.3f m, refined %.3f m", rigid_offset,
           refined_offset);
-    QVERIFY(rigid_offset > 3.0);    // the heading drift: metres at the far end
-    QVERIFY(refined_offset < 0.1);  // centimetres: the loops σ (ICP) against the drift
+    QVERIFY(rigid_offset > 3.0);     // the heading drift: metres at the far end
+    QVERIFY(refined_offset < 0.05);  // centimetres: the loops' σ (ICP) against the drift
     QCOMPARE(stats.scenes_refined, size_t(1));
     QCOMPARE(stats.loops_used, s.loops.size());
     // The gauge: the root session's first keyframe does not move.
@@ -111,12 +111,15 @@ class TestRootFrame : public QObject {
     // odometry error to spread, only session 1's share of the correction).
   }
 
-  void aWrongLoopIsLetGoByTheRobustPass() {
+  void aWrongLoopIsLeftOut() {
     Scenario s = twoDriftingSessions(2);
     graph::Loop wrong = s.loops[5];  // 20 m off: a place that looks like another
     wrong.kf_b += 2;
     s.loops.push_back(wrong);
-    const auto refined = graph::refineRootFrame(s.set, s.loops, s.graph, 50);
+    graph::RootFrameStatistics stats;
+    const auto refined = graph::refineRootFrame(s.set, s.loops, s.graph, 50, 2.0, &stats);
+    QCOMPARE(stats.loops_dropped, size_t(1));
+    QCOMPARE(stats.loops_used, s.loops.size() - 1);
     s.loops.pop_back();
     const double offset = worstOffset(s, refined);
     qInfo("true loops' offset with one wrong loop among them: %.3f m", offset);
@@ -127,7 +130,7 @@ class TestRootFrame : public QObject {
     Scenario s = twoDriftingSessions(4);
     s.loops.clear();
     graph::RootFrameStatistics stats;
-    const auto refined = graph::refineRootFrame(s.set, s.loops, s.graph, 50, &stats);
+    const auto refined = graph::refineRootFrame(s.set, s.loops, s.graph, 50, 2.0, &stats);
     const auto rigid = rigidPlacement(s);
     QCOMPARE(stats.scenes_refined, size_t(0));
     for (size_t g = 0; g < rigid.size(); ++g) QVERIFY(refined[g].isApprox(rigid[g], 1e-12));
