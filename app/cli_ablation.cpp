@@ -22,31 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Truth {
-  std::vector<Trajectory> poses;           ///< per session, in the project ENU frame
-  std::vector<Eigen::Vector3f> reference;  ///< reference map, project ENU frame
-};
-
-tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
-                                           const io::EnuFrame& project) {
-  Truth t;
-  for (const auto& s : sessions) {
-    auto gt = eval::readGroundTruth(s.folder);
-    if (!gt) return tl::unexpected(gt.error().describe());
-    const Eigen::Isometry3d T = eval::enuToEnu(io::EnuFrame(gt->enu_origin), project);
-    for (auto& p : gt->poses) p.T_world_body = T * p.T_world_body;
-    t.poses.push_back(std::move(gt->poses));
-    if (t.reference.empty() && !gt->map_path.empty()) {
-      auto map = io::readPcd(gt->map_path);
-      if (!map) return tl::unexpected(map.error().describe());
-      const Eigen::Isometry3f Tf = T.cast<float>();
-      for (const auto& p : map->points) t.reference.push_back(Tf * p);
-    }
-  }
-  if (t.reference.empty()) return tl::unexpected(std::string("no ground_truth/map.pcd"));
-  return t;
-}
-
 // Poses in an odometry frame (LiDAR-only) are brought to ENU by the best rigid fit to the
 // truth: the most favourable georeference such a result could get.
 std::vector<Trajectory> alignedToTruth(const std::vector<Trajectory>& poses, const Truth& truth) {

@@ -14,6 +14,7 @@
 #include "export/trajectory_export.h"
 #include "io/session.h"
 #include "io/tum.h"
+#include "pipeline/rtk_json.h"
 #include "rtk/time_alignment.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
@@ -47,6 +48,13 @@ void printUsage(std::FILE* out) {
       "           method with these parameters on the same scene graph)\n"
       "                                   Raw / coarse w/o ST / w/ ST / +fine / LiDAR-only /\n"
       "                                   RTK-only / true poses: AWD, SCS, ATE, RPE, time\n"
+      "  robustness [--count N] [--seed S] [--first K] [--out FILE.json] [--quiet]\n"
+      "                                   the randomized proving ground: N surveys unlike the\n"
+      "                                   presets, each run end to end against its truth;\n"
+      "                                   prints worst / p95 / median per metric\n"
+      "  robustness --faults [--preset NAME] [--seed N] [--out FILE.json]\n"
+      "                                   one session's clock offset made wrong (0.5-10 s) or\n"
+      "                                   its RTK biased (1-20 m): the others' ATE and its flag\n"
       "  eval <session folders...> --poses DIR\n"
       "                                   a run's poses against ground_truth/\n"
       "  bench-loops --preset NAME|all [--seed N] [--projection ground|largest-planes]\n"
@@ -211,9 +219,10 @@ int rtkAlignCommand(const Options& options) {
   if (const auto window = options.value("refine-window"))
     config.refine_window_s = std::stod(*window);
   nlohmann::json report = nlohmann::json::array();
-  std::printf("%-10s %9s %12s %12s %12s %9s %9s %8s %8s %9s %9s %8s\n", "session", "samples",
-              "offset_dtw", "offset_ref", "truth", "dtw_err_ms", "ref_err_ms", "rmse_m", "fixed_m",
-              "cover_2s", "var_gap", "var_ok");
+  std::printf("%-10s %9s %12s %12s %12s %9s %9s %8s %8s %9s %9s %8s %12s %9s %8s %4s %7s %s\n",
+              "session", "samples", "offset_dtw", "offset_ref", "truth", "dtw_err_ms", "ref_err_ms",
+              "rmse_m", "fixed_m", "cover_2s", "var_gap", "var_ok", "offset_used", "used_err_ms",
+              "sigma_ms", "win", "check_x", "chosen / status");
   for (const auto& s : *sessions) {
     const auto started = std::chrono::steady_clock::now();
     auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame, config);
@@ -254,13 +263,18 @@ int rtkAlignCommand(const Options& options) {
       }
       coverage = double(inside) / double(3 * r.predictions.size());
     }
-    std::printf("%-10s %9zu %12.4f %12.4f %12.4f %9.1f %9.1f %8.3f %8.3f %9.3f %9.4f %8.5f\n",
-                s.info.name.c_str(), r.samples_used, r.offset_dtw_s, r.offset_refined_s,
-                truth_present ? truth.rtk_time_offset_s : NAN,
-                truth_present ? 1000 * std::abs(r.offset_dtw_s - truth.rtk_time_offset_s) : NAN,
-                truth_present ? 1000 * std::abs(r.offset_refined_s - truth.rtk_time_offset_s) : NAN,
-                r.residual_rmse_m, r.residual_fixed_rmse_m, coverage, n_gap ? var_gap / n_gap : NAN,
-                n_ok ? var_ok / n_ok : NAN);
+    std::printf(
+        "%-10s %9zu %12.4f %12.4f %12.4f %9.1f %9.1f %8.3f %8.3f %9.3f %9.4f %8.5f "
+        "%12.4f %9.1f %8.1f %4zu %7.1f %s%s\n",
+        s.info.name.c_str(), r.samples_used, r.offset_dtw_s, r.offset_refined_s,
+        truth_present ? truth.rtk_time_offset_s : NAN,
+        truth_present ? 1000 * std::abs(r.offset_dtw_s - truth.rtk_time_offset_s) : NAN,
+        truth_present ? 1000 * std::abs(r.offset_refined_s - truth.rtk_time_offset_s) : NAN,
+        r.residual_rmse_m, r.residual_fixed_rmse_m, coverage, n_gap ? var_gap / n_gap : NAN,
+        n_ok ? var_ok / n_ok : NAN, r.offset_s,
+        truth_present ? 1000 * std::abs(r.offset_s - truth.rtk_time_offset_s) : NAN,
+        1000 * r.offset_sigma_s, r.clock.window_offsets_s.size(), r.check.ratio,
+        r.clock.chosen.c_str(), r.rejected ? " REJECTED" : (r.check.suspect ? " suspect" : ""));
     report.push_back({{"name", s.info.name},
                       {"time_offset_dtw_s", r.offset_dtw_s},
                       {"time_offset_s", r.offset_s},
@@ -270,6 +284,10 @@ int rtkAlignCommand(const Options& options) {
                         {"sigma_f_m", r.gp.hyper.sigma_f_m},
                         {"lambda", r.gp.hyper.lambda},
                         {"log_likelihood", r.gp.log_likelihood}}},
+                      {"time_offset_sigma_s", r.offset_sigma_s},
+                      {"clock_search", pipeline::clockEvidenceJson(r.clock)},
+                      {"rtk_check", pipeline::selfCheckJson(r.check)},
+                      {"rejected", r.rejected},
                       {"rtk_to_scene_rmse_m", r.residual_rmse_m},
                       {"rtk_to_scene_fixed_rmse_m", r.residual_fixed_rmse_m},
                       {"yaw_only", r.yaw_only},
@@ -285,15 +303,11 @@ int rtkAlignCommand(const Options& options) {
 
 int runCommand(const std::string& command, const std::vector<std::string>& args) {
   const std::map<std::string, int (*)(const Options&)> commands = {
-      {"presets", &listPresets},
-      {"simulate", &simulate},
-      {"export", &exportMapCommand},
-      {"rtk-align", &rtkAlignCommand},
-      {"bench-loops", &benchLoopsCommand},
-      {"bench-retrieval", &benchRetrievalCommand},
-      {"run", &runPipelineCommand},
-      {"ablation", &ablationCommand},
-      {"eval", &evalCommand},
+      {"presets", &listPresets},           {"simulate", &simulate},
+      {"export", &exportMapCommand},       {"rtk-align", &rtkAlignCommand},
+      {"bench-loops", &benchLoopsCommand}, {"bench-retrieval", &benchRetrievalCommand},
+      {"run", &runPipelineCommand},        {"ablation", &ablationCommand},
+      {"robustness", &robustnessCommand},  {"eval", &evalCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

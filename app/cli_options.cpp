@@ -21,9 +21,9 @@ std::string Options::valueOr(const std::string& name, const std::string& fallbac
 
 tl::expected<Options, std::string> parseOptions(const std::vector<std::string>& args) {
   static const std::set<std::string> with_value = {
-      "out",          "preset",     "seed",          "sessions", "until",   "gt",
-      "points",       "format",     "crs",           "poses",    "stride",  "voxel",
-      "clock-offset", "projection", "refine-window", "set",      "variants"};
+      "out",           "preset", "seed",     "sessions", "until", "gt",           "points",
+      "format",        "crs",    "poses",    "stride",   "voxel", "clock-offset", "projection",
+      "refine-window", "set",    "variants", "count",    "first"};
   Options options;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];

@@ -30,10 +30,20 @@ tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::Run
 tl::expected<void, std::string> applySetList(const std::string& list,
                                              pipeline::RunOptions& options);
 
+/// The simulator's truth of the sessions, in the project ENU frame.
+struct Truth {
+  std::vector<Trajectory> poses;           ///< per session, in the project ENU frame
+  std::vector<Eigen::Vector3f> reference;  ///< reference map, project ENU frame
+};
+/// Fails when a session has no ground_truth/ or none has a reference map.
+tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
+                                           const io::EnuFrame& project);
+
 int benchLoopsCommand(const Options& options);
 int benchRetrievalCommand(const Options& options);
 int runPipelineCommand(const Options& options);
 int evalCommand(const Options& options);
 int ablationCommand(const Options& options);
+int robustnessCommand(const Options& options);
 
 }  // namespace umf::cli

@@ -8,12 +8,14 @@ add_library(umf_core STATIC
   pipeline/progress.cpp
   pipeline/workspace.cpp
   pipeline/rtk_cache.cpp
+  pipeline/rtk_json.cpp
   sim/scene.cpp
   sim/scene_sampler.cpp
   sim/presets.cpp
   sim/flight.cpp
   sim/livox.cpp
   sim/survey.cpp
+  sim/random_survey.cpp
   io/tum.cpp
   io/pcd.cpp
   io/geo.cpp
@@ -33,6 +35,7 @@ add_library(umf_core STATIC
   rtk/local_gp.cpp
   rtk/rigid_align.cpp
   rtk/time_alignment.cpp
+  rtk/clock_search.cpp
   place/voxel_grid.cpp
   place/btc.cpp
   place/side_tree.cpp

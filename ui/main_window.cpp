@@ -271,6 +271,8 @@ void MainWindow::createDocks() {
   connect(sessions_, &SessionsPanel::visibilityToggled, document_,
           &ProjectDocument::setSessionVisible);
   connect(sessions_, &SessionsPanel::fixedToggled, document_, &ProjectDocument::setSessionFixed);
+  connect(sessions_, &SessionsPanel::forceRtkToggled, document_,
+          &ProjectDocument::setSessionForceRtk);
   connect(sessions_, &SessionsPanel::colorRequested, this, [this](int id) {
     const QColor chosen = QColorDialog::getColor(viewport_->sessionColorOf(uint16_t(id)), this,
                                                  tr("Colour of session %1").arg(id));

@@ -75,6 +75,13 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   snap->warnings = r.warnings;
   for (const auto& a : r.rtk) snap->time_offsets_s.push_back(a.ok ? a.offset_s : 0.0);
   for (size_t s = 0; s < r.rtk.size(); ++s) {
+    snap->rtk_status.push_back(pipeline::rtkStatus(r, int(s)));
+    snap->rtk_rejected_by_check.push_back(r.rtk[s].ok && r.rtk[s].rejected);
+    std::vector<std::string> messages;
+    for (const auto* f : r.flagsOf(int(s))) messages.push_back(f->message);
+    snap->session_flags.push_back(std::move(messages));
+  }
+  for (size_t s = 0; s < r.rtk.size(); ++s) {
     const auto& a = r.rtk[s];
     std::vector<float> sigma(r.poses[s].size(), NAN), residual(r.poses[s].size(), NAN);
     if (a.ok)

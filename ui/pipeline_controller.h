@@ -65,7 +65,12 @@ struct RunSnapshot {
   std::vector<eval::PairOverlap> overlap_unoptimised;
   MetricRow metrics;
   std::vector<std::string> warnings;
-  std::vector<double> time_offsets_s;  ///< per session: t_rtk + offset = t_odometry
+  std::vector<double> time_offsets_s;   ///< per session: t_rtk + offset = t_odometry
+  std::vector<std::string> rtk_status;  ///< per session: pipeline::rtkStatus
+  /// Per session: the messages of the self-check flags that concern it (empty: none).
+  std::vector<std::vector<std::string>> session_flags;
+  /// Per session: its RTK was rejected by its own self-check (the user may keep it).
+  std::vector<bool> rtk_rejected_by_check;
   /// Per session and scan: the RTK prediction's σ (m, RMS over the axes; NaN without RTK)
   /// and the distance of the current pose from the RTK mean (m).
   std::vector<std::vector<float>> rtk_sigma_m, rtk_residual_m;

@@ -168,6 +168,13 @@ void ProjectDocument::setSessionFixed(int id, bool fixed) {
       fixed ? tr("Hold session %1 fixed").arg(id) : tr("Release session %1").arg(id));
 }
 
+void ProjectDocument::setSessionForceRtk(int id, bool force) {
+  editSession(
+      id, [force](auto& s) { s.force_rtk = force; }, ProjectChange::ForceRtk, pipeline::Stage::Rtk,
+      force ? tr("Keep the rejected RTK of session %1").arg(id)
+            : tr("Leave out the rejected RTK of session %1").arg(id));
+}
+
 void ProjectDocument::setSessionVisible(int id, bool visible) {
   editSession(
       id, [visible](auto& s) { s.visible = visible; }, ProjectChange::Display,

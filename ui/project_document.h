@@ -23,6 +23,7 @@ enum class ProjectChange {
   Parameters,  ///< stage parameters: that stage onwards recomputed
   Sessions,    ///< sessions added or removed: re-import
   Fixed,       ///< sessions held constant: coarse onwards recomputed
+  ForceRtk,    ///< a rejected session's RTK kept: RTK onwards recomputed
   Display,     ///< visibility and colour only
   Export,      ///< export settings only
 };
@@ -52,6 +53,7 @@ class ProjectDocument : public QObject {
   void clearLoopDecision(const project::LoopDecision& loop, const QString& text);
   void setParameter(const QString& group, const QString& name, double value, bool flag);
   void setSessionFixed(int id, bool fixed);
+  void setSessionForceRtk(int id, bool force);
   void setSessionVisible(int id, bool visible);
   /// 0x00RRGGBB; 0 returns the session to its palette colour.
   void setSessionColor(int id, uint32_t rgb);

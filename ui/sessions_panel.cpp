@@ -13,11 +13,14 @@ SessionsPanel::SessionsPanel(QWidget* parent) : QTableWidget(parent) {
   setColumnCount(ColumnCount);
   setHorizontalHeaderLabels({tr("Show"), tr("Fixed"), tr("Session"), tr("Id"), tr("Scans"),
                              tr("Duration (s)"), tr("Length (m)"), tr("RTK fixed / float / single"),
-                             tr("Clock offset (s)"), tr("RTK residual (m)"), tr("Scene"),
-                             tr("Drift (m)"), tr("Warnings")});
+                             tr("Clock offset (s)"), tr("RTK residual (m)"), tr("RTK status"),
+                             tr("Scene"), tr("Drift (m)"), tr("Warnings")});
   horizontalHeaderItem(Visible)->setToolTip(tr("Show the session in the viewport"));
   horizontalHeaderItem(Fixed)->setToolTip(
       tr("Hold the session constant in the optimisation (e.g. a surveyed reference flight)"));
+  horizontalHeaderItem(RtkStatus)->setToolTip(
+      tr("ok, suspect, rtk_rejected (left out of the georeference and the optimisation) or "
+         "rtk_forced; check a rejected session to keep its RTK anyway"));
   horizontalHeaderItem(Drift)->setToolTip(
       tr("How far the optimisation moved the session's last pose from its RTK-georeferenced "
          "odometry"));
@@ -34,6 +37,8 @@ SessionsPanel::SessionsPanel(QWidget* parent) : QTableWidget(parent) {
     const bool on = item->checkState() == Qt::Checked;
     if (item->column() == Visible) Q_EMIT visibilityToggled(ids_[size_t(item->row())], on);
     if (item->column() == Fixed) Q_EMIT fixedToggled(ids_[size_t(item->row())], on);
+    if (item->column() == RtkStatus && (item->flags() & Qt::ItemIsUserCheckable))
+      Q_EMIT forceRtkToggled(ids_[size_t(item->row())], on);
   });
 }
 
@@ -69,6 +74,7 @@ void SessionsPanel::setSessions(const std::vector<pipeline::SessionSummary>& ses
                             : tr("no RTK")},
         {Offset, s.rtk_aligned ? QString::number(s.time_offset_s, 'f', 4) : tr("—")},
         {Residual, s.rtk_aligned ? QString::number(s.rtk_rmse_m, 'f', 3) : tr("—")},
+        {RtkStatus, tr("—")},
         {Scene, tr("—")},
         {Drift, tr("—")},
         {Warnings, QString::fromStdString(warnings)},
@@ -86,6 +92,8 @@ void SessionsPanel::setProjectFlags(const project::Project& project) {
     if (const auto* entry = project.session(ids_[size_t(r)])) {
       item(r, Visible)->setCheckState(entry->visible ? Qt::Checked : Qt::Unchecked);
       item(r, Fixed)->setCheckState(entry->fixed ? Qt::Checked : Qt::Unchecked);
+      if (item(r, RtkStatus)->flags() & Qt::ItemIsUserCheckable)
+        item(r, RtkStatus)->setCheckState(entry->force_rtk ? Qt::Checked : Qt::Unchecked);
       item(r, Name)->setForeground(entry->color ? QColor(QRgb(entry->color))
                                                 : widgets::sessionColor(uint16_t(entry->id)));
     }
@@ -108,9 +116,36 @@ void SessionsPanel::setRun(const RunSnapshot& snapshot, const std::vector<Trajec
                                   .norm(),
                               'f', 2);
     item(r, Drift)->setText(drift);
+    auto* status = item(r, RtkStatus);
+    status->setText(s < snapshot.rtk_status.size() ? QString::fromStdString(snapshot.rtk_status[s])
+                                                   : tr("—"));
+    const bool rejected =
+        s < snapshot.rtk_rejected_by_check.size() && snapshot.rtk_rejected_by_check[s];
+    status->setFlags(rejected ? Qt::ItemIsUserCheckable | Qt::ItemIsEnabled | Qt::ItemIsSelectable
+                              : Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+    if (rejected)
+      status->setCheckState(snapshot.rtk_status[s] == "rtk_forced" ? Qt::Checked : Qt::Unchecked);
+    else
+      status->setData(Qt::CheckStateRole, QVariant());
+    showFlags(r, s < snapshot.session_flags.size() ? snapshot.session_flags[s]
+                                                   : std::vector<std::string>{});
   }
   resizeColumnsToContents();
   filling_ = false;
+}
+
+// A flagged session's row turns red, its reasons in the tooltip and the warnings column.
+void SessionsPanel::showFlags(int row, const std::vector<std::string>& messages) {
+  QString text;
+  for (const auto& m : messages) text += (text.isEmpty() ? "" : "\n") + QString::fromStdString(m);
+  const QBrush background = messages.empty() ? QBrush() : QBrush(QColor(255, 205, 205));
+  for (int c = 0; c < columnCount(); ++c)
+    if (auto* cell = item(row, c)) {
+      cell->setBackground(background);
+      cell->setToolTip(text);
+    }
+  if (!messages.empty())
+    item(row, Warnings)->setText(QString(text).replace('\n', QStringLiteral("; ")));
 }
 
 }  // namespace ui

@@ -1,6 +1,7 @@
 #pragma once
 // The session table: visibility and "held fixed" check boxes, scans, duration, length, RTK
-// fix-type shares, clock offset, RTK-to-scene residual, scene graph, drift estimate (how far
+// fix-type shares, clock offset, RTK-to-scene residual, RTK status (a rejected session's RTK can
+// be kept by the user), scene graph, drift estimate (how far
 // the optimiser moved the session's last pose from its odometry) and warnings.
 #include <QTableWidget>
 #include <vector>
@@ -27,6 +28,7 @@ class SessionsPanel : public QTableWidget {
     Rtk,
     Offset,
     Residual,
+    RtkStatus,
     Scene,
     Drift,
     Warnings,
@@ -43,10 +45,13 @@ class SessionsPanel : public QTableWidget {
  Q_SIGNALS:
   void visibilityToggled(int session_id, bool visible);
   void fixedToggled(int session_id, bool fixed);
+  /// The user keeps (or no longer keeps) the RTK of a session its self-check rejected.
+  void forceRtkToggled(int session_id, bool force);
   /// The user double-clicked a session's name: choose its colour.
   void colorRequested(int session_id);
 
  private:
+  void showFlags(int row, const std::vector<std::string>& messages);
   std::vector<int> ids_;
   bool filling_ = false;
 };

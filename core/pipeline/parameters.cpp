@@ -255,9 +255,10 @@ Expected<RunOptions> runOptionsFor(const project::Project& project,
   options.loop_overrides = loopOverrides(project, sessions);
   options.manual_loops = manualLoops(project, sessions);
   for (const auto& entry : project.sessions)
-    if (entry.fixed)
-      if (const int i = indexOfSession(sessions, entry.id); i >= 0)
-        options.fixed_sessions.push_back(i);
+    if (const int i = indexOfSession(sessions, entry.id); i >= 0) {
+      if (entry.fixed) options.fixed_sessions.push_back(i);
+      if (entry.force_rtk) options.forced_rtk_sessions.push_back(i);
+    }
   return options;
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "pipeline/rtk_json.h"
 #include "project/project.h"
 
 namespace fs = std::filesystem;
@@ -26,12 +27,17 @@ std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
                         const rtk::TimeAlignmentConfig& c) {
   std::ostringstream text;
   text.precision(17);
-  text << "rtk-alignment-v1|" << s.folder << "|" << fileStamp(s.folder + "/poses.txt") << "|"
+  text << "rtk-alignment-v2|" << s.folder << "|" << fileStamp(s.folder + "/poses.txt") << "|"
        << fileStamp(s.rtk_path) << "|" << s.poses.size() << "|" << s.rtk.size() << "|" << o.lat_deg
        << "," << o.lon_deg << "," << o.alt_m << "|" << c.window.speed_threshold_mps << ","
        << c.window.window_s << "," << c.dtw_window_s << "," << c.dtw.band << ","
        << c.estimate_offset << "," << c.refine << "," << c.refine_half_range_s << ","
-       << c.refine_window_s << "," << c.gp.neighbours_each_side << "," << int(c.align_mode);
+       << c.refine_window_s << "," << c.gp.neighbours_each_side << "," << int(c.align_mode) << "|"
+       << c.clock.enabled << "," << c.clock.half_range_s << "," << c.clock.wide_half_range_s << ","
+       << c.clock.suspect_ratio << "," << c.clock.suspect_floor_m << "," << c.clock.max_spread_s
+       << "," << c.clock.segment_s << "," << c.clock.check_segment_s << ","
+       << c.clock.excitation_window_s << "," << c.clock.keep_startup_within_s << ","
+       << c.clock.keep_startup_tolerance_m;
   return project::hashText(text.str());
 }
 
@@ -47,7 +53,11 @@ void saveRtkCache(const std::string& path, const std::string& key, const rtk::Se
       {"T_root_enu", std::vector<double>(T.data(), T.data() + 16)},
       {"yaw_only", r.yaw_only},
       {"residual", {r.residual_rmse_m, r.residual_max_m, r.residual_fixed_rmse_m}},
-      {"counts", {r.samples_used, r.pairs_used}}};
+      {"counts", {r.samples_used, r.pairs_used}},
+      {"offset_sigma_s", r.offset_sigma_s},
+      {"rejected", r.rejected},
+      {"clock", clockEvidenceJson(r.clock)},
+      {"check", selfCheckJson(r.check)}};
   std::error_code ec;
   fs::create_directories(fs::path(path).parent_path(), ec);
   std::ofstream(path) << j.dump(1);
@@ -74,6 +84,10 @@ std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const
     r.residual_rmse_m = residual.at(0), r.residual_max_m = residual.at(1),
     r.residual_fixed_rmse_m = residual.at(2);
     r.samples_used = j.at("counts")[0], r.pairs_used = j.at("counts")[1];
+    r.offset_sigma_s = j.at("offset_sigma_s");
+    r.rejected = j.at("rejected");
+    r.clock = clockEvidenceFromJson(j.at("clock"));
+    r.check = selfCheckFromJson(j.at("check"));
     // Rebuild what is cheap: the per-scan GP predictions and their root-frame form.
     std::vector<rtk::GpSample> samples;
     for (const auto& x : s.rtk)
@@ -81,7 +95,7 @@ std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const
     std::vector<double> queries;
     for (const auto& p : s.poses) queries.push_back(p.t_s - r.offset_s);
     r.predictions = rtk::predict(samples, r.gp.hyper, queries, c.gp);
-    rtk::addTimingVariance(r.predictions, rtk::offsetSigma(c));
+    rtk::addTimingVariance(r.predictions, r.offset_sigma_s);
     const Eigen::Matrix3d R = r.T_root_enu.linear();
     for (const auto& p : r.predictions) {
       r.mean_root.push_back(r.T_root_enu * p.mean);

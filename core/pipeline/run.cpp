@@ -2,9 +2,12 @@
 
 #include "pipeline/step_json.h"
 
+#include "pipeline/rtk_json.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -36,7 +39,7 @@ bool sceneGeoreference(const std::vector<int>& members, const std::vector<Trajec
                        double& rmse) {
   std::vector<Eigen::Vector3d> src, dst;
   for (int s : members) {
-    if (!rtk[size_t(s)].ok) continue;
+    if (!rtk[size_t(s)].usable()) continue;
     const auto& pred = rtk[size_t(s)].predictions;
     for (size_t i = 0; i < pred.size(); i += 2)
       if (pred[i].valid && !pred[i].in_gap)
@@ -75,10 +78,16 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
     const auto& a = r.rtk[size_t(s)];
     // Inside a dropout the GP only interpolates between the fixes on either side, and its
     // predictions there are one correlated guess, not measurements; the odometry bridges it.
-    if (use_rtk && scene.georeferenced && a.ok)
+    const bool dropped = std::find(r.rtk_dropped_by_coarse.begin(), r.rtk_dropped_by_coarse.end(),
+                                   s) != r.rtk_dropped_by_coarse.end();
+    const auto bias = r.rtk_bias_by_coarse.find(s);
+    const Eigen::Vector3d shift =
+        bias != r.rtk_bias_by_coarse.end() ? bias->second : Eigen::Vector3d::Zero();
+    if (use_rtk && scene.georeferenced && a.usable() && !dropped)
       for (size_t i = 0; i < a.predictions.size(); ++i)
         if (a.predictions[i].valid && !a.predictions[i].in_gap)
-          track.rtk.push_back({i, a.predictions[i].mean, a.predictions[i].variance.asDiagonal(),
+          track.rtk.push_back({i, a.predictions[i].mean - shift,
+                               a.predictions[i].variance.asDiagonal(),
                                a.predictions[i].fix != io::FixType::RtkFixed});
     problem.tracks.push_back(std::move(track));
   }
@@ -113,10 +122,140 @@ Eigen::Isometry3d startWindowFrameChange(const Trajectory& odometry, const Traje
   return fit.ok ? fit.T_dst_src : rigid;
 }
 
+// The RTK alignment at a given (wrong) clock offset, judged by the self-check as if the
+// estimator had returned it.
+rtk::SessionRtkResult withClockError(const rtk::SessionRtkInput& input, const io::EnuFrame& frame,
+                                     rtk::TimeAlignmentConfig config, double offset_s) {
+  config.estimate_offset = false, config.nominal_offset_s = offset_s;
+  auto result = rtk::alignSessionRtk(input, frame, config);
+  result.rejected = result.ok && result.check.suspect;
+  if (result.rejected)
+    result.message = input.name + ": RTK rejected: " + result.check.reason +
+                     "; its RTK is left out of the georeference and the coarse graph";
+  return result;
+}
+
 void applyScenePoses(const optim::Problem& problem, const std::vector<Eigen::Isometry3d>& kf_poses,
                      std::vector<Trajectory>& poses) {
   for (const auto& track : problem.tracks)
     poses[size_t(track.session)] = optim::correctedScanPoses(track, kf_poses);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+std::vector<SessionConsistency> sessionConsistency(const optim::Problem& p,
+                                                   const std::vector<Eigen::Isometry3d>& poses,
+                                                   const Eigen::Vector3d& lever_arm) {
+  std::vector<SessionConsistency> out(p.tracks.size());
+  std::vector<size_t> track_of(poses.size(), 0);
+  for (size_t t = 0; t < p.tracks.size(); ++t) {
+    out[t].session = p.tracks[t].session;
+    for (size_t k : p.tracks[t].keyframes) track_of[k] = t;
+  }
+  std::vector<std::vector<double>> loop_errors(p.tracks.size());
+  for (const auto& loop : p.loops) {
+    const size_t ta = track_of[loop.a], tb = track_of[loop.b];
+    if (ta == tb) continue;
+    const Eigen::Isometry3d T_a_b = poses[loop.a].inverse() * poses[loop.b];
+    const double e = (T_a_b.translation() - loop.T_a_b.translation()).norm();
+    loop_errors[ta].push_back(e), loop_errors[tb].push_back(e);
+  }
+  for (size_t t = 0; t < p.tracks.size(); ++t) {
+    out[t].inter_loops = loop_errors[t].size();
+    out[t].loop_error_m = median(loop_errors[t]);
+    const auto& track = p.tracks[t];
+    if (track.rtk.empty()) continue;
+    const Trajectory scans = optim::correctedScanPoses(track, poses);
+    double sum = 0.0;
+    for (const auto& obs : track.rtk) {
+      const Eigen::Vector3d r = scans[obs.scan].T_world_body * lever_arm - obs.mean;
+      sum += r.dot(obs.covariance.ldlt().solve(r)) / 3.0;
+    }
+    out[t].rtk_factors = track.rtk.size();
+    out[t].rtk_whitened_rms = std::sqrt(sum / double(track.rtk.size()));
+  }
+  return out;
+}
+
+// Below this a session's inter-session loops are within what ICP loops scatter by on their own
+// (0.17–0.22 m at the median on `small` after a clean coarse solve).
+constexpr double kMinLoopDisagreementM = 0.5;
+
+// The constant offset of session s's RTK: at each of its keyframes that an inter-session loop
+// ties to another session, its RTK mean minus where that loop puts it from the other session
+// (solved without s's RTK, so placed by its own RTK); the per-axis median over those loops.
+Eigen::Vector3d rtkBias(const optim::Problem& p, const optim::StepResult& step, int s,
+                        const std::vector<rtk::GpPrediction>& rtk) {
+  std::vector<int> session_of(step.keyframe_poses.size(), -1);
+  std::vector<size_t> scan_of(step.keyframe_poses.size(), 0);
+  for (const auto& t : p.tracks)
+    for (size_t j = 0; j < t.keyframes.size(); ++j)
+      session_of[t.keyframes[j]] = t.session, scan_of[t.keyframes[j]] = t.keyframe_scans[j];
+  std::array<std::vector<double>, 3> d;
+  for (const auto& loop : p.loops) {
+    const auto& poses = step.keyframe_poses;
+    // mine: the keyframe of s; implied: its pose from the other end of the loop.
+    size_t mine = 0;
+    Eigen::Isometry3d implied;
+    if (session_of[loop.a] == s && session_of[loop.b] != s)
+      mine = loop.a, implied = poses[loop.b] * loop.T_a_b.inverse();
+    else if (session_of[loop.b] == s && session_of[loop.a] != s)
+      mine = loop.b, implied = poses[loop.a] * loop.T_a_b;
+    else
+      continue;
+    const auto& prediction = rtk[scan_of[mine]];
+    if (!prediction.valid || prediction.in_gap) continue;
+    const Eigen::Vector3d r = prediction.mean - implied.translation();
+    for (int k = 0; k < 3; ++k) d[size_t(k)].push_back(r[k]);
+  }
+  return {median(d[0]), median(d[1]), median(d[2])};
+}
+
+// The session of a scene whose RTK disagrees with its loops, or -1: its inter-session loops
+// are broken by more than `min_error_m` and three times the other sessions' median (a biased
+// session's partners also share its broken loops, but have sound ones besides), or its RTK
+// residuals are `ratio` σ while the others' stay under half that. With two sessions both
+// look alike: the one whose RTK residuals are worse is taken.
+int rtkLoopOutlier(const std::vector<SessionConsistency>& stats, double ratio, double min_error_m) {
+  int worst = -1;
+  for (size_t t = 0; t < stats.size(); ++t)
+    if (stats[t].rtk_factors > 0 && stats[t].inter_loops >= 3 &&
+        (worst < 0 || stats[t].loop_error_m > stats[size_t(worst)].loop_error_m))
+      worst = int(t);
+  if (worst < 0) return -1;
+  std::vector<double> others_loops, others_rtk;
+  for (size_t t = 0; t < stats.size(); ++t)
+    if (int(t) != worst) {
+      if (stats[t].inter_loops) others_loops.push_back(stats[t].loop_error_m);
+      if (stats[t].rtk_factors) others_rtk.push_back(stats[t].rtk_whitened_rms);
+    }
+  const auto& w = stats[size_t(worst)];
+  if (w.loop_error_m > min_error_m) {
+    if (w.loop_error_m > 3.0 * median(others_loops)) return worst;
+    if (stats.size() == 2) {  // ambiguous: the worse RTK
+      const size_t other = worst == 0 ? 1 : 0;
+      return stats[other].rtk_whitened_rms > w.rtk_whitened_rms && stats[other].rtk_factors
+                 ? int(other)
+                 : worst;
+    }
+  }
+  int worst_rtk = -1;
+  for (size_t t = 0; t < stats.size(); ++t)
+    if (stats[t].rtk_factors > 0 && stats[t].inter_loops >= 3 &&
+        (worst_rtk < 0 || stats[t].rtk_whitened_rms > stats[size_t(worst_rtk)].rtk_whitened_rms))
+      worst_rtk = int(t);
+  if (worst_rtk < 0) return -1;
+  std::vector<double> rest;
+  for (size_t t = 0; t < stats.size(); ++t)
+    if (int(t) != worst_rtk && stats[t].rtk_factors) rest.push_back(stats[t].rtk_whitened_rms);
+  if (stats[size_t(worst_rtk)].rtk_whitened_rms > ratio && !rest.empty() &&
+      median(rest) < 0.5 * ratio)
+    return worst_rtk;
+  return -1;
 }
 
 }  // namespace
@@ -193,6 +332,10 @@ void StagedRun::resetTo(Stage stage) {
   }
   if (static_cast<int>(result_.reached) <= static_cast<int>(stage)) return;
   auto& r = result_;
+  std::erase_if(r.flags,
+                [&](const Flag& f) { return static_cast<int>(f.stage) > static_cast<int>(stage); });
+  if (static_cast<int>(stage) <= static_cast<int>(Stage::Rtk))
+    r.rtk_dropped_by_coarse.clear(), r.rtk_bias_by_coarse.clear();
   if (stage == Stage::SceneGraph) {
     // The scene graph's root-frame poses, no RTK, no georeference.
     r.rtk.assign(sessions.size(), {});
@@ -205,7 +348,8 @@ void StagedRun::resetTo(Stage stage) {
     }
   }
   if (static_cast<int>(stage) <= static_cast<int>(Stage::Rtk)) {
-    for (auto& scene : r.scenes) scene.coarse = {}, scene.keyframes.clear();
+    for (auto& scene : r.scenes)
+      scene.coarse = {}, scene.consistency.clear(), scene.keyframes.clear();
     r.coarse_poses = r.initial_poses;
   }
   for (auto& scene : r.scenes) scene.fine.clear();
@@ -402,7 +546,12 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
                                                               r.scene_graph.graph.T_root_odom[s]))
                      : rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk},
                                             frame, rc);
+      if (const auto fault = options_.injected_clock_error_s.find(int(s));
+          fault != options_.injected_clock_error_s.end() && r.rtk[s].ok)
+        r.rtk[s] = withClockError({sessions[s].info.name, root_poses[s], sessions[s].rtk}, frame,
+                                  rc, r.rtk[s].offset_s + fault->second);
       if (!r.rtk[s].ok) r.warnings.push_back(r.rtk[s].message);
+      raiseRtkFlags(int(s));
     }
   }
   for (auto& scene : r.scenes) {
@@ -418,6 +567,54 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
   r.timings_s["rtk"] = since(t0);
   r.reached = Stage::Rtk;
   return {};
+}
+
+std::vector<const Flag*> RunResult::flagsOf(int s) const {
+  std::vector<const Flag*> out;
+  for (const auto& f : flags)
+    if (f.session == s || f.other_session == s) out.push_back(&f);
+  return out;
+}
+
+void StagedRun::raiseFlag(Flag flag) {
+  result_.warnings.push_back(flag.message);
+  result_.flags.push_back(std::move(flag));
+}
+
+void StagedRun::raiseRtkFlags(int s) {
+  auto& a = result_.rtk[size_t(s)];
+  const auto& name = (*sessions_)[size_t(s)].info.name;
+  const auto& forced = options_.forced_rtk_sessions;
+  a.forced = a.rejected && std::find(forced.begin(), forced.end(), s) != forced.end();
+  if (!a.ok || !a.check.suspect) return;
+  const double figure = a.check.ratio;
+  if (!a.rejected)
+    raiseFlag({"rtk_suspect", s, -1, figure, "σ", name + ": RTK suspect (" + a.check.reason + ")",
+               Stage::Rtk});
+  else if (a.forced)
+    raiseFlag(
+        {"rtk_forced", s, -1, figure, "σ",
+         name + ": RTK rejected by its self-check but kept by the user (" + a.check.reason + ")",
+         Stage::Rtk});
+  else
+    raiseFlag({"rtk_rejected", s, -1, figure, "σ", a.message, Stage::Rtk});
+}
+
+int StagedRun::coarseRtkOutlier(const optim::Problem& problem, const optim::StepResult& step) {
+  const auto stats = sessionConsistency(problem, step.keyframe_poses, options_.coarse.lever_arm);
+  const int t = rtkLoopOutlier(stats, options_.rtk_disagreement_ratio, kMinLoopDisagreementM);
+  if (t < 0) return -1;
+  const auto& w = stats[size_t(t)];
+  const bool forced = result_.rtk[size_t(w.session)].forced;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "%s: RTK disagrees with its loops after the coarse solve (inter-session loops "
+                "off by %.2f m at the median, RTK residuals %.1f σ RMS): %s",
+                (*sessions_)[size_t(w.session)].info.name.c_str(), w.loop_error_m,
+                w.rtk_whitened_rms,
+                forced ? "kept, as the user decided" : "solved again without its RTK");
+  raiseFlag({"rtk_loop_disagreement", w.session, -1, w.loop_error_m, "m", text, Stage::Coarse});
+  return forced ? -1 : w.session;
 }
 
 optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
@@ -449,6 +646,49 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
     auto sub = subProgress(progress, double(k) / double(r.scenes.size()),
                            double(k + 1) / double(r.scenes.size()));
     scene.coarse = optim::optimizeCoarse(state->problems.back(), coarseConfig(k), sub);
+    // A session whose RTK pulls against its loops is solved again without its RTK, one at a
+    // time, while the loops tie it to sessions whose RTK agrees.
+    for (size_t round = 1; round < scene.sessions.size() && scene.coarse.ok; ++round) {
+      const int outlier = coarseRtkOutlier(state->problems.back(), scene.coarse);
+      if (outlier < 0) break;
+      auto solve = [&] {
+        scene.keyframes.clear();
+        state->problems.back() = sceneProblem(*sessions_, r, scene, options_.use_rtk,
+                                              options_.fixed_sessions, scene.keyframes);
+        scene.coarse = optim::optimizeCoarse(state->problems.back(), coarseConfig(k), sub);
+      };
+      r.rtk_dropped_by_coarse.push_back(outlier);
+      solve();
+      if (!scene.coarse.ok) break;
+      // A constant offset (a base station's or datum's error) leaves the RTK's shape sound:
+      // measured where the loops now hold the session, taken off its RTK, solved again, and
+      // kept only when the session then agrees with its loops.
+      const Eigen::Vector3d bias = rtkBias(state->problems.back(), scene.coarse, outlier,
+                                           r.rtk[size_t(outlier)].predictions);
+      r.rtk_dropped_by_coarse.pop_back();
+      r.rtk_bias_by_coarse[outlier] = bias;
+      solve();
+      const auto stats = sessionConsistency(state->problems.back(), scene.coarse.keyframe_poses,
+                                            options_.coarse.lever_arm);
+
+      if (scene.coarse.ok &&
+          rtkLoopOutlier(stats, options_.rtk_disagreement_ratio, kMinLoopDisagreementM) != -1) {
+        r.rtk_bias_by_coarse.erase(outlier);  // not a constant offset: leave its RTK out
+        r.rtk_dropped_by_coarse.push_back(outlier);
+        solve();
+      } else {
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "%s: RTK offset by (%.2f, %.2f, %.2f) m from where its loops put it (a base "
+                      "station or datum error?): corrected by that constant shift",
+                      (*sessions_)[size_t(outlier)].info.name.c_str(), bias.x(), bias.y(),
+                      bias.z());
+        raiseFlag({"rtk_bias_corrected", outlier, -1, bias.norm(), "m", text, Stage::Coarse});
+      }
+    }
+    if (scene.coarse.ok)
+      scene.consistency = sessionConsistency(state->problems.back(), scene.coarse.keyframe_poses,
+                                             options_.coarse.lever_arm);
     if (scene.coarse.cancelled) {
       resetTo(Stage::Rtk);
       return fail(ErrorCode::Cancelled, "coarse stage cancelled; the RTK-stage poses are kept");
@@ -602,6 +842,28 @@ nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
 
 }  // namespace
 
+nlohmann::json consistencyJson(const std::vector<io::Session>& sessions,
+                               const std::vector<SessionConsistency>& stats) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : stats)
+    out.push_back({{"session", sessions[size_t(c.session)].info.name},
+                   {"inter_loops", c.inter_loops},
+                   {"loop_error_median_m", c.loop_error_m},
+                   {"rtk_factors", c.rtk_factors},
+                   {"rtk_whitened_rms", c.rtk_whitened_rms}});
+  return out;
+}
+
+std::string rtkStatus(const RunResult& r, int s) {
+  const auto& a = r.rtk[size_t(s)];
+  if (!a.ok) return "none";
+  const auto& dropped = r.rtk_dropped_by_coarse;
+  if (std::find(dropped.begin(), dropped.end(), s) != dropped.end()) return "rtk_rejected";
+  if (r.rtk_bias_by_coarse.count(s)) return "rtk_bias_corrected";
+  if (a.rejected) return a.forced ? "rtk_forced" : "rtk_rejected";
+  return a.check.suspect ? "suspect" : "ok";
+}
+
 nlohmann::json stepJson(const optim::StepResult& s) {
   nlohmann::json f = nlohmann::json::array();
   for (const auto& t : s.factors)
@@ -646,6 +908,9 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
       e["time_offset_s"] = a.offset_s;
       e["time_offset_dtw_s"] = a.offset_dtw_s;
       e["time_offset_refined_s"] = a.offset_refined_s;
+      e["time_offset_sigma_s"] = a.offset_sigma_s;
+      e["clock_search"] = clockEvidenceJson(a.clock);
+      e["rtk_check"] = selfCheckJson(a.check);
       e["gp"] = {{"length_s", a.gp.hyper.length_s},
                  {"sigma_f_m", a.gp.hyper.sigma_f_m},
                  {"lambda", a.gp.hyper.lambda},
@@ -653,6 +918,10 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
     } else {
       e["time_offset_s"] = nullptr;
     }
+    e["rtk_status"] = rtkStatus(r, int(s));
+    nlohmann::json codes = nlohmann::json::array();
+    for (const Flag* f : r.flagsOf(int(s))) codes.push_back(f->code);
+    e["flags"] = codes;
     j["sessions"].push_back(e);
   }
   j["scenes"] = nlohmann::json::array();
@@ -667,6 +936,7 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
                            {"frame", scene.georeferenced ? "enu" : "odometry"},
                            {"rtk_fit_rmse_m", scene.rtk_fit_rmse_m},
                            {"coarse", stepJson(scene.coarse)},
+                           {"consistency", consistencyJson(sessions, scene.consistency)},
                            {"fine", fine}});
   }
   j["loops"] = nlohmann::json::array();
@@ -704,6 +974,19 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
                                 {"loops_dropped", sg.root_frame.loops_dropped},
                                 {"iterations", sg.root_frame.iterations},
                                 {"seconds", sg.root_frame.seconds}};
+  j["flags"] = nlohmann::json::array();
+  for (const auto& f : r.flags)
+    j["flags"].push_back(
+        {{"code", f.code},
+         {"session",
+          f.session >= 0 ? nlohmann::json(sessions[size_t(f.session)].info.name) : nullptr},
+         {"other_session", f.other_session >= 0
+                               ? nlohmann::json(sessions[size_t(f.other_session)].info.name)
+                               : nullptr},
+         {"figure", f.figure},
+         {"unit", f.unit},
+         {"stage", stageName(f.stage)},
+         {"message", f.message}});
   j["timings_s"] = nlohmann::json::object();
   for (const auto& [k, v] : r.timings_s) j["timings_s"][k] = v;
   j["peak_rss_mb"] = peak_rss_mb;

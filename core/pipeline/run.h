@@ -42,11 +42,43 @@ struct RunOptions {
   std::vector<graph::LoopOverride> loop_overrides;
   /// Loops the user added: verified by ICP from the guess, then kept against RANSAC.
   std::vector<ManualLoop> manual_loops;
-  std::vector<int> fixed_sessions;         ///< session indices the optimiser holds constant
+  std::vector<int> fixed_sessions;  ///< session indices the optimiser holds constant
+  /// Fault injection for the robustness benchmark and its tests: seconds added to the clock
+  /// offset the RTK stage estimates for a session (index), as if the estimator had failed; the
+  /// self-check then judges the result like any other.
+  std::map<int, double> injected_clock_error_s;
+  /// Session indices whose RTK the user keeps although its self-check rejected it.
+  std::vector<int> forced_rtk_sessions;
+  /// After the coarse solve, a session whose RTK residuals, normalised by their σ, have an RMS
+  /// above this while its loops agree with the others' is re-solved without its RTK.
+  double rtk_disagreement_ratio = 5.0;
+  /// A session pair whose DSM heights differ by more than this in the overlap (95 % of |dz|).
+  double overlap_warning_m = 0.5;
   std::optional<io::Geodetic> enu_origin;  ///< default: the root session's first RTK fix
   /// A scene graph computed before on the same sessions (the ablation reuses one); the
   /// loop overrides are applied to a copy of it.
   const graph::SceneGraphResult* precomputed_scene_graph = nullptr;
+};
+
+/// A self-check that failed, with the figure behind it: report.json's `flags` (first lines),
+/// the Sessions table's red row and the log.
+struct Flag {
+  /// rtk_suspect, rtk_rejected, rtk_forced, rtk_loop_disagreement, rtk_bias_corrected,
+  /// overlap_disagreement, overlap_without_loop
+  std::string code;
+  int session = -1, other_session = -1;  ///< session indices; -1: none
+  double figure = 0.0;
+  std::string unit;
+  std::string message;
+  Stage stage = Stage::Import;  ///< the stage that raised it (dropped when it is redone)
+};
+
+/// How one session of a solved scene sits with the others: the median translation error of
+/// the inter-session loops that touch it, and the RMS of its RTK residuals whitened by their σ.
+struct SessionConsistency {
+  int session = 0;  ///< index
+  size_t inter_loops = 0, rtk_factors = 0;
+  double loop_error_m = 0.0, rtk_whitened_rms = 0.0;
 };
 
 struct SceneOutcome {
@@ -56,6 +88,7 @@ struct SceneOutcome {
   Eigen::Isometry3d T_enu_root = Eigen::Isometry3d::Identity();
   double rtk_fit_rmse_m = 0.0;
   optim::StepResult coarse;
+  std::vector<SessionConsistency> consistency;  ///< after the (last) coarse solve
   std::vector<optim::StepResult> fine;
   std::vector<size_t> keyframes;  ///< global keyframe index of each problem keyframe
 };
@@ -72,6 +105,13 @@ struct RunResult {
   std::vector<Trajectory> poses;          ///< per session, final
   std::map<std::string, double> timings_s;
   std::vector<std::string> warnings;
+  std::vector<Flag> flags;
+  /// Sessions whose RTK the coarse stage left out because it disagreed with their loops.
+  std::vector<int> rtk_dropped_by_coarse;
+  /// Sessions whose RTK the coarse stage found offset by a constant (ENU, m) and corrected.
+  std::map<int, Eigen::Vector3d> rtk_bias_by_coarse;
+  /// The flags about session `s` (index), in the order raised.
+  std::vector<const Flag*> flagsOf(int s) const;
 };
 
 /// The pipeline one stage at a time, for the GUI and the CLI alike: each stage runs on the
@@ -121,6 +161,11 @@ class StagedRun {
   void adoptSceneGraph();
   void addManualLoops();
   void reresolve();
+  void raiseFlag(Flag flag);
+  /// The RTK stage's flags for session s (suspect, rejected, forced in by the user).
+  void raiseRtkFlags(int s);
+  /// After a coarse solve: the session whose RTK disagrees with its loops (flagged), or -1.
+  int coarseRtkOutlier(const optim::Problem& problem, const optim::StepResult& step);
   optim::CoarseConfig coarseConfig(size_t scene) const;
   bool reusableOwnRtk(size_t session, const rtk::TimeAlignmentConfig& config) const;
   optim::FineConfig fineConfig(size_t scene) const;
@@ -143,6 +188,11 @@ struct OutputOptions {
 Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResult& result,
                                const RunOptions& options, const OutputOptions& output,
                                const std::string& out_dir, ProgressSink& progress = nullProgress());
+
+/// Session s's RTK status: none, ok, suspect, rtk_rejected (by its self-check or by the coarse
+/// stage), rtk_bias_corrected (a constant offset taken off by the coarse stage), rtk_forced
+/// (rejected, kept by the user).
+std::string rtkStatus(const RunResult& result, int s);
 
 /// The report (the keys docs/session-format lists, and more) as JSON text.
 std::string reportJson(const std::vector<io::Session>& sessions, const RunResult& result,

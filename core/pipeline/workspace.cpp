@@ -144,7 +144,8 @@ Expected<std::string> ensureDemoProject(const std::string& folder, ProgressSink&
   if (!survey) return tl::unexpected(survey.error());
   project::Project p;
   p.name = "UAV-MapFusion demo (simulated riverside town, 4 flights)";
-  for (const auto& s : survey->sessions) p.sessions.push_back({s.folder, s.id, true, 0, false, ""});
+  for (const auto& s : survey->sessions)
+    p.sessions.push_back({s.folder, s.id, true, 0, false, false, ""});
   if (auto ok = project::saveProject(p, project_path.string()); !ok)
     return tl::unexpected(ok.error());
   return project_path.string();

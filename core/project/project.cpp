@@ -18,7 +18,7 @@ namespace {
 const std::set<std::string> kTopLevelKeys = {"schema_version", "name",           "sessions",
                                              "parameters",     "loop_decisions", "export",
                                              "enu_origin",     "height",         "caches"};
-const std::set<std::string> kSessionKeys = {"path", "id", "visible", "color", "fixed"};
+const std::set<std::string> kSessionKeys = {"path", "id", "visible", "color", "fixed", "force_rtk"};
 
 const char* verdictName(LoopVerdict v) {
   return v == LoopVerdict::Reject ? "reject" : v == LoopVerdict::Accept ? "accept" : "add";
@@ -71,7 +71,8 @@ json toJson(const Project& p, const fs::path& base) {
               {"id", s.id},
               {"visible", s.visible},
               {"color", s.color},
-              {"fixed", s.fixed}};
+              {"fixed", s.fixed},
+              {"force_rtk", s.force_rtk}};
     mergeUnknown(e, s.unknown_json);
     j["sessions"].push_back(e);
   }
@@ -132,6 +133,7 @@ Expected<Project> fromJson(json j, const fs::path& base, const std::string& path
     s.visible = e.value("visible", true);
     s.color = e.value("color", 0u);
     s.fixed = e.value("fixed", false);
+    s.force_rtk = e.value("force_rtk", false);
     s.unknown_json = unknownKeys(e, kSessionKeys);
     p.sessions.push_back(s);
   }

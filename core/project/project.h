@@ -20,8 +20,10 @@ struct SessionEntry {
   std::string path;  ///< absolute in memory, relative to the project file on disk
   int id = 0;        ///< LAS point source id, unique in the project
   bool visible = true;
-  uint32_t color = 0;        ///< 0x00RRGGBB; 0 = the palette colour for its id
-  bool fixed = false;        ///< held constant by the optimiser
+  uint32_t color = 0;  ///< 0x00RRGGBB; 0 = the palette colour for its id
+  bool fixed = false;  ///< held constant by the optimiser
+  /// Keep the session's RTK although its self-check rejected it (the user's decision).
+  bool force_rtk = false;
   std::string unknown_json;  ///< keys of this entry a newer version wrote, kept verbatim
 };
 

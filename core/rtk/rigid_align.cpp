@@ -51,10 +51,10 @@ RigidAlignment rigidAlign(const std::vector<Eigen::Vector3d>& src,
   return out;
 }
 
-double similarityResidual(const std::vector<Eigen::Vector3d>& src,
-                          const std::vector<Eigen::Vector3d>& dst) {
+std::vector<double> similarityResiduals(const std::vector<Eigen::Vector3d>& src,
+                                        const std::vector<Eigen::Vector3d>& dst) {
   const size_t n = std::min(src.size(), dst.size());
-  if (n < 3) return 1e9;
+  if (n < 3) return {};
   Eigen::Vector3d mu_s = Eigen::Vector3d::Zero(), mu_d = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < n; ++i) mu_s += src[i] / double(n), mu_d += dst[i] / double(n);
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
@@ -68,9 +68,19 @@ double similarityResidual(const std::vector<Eigen::Vector3d>& src,
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1.0;
   const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
   const double scale = var_s > 0 ? (svd.singularValues().asDiagonal() * D).trace() / var_s : 1.0;
+  std::vector<double> residuals(n);
+  for (size_t i = 0; i < n; ++i)
+    residuals[i] = (scale * R * (src[i] - mu_s) + mu_d - dst[i]).norm();
+  return residuals;
+}
+
+double similarityResidual(const std::vector<Eigen::Vector3d>& src,
+                          const std::vector<Eigen::Vector3d>& dst) {
+  const auto residuals = similarityResiduals(src, dst);
+  if (residuals.empty()) return 1e9;
   double sum = 0.0;
-  for (size_t i = 0; i < n; ++i) sum += (scale * R * (src[i] - mu_s) + mu_d - dst[i]).squaredNorm();
-  return std::sqrt(sum / double(n));
+  for (double e : residuals) sum += e * e;
+  return std::sqrt(sum / double(residuals.size()));
 }
 
 }  // namespace umf::rtk

@@ -27,5 +27,8 @@ RigidAlignment rigidAlign(const std::vector<Eigen::Vector3d>& src,
 /// error, used to compare candidate time offsets.
 double similarityResidual(const std::vector<Eigen::Vector3d>& src,
                           const std::vector<Eigen::Vector3d>& dst);
+/// Each pair's residual after that similarity fit (empty for fewer than 3 pairs).
+std::vector<double> similarityResiduals(const std::vector<Eigen::Vector3d>& src,
+                                        const std::vector<Eigen::Vector3d>& dst);
 
 }  // namespace umf::rtk

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 namespace umf::rtk {
@@ -69,6 +70,20 @@ double pathOffset(const DtwResult& result, const MotionWindow& odom, const Motio
   return offsets[offsets.size() / 2];
 }
 
+double goldenSection(const std::function<double(double)>& f, double a, double b, int iterations);
+
+// The best of a scan over [centre − half, centre + half] in `step`s, refined by golden section
+// within one step of it.
+double scanThenGolden(const std::function<double(double)>& f, double centre, double half,
+                      double step) {
+  double best = centre, best_value = f(centre);
+  for (double d = -half; d <= half + 1e-9; d += step) {
+    const double v = f(centre + d);
+    if (v < best_value) best_value = v, best = centre + d;
+  }
+  return goldenSection(f, best - step, best + step, 20);
+}
+
 double goldenSection(const std::function<double(double)>& f, double a, double b, int iterations) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(x1), f2 = f(x2);
@@ -111,99 +126,238 @@ SessionRtkResult reframeRtk(const SessionRtkResult& result, const Eigen::Isometr
   return out;
 }
 
-SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& frame,
-                                 const TimeAlignmentConfig& c, ProgressSink& progress) {
-  SessionRtkResult out;
-  if (in.rtk.size() < 10) {
-    out.message = in.name + ": " + std::to_string(in.rtk.size()) +
-                  " RTK samples: too few, the session runs LiDAR-only";
-    return out;
-  }
+namespace {
+
+// What every estimate of one session shares: the RTK samples in ENU, both timelines, the
+// start-up window and the GP fitted once.
+struct AlignmentContext {
+  const SessionRtkInput& in;
+  const TimeAlignmentConfig& c;
   std::vector<GpSample> samples;
   TimedPositions rtk_line, odom_line;
-  for (const auto& r : in.rtk) {
-    const Eigen::Vector3d enu = frame.toEnu(r.position);
-    samples.push_back({r.t_s, enu, r.sigma_h_m, r.sigma_v_m, r.fix});
-    rtk_line.t_s.push_back(r.t_s), rtk_line.p.push_back(enu);
-  }
-  for (const auto& p : in.poses)
-    odom_line.t_s.push_back(p.t_s), odom_line.p.push_back(p.T_world_body.translation());
-  out.samples_used = samples.size();
-  progress.report(0.05, in.name + ": motion-excitation windows");
+  std::vector<char> rtk_fixed;
+  double rtk_max_gap_s = 1.0;
+  MotionWindow odometry_window;
+};
 
-  auto odom_window = motionWindow(odom_line, c.window);
-  auto rtk_window = motionWindow(rtk_line, c.window);
-  if (!odom_window || !rtk_window) {
-    out.message = in.name + ": " +
-                  (odom_window ? "RTK " + rtk_window.error().message
-                               : "odometry " + odom_window.error().message);
-    return out;
+// Median sample interval of the RTK log, and from it how far apart two samples may be for a
+// straight line between them to stand for the flight (2.5 intervals, at least 0.6 s).
+double rtkInterpolationGap(const TimedPositions& line) {
+  std::vector<double> dt;
+  for (size_t i = 1; i < line.t_s.size(); ++i) dt.push_back(line.t_s[i] - line.t_s[i - 1]);
+  if (dt.empty()) return 1.0;
+  std::nth_element(dt.begin(), dt.begin() + long(dt.size() / 2), dt.end());
+  return std::max(0.6, 2.5 * dt[dt.size() / 2]);
+}
+
+// The paper's estimate: DTW on the start-up windows, then the sub-sample refinement.
+void startupOffset(AlignmentContext& x, SessionRtkResult& out,
+                   std::vector<OffsetCandidate>& candidates) {
+  const auto& c = x.c;
+  MotionWindowConfig short_window = c.window;
+  short_window.window_s = std::min(c.dtw_window_s, c.window.window_s);
+  const auto odom_dtw = motionWindow(x.odom_line, short_window);
+  const auto rtk_dtw = motionWindow(x.rtk_line, short_window);
+  if (!odom_dtw || !rtk_dtw) {
+    out.message = x.in.name + ": DTW window: " +
+                  (odom_dtw ? rtk_dtw.error().message : odom_dtw.error().message);
+    return;
   }
-  out.odometry_window = *odom_window, out.rtk_window = *rtk_window;
-  if (c.estimate_offset) {
-    progress.report(0.15, in.name + ": DTW time offset");
-    MotionWindowConfig short_window = c.window;
-    short_window.window_s = std::min(c.dtw_window_s, c.window.window_s);
-    const auto odom_dtw = motionWindow(odom_line, short_window);
-    const auto rtk_dtw = motionWindow(rtk_line, short_window);
-    if (!odom_dtw || !rtk_dtw) {
-      out.message = in.name + ": DTW window: " +
-                    (odom_dtw ? rtk_dtw.error().message : odom_dtw.error().message);
-      return out;
-    }
-    out.odometry_window = *odom_dtw, out.rtk_window = *rtk_dtw;
-    out.dtw = dtw(odom_dtw->displacement_m, rtk_dtw->displacement_m, c.dtw);
-    out.offset_dtw_s = pathOffset(out.dtw, *odom_dtw, *rtk_dtw);
-  }
-  progress.report(0.3, in.name + ": GP hyper-parameters");
-  out.gp = fitHyperParameters(samples, c.gp);
-  const auto scans = pairingScans(in.poses, *odom_window, c.hover_lead_s);
+  out.odometry_window = *odom_dtw, out.rtk_window = *rtk_dtw;
+  out.dtw = dtw(odom_dtw->displacement_m, rtk_dtw->displacement_m, c.dtw);
+  out.offset_dtw_s = pathOffset(out.dtw, *odom_dtw, *rtk_dtw);
   out.offset_refined_s = out.offset_dtw_s;
-  if (c.estimate_offset && c.refine) {
-    progress.report(0.5, in.name + ": sub-sample offset refinement");
-    // Timing information is in the speed changes: the hover-to-ramp start carries most of it,
-    // and the short DTW window keeps the odometry's slow drift out of the comparison.
-    MotionWindowConfig refine_window = c.window;
-    refine_window.window_s = c.refine_window_s;
-    const auto odom_refine = motionWindow(odom_line, refine_window);
-    const auto refine_scans =
-        pairingScans(in.poses, odom_refine ? *odom_refine : out.odometry_window, c.hover_lead_s);
-    auto residual = [&](double offset) {
-      return pairingResidual(in, samples, out.gp.hyper, refine_scans, offset, c);
-    };
-    // A coarse scan guards against a local minimum, then golden-section search.
-    double best = out.offset_dtw_s, best_value = residual(best);
-    for (double d = -c.refine_half_range_s; d <= c.refine_half_range_s + 1e-9; d += 0.02) {
-      const double v = residual(out.offset_dtw_s + d);
-      if (v < best_value) best_value = v, best = out.offset_dtw_s + d;
-    }
-    out.offset_refined_s = goldenSection(residual, best - 0.02, best + 0.02, 30);
+  candidates.push_back({"startup_dtw", out.offset_dtw_s, std::nan(""), 0.0});
+  if (!c.refine) return;
+  // Timing information is in the speed changes: the hover-to-ramp start carries most of it,
+  // and the short DTW window keeps the odometry's slow drift out of the comparison.
+  MotionWindowConfig refine_window = c.window;
+  refine_window.window_s = c.refine_window_s;
+  const auto odom_refine = motionWindow(x.odom_line, refine_window);
+  const auto refine_scans =
+      pairingScans(x.in.poses, odom_refine ? *odom_refine : x.odometry_window, c.hover_lead_s);
+  auto residual = [&](double offset) {
+    return pairingResidual(x.in, x.samples, out.gp.hyper, refine_scans, offset, c);
+  };
+  // A coarse scan guards against a local minimum, then golden-section search.
+  double best = out.offset_dtw_s, best_value = residual(best);
+  for (double d = -c.refine_half_range_s; d <= c.refine_half_range_s + 1e-9; d += 0.02) {
+    const double v = residual(out.offset_dtw_s + d);
+    if (v < best_value) best_value = v, best = out.offset_dtw_s + d;
   }
-  out.offset_s =
-      c.estimate_offset ? (c.refine ? out.offset_refined_s : out.offset_dtw_s) : c.nominal_offset_s;
+  out.offset_refined_s = goldenSection(residual, best - 0.02, best + 0.02, 30);
+  candidates.push_back({"startup_refined", out.offset_refined_s, std::nan(""), 0.0});
+}
 
-  progress.report(0.8, in.name + ": RTK at every scan time");
+double interpolatedScore(const AlignmentContext& x, double offset) {
+  return interpolatedFit(x.odom_line, x.rtk_line, x.rtk_fixed, offset, x.c.clock.segment_s,
+                         x.rtk_max_gap_s)
+      .score_m;
+}
+
+// Correlation peaks around the nominal offset and around the offset that lines up the two
+// logs' first samples, each refined on the whole-flight score.
+void correlationCandidates(const AlignmentContext& x, double half_range_s,
+                           std::vector<OffsetCandidate>& candidates) {
+  const auto& cc = x.c.clock;
+  const auto odom = motionProfile(x.odom_line, cc.grid_s, x.c.window.max_gap_s);
+  const auto rtk = motionProfile(x.rtk_line, cc.grid_s, x.rtk_max_gap_s);
+  std::vector<double> centres{x.c.nominal_offset_s};
+  const double starts = x.odom_line.t_s.front() - x.rtk_line.t_s.front();
+  if (std::abs(starts - x.c.nominal_offset_s) > half_range_s) centres.push_back(starts);
+  for (double centre : centres)
+    for (auto peak : correlationPeaks(odom, rtk, centre, half_range_s, cc.max_peaks)) {
+      // A broad correlation peak can sit tenths of a second off: scan ±1 s, then narrow down.
+      auto score = [&](double offset) { return interpolatedScore(x, offset); };
+      peak.offset_s = scanThenGolden(score, peak.offset_s, 1.0, 0.05);
+      candidates.push_back(peak);
+    }
+}
+
+// The local fit of the odometry onto the GP means at `offset` over the whole session.
+LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offset) {
+  std::vector<size_t> scans;
   std::vector<double> queries;
-  for (const auto& p : in.poses) queries.push_back(p.t_s - out.offset_s);
-  out.predictions = predict(samples, out.gp.hyper, queries, c.gp);
-  addTimingVariance(out.predictions, offsetSigma(c));
+  double last = -1e300;
+  for (size_t i = 0; i < x.in.poses.size(); ++i)
+    if (x.in.poses[i].t_s >= last + 0.2)
+      last = x.in.poses[i].t_s, scans.push_back(i), queries.push_back(last - offset);
+  const auto predictions = predict(x.samples, hyper, queries, x.c.gp);
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<char> fixed;
+  for (size_t k = 0; k < scans.size(); ++k) {
+    const auto& p = predictions[k];
+    if (!p.valid || p.in_gap) continue;
+    t.push_back(x.in.poses[scans[k]].t_s);
+    src.push_back(x.in.poses[scans[k]].T_world_body.translation());
+    dst.push_back(p.mean), fixed.push_back(p.fix == io::FixType::RtkFixed);
+  }
+  return localFit(t, src, dst, fixed, x.c.clock.segment_s);
+}
+
+// The offset minimising the pairing residual of one excitation window, near `around`.
+double windowOffset(const AlignmentContext& x, const GpHyper& hyper, double centre, double around) {
+  std::vector<size_t> scans;
+  const double half = 0.5 * x.c.clock.excitation_window_s;
+  for (size_t i = 0; i < x.in.poses.size(); ++i)
+    if (std::abs(x.in.poses[i].t_s - centre) <= half) scans.push_back(i);
+  // A window that reaches into a dropout compares a fraction of itself: not an estimate.
+  std::vector<double> queries;
+  for (size_t i : scans) queries.push_back(x.in.poses[i].t_s - around);
+  size_t covered = 0;
+  for (const auto& p : predict(x.samples, hyper, queries, x.c.gp)) covered += p.valid && !p.in_gap;
+  if (scans.empty() || double(covered) < 0.95 * double(scans.size())) return std::nan("");
+  auto residual = [&](double offset) {
+    return pairingResidual(x.in, x.samples, hyper, scans, offset, x.c);
+  };
+  double best = around, best_value = residual(best);
+  for (double d = -0.24; d <= 0.24 + 1e-9; d += 0.03) {
+    const double v = residual(around + d);
+    if (v < best_value) best_value = v, best = around + d;
+  }
+  if (best_value >= 1e8) return std::nan("");  // the window has no RTK
+  return goldenSection(residual, best - 0.03, best + 0.03, 24);
+}
+
+// Every excitation window's own estimate near `around`, their median and spread.
+void windowEstimates(const AlignmentContext& x, const GpHyper& hyper, double around,
+                     ClockEvidence& evidence) {
+  const auto& cc = x.c.clock;
+  const auto odom = motionProfile(x.odom_line, cc.grid_s, x.c.window.max_gap_s);
+  evidence.window_centres_s.clear(), evidence.window_offsets_s.clear();
+  for (double centre :
+       excitationCentres(odom, cc.min_jerk_mps2, cc.excitation_window_s, cc.max_windows)) {
+    const double offset = windowOffset(x, hyper, centre, around);
+    if (!std::isfinite(offset)) continue;
+    evidence.window_centres_s.push_back(centre);
+    evidence.window_offsets_s.push_back(offset);
+  }
+  robustSpread(evidence.window_offsets_s, evidence.window_median_s, evidence.spread_s);
+}
+
+// The offset used and its σ: the start-up estimate while the whole flight does not score
+// another candidate clearly better, else the median of the windows around the best one.
+void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkResult& out,
+                    std::vector<OffsetCandidate> candidates) {
+  const auto& cc = x.c.clock;
+  out.clock = {};
+  out.clock.half_range_s = half_range_s;
+  correlationCandidates(x, half_range_s, candidates);
+  for (auto& k : candidates) k.score_m = interpolatedScore(x, k.offset_s);
+  if (candidates.empty()) return;
+  auto best = std::min_element(candidates.begin(), candidates.end(),
+                               [](const auto& a, const auto& b) { return a.score_m < b.score_m; });
+  // The start-up estimate fails by seconds when it fails (the two logs' first motions are not
+  // the same motion): it is kept unless the best candidate lies farther off and scores
+  // clearly better, since over minutes the odometry's drift blurs the score's minimum.
+  const OffsetCandidate* chosen = &*best;
+  for (const auto& k : candidates)
+    if (k.source == (x.c.refine ? "startup_refined" : "startup_dtw") &&
+        (std::abs(k.offset_s - best->offset_s) < cc.keep_startup_within_s ||
+         k.score_m <= 1.1 * best->score_m + cc.keep_startup_tolerance_m))
+      chosen = &k;
+  out.offset_s = chosen->offset_s;
+  out.clock.chosen = chosen->source;
+  windowEstimates(x, out.gp.hyper, out.offset_s, out.clock);
+  const size_t windows = out.clock.window_offsets_s.size();
+  if (chosen->source.rfind("startup", 0) != 0) {
+    // Not the start-up estimate: the candidate refined on the GP means over the whole flight
+    // (one window alone scatters by 5–15 ms; the windows give the σ).
+    auto score = [&](double offset) { return gpLocalFit(x, out.gp.hyper, offset).score_m; };
+    const double refined = scanThenGolden(score, out.offset_s, 0.1, 0.01);
+    candidates.push_back({"whole_flight", refined, std::nan(""), interpolatedScore(x, refined)});
+    out.offset_s = refined, out.clock.chosen = "whole_flight";
+  }
+  out.clock.candidates = std::move(candidates);
+  // The windows' agreement is the offset's uncertainty: their spread over √n, the standard
+  // error of an estimate that pools them (one window alone scatters by 5–15 ms on `small`
+  // where the refined start-up is 2 ms off). The configured σ is its floor, and a flight
+  // without three excitations keeps at least the DTW-only σ.
+  const double floor_s =
+      windows >= 3 ? offsetSigma(x.c) : std::max(offsetSigma(x.c), x.c.dtw_offset_sigma_s);
+  const double pooled_s = windows >= 3 ? out.clock.spread_s / std::sqrt(double(windows)) : 0.0;
+  out.offset_sigma_s = std::max(floor_s, pooled_s);
+}
+
+// Predictions at every scan, the RTK-to-scene transform from the start-up window (or, when
+// RTK misses the start-up, from the first 30 s it covers) and the result's self-check.
+bool predictAndFit(const AlignmentContext& x, SessionRtkResult& out) {
+  const auto& c = x.c;
+  std::vector<double> queries;
+  for (const auto& p : x.in.poses) queries.push_back(p.t_s - out.offset_s);
+  out.predictions = predict(x.samples, out.gp.hyper, queries, c.gp);
+  addTimingVariance(out.predictions, out.offset_sigma_s);
+  auto usable = [&](size_t i) { return out.predictions[i].valid && !out.predictions[i].in_gap; };
+  std::vector<size_t> scans;
+  for (size_t i : pairingScans(x.in.poses, x.odometry_window, c.hover_lead_s))
+    if (usable(i)) scans.push_back(i);
+  if (scans.size() < 10) {
+    scans.clear();
+    double first = std::nan("");
+    for (size_t i = 0; i < x.in.poses.size(); ++i)
+      if (usable(i)) {
+        if (std::isnan(first)) first = x.in.poses[i].t_s;
+        if (x.in.poses[i].t_s > first + 30.0) break;
+        scans.push_back(i);
+      }
+  }
   std::vector<Eigen::Vector3d> src, dst;
   std::vector<bool> fixed;
-  for (size_t i : scans)
-    if (out.predictions[i].valid && !out.predictions[i].in_gap) {
-      src.push_back(in.poses[i].T_world_body.translation());
-      dst.push_back(out.predictions[i].mean);
-      // The scan is on a fixed segment when its nearest RTK sample is RTK-fixed.
-      const auto window = localWindow(samples, queries[i], 1);
-      bool all_fixed = !window.empty();
-      for (size_t k : window) all_fixed = all_fixed && in.rtk[k].fix == io::FixType::RtkFixed;
-      fixed.push_back(all_fixed);
-    }
+  for (size_t i : scans) {
+    src.push_back(x.in.poses[i].T_world_body.translation());
+    dst.push_back(out.predictions[i].mean);
+    // The scan is on a fixed segment when its nearest RTK sample is RTK-fixed.
+    const auto window = localWindow(x.samples, queries[i], 1);
+    bool all_fixed = !window.empty();
+    for (size_t k : window) all_fixed = all_fixed && x.in.rtk[k].fix == io::FixType::RtkFixed;
+    fixed.push_back(all_fixed);
+  }
   const auto fit = rigidAlign(src, dst, c.align_mode);
   if (!fit.ok) {
-    out.message =
-        in.name + ": too few RTK predictions in the start-up window for the RTK-to-scene transform";
-    return out;
+    out.message = x.in.name +
+                  ": too few RTK predictions in the start-up window for the RTK-to-scene transform";
+    return false;
   }
   out.pairs_used = src.size();
   out.yaw_only = fit.yaw_only;
@@ -214,11 +368,130 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   for (size_t k = 0; k < fixed.size(); ++k)
     if (fixed[k]) fixed_sum += fit.residuals_m[k] * fit.residuals_m[k], ++fixed_n;
   out.residual_fixed_rmse_m = fixed_n ? std::sqrt(fixed_sum / fixed_n) : 0.0;
+  out.mean_root.clear(), out.cov_root.clear();
   const Eigen::Matrix3d R = out.T_root_enu.linear();
   for (const auto& p : out.predictions) {
     out.mean_root.push_back(out.T_root_enu * p.mean);
     out.cov_root.push_back(R * p.variance.asDiagonal() * R.transpose());
   }
+  return true;
+}
+
+// The local fit of the odometry onto the GP means over the whole session, against the σ the
+// receiver reported for those epochs.
+RtkSelfCheck selfCheck(const AlignmentContext& x, const SessionRtkResult& out) {
+  const auto& cc = x.c.clock;
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<char> fixed;
+  double last = -1e300;
+  for (size_t i = 0; i < x.in.poses.size(); ++i) {
+    const auto& p = out.predictions[i];
+    if (!p.valid || p.in_gap || x.in.poses[i].t_s < last + 0.2) continue;
+    last = x.in.poses[i].t_s;
+    t.push_back(last), src.push_back(x.in.poses[i].T_world_body.translation());
+    dst.push_back(p.mean), fixed.push_back(p.fix == io::FixType::RtkFixed);
+  }
+  const auto fit = localFit(t, src, dst, fixed, cc.check_segment_s);
+  RtkSelfCheck check;
+  check.score_m = fit.score_m;
+  check.pairs = fit.pairs;
+  const bool any_fixed = fit.fixed_pairs >= 20;
+  std::vector<double> sigmas;
+  for (const auto& g : x.samples)
+    if (!any_fixed || g.fix == io::FixType::RtkFixed) sigmas.push_back(g.sigma_h_m);
+  double spread = 0.0;
+  robustSpread(sigmas, check.reported_sigma_m, spread);
+  check.fixed_rmse_m = any_fixed ? fit.fixed_rmse_m : fit.score_m;
+  check.ratio = check.fixed_rmse_m / std::max(check.reported_sigma_m, 1e-3);
+  char text[200];
+  if (!std::isfinite(check.fixed_rmse_m)) {
+    check.suspect = true;
+    check.reason = "no segment of the flight has RTK to compare with";
+  } else if (check.ratio > cc.suspect_ratio && check.fixed_rmse_m > cc.suspect_floor_m) {
+    check.suspect = true;
+    std::snprintf(text, sizeof text,
+                  "odometry misses its RTK by %.3f m RMS on %s epochs, %.1f× the reported σ %.3f m",
+                  check.fixed_rmse_m, any_fixed ? "fixed" : "all", check.ratio,
+                  check.reported_sigma_m);
+    check.reason = text;
+  } else if (out.clock.window_offsets_s.size() >= 3 && out.clock.spread_s > cc.max_spread_s) {
+    check.suspect = true;
+    std::snprintf(text, sizeof text,
+                  "the %zu excitation windows disagree on the clock offset by %.3f s (1.48 MAD)",
+                  out.clock.window_offsets_s.size(), out.clock.spread_s);
+    check.reason = text;
+  }
+  return check;
+}
+
+}  // namespace
+
+SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& frame,
+                                 const TimeAlignmentConfig& c, ProgressSink& progress) {
+  SessionRtkResult out;
+  if (in.rtk.size() < 10) {
+    out.message = in.name + ": " + std::to_string(in.rtk.size()) +
+                  " RTK samples: too few, the session runs LiDAR-only";
+    return out;
+  }
+  AlignmentContext x{in, c, {}, {}, {}, {}, 1.0, {}};
+  for (const auto& r : in.rtk) {
+    const Eigen::Vector3d enu = frame.toEnu(r.position);
+    x.samples.push_back({r.t_s, enu, r.sigma_h_m, r.sigma_v_m, r.fix});
+    x.rtk_line.t_s.push_back(r.t_s), x.rtk_line.p.push_back(enu);
+    x.rtk_fixed.push_back(r.fix == io::FixType::RtkFixed);
+  }
+  for (const auto& p : in.poses)
+    x.odom_line.t_s.push_back(p.t_s), x.odom_line.p.push_back(p.T_world_body.translation());
+  x.rtk_max_gap_s = rtkInterpolationGap(x.rtk_line);
+  out.samples_used = x.samples.size();
+  progress.report(0.05, in.name + ": motion-excitation windows");
+
+  const bool search = c.estimate_offset && c.clock.enabled;
+  auto odom_window = motionWindow(x.odom_line, c.window);
+  auto rtk_window = motionWindow(x.rtk_line, c.window);
+  // Without the whole-flight search the start-up windows are the only estimate there is.
+  if (!odom_window || (!rtk_window && !search)) {
+    out.message = in.name + ": " +
+                  (odom_window ? "RTK " + rtk_window.error().message
+                               : "odometry " + odom_window.error().message);
+    return out;
+  }
+  x.odometry_window = out.odometry_window = *odom_window;
+  if (rtk_window) out.rtk_window = *rtk_window;
+  progress.report(0.15, in.name + ": GP hyper-parameters");
+  out.gp = fitHyperParameters(x.samples, c.gp);
+  std::vector<OffsetCandidate> startup;
+  if (c.estimate_offset) {
+    progress.report(0.3, in.name + ": DTW time offset");
+    startupOffset(x, out, startup);
+    if (startup.empty() && !search) return out;  // the message says why
+  }
+  out.offset_s =
+      c.estimate_offset ? (c.refine ? out.offset_refined_s : out.offset_dtw_s) : c.nominal_offset_s;
+  out.offset_sigma_s = offsetSigma(c);
+  if (search) {
+    progress.report(0.5, in.name + ": clock offset over the whole flight");
+    estimateOffset(x, c.clock.half_range_s, out, startup);
+  }
+  progress.report(0.8, in.name + ": RTK at every scan time");
+  if (!predictAndFit(x, out)) return out;
+  out.check = selfCheck(x, out);
+  if (search && out.check.suspect) {
+    progress.report(0.85, in.name + ": suspect, clock search widened");
+    SessionRtkResult wide = out;
+    estimateOffset(x, c.clock.wide_half_range_s, wide, startup);
+    if (predictAndFit(x, wide)) {
+      wide.check = selfCheck(x, wide);
+      if (wide.check.fixed_rmse_m < out.check.fixed_rmse_m) out = std::move(wide);
+    }
+    out.clock.retried_wide = true;
+  }
+  out.rejected = out.check.suspect && c.estimate_offset;
+  if (out.rejected)
+    out.message = in.name + ": RTK rejected: " + out.check.reason +
+                  "; its RTK is left out of the georeference and the coarse graph";
   out.ok = true;
   progress.report(1.0, in.name + ": RTK aligned");
   return out;

@@ -15,6 +15,7 @@
 #include "io/geo.h"
 #include "io/rtk.h"
 #include "pipeline/progress.h"
+#include "rtk/clock_search.h"
 #include "rtk/dtw.h"
 #include "rtk/local_gp.h"
 #include "rtk/motion_window.h"
@@ -42,6 +43,9 @@ struct TimeAlignmentConfig {
   double refined_offset_sigma_s = 0.002;
   double dtw_offset_sigma_s = 0.010;
   AlignMode align_mode = AlignMode::Auto;
+  /// The whole-flight search beside the start-up DTW: candidates, excitation windows, the
+  /// offset's σ from their spread, and the self-check that makes a session suspect.
+  ClockSearchConfig clock;
   bool operator==(const TimeAlignmentConfig&) const = default;
 };
 
@@ -65,13 +69,23 @@ struct SessionRtkResult {
   std::vector<Eigen::Matrix3d> cov_root;   ///< per scan, RTK covariance in the root frame
   double residual_rmse_m = 0.0, residual_max_m = 0.0, residual_fixed_rmse_m = 0.0;
   size_t samples_used = 0, pairs_used = 0;
+  double offset_sigma_s = 0.0;  ///< σ_Δt carried into the predictions
+  ClockEvidence clock;
+  RtkSelfCheck check;
+  /// Still suspect after the wide search: its RTK stays out of the georeference and the
+  /// coarse graph (loops attach the session to the others) unless the user forces it in.
+  bool rejected = false;
+  bool forced = false;  ///< the user kept a rejected session's RTK (set by the pipeline)
+  /// Whether the georeference and the factor graphs may use this session's RTK.
+  bool usable() const { return ok && (!rejected || forced); }
 };
 
 /// Adds σ_Δt² v_a² per axis to each prediction's variance, v from the neighbouring
 /// predictions' means (central differences; predictions ordered by time).
 void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s);
 
-/// σ_Δt for a result: refined, DTW-only, or 0 when the offset was given, not estimated.
+/// σ_Δt from the configuration alone (the floor of the result's offset_sigma_s): refined,
+/// DTW-only, or 0 when the offset was given, not estimated.
 double offsetSigma(const TimeAlignmentConfig& config);
 
 /// A result computed on the session's poses in one frame, expressed for the same poses moved

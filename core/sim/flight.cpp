@@ -29,14 +29,15 @@ FlightPath::FlightPath(const FlightPlan& plan) : plan_(plan) {
     segments_.push_back({end, M_PI * r, true, center, r, std::atan2(from.y(), from.x()), sweep, 0});
   }
   for (const auto& s : segments_) length_ += s.length;
-  ramp_s_ = plan.speed_mps / plan.accel_mps2;
+  hover_s_ = plan.airborne ? 0.0 : plan.hover_s;
+  ramp_s_ = plan.airborne ? 0.0 : plan.speed_mps / plan.accel_mps2;
   const double ramp_distance = 0.5 * plan.speed_mps * ramp_s_;
-  duration_ = plan.hover_s + ramp_s_ + std::max(0.0, length_ - ramp_distance) / plan.speed_mps;
+  duration_ = hover_s_ + ramp_s_ + std::max(0.0, length_ - ramp_distance) / plan.speed_mps;
   duration_ = std::min(duration_, plan.max_duration_s);
 }
 
 double FlightPath::distance(double t) const {
-  const double moving = t - plan_.hover_s;
+  const double moving = t - hover_s_;
   if (moving <= 0) return 0.0;
   if (moving < ramp_s_) return 0.5 * plan_.accel_mps2 * moving * moving;
   return 0.5 * plan_.speed_mps * ramp_s_ + plan_.speed_mps * (moving - ramp_s_);
@@ -82,10 +83,12 @@ double FlightPath::curvatureAt(double s) const {
 
 Eigen::Isometry3d FlightPath::pose(double t) const {
   const double s = distance(t);
-  const double moving = t - plan_.hover_s;
+  const double moving = t - hover_s_;
   const double speed =
       moving <= 0 ? 0.0 : (moving < ramp_s_ ? plan_.accel_mps2 * moving : plan_.speed_mps);
-  const double yaw = headingAt(s);
+  // Hover phase: left to go, 1 at the log start (or before it), 0 when the ramp begins.
+  const double left = hover_s_ > 0 ? std::clamp(-moving / hover_s_, 0.0, 1.0) : 0.0;
+  const double yaw = headingAt(s) - plan_.spin_rad * left;
   // Coordinated turn: bank = atan(v² κ / g); forward pitch grows with speed (a multirotor
   // tilts into its motion), plus a slow gentle oscillation.
   const double roll = std::atan(speed * speed * curvatureAt(s) / 9.81);
@@ -100,6 +103,13 @@ Eigen::Isometry3d FlightPath::pose(double t) const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R_world_vehicle * R_vehicle_lidar;
   T.translation() = position(s) + Eigen::Vector3d(0, 0, 0.3 * std::sin(0.31 * t));
+  // Climb: up at a constant rate through the hover phase. Wobble: two incommensurate tones,
+  // tapering off over the last second of the hover.
+  T.translation().z() -= plan_.climb_m * left;
+  const double taper = hover_s_ > 0 ? std::clamp(-moving, 0.0, 1.0) : 0.0;
+  T.translation().head<2>() +=
+      plan_.hover_wobble_m * taper *
+      Eigen::Vector2d(std::sin(2 * M_PI * 1.3 * t), std::cos(2 * M_PI * 0.9 * t) - 1.0);
   return T;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// A lawn-mower survey flight over a square block: hover, accelerate, fly parallel strips joined
-// by semicircular turns, at constant height. The true pose is an analytic function of time,
-// so RTK can be sampled at any instant of the GNSS clock.
+// A lawn-mower survey flight over a square block: hover (optionally climbing, turning on the
+// spot or wobbling in gusts), accelerate, fly parallel strips joined by semicircular turns, at
+// constant height; or a log that starts already in flight. The true pose is an analytic function of
+// time, so RTK can be sampled at any instant of the GNSS clock.
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -17,6 +18,11 @@ struct FlightPlan {
   double accel_mps2 = 2.0;
   double hover_s = 3.0;
   double max_duration_s = 600.0;
+  // Take-off styles beyond hover-then-go (the robustness proving ground draws them):
+  double climb_m = 0.0;         ///< vertical climb to height_m during the hover phase
+  double spin_rad = 0.0;        ///< yaw turn on the spot during the hover phase
+  double hover_wobble_m = 0.0;  ///< horizontal wobble while hovering (gusts), tapering off
+  bool airborne = false;        ///< the log starts in flight at cruise speed: no hover, no ramp
 };
 
 class FlightPath {
@@ -44,7 +50,7 @@ class FlightPath {
 
   FlightPlan plan_;
   std::vector<Segment> segments_;
-  double length_ = 0.0, duration_ = 0.0, ramp_s_ = 0.0;
+  double length_ = 0.0, duration_ = 0.0, ramp_s_ = 0.0, hover_s_ = 0.0;
 };
 
 }  // namespace umf::sim

@@ -21,6 +21,9 @@ struct FlightConfig {
   double scan_rate_hz = 10.0;
   double points_per_second = 240000.0;  ///< Livox Avia: about 240 k points/s
   double rtk_rate_hz = 5.0;
+  // Take-off style (see FlightPlan): climb, spin on the spot, gust wobble, airborne start.
+  double climb_m = 0.0, spin_rad = 0.0, hover_wobble_m = 0.0;
+  bool airborne = false;
 };
 
 /// How the front-end odometry drifts (LIO-like: grows with distance and time).
@@ -42,6 +45,9 @@ struct RtkSimConfig {
   double dropout_min_s = 3.0, dropout_max_s = 10.0;
   double offset_min_s = 0.05, offset_max_s = 0.5;  ///< constant clock offset range
   double epoch_shift_s = 18.0;                     ///< GNSS clock epoch minus the LiDAR clock epoch
+  /// When the receiver log starts, seconds after the LiDAR log starts (negative: before).
+  double log_start_s = 0.0;
+  double latency_jitter_s = 0.0;  ///< σ of each time tag's error (message latency)
 };
 
 struct Preset {

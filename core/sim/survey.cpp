@@ -52,6 +52,8 @@ FlightPlan planFor(const Preset& preset, const Scene& scene, int k, int sessions
   plan.speed_mps = f.speed_mps;
   plan.hover_s = f.hover_s;
   plan.max_duration_s = f.max_duration_s;
+  plan.climb_m = f.climb_m, plan.spin_rad = f.spin_rad, plan.hover_wobble_m = f.hover_wobble_m;
+  plan.airborne = f.airborne;
   return plan;
 }
 
@@ -127,7 +129,8 @@ std::vector<io::RtkSample> simulateRtk(const FlightPath& path, const Preset& pre
   std::uniform_real_distribution<double> report(0.9, 1.1);
   const double dt = 1.0 / c.rate_hz, tau = 5.0, rho = std::exp(-dt / tau);
   // Receiver epochs are aligned to whole multiples of the epoch interval on the GNSS clock.
-  const double first = std::ceil((t0_odom - offset_s) * c.rate_hz) / c.rate_hz;
+  const double first = std::ceil((t0_odom + c.log_start_s - offset_s) * c.rate_hz) / c.rate_hz;
+  std::normal_distribution<double> jitter(0.0, 1.0);
   Eigen::Vector3d wander = Eigen::Vector3d::Zero();
   std::vector<io::RtkSample> samples;
   for (double t_gnss = first; t_gnss + offset_s <= t0_odom + duration; t_gnss += dt) {
@@ -142,9 +145,13 @@ std::vector<io::RtkSample> simulateRtk(const FlightPath& path, const Preset& pre
                                            : wander;
     const Eigen::Vector3d noise(s.h * unit_noise.x(), s.h * unit_noise.y(), s.v * unit_noise.z());
     // The antenna is taken at the LiDAR origin (lever arm zero in the simulator).
-    const Eigen::Vector3d truth = path.pose(t_flight).translation();
+    // Before the LiDAR log starts the drone sits where the flight begins.
+    const Eigen::Vector3d truth = path.pose(std::max(0.0, t_flight)).translation();
     io::RtkSample sample;
-    sample.t_s = t_gnss;
+    // Jitter kept within a third of an epoch, so that time tags stay in order.
+    sample.t_s = t_gnss + (c.latency_jitter_s > 0
+                               ? std::clamp(c.latency_jitter_s * jitter(rng), -dt / 3, dt / 3)
+                               : 0.0);
     sample.position = enu.toGeodetic(truth + noise);
     sample.sigma_h_m = s.h * report(rng);
     sample.sigma_v_m = s.v * report(rng);

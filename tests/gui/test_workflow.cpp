@@ -134,7 +134,7 @@ class TestWorkflow : public QObject {
     project::Project p;
     p.name = "small";
     for (const auto& s : survey->sessions)
-      p.sessions.push_back({s.folder, s.id, true, 0, false, ""});
+      p.sessions.push_back({s.folder, s.id, true, 0, false, false, ""});
     project_path_ = dir_.filePath(QStringLiteral("small.umf.json"));
     QVERIFY(project::saveProject(p, project_path_.toStdString()).has_value());
   }

@@ -23,8 +23,9 @@ class TestWorkspace : public QObject {
     QVERIFY(survey);
     project::Project p;
     for (const auto& s : survey->sessions)
-      p.sessions.push_back({s.folder, s.id, true, 0, false, ""});
-    p.sessions.push_back({dir_.path().toStdString() + "/missing-flight", 3, true, 0, false, ""});
+      p.sessions.push_back({s.folder, s.id, true, 0, false, false, ""});
+    p.sessions.push_back(
+        {dir_.path().toStdString() + "/missing-flight", 3, true, 0, false, false, ""});
     project_ = dir_.path().toStdString() + "/p.umf.json";
     QVERIFY(project::saveProject(p, project_));
   }

@@ -15,8 +15,8 @@ namespace {
 Project sample(const fs::path& root) {
   Project p;
   p.name = "survey";
-  p.sessions = {{(root / "data" / "flight-01").string(), 1, true, 0, false, ""},
-                {(root / "data" / "flight-02").string(), 2, false, 0x00ff00, true, ""}};
+  p.sessions = {{(root / "data" / "flight-01").string(), 1, true, 0, false, false, ""},
+                {(root / "data" / "flight-02").string(), 2, false, 0x00ff00, true, true, ""}};
   p.parameters["scene_graph"]["keyframe_distance_m"] = 5.0;
   p.parameters["rtk"]["use_time_alignment"] = true;
   p.parameters["export"]["crs"] = std::string("enu");
@@ -48,6 +48,8 @@ class TestProject : public QObject {
     QCOMPARE(back->sessions[1].path, p.sessions[1].path);
     QCOMPARE(back->sessions[1].visible, false);
     QCOMPARE(back->sessions[1].fixed, true);
+    QCOMPARE(back->sessions[0].force_rtk, false);
+    QCOMPARE(back->sessions[1].force_rtk, true);  // the user kept a rejected RTK
     QCOMPARE(back->sessions[1].color, 0x00ff00u);
     QCOMPARE(std::get<double>(back->parameters["scene_graph"]["keyframe_distance_m"]), 5.0);
     QCOMPARE(std::get<bool>(back->parameters["rtk"]["use_time_alignment"]), true);

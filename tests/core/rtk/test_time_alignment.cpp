@@ -69,7 +69,82 @@ class TestTimeAlignment : public QObject {
       QCOMPARE(r.predictions.size(), s.poses.size());
       QCOMPARE(r.cov_root.size(), s.poses.size());
       QVERIFY(r.gp.hyper.length_s > 0);
+      // The self-check passes on clean data, the start-up estimate is kept, and the offset's
+      // σ comes from the excitation windows (floored by the configured 2 ms).
+      QVERIFY2(!r.check.suspect, r.check.reason.c_str());
+      QVERIFY2(r.check.ratio < 5.0, qPrintable(QString::number(r.check.ratio)));
+      QVERIFY(!r.rejected);
+      QCOMPARE(r.clock.chosen, std::string("startup_refined"));
+      QVERIFY(r.offset_sigma_s >= 0.002 && r.offset_sigma_s < 0.02);
+      QVERIFY(r.clock.candidates.size() >= 3);
     }
+  }
+
+  // RTK logging that starts 25 s into the flight misses the take-off: the start-up DTW pairs
+  // the wrong motion (21 s off, measured), the whole-flight correlation finds the offset.
+  void rtkThatMissesTheTakeOffIsFoundOverTheWholeFlight() {
+    auto s = *io::loadSession(survey_.sessions[0].folder);
+    const double t0 = s.rtk.front().t_s;
+    std::erase_if(s.rtk, [&](const io::RtkSample& x) { return x.t_s < t0 + 25.0; });
+    const io::EnuFrame frame(s.rtk.front().position);
+    const auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame);
+    QVERIFY2(r.ok, r.message.c_str());
+    const double truth = survey_.sessions[0].rtk_time_offset_s;
+    qInfo("late RTK: start-up error %.3f s, used %.1f ms (%s)", r.offset_refined_s - truth,
+          1000 * (r.offset_s - truth), r.clock.chosen.c_str());
+    QVERIFY(std::abs(r.offset_refined_s - truth) > 1.0);  // the start-up estimate fails …
+    QVERIFY2(std::abs(r.offset_s - truth) < 0.02, qPrintable(QString::number(r.offset_s - truth)));
+    QVERIFY(r.clock.chosen != "startup_refined");  // … and the whole flight overrides it
+    QVERIFY(!r.check.suspect && !r.rejected);
+  }
+
+  // A clock 41.3 s off (another epoch, a wrong leap-second count) is inside the search range.
+  void aClockFarOffIsFoundInsideTheSearchRange() {
+    auto s = *io::loadSession(survey_.sessions[2].folder);
+    for (auto& x : s.rtk) x.t_s += 41.3;
+    const auto r =
+        rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, io::EnuFrame(s.rtk.front().position));
+    QVERIFY(r.ok);
+    const double truth = survey_.sessions[2].rtk_time_offset_s - 41.3;
+    QVERIFY2(std::abs(r.offset_s - truth) < 0.01, qPrintable(QString::number(r.offset_s - truth)));
+  }
+
+  // An offset one second wrong (as if the estimator had failed) misses the RTK by metres in
+  // every turn: the self-check makes it suspect and names the figure.
+  void aWrongOffsetFailsTheSelfCheck() {
+    const auto s = *io::loadSession(survey_.sessions[1].folder);
+    rtk::TimeAlignmentConfig config;
+    config.estimate_offset = false;
+    config.nominal_offset_s = survey_.sessions[1].rtk_time_offset_s + 1.0;
+    const auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk},
+                                        io::EnuFrame(s.rtk.front().position), config);
+    QVERIFY(r.ok);
+    qInfo("1 s wrong: %s", r.check.reason.c_str());
+    QVERIFY(r.check.suspect);
+    QVERIFY(r.check.ratio > 20.0);
+    QVERIFY(QString::fromStdString(r.check.reason).contains("reported σ"));
+    QVERIFY(!r.rejected);  // a given offset is the user's: flagged, not rejected
+  }
+
+  // A receiver that claims RTK-fixed while its positions wander by metres (a wrong antenna
+  // set-up, a corrupted log) fits no clock offset: rejected, after the wide search.
+  void rtkThatWandersWhileClaimingFixIsRejected() {
+    auto s = *io::loadSession(survey_.sessions[0].folder);
+    const io::EnuFrame frame(s.rtk.front().position);
+    for (auto& x : s.rtk) {
+      Eigen::Vector3d p = frame.toEnu(x.position);
+      p.x() += 3.0 * std::sin(2 * M_PI * x.t_s / 9.0);
+      p.y() += 2.0 * std::cos(2 * M_PI * x.t_s / 13.0);
+      x.position = frame.toGeodetic(p);
+    }
+    const auto r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame);
+    QVERIFY(r.ok);
+    qInfo("wandering RTK: %s", r.message.c_str());
+    QVERIFY(r.check.suspect);
+    QVERIFY(r.rejected);
+    QVERIFY(!r.usable());
+    QVERIFY(r.clock.retried_wide);
+    QVERIFY(QString::fromStdString(r.message).contains("RTK rejected"));
   }
 
   void rawTimestampsAreKeptWhenAskedTo() {

@@ -1,0 +1,159 @@
+// One session of four made wrong on purpose — its clock offset seconds off, or its RTK biased
+// by metres — against the clean run on the same scene graph (`small`, seed 5): the other
+// sessions stay as good as they were, the faulty one ends near the truth or is flagged, and
+// report.json names it. A user may keep a rejected session's RTK.
+#include <QTemporaryDir>
+#include <QtTest>
+#include <nlohmann/json.hpp>
+
+#include "eval/ground_truth.h"
+#include "eval/trajectory_eval.h"
+#include "io/session.h"
+#include "pipeline/run.h"
+#include "sim/presets.h"
+#include "sim/survey.h"
+
+using namespace umf;
+
+class TestRobustness : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  std::vector<io::Session> sessions_;
+  std::vector<eval::GroundTruth> truth_;
+  graph::SceneGraphResult scene_graph_;
+  std::vector<double> clean_ate_;
+
+  struct Outcome {
+    pipeline::RunResult run;
+    std::vector<double> ate_m;  ///< per session, against the truth
+  };
+
+  Outcome runWith(const std::vector<io::Session>& sessions, pipeline::RunOptions options) {
+    // The clean scene graph's loops; the RTK stage aligns the (corrupted) RTK afresh.
+    graph::SceneGraphResult sg = scene_graph_;
+    sg.own_rtk.clear();
+    options.precomputed_scene_graph = &sg;
+    options.until = pipeline::Stage::Coarse;
+    auto r = pipeline::runPipeline(sessions, options);
+    if (!r) qFatal("run: %s", r.error().describe().c_str());
+    Outcome out{std::move(*r), {}};
+    for (size_t s = 0; s < sessions.size(); ++s) {
+      const auto T =
+          eval::enuToEnu(io::EnuFrame(truth_[s].enu_origin), io::EnuFrame(out.run.origin));
+      Trajectory truth = truth_[s].poses;
+      for (auto& p : truth) p.T_world_body = T * p.T_world_body;
+      out.ate_m.push_back(eval::trajectoryError({out.run.coarse_poses[s]}, {truth}).ate_m);
+    }
+    return out;
+  }
+
+  // RTK positions of session s moved by a constant ENU vector (a wrong base station, a datum
+  // mix-up): each session's own fit cannot see it, only the loops to the others can.
+  std::vector<io::Session> withBias(int s, const Eigen::Vector3d& bias) {
+    auto sessions = sessions_;
+    const io::EnuFrame frame(sessions[size_t(s)].rtk.front().position);
+    for (auto& x : sessions[size_t(s)].rtk)
+      x.position = frame.toGeodetic(frame.toEnu(x.position) + bias);
+    return sessions;
+  }
+
+  bool flagged(const Outcome& o, int s) {
+    const std::string status = pipeline::rtkStatus(o.run, s);
+    return status != "ok" && !o.run.flagsOf(s).empty();
+  }
+
+  // The others within 1.5× of the clean run (plus 1 cm, the clean figures are centimetres), the
+  // faulty session within 0.3 m or flagged, and report.json naming it.
+  void checkContained(const Outcome& o, int faulty, const char* what) {
+    for (size_t s = 0; s < o.ate_m.size(); ++s)
+      qInfo("%s: session %zu ATE %.3f m (clean %.3f m), status %s", what, s, o.ate_m[s],
+            clean_ate_[s], pipeline::rtkStatus(o.run, int(s)).c_str());
+    for (const auto& c : o.run.scenes[0].consistency)
+      qInfo("  session %d: %zu inter loops off by %.3f m (median), RTK %.2f σ RMS", c.session,
+            c.inter_loops, c.loop_error_m, c.rtk_whitened_rms);
+    for (size_t s = 0; s < o.ate_m.size(); ++s)
+      if (int(s) != faulty)
+        QVERIFY2(o.ate_m[s] <= 1.5 * clean_ate_[s] + 0.01,
+                 qPrintable(QString("%1: session %2 %3 m").arg(what).arg(s).arg(o.ate_m[s])));
+    QVERIFY2(o.ate_m[size_t(faulty)] < 0.3 || flagged(o, faulty),
+             qPrintable(QString("%1: %2 m, unflagged").arg(what).arg(o.ate_m[size_t(faulty)])));
+    if (flagged(o, faulty)) {
+      const auto report = nlohmann::json::parse(pipeline::reportJson(sessions_, o.run, "enu", 0));
+      bool named = false;
+      for (const auto& f : report["flags"])
+        named = named || f["session"] == sessions_[size_t(faulty)].info.name;
+      QVERIFY(named);
+      QCOMPARE(report["sessions"][size_t(faulty)]["rtk_status"],
+               pipeline::rtkStatus(o.run, faulty));
+    }
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    QVERIFY(dir_.isValid());
+    sim::SurveyOptions options;
+    options.seed = 5, options.sessions = 4, options.write_reference_map = false;
+    auto survey = sim::simulateSurvey(*sim::preset("small"), options, dir_.path().toStdString());
+    QVERIFY(survey);
+    for (const auto& s : survey->sessions) {
+      sessions_.push_back(*io::loadSession(s.folder));
+      truth_.push_back(*eval::readGroundTruth(s.folder));
+    }
+    auto sg = graph::buildSceneGraph(sessions_);
+    QVERIFY(sg);
+    scene_graph_ = std::move(*sg);
+    const auto clean = runWith(sessions_, {});
+    clean_ate_ = clean.ate_m;
+    for (size_t s = 0; s < sessions_.size(); ++s) {
+      QVERIFY(clean_ate_[s] < 0.1);
+      QCOMPARE(pipeline::rtkStatus(clean.run, int(s)), std::string("ok"));
+    }
+    QVERIFY(clean.run.flags.empty());
+  }
+
+  void aWrongClockOffsetIsContained_data() {
+    QTest::addColumn<double>("error_s");
+    for (double e : {0.5, 1.0, 3.0, 10.0}) QTest::newRow(qPrintable(QString::number(e))) << e;
+  }
+  void aWrongClockOffsetIsContained() {
+    QFETCH(double, error_s);
+    pipeline::RunOptions options;
+    options.injected_clock_error_s[1] = error_s;
+    const auto o = runWith(sessions_, options);
+    checkContained(o, 1, qPrintable(QString("clock +%1 s").arg(error_s)));
+  }
+
+  void anRtkBiasIsContained_data() {
+    QTest::addColumn<double>("bias_m");
+    for (double b : {1.0, 5.0, 20.0}) QTest::newRow(qPrintable(QString::number(b))) << b;
+  }
+  void anRtkBiasIsContained() {
+    QFETCH(double, bias_m);
+    const Eigen::Vector3d bias(bias_m * 0.8, bias_m * 0.6, 0.0);
+    const auto o = runWith(withBias(2, bias), {});
+    checkContained(o, 2, qPrintable(QString("bias %1 m").arg(bias_m)));
+    // The offset is measured and taken off: the session keeps its RTK's shape.
+    QCOMPARE(pipeline::rtkStatus(o.run, 2), std::string("rtk_bias_corrected"));
+    QVERIFY((o.run.rtk_bias_by_coarse.at(2) - bias).norm() < 0.2);
+    QVERIFY2(o.ate_m[2] < 0.1, qPrintable(QString::number(o.ate_m[2])));
+  }
+
+  // The user keeps the rejected RTK: the status says so and the coarse graph uses it again.
+  void aRejectedRtkCanBeForcedIn() {
+    pipeline::RunOptions options;
+    options.injected_clock_error_s[1] = 3.0;
+    const auto rejected = runWith(sessions_, options);
+    QCOMPARE(pipeline::rtkStatus(rejected.run, 1), std::string("rtk_rejected"));
+    QVERIFY(!rejected.run.rtk[1].usable());
+    options.forced_rtk_sessions = {1};
+    const auto forced = runWith(sessions_, options);
+    QCOMPARE(pipeline::rtkStatus(forced.run, 1), std::string("rtk_forced"));
+    QVERIFY(forced.run.rtk[1].usable());
+    bool flag = false;
+    for (const auto* f : forced.run.flagsOf(1)) flag = flag || f->code == "rtk_forced";
+    QVERIFY(flag);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestRobustness)
+#include "test_robustness.moc"
