@@ -1175,6 +1175,14 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
         <source>Colour session %1</source>
         <translation>设置架次 %1 的颜色</translation>
     </message>
+    <message>
+        <source>Keep the rejected RTK of session %1</source>
+        <translation>保留架次 %1 被拒绝的 RTK</translation>
+    </message>
+    <message>
+        <source>Leave out the rejected RTK of session %1</source>
+        <translation>不使用架次 %1 被拒绝的 RTK</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::RtkPanel</name>
@@ -1379,6 +1387,14 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>Double-click a name to choose the session&apos;s colour</source>
         <translation>双击名称以选择架次的颜色</translation>
+    </message>
+    <message>
+        <source>RTK status</source>
+        <translation>RTK 状态</translation>
+    </message>
+    <message>
+        <source>ok, suspect, rtk_rejected (left out of the georeference and the optimisation), rtk_bias_corrected (a constant offset taken off) or rtk_forced; check a rejected session to keep its RTK anyway</source>
+        <translation>ok（正常）、suspect（可疑）、rtk_rejected（不参与地理配准和优化）、rtk_bias_corrected（已扣除常量偏移）或 rtk_forced（强制保留）；勾选被拒绝的架次可仍保留其 RTK</translation>
     </message>
 </context>
 <context>

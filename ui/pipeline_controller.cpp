@@ -8,6 +8,7 @@
 #include "eval/trajectory_eval.h"
 #include "export/map_export.h"
 #include "export/trajectory_export.h"
+#include "pipeline/overlap_check.h"
 #include "pipeline/parameters.h"
 #include "ui/engine_controller.h"
 
@@ -109,6 +110,15 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   eval::OverlapConfig qa;
   qa.cell_m = 2.0, qa.min_points_cell = 3;
   snap->overlap = eval::overlapQa(clouds, qa);
+  // The overlap check's flags, on both sessions of each pair (report.json has the same).
+  pipeline::OverlapCheckConfig check;
+  check.max_dz_p95_m = run.options().overlap_warning_m;
+  if (atLeast(r.reached, Stage::SceneGraph))
+    for (const auto& f :
+         pipeline::overlapFlags(sessions, r, snap->overlap, check, pipeline::Stage::Export))
+      for (int s : {f.session, f.other_session})
+        if (s >= 0 && size_t(s) < snap->session_flags.size())
+          snap->session_flags[size_t(s)].push_back(f.message);
   if (r.reached == Stage::Rtk)
     snap->overlap_unoptimised = snap->overlap;
   else if (previous && atLeast(r.reached, Stage::Rtk))

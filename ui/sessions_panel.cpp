@@ -19,8 +19,9 @@ SessionsPanel::SessionsPanel(QWidget* parent) : QTableWidget(parent) {
   horizontalHeaderItem(Fixed)->setToolTip(
       tr("Hold the session constant in the optimisation (e.g. a surveyed reference flight)"));
   horizontalHeaderItem(RtkStatus)->setToolTip(
-      tr("ok, suspect, rtk_rejected (left out of the georeference and the optimisation) or "
-         "rtk_forced; check a rejected session to keep its RTK anyway"));
+      tr("ok, suspect, rtk_rejected (left out of the georeference and the optimisation), "
+         "rtk_bias_corrected (a constant offset taken off) or rtk_forced; check a rejected "
+         "session to keep its RTK anyway"));
   horizontalHeaderItem(Drift)->setToolTip(
       tr("How far the optimisation moved the session's last pose from its RTK-georeferenced "
          "odometry"));

@@ -30,12 +30,12 @@ std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
   text << "rtk-alignment-v2|" << s.folder << "|" << fileStamp(s.folder + "/poses.txt") << "|"
        << fileStamp(s.rtk_path) << "|" << s.poses.size() << "|" << s.rtk.size() << "|" << o.lat_deg
        << "," << o.lon_deg << "," << o.alt_m << "|" << c.window.speed_threshold_mps << ","
-       << c.window.window_s << "," << c.dtw_window_s << "," << c.dtw.band << ","
-       << c.estimate_offset << "," << c.refine << "," << c.refine_half_range_s << ","
-       << c.refine_window_s << "," << c.gp.neighbours_each_side << "," << int(c.align_mode) << "|"
-       << c.clock.enabled << "," << c.clock.half_range_s << "," << c.clock.wide_half_range_s << ","
-       << c.clock.suspect_ratio << "," << c.clock.suspect_floor_m << "," << c.clock.max_spread_s
-       << "," << c.clock.segment_s << "," << c.clock.check_segment_s << ","
+       << c.window.speed_baseline_s << "," << c.window.window_s << "," << c.dtw_window_s << ","
+       << c.dtw.band << "," << c.estimate_offset << "," << c.refine << "," << c.refine_half_range_s
+       << "," << c.refine_window_s << "," << c.gp.neighbours_each_side << "," << int(c.align_mode)
+       << "|" << c.clock.enabled << "," << c.clock.half_range_s << "," << c.clock.wide_half_range_s
+       << "," << c.clock.suspect_ratio << "," << c.clock.suspect_floor_m << ","
+       << c.clock.max_spread_s << "," << c.clock.segment_s << "," << c.clock.check_segment_s << ","
        << c.clock.excitation_window_s << "," << c.clock.keep_startup_within_s << ","
        << c.clock.keep_startup_tolerance_m;
   return project::hashText(text.str());
@@ -94,7 +94,7 @@ std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const
       samples.push_back({x.t_s, frame.toEnu(x.position), x.sigma_h_m, x.sigma_v_m, x.fix});
     std::vector<double> queries;
     for (const auto& p : s.poses) queries.push_back(p.t_s - r.offset_s);
-    r.predictions = rtk::predict(samples, r.gp.hyper, queries, c.gp);
+    r.predictions = rtk::predict(samples, r.gp.hyper, queries, rtk::gpConfigFor(c.gp, s.rtk));
     rtk::addTimingVariance(r.predictions, r.offset_sigma_s);
     const Eigen::Matrix3d R = r.T_root_enu.linear();
     for (const auto& p : r.predictions) {

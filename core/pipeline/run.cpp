@@ -2,6 +2,7 @@
 
 #include "pipeline/step_json.h"
 
+#include "pipeline/overlap_check.h"
 #include "pipeline/rtk_json.h"
 
 #include <algorithm>
@@ -36,10 +37,10 @@ ProgressSink subProgress(ProgressSink& parent, double from, double to) {
 // One rigid ENU <- root transform for a scene from every RTK-aligned session's scans.
 bool sceneGeoreference(const std::vector<int>& members, const std::vector<Trajectory>& root_poses,
                        const std::vector<rtk::SessionRtkResult>& rtk, Eigen::Isometry3d& T_enu_root,
-                       double& rmse) {
+                       double& rmse, bool with_rejected = false) {
   std::vector<Eigen::Vector3d> src, dst;
   for (int s : members) {
-    if (!rtk[size_t(s)].usable()) continue;
+    if (with_rejected ? !rtk[size_t(s)].ok : !rtk[size_t(s)].usable()) continue;
     const auto& pred = rtk[size_t(s)].predictions;
     for (size_t i = 0; i < pred.size(); i += 2)
       if (pred[i].valid && !pred[i].in_gap)
@@ -557,6 +558,16 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
   for (auto& scene : r.scenes) {
     scene.georeferenced = sceneGeoreference(scene.sessions, root_poses, r.rtk, scene.T_enu_root,
                                             scene.rtk_fit_rmse_m);
+    // A scene whose only RTK was rejected is still placed by it, rigidly (metres, not the
+    // odometry frame's hundreds); the coarse graph then holds no RTK factor of it.
+    if (!scene.georeferenced && options_.use_rtk &&
+        sceneGeoreference(scene.sessions, root_poses, r.rtk, scene.T_enu_root,
+                          scene.rtk_fit_rmse_m, true)) {
+      scene.georeferenced = true;
+      r.warnings.push_back("scene " + std::to_string(scene.id) +
+                           ": placed rigidly by RTK its self-check rejected (RMSE " +
+                           std::to_string(scene.rtk_fit_rmse_m) + " m): check it");
+    }
     if (!scene.georeferenced && options_.use_rtk)
       r.warnings.push_back("scene " + std::to_string(scene.id) +
                            ": no usable RTK: written in its root session's odometry frame");
@@ -779,7 +790,7 @@ Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const 
 }
 
 Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResult& r,
-                               const RunOptions&, const OutputOptions& output,
+                               const RunOptions& options, const OutputOptions& output,
                                const std::string& out_dir, ProgressSink& progress) {
   const auto t0 = Clock::now();
   std::error_code ec;
@@ -824,8 +835,32 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
     }
   }
   r.timings_s["export"] = since(t0);
+  nlohmann::json overlap = nlohmann::json::array();
+  if (output.check_overlap && static_cast<int>(r.reached) >= static_cast<int>(Stage::SceneGraph)) {
+    // The delivered map's own check: where sessions overlap, do their surfaces agree?
+    const auto t1 = Clock::now();
+    std::erase_if(r.flags, [](const Flag& f) { return f.stage == Stage::Export; });
+    OverlapCheckConfig check;
+    check.max_dz_p95_m = options.overlap_warning_m;
+    const auto pairs = runOverlapQa(sessions, r);
+    for (auto& f : overlapFlags(sessions, r, pairs, check, Stage::Export)) {
+      r.warnings.push_back(f.message);
+      r.flags.push_back(std::move(f));
+    }
+    for (const auto& p : pairs)
+      overlap.push_back({{"session_a", sessions[size_t(p.session_a)].info.name},
+                         {"session_b", sessions[size_t(p.session_b)].info.name},
+                         {"area_m2", p.overlap_area_m2},
+                         {"dz_mean_m", p.dz_mean_m},
+                         {"dz_abs_p95_m", p.dz_abs_p95_m},
+                         {"separation_mean_m", p.separation_mean_m},
+                         {"separation_p95_m", p.separation_p95_m}});
+    r.timings_s["overlap_check"] = since(t1);
+  }
   std::ofstream report(out_dir + "/report.json");
-  report << reportJson(sessions, r, crs, peakRssMb());
+  auto text = nlohmann::json::parse(reportJson(sessions, r, crs, peakRssMb()));
+  text["overlap_qa"] = overlap;
+  report << text.dump(2) << "\n";
   if (!report)
     return fail(ErrorCode::WriteFailed, "cannot write report.json", out_dir + "/report.json");
   return {};

@@ -181,6 +181,8 @@ Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const 
 
 struct OutputOptions {
   bool write_map = true;
+  /// Overlap QA of the final poses: pairs that disagree, or overlap without a loop, flagged.
+  bool check_overlap = true;
   exporter::MapExportOptions map;
 };
 

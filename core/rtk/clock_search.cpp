@@ -134,8 +134,11 @@ std::vector<OffsetCandidate> correlationPeaks(const MotionProfile& odometry,
 
 std::vector<double> excitationCentres(const MotionProfile& m, double min_jerk_mps2, double window_s,
                                       int max_windows) {
-  const size_t step = std::max<size_t>(1, size_t(std::lround(1.0 / m.grid_s)));
-  std::vector<std::pair<double, size_t>> jerk;  // (|Δa| over 2 s, sample)
+  // Acceleration over half a second before and after each sample: its change peaks where a
+  // turn or a speed change begins or ends, the instants a clock offset cannot hide at (inside
+  // a steady turn an offset is a rotation about the turn's centre).
+  const size_t step = std::max<size_t>(1, size_t(std::lround(0.25 / m.grid_s)));
+  std::vector<std::pair<double, size_t>> jerk;  // (|Δa| over 1 s, sample)
   for (size_t k = 2 * step; k + 2 * step < m.size(); ++k) {
     bool ok = true;
     for (size_t d : {k - 2 * step, k, k + 2 * step}) ok = ok && m.valid[d];

@@ -25,7 +25,7 @@ struct ClockSearchConfig {
   double grid_s = 0.1;                ///< resampling step of the motion profiles
   int max_peaks = 4;                  ///< correlation peaks kept as candidates
   double excitation_window_s = 10.0;  ///< length of one per-window offset estimate
-  double min_jerk_mps2 = 0.5;         ///< change of acceleration over 2 s that makes a window
+  double min_jerk_mps2 = 0.3;         ///< change of acceleration over 1 s that makes a window
   int max_windows = 16;
   /// Segments of the score that picks and refines a candidate: long enough to hold a turn and
   /// the next strip flown the other way, where an offset cannot hide as a shift along the line.
@@ -70,7 +70,7 @@ std::vector<OffsetCandidate> correlationPeaks(const MotionProfile& odometry,
                                               double half_range_s, int max_peaks);
 
 /// Centres of the excitation windows on the odometry profile: where the acceleration changes
-/// by at least `min_jerk` within 2 s, strongest first, `window_s` apart, in time order.
+/// by at least `min_jerk` within 1 s, strongest first, `window_s` apart, in time order.
 std::vector<double> excitationCentres(const MotionProfile& odometry, double min_jerk_mps2,
                                       double window_s, int max_windows);
 

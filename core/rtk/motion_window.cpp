@@ -8,10 +8,16 @@ namespace umf::rtk {
 Expected<MotionWindow> motionWindow(const TimedPositions& x, const MotionWindowConfig& config) {
   const size_t n = std::min(x.t_s.size(), x.p.size());
   size_t start = n;
+  // Motion starts where the speed over a short baseline exceeds the threshold: one noisy
+  // sample of a 20 Hz receiver (1.5 cm) makes 0.4 m/s between neighbours, but not over 0.5 s.
   for (size_t i = 0; i + 1 < n; ++i) {
-    const double dt = x.t_s[i + 1] - x.t_s[i];
-    if (dt <= 0 || dt > config.max_gap_s) continue;
-    if ((x.p[i + 1] - x.p[i]).norm() / dt > config.speed_threshold_mps) {
+    size_t j = i + 1;
+    while (j + 1 < n && x.t_s[j] - x.t_s[i] < config.speed_baseline_s &&
+           x.t_s[j + 1] - x.t_s[j] <= config.max_gap_s)
+      ++j;
+    const double dt = x.t_s[j] - x.t_s[i];
+    if (dt <= 0 || x.t_s[i + 1] - x.t_s[i] > config.max_gap_s) continue;
+    if ((x.p[j] - x.p[i]).norm() / dt > config.speed_threshold_mps) {
       start = i;
       break;
     }

@@ -18,6 +18,7 @@ struct MotionWindowConfig {
   double speed_threshold_mps = 0.5;  ///< v_th: motion starts at the first speed above it
   double window_s = 10.0;            ///< T: window length from the motion start
   double max_gap_s = 1.0;            ///< sample pairs farther apart give no speed (dropouts)
+  double speed_baseline_s = 0.5;     ///< the speed is measured over at least this long
   bool operator==(const MotionWindowConfig&) const = default;
 };
 

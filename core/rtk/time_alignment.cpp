@@ -98,6 +98,17 @@ double goldenSection(const std::function<double(double)>& f, double a, double b,
 
 }  // namespace
 
+GpConfig gpConfigFor(const GpConfig& config, const std::vector<io::RtkSample>& rtk) {
+  std::vector<double> dt;
+  for (size_t i = 1; i < rtk.size(); ++i) dt.push_back(rtk[i].t_s - rtk[i - 1].t_s);
+  GpConfig out = config;
+  if (dt.empty()) return out;
+  std::nth_element(dt.begin(), dt.begin() + long(dt.size() / 2), dt.end());
+  // A 1 Hz receiver leaves every scan half a second from its nearest fix: not a dropout.
+  out.max_gap_s = std::max(config.max_gap_s, 0.75 * dt[dt.size() / 2]);
+  return out;
+}
+
 void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s) {
   if (sigma_s <= 0.0 || predictions.size() < 2) return;
   std::vector<Eigen::Vector3d> velocity(predictions.size(), Eigen::Vector3d::Zero());
@@ -132,7 +143,7 @@ namespace {
 // start-up window and the GP fitted once.
 struct AlignmentContext {
   const SessionRtkInput& in;
-  const TimeAlignmentConfig& c;
+  const TimeAlignmentConfig& c;  ///< c.gp adapted to the receiver's rate (gpConfigFor)
   std::vector<GpSample> samples;
   TimedPositions rtk_line, odom_line;
   std::vector<char> rtk_fixed;
@@ -236,18 +247,39 @@ LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offs
   return localFit(t, src, dst, fixed, x.c.clock.segment_s);
 }
 
-// The offset minimising the pairing residual of one excitation window, near `around`.
-double windowOffset(const AlignmentContext& x, const GpHyper& hyper, double centre, double around) {
+// The scans of the excitation window around `centre`, empty when the window reaches into a
+// dropout at `around` (it would compare a fraction of itself).
+std::vector<size_t> windowScans(const AlignmentContext& x, const GpHyper& hyper, double centre,
+                                double around) {
   std::vector<size_t> scans;
   const double half = 0.5 * x.c.clock.excitation_window_s;
   for (size_t i = 0; i < x.in.poses.size(); ++i)
     if (std::abs(x.in.poses[i].t_s - centre) <= half) scans.push_back(i);
-  // A window that reaches into a dropout compares a fraction of itself: not an estimate.
   std::vector<double> queries;
   for (size_t i : scans) queries.push_back(x.in.poses[i].t_s - around);
   size_t covered = 0;
   for (const auto& p : predict(x.samples, hyper, queries, x.c.gp)) covered += p.valid && !p.in_gap;
-  if (scans.empty() || double(covered) < 0.95 * double(scans.size())) return std::nan("");
+  if (double(covered) < 0.95 * double(scans.size())) scans.clear();
+  return scans;
+}
+
+// The scans of every usable excitation window of the session.
+std::vector<std::vector<size_t>> excitationScans(const AlignmentContext& x, const GpHyper& hyper,
+                                                 double around) {
+  const auto& cc = x.c.clock;
+  const auto odom = motionProfile(x.odom_line, cc.grid_s, x.c.window.max_gap_s);
+  std::vector<std::vector<size_t>> out;
+  for (double centre :
+       excitationCentres(odom, cc.min_jerk_mps2, cc.excitation_window_s, cc.max_windows))
+    if (auto scans = windowScans(x, hyper, centre, around); !scans.empty())
+      out.push_back(std::move(scans));
+  return out;
+}
+
+// The offset minimising the pairing residual of one excitation window, near `around`.
+double windowOffset(const AlignmentContext& x, const GpHyper& hyper, double centre, double around) {
+  const auto scans = windowScans(x, hyper, centre, around);
+  if (scans.empty()) return std::nan("");
   auto residual = [&](double offset) {
     return pairingResidual(x.in, x.samples, hyper, scans, offset, x.c);
   };
@@ -302,12 +334,30 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
   windowEstimates(x, out.gp.hyper, out.offset_s, out.clock);
   const size_t windows = out.clock.window_offsets_s.size();
   if (chosen->source.rfind("startup", 0) != 0) {
-    // Not the start-up estimate: the candidate refined on the GP means over the whole flight
-    // (one window alone scatters by 5–15 ms; the windows give the σ).
-    auto score = [&](double offset) { return gpLocalFit(x, out.gp.hyper, offset).score_m; };
-    const double refined = scanThenGolden(score, out.offset_s, 0.1, 0.01);
-    candidates.push_back({"whole_flight", refined, std::nan(""), interpolatedScore(x, refined)});
-    out.offset_s = refined, out.clock.chosen = "whole_flight";
+    // Not the start-up estimate: refined where the flight's motion changes, all excitation
+    // windows at once (the long segments that pick a candidate blur its minimum by tens of
+    // milliseconds; one window alone scatters by 5–15 ms); without such windows, on the GP
+    // means over the whole flight.
+    const auto windows_scans = excitationScans(x, out.gp.hyper, out.offset_s);
+    auto windows_score = [&](double offset) {
+      double sum = 0.0;
+      for (const auto& scans : windows_scans)
+        sum += pairingResidual(x.in, x.samples, out.gp.hyper, scans, offset, x.c);
+      return sum / double(std::max<size_t>(1, windows_scans.size()));
+    };
+    auto flight_score = [&](double offset) { return gpLocalFit(x, out.gp.hyper, offset).score_m; };
+    const bool by_windows = windows_scans.size() >= 2;
+    const double flight = scanThenGolden(flight_score, out.offset_s, 0.1, 0.01);
+    candidates.push_back({"whole_flight", flight, std::nan(""), interpolatedScore(x, flight)});
+    double refined = flight;
+    if (by_windows) {
+      refined = scanThenGolden(windows_score, out.offset_s, 0.3, 0.02);
+      candidates.push_back(
+          {"excitation_windows", refined, std::nan(""), interpolatedScore(x, refined)});
+    }
+    const std::string source = by_windows ? "excitation_windows" : "whole_flight";
+    out.offset_s = refined, out.clock.chosen = source;
+    windowEstimates(x, out.gp.hyper, out.offset_s, out.clock);
   }
   out.clock.candidates = std::move(candidates);
   // The windows' agreement is the offset's uncertainty: their spread over √n, the standard
@@ -435,7 +485,9 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
                   " RTK samples: too few, the session runs LiDAR-only";
     return out;
   }
-  AlignmentContext x{in, c, {}, {}, {}, {}, 1.0, {}};
+  TimeAlignmentConfig adapted = c;
+  adapted.gp = gpConfigFor(c.gp, in.rtk);
+  AlignmentContext x{in, adapted, {}, {}, {}, {}, 1.0, {}};
   for (const auto& r : in.rtk) {
     const Eigen::Vector3d enu = frame.toEnu(r.position);
     x.samples.push_back({r.t_s, enu, r.sigma_h_m, r.sigma_v_m, r.fix});
@@ -461,7 +513,7 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   x.odometry_window = out.odometry_window = *odom_window;
   if (rtk_window) out.rtk_window = *rtk_window;
   progress.report(0.15, in.name + ": GP hyper-parameters");
-  out.gp = fitHyperParameters(x.samples, c.gp);
+  out.gp = fitHyperParameters(x.samples, x.c.gp);
   std::vector<OffsetCandidate> startup;
   if (c.estimate_offset) {
     progress.report(0.3, in.name + ": DTW time offset");

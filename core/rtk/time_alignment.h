@@ -84,6 +84,10 @@ struct SessionRtkResult {
 /// predictions' means (central differences; predictions ordered by time).
 void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s);
 
+/// The GP configuration for a receiver's log: a query counts as in a gap only when it is
+/// farther than max(config.max_gap_s, 0.75 × the median sample interval) from both neighbours.
+GpConfig gpConfigFor(const GpConfig& config, const std::vector<io::RtkSample>& rtk);
+
 /// σ_Δt from the configuration alone (the floor of the result's offset_sigma_s): refined,
 /// DTW-only, or 0 when the offset was given, not estimated.
 double offsetSigma(const TimeAlignmentConfig& config);

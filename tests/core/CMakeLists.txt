@@ -8,6 +8,7 @@ umf_add_test(test_export SOURCES export/test_export.cpp LIBS umf_core nlohmann_j
 umf_add_test(test_project SOURCES project/test_project.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core)
 umf_add_test(test_dtw SOURCES rtk/test_dtw.cpp LIBS umf_core LABELS core)
 umf_add_test(test_local_gp SOURCES rtk/test_local_gp.cpp LIBS umf_core LABELS core)
+umf_add_test(test_clock_search SOURCES rtk/test_clock_search.cpp LIBS umf_core LABELS core)
 umf_add_test(test_time_alignment SOURCES rtk/test_time_alignment.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core TIMEOUT 600)
 umf_add_test(test_rosbag SOURCES io/test_rosbag.cpp LIBS umf_core BZip2::BZip2 PkgConfig::LIBLZ4 LABELS core)
 umf_add_test(test_workspace SOURCES pipeline/test_workspace.cpp LIBS umf_core LABELS core TIMEOUT 600)

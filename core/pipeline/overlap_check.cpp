@@ -1,0 +1,62 @@
+#include "pipeline/overlap_check.h"
+
+#include <cstdio>
+
+#include "pipeline/workspace.h"
+
+namespace umf::pipeline {
+namespace {
+
+bool linked(const RunResult& r, int a, int b) {
+  for (const auto& l : r.scene_graph.loops)
+    if (l.accepted &&
+        ((l.session_a == a && l.session_b == b) || (l.session_a == b && l.session_b == a)))
+      return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<Flag> overlapFlags(const std::vector<io::Session>& sessions, const RunResult& r,
+                               const std::vector<eval::PairOverlap>& overlaps,
+                               const OverlapCheckConfig& c, Stage stage) {
+  std::vector<Flag> flags;
+  char text[300];
+  for (const auto& p : overlaps) {
+    if (p.session_a < 0 || p.session_b < 0 || size_t(p.session_a) >= sessions.size() ||
+        size_t(p.session_b) >= sessions.size() || p.overlap_area_m2 < c.min_area_m2)
+      continue;
+    const auto& a = sessions[size_t(p.session_a)].info.name;
+    const auto& b = sessions[size_t(p.session_b)].info.name;
+    if (p.dz_abs_p95_m > c.max_dz_p95_m) {
+      std::snprintf(text, sizeof text,
+                    "%s and %s disagree where they overlap: 95 %% of the height differences "
+                    "within %.2f m (over %.0f m²), more than %.2f m",
+                    a.c_str(), b.c_str(), p.dz_abs_p95_m, p.overlap_area_m2, c.max_dz_p95_m);
+      flags.push_back(
+          {"overlap_disagreement", p.session_a, p.session_b, p.dz_abs_p95_m, "m", text, stage});
+    }
+    if (p.overlap_area_m2 >= c.unlinked_area_m2 && !linked(r, p.session_a, p.session_b)) {
+      std::snprintf(text, sizeof text,
+                    "%s and %s overlap over %.0f m² but no loop between them was verified: "
+                    "their relative placement rests on RTK alone",
+                    a.c_str(), b.c_str(), p.overlap_area_m2);
+      flags.push_back(
+          {"overlap_without_loop", p.session_a, p.session_b, p.overlap_area_m2, "m²", text, stage});
+    }
+  }
+  return flags;
+}
+
+std::vector<eval::PairOverlap> runOverlapQa(const std::vector<io::Session>& sessions,
+                                            const RunResult& r) {
+  PreviewConfig preview;
+  std::vector<PointCloud> clouds;
+  for (size_t s = 0; s < sessions.size() && s < r.poses.size(); ++s)
+    clouds.push_back(sessionPreview(sessions[s], r.poses[s], preview));
+  eval::OverlapConfig qa;
+  qa.cell_m = 2.0, qa.min_points_cell = 3;
+  return eval::overlapQa(clouds, qa);
+}
+
+}  // namespace umf::pipeline

@@ -1,0 +1,125 @@
+// The whole-flight clock search's pieces on synthetic timelines with a known answer, and the
+// overlap check's flags on a hand-made overlap table.
+#include <QtTest>
+#include <cmath>
+
+#include "pipeline/overlap_check.h"
+#include "rtk/clock_search.h"
+
+using namespace umf;
+
+namespace {
+
+// A lawn-mower flight: 60 m strips at 8 m/s joined by 15 m radius turns, sampled at `rate` Hz
+// from `t0`, the timeline's clock reading `clock_shift` more than the flight's.
+rtk::TimedPositions lawnMower(double rate, double t0, double duration, double clock_shift,
+                              const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  rtk::TimedPositions line;
+  const double v = 8.0, strip = 60.0, r = 15.0, turn = M_PI * r;
+  for (double t = t0; t <= t0 + duration; t += 1.0 / rate) {
+    double s = std::max(0.0, t - 1005.0) * v;  // take-off at 1000 s, hover for 5 s
+    const double period = strip + turn;
+    const int k = int(s / period);
+    s -= k * period;
+    const double y0 = 2 * r * k, dir = (k % 2 == 0) ? 1.0 : -1.0;
+    const double x_start = (k % 2 == 0) ? 0.0 : strip;
+    Eigen::Vector3d p;
+    if (s < strip) {
+      p = {x_start + dir * s, y0, 50.0};
+    } else {
+      const double a = (s - strip) / r;  // angle along the turn
+      const double cx = x_start + dir * strip;
+      p = {cx + dir * r * std::sin(a), y0 + r - r * std::cos(a), 50.0};
+    }
+    line.t_s.push_back(t + clock_shift);
+    line.p.push_back(R * p);
+  }
+  return line;
+}
+
+}  // namespace
+
+class TestClockSearch : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  // RTK on a clock 12.3 s behind, in a frame turned by 70°: the profiles ignore the frame and
+  // the correlation peaks at the offset.
+  void correlationFindsAShiftedClock() {
+    const auto odom = lawnMower(10.0, 1000.0, 120.0, 0.0);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const auto rtk = lawnMower(5.0, 990.0, 140.0, -12.3, R);  // t_rtk + 12.3 = t_odometry
+    const auto po = rtk::motionProfile(odom, 0.1, 1.0), pr = rtk::motionProfile(rtk, 0.1, 1.0);
+    const auto peaks = rtk::correlationPeaks(po, pr, 0.0, 60.0, 3);
+    QVERIFY(!peaks.empty());
+    QVERIFY2(std::abs(peaks[0].offset_s - 12.3) < 0.11,
+             qPrintable(QString::number(peaks[0].offset_s)));
+    QVERIFY(peaks[0].correlation > 0.9);
+    for (size_t k = 1; k < peaks.size(); ++k) QVERIFY(peaks[k].correlation < peaks[0].correlation);
+  }
+
+  // The scored fit is zero at the true offset and grows with the offset error.
+  void theLocalFitScoreHasItsMinimumAtTheTruth() {
+    const auto odom = lawnMower(10.0, 1000.0, 120.0, 0.0);
+    const auto rtk = lawnMower(10.0, 990.0, 140.0, -12.3);
+    const std::vector<char> fixed(rtk.t_s.size(), 1);
+    const double at_truth = rtk::interpolatedFit(odom, rtk, fixed, 12.3, 60.0, 1.0).score_m;
+    const double off_100ms = rtk::interpolatedFit(odom, rtk, fixed, 12.4, 60.0, 1.0).score_m;
+    const double off_1s = rtk::interpolatedFit(odom, rtk, fixed, 13.3, 60.0, 1.0).score_m;
+    QVERIFY2(at_truth < 0.01, qPrintable(QString::number(at_truth)));
+    QVERIFY(off_100ms > 5 * at_truth + 0.05);
+    QVERIFY(off_1s > off_100ms);
+  }
+
+  // Jerk peaks: the take-off and each turn's entry or exit.
+  void excitationWindowsSitOnTheTurns() {
+    const auto odom = lawnMower(10.0, 1000.0, 120.0, 0.0);
+    const auto centres = rtk::excitationCentres(rtk::motionProfile(odom, 0.1, 1.0), 0.5, 5.0, 16);
+    QVERIFY(centres.size() >= 4);
+    // Take-off at 5 s; the first turn from 5 s + 60 m / 8 m/s = 12.5 s to 18.4 s.
+    bool take_off = false, turn = false;
+    for (double c : centres) {
+      take_off = take_off || std::abs(c - 1005.0) < 2.0;
+      turn = turn || std::abs(c - 1012.5) < 1.0 || std::abs(c - 1018.4) < 1.0;
+    }
+    QVERIFY(take_off);
+    QVERIFY(turn);
+  }
+
+  void robustSpreadIgnoresOneOutlier() {
+    double median = 0, spread = 0;
+    rtk::robustSpread({1.0, 1.1, 0.9, 1.05, 0.95, 40.0}, median, spread);
+    QVERIFY(std::abs(median - 1.0) < 0.06);
+    QVERIFY(spread < 0.2);
+  }
+
+  // A pair metres apart and a large overlap without a loop become flags naming the pair; a
+  // small overlap is not judged.
+  void overlapFlagsNameThePair() {
+    std::vector<io::Session> sessions(3);
+    for (int s = 0; s < 3; ++s) sessions[size_t(s)].info.name = "flight-0" + std::to_string(s + 1);
+    pipeline::RunResult run;
+    graph::Loop loop;
+    loop.session_a = 0, loop.session_b = 1, loop.accepted = true;
+    run.scene_graph.loops.push_back(loop);
+    std::vector<eval::PairOverlap> pairs(3);
+    pairs[0].session_a = 0, pairs[0].session_b = 1, pairs[0].overlap_area_m2 = 5000;
+    pairs[0].dz_abs_p95_m = 2.4;  // metres apart
+    pairs[1].session_a = 0, pairs[1].session_b = 2, pairs[1].overlap_area_m2 = 20000;
+    pairs[1].dz_abs_p95_m = 0.05;  // agree, but no loop
+    pairs[2].session_a = 1, pairs[2].session_b = 2, pairs[2].overlap_area_m2 = 800;
+    pairs[2].dz_abs_p95_m = 3.0;  // too small to judge
+    const auto flags = pipeline::overlapFlags(sessions, run, pairs, {}, pipeline::Stage::Export);
+    QCOMPARE(flags.size(), size_t(2));
+    QCOMPARE(flags[0].code, std::string("overlap_disagreement"));
+    QCOMPARE(flags[0].session, 0);
+    QCOMPARE(flags[0].other_session, 1);
+    QCOMPARE(flags[0].figure, 2.4);
+    QVERIFY(QString::fromStdString(flags[0].message).contains("flight-02"));
+    QCOMPARE(flags[1].code, std::string("overlap_without_loop"));
+    QCOMPARE(flags[1].other_session, 2);
+    QVERIFY(QString::fromStdString(flags[1].message).contains("20000 m²"));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestClockSearch)
+#include "test_clock_search.moc"

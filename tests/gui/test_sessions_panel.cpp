@@ -1,0 +1,82 @@
+// The Sessions table shows each self-check flag on the session it concerns: the row turns red,
+// the reasons are its tooltip and warnings, and a session whose RTK its self-check rejected
+// gets a check box to keep that RTK (the decision goes to the project as one undo step).
+#include <QSignalSpy>
+#include <QtTest>
+
+#include "support/screenshot.h"
+#include "ui/pipeline_controller.h"
+#include "ui/sessions_panel.h"
+
+using namespace umf;
+
+class TestSessionsPanel : public QObject {
+  Q_OBJECT
+
+  static std::vector<pipeline::SessionSummary> summaries() {
+    std::vector<pipeline::SessionSummary> out;
+    for (int id : {1, 2, 3, 4}) {
+      pipeline::SessionSummary s;
+      s.name = "flight-0" + std::to_string(id), s.id = id, s.scans = 600, s.rtk_samples = 300;
+      s.fixed_share = 0.9, s.float_share = 0.1, s.rtk_aligned = true, s.time_offset_s = 18.3;
+      out.push_back(s);
+    }
+    return out;
+  }
+
+ private Q_SLOTS:
+  void flaggedSessionsAreRedWithTheirReasons() {
+    ui::SessionsPanel panel;
+    panel.resize(1200, 200);
+    panel.setSessions(summaries());
+    ui::RunSnapshot snap;
+    snap.reached = pipeline::Stage::Coarse;
+    snap.session_ids = {1, 2, 3, 4};
+    snap.graph.scene_of_session = {0, 0, 0, 0};
+    snap.rtk_status = {"ok", "rtk_rejected", "rtk_bias_corrected", "suspect"};
+    snap.rtk_rejected_by_check = {false, true, false, false};
+    snap.session_flags = {
+        {},
+        {"flight-02: RTK rejected: odometry misses its RTK by 0.965 m RMS on fixed epochs"},
+        {"flight-03: RTK disagrees with its loops after the coarse solve",
+         "flight-03: RTK offset by (4.00, 3.00, 0.00) m from where its loops put it"},
+        {"flight-04: RTK suspect (the 5 excitation windows disagree on the clock offset)"}};
+    panel.setRun(snap, {});
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+
+    const QColor red(255, 205, 205);
+    QCOMPARE(panel.item(0, ui::SessionsPanel::Name)->background().style(), Qt::NoBrush);
+    for (int row : {1, 2, 3}) {
+      QCOMPARE(panel.item(row, ui::SessionsPanel::Name)->background().color(), red);
+      QVERIFY(!panel.item(row, ui::SessionsPanel::Warnings)->text().isEmpty());
+    }
+    QVERIFY(panel.item(2, ui::SessionsPanel::Scans)->toolTip().contains("offset by"));
+    QCOMPARE(panel.item(1, ui::SessionsPanel::RtkStatus)->text(), QStringLiteral("rtk_rejected"));
+    QCOMPARE(panel.item(2, ui::SessionsPanel::RtkStatus)->text(),
+             QStringLiteral("rtk_bias_corrected"));
+
+    // Only the session its self-check rejected can be forced in.
+    QVERIFY(panel.item(1, ui::SessionsPanel::RtkStatus)->flags() & Qt::ItemIsUserCheckable);
+    QVERIFY(!(panel.item(2, ui::SessionsPanel::RtkStatus)->flags() & Qt::ItemIsUserCheckable));
+    QSignalSpy forced(&panel, &ui::SessionsPanel::forceRtkToggled);
+    panel.item(1, ui::SessionsPanel::RtkStatus)->setCheckState(Qt::Checked);
+    QCOMPARE(forced.count(), 1);
+    QCOMPARE(forced.at(0).at(0).toInt(), 2);
+    QCOMPARE(forced.at(0).at(1).toBool(), true);
+
+    // The screenshot: the flagged rows are red, the clean one is not.
+    const QImage image = test::grabAndSave(&panel, QStringLiteral("sessions_panel_flags"));
+    auto rowColor = [&](int row) {
+      const QRect r = panel.visualItemRect(panel.item(row, ui::SessionsPanel::Duration));
+      return image.pixelColor(
+          panel.viewport()->mapTo(&panel, r.center() + QPoint(r.width() / 3, 0)));
+    };
+    QVERIFY(test::near(rowColor(1), red, 30));
+    QVERIFY(test::near(rowColor(3), red, 30));
+    QVERIFY(!test::near(rowColor(0), red, 30));
+  }
+};
+
+QTEST_MAIN(TestSessionsPanel)
+#include "test_sessions_panel.moc"
