@@ -216,47 +216,13 @@ Eigen::Vector3d rtkBias(const optim::Problem& p, const optim::StepResult& step, 
   return {median(d[0]), median(d[1]), median(d[2])};
 }
 
-// The session of a scene whose RTK disagrees with its loops, or -1: its inter-session loops
-// are broken by more than `min_error_m` and three times the other sessions' median (a biased
-// session's partners also share its broken loops, but have sound ones besides), or its RTK
-// residuals are `ratio` σ while the others' stay under half that. With two sessions both
-// look alike: the one whose RTK residuals are worse is taken.
-int rtkLoopOutlier(const std::vector<SessionConsistency>& stats, double ratio, double min_error_m) {
-  int worst = -1;
-  for (size_t t = 0; t < stats.size(); ++t)
-    if (stats[t].rtk_factors > 0 && stats[t].inter_loops >= 3 &&
-        (worst < 0 || stats[t].loop_error_m > stats[size_t(worst)].loop_error_m))
-      worst = int(t);
-  if (worst < 0) return -1;
-  std::vector<double> others_loops, others_rtk;
-  for (size_t t = 0; t < stats.size(); ++t)
-    if (int(t) != worst) {
-      if (stats[t].inter_loops) others_loops.push_back(stats[t].loop_error_m);
-      if (stats[t].rtk_factors) others_rtk.push_back(stats[t].rtk_whitened_rms);
-    }
-  const auto& w = stats[size_t(worst)];
-  if (w.loop_error_m > min_error_m) {
-    if (w.loop_error_m > 3.0 * median(others_loops)) return worst;
-    if (stats.size() == 2) {  // ambiguous: the worse RTK
-      const size_t other = worst == 0 ? 1 : 0;
-      return stats[other].rtk_whitened_rms > w.rtk_whitened_rms && stats[other].rtk_factors
-                 ? int(other)
-                 : worst;
-    }
-  }
-  int worst_rtk = -1;
-  for (size_t t = 0; t < stats.size(); ++t)
-    if (stats[t].rtk_factors > 0 && stats[t].inter_loops >= 3 &&
-        (worst_rtk < 0 || stats[t].rtk_whitened_rms > stats[size_t(worst_rtk)].rtk_whitened_rms))
-      worst_rtk = int(t);
-  if (worst_rtk < 0) return -1;
-  std::vector<double> rest;
-  for (size_t t = 0; t < stats.size(); ++t)
-    if (int(t) != worst_rtk && stats[t].rtk_factors) rest.push_back(stats[t].rtk_whitened_rms);
-  if (stats[size_t(worst_rtk)].rtk_whitened_rms > ratio && !rest.empty() &&
-      median(rest) < 0.5 * ratio)
-    return worst_rtk;
-  return -1;
+// The largest median inter-session loop error of a solved scene's sessions (those with at
+// least three such loops).
+double worstLoopError(const std::vector<SessionConsistency>& stats) {
+  double worst = 0.0;
+  for (const auto& c : stats)
+    if (c.inter_loops >= 3) worst = std::max(worst, c.loop_error_m);
+  return worst;
 }
 
 }  // namespace
@@ -561,8 +527,8 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
     // A scene whose only RTK was rejected is still placed by it, rigidly (metres, not the
     // odometry frame's hundreds); the coarse graph then holds no RTK factor of it.
     if (!scene.georeferenced && options_.use_rtk &&
-        sceneGeoreference(scene.sessions, root_poses, r.rtk, scene.T_enu_root,
-                          scene.rtk_fit_rmse_m, true)) {
+        sceneGeoreference(scene.sessions, root_poses, r.rtk, scene.T_enu_root, scene.rtk_fit_rmse_m,
+                          true)) {
       scene.georeferenced = true;
       r.warnings.push_back("scene " + std::to_string(scene.id) +
                            ": placed rigidly by RTK its self-check rejected (RMSE " +
@@ -611,21 +577,44 @@ void StagedRun::raiseRtkFlags(int s) {
     raiseFlag({"rtk_rejected", s, -1, figure, "σ", a.message, Stage::Rtk});
 }
 
-int StagedRun::coarseRtkOutlier(const optim::Problem& problem, const optim::StepResult& step) {
-  const auto stats = sessionConsistency(problem, step.keyframe_poses, options_.coarse.lever_arm);
-  const int t = rtkLoopOutlier(stats, options_.rtk_disagreement_ratio, kMinLoopDisagreementM);
-  if (t < 0) return -1;
-  const auto& w = stats[size_t(t)];
-  const bool forced = result_.rtk[size_t(w.session)].forced;
-  char text[256];
+int StagedRun::coarseRtkOutlier(size_t k, const optim::Problem& problem,
+                                const optim::StepResult& step, ProgressSink& progress) {
+  auto& r = result_;
+  const Eigen::Vector3d& lever = options_.coarse.lever_arm;
+  const auto stats = sessionConsistency(problem, step.keyframe_poses, lever);
+  const double broken = worstLoopError(stats);
+  if (broken <= kMinLoopDisagreementM) return -1;
+  // Some session's loops are broken. Which RTK broke them: each session's RTK left out in
+  // turn, the culprit is the one whose absence brings the loops back together (a biased
+  // session's partners share its broken loops, so the errors alone do not say).
+  int best = -1;
+  double best_error = broken;
+  for (const auto& c : stats) {
+    if (c.rtk_factors == 0 || c.inter_loops < 3) continue;
+    r.rtk_dropped_by_coarse.push_back(c.session);
+    std::vector<size_t> keyframes;
+    const auto without = sceneProblem(*sessions_, r, r.scenes[k], options_.use_rtk,
+                                      options_.fixed_sessions, keyframes);
+    const auto solved = optim::optimizeCoarse(without, coarseConfig(k), progress);
+    r.rtk_dropped_by_coarse.pop_back();
+    if (!solved.ok) continue;
+    const double e = worstLoopError(sessionConsistency(without, solved.keyframe_poses, lever));
+    if (e < best_error) best_error = e, best = c.session;
+  }
+  if (best < 0 || best_error > 0.5 * broken) return -1;  // no single session explains it
+  const auto& w = *std::find_if(stats.begin(), stats.end(),
+                                [&](const SessionConsistency& c) { return c.session == best; });
+  const bool forced = r.rtk[size_t(best)].forced;
+  char text[320];
   std::snprintf(text, sizeof text,
                 "%s: RTK disagrees with its loops after the coarse solve (inter-session loops "
-                "off by %.2f m at the median, RTK residuals %.1f σ RMS): %s",
-                (*sessions_)[size_t(w.session)].info.name.c_str(), w.loop_error_m,
+                "off by %.2f m at the median, %.2f m without its RTK; RTK residuals %.1f σ "
+                "RMS): %s",
+                (*sessions_)[size_t(best)].info.name.c_str(), w.loop_error_m, best_error,
                 w.rtk_whitened_rms,
                 forced ? "kept, as the user decided" : "solved again without its RTK");
-  raiseFlag({"rtk_loop_disagreement", w.session, -1, w.loop_error_m, "m", text, Stage::Coarse});
-  return forced ? -1 : w.session;
+  raiseFlag({"rtk_loop_disagreement", best, -1, w.loop_error_m, "m", text, Stage::Coarse});
+  return forced ? -1 : best;
 }
 
 optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
@@ -660,7 +649,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
     // A session whose RTK pulls against its loops is solved again without its RTK, one at a
     // time, while the loops tie it to sessions whose RTK agrees.
     for (size_t round = 1; round < scene.sessions.size() && scene.coarse.ok; ++round) {
-      const int outlier = coarseRtkOutlier(state->problems.back(), scene.coarse);
+      const int outlier = coarseRtkOutlier(k, state->problems.back(), scene.coarse, sub);
       if (outlier < 0) break;
       auto solve = [&] {
         scene.keyframes.clear();
@@ -682,8 +671,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
       const auto stats = sessionConsistency(state->problems.back(), scene.coarse.keyframe_poses,
                                             options_.coarse.lever_arm);
 
-      if (scene.coarse.ok &&
-          rtkLoopOutlier(stats, options_.rtk_disagreement_ratio, kMinLoopDisagreementM) != -1) {
+      if (scene.coarse.ok && worstLoopError(stats) > kMinLoopDisagreementM) {
         r.rtk_bias_by_coarse.erase(outlier);  // not a constant offset: leave its RTK out
         r.rtk_dropped_by_coarse.push_back(outlier);
         solve();

@@ -49,9 +49,6 @@ struct RunOptions {
   std::map<int, double> injected_clock_error_s;
   /// Session indices whose RTK the user keeps although its self-check rejected it.
   std::vector<int> forced_rtk_sessions;
-  /// After the coarse solve, a session whose RTK residuals, normalised by their σ, have an RMS
-  /// above this while its loops agree with the others' is re-solved without its RTK.
-  double rtk_disagreement_ratio = 5.0;
   /// A session pair whose DSM heights differ by more than this in the overlap (95 % of |dz|).
   double overlap_warning_m = 0.5;
   std::optional<io::Geodetic> enu_origin;  ///< default: the root session's first RTK fix
@@ -164,8 +161,10 @@ class StagedRun {
   void raiseFlag(Flag flag);
   /// The RTK stage's flags for session s (suspect, rejected, forced in by the user).
   void raiseRtkFlags(int s);
-  /// After a coarse solve: the session whose RTK disagrees with its loops (flagged), or -1.
-  int coarseRtkOutlier(const optim::Problem& problem, const optim::StepResult& step);
+  /// After scene k's coarse solve: the session whose RTK disagrees with its loops (flagged),
+  /// or -1.
+  int coarseRtkOutlier(size_t k, const optim::Problem& problem, const optim::StepResult& step,
+                       ProgressSink& progress);
   optim::CoarseConfig coarseConfig(size_t scene) const;
   bool reusableOwnRtk(size_t session, const rtk::TimeAlignmentConfig& config) const;
   optim::FineConfig fineConfig(size_t scene) const;

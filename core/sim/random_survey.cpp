@@ -24,7 +24,7 @@ RandomSurvey drawRandomSurvey(uint32_t seed, int index) {
   p.name = "random-" + std::to_string(seed) + "-" + std::to_string(index);
   out.sessions = std::uniform_int_distribution<int>(2, 6)(rng);
 
-  // A short survey (runtime): blocks of 120–200 m, 70–110 s per flight.
+  // A short survey (runtime): blocks of 120–200 m, 60–100 s per flight.
   SceneConfig& s = p.scene;
   s.relief_m = chance(0.3) ? uniform(0.0, 3.0) : uniform(3.0, 40.0);
   s.half_extent_m = 260.0;
@@ -37,10 +37,11 @@ RandomSurvey drawRandomSurvey(uint32_t seed, int index) {
   f.altitude_m = uniform(60, 110);
   f.speed_mps = uniform(6, 12);
   f.hover_s = chance(0.2) ? 0.0 : uniform(0.5, 20.0);
-  f.max_duration_s = uniform(70, 110);
+  f.max_duration_s = uniform(60, 100);
   f.scan_rate_hz = pick({5.0, 10.0});
-  // Livox Avia (240 k pts/s) to Mid-360 (200 k), scaled to a sixth for runtime.
-  f.points_per_second = uniform(200000, 240000) / 6.0;
+  // Livox Avia (240 k pts/s) to Mid-360 (200 k), thinned to a twelfth for runtime (the
+  // `small` preset's density): the proving ground tests the estimation, not the density.
+  f.points_per_second = uniform(200000, 240000) / 12.0;
   const double style = uniform(0, 1);  // take-off style
   f.climb_m = style < 0.25 ? uniform(15, 40) : 0.0;
   f.spin_rad = style >= 0.25 && style < 0.45 ? uniform(-M_PI, M_PI) : 0.0;
