@@ -37,6 +37,7 @@ nlohmann::json selfCheckJson(const rtk::RtkSelfCheck& c) {
           {"reported_sigma_m", c.reported_sigma_m},
           {"ratio", number(c.ratio)},
           {"score_m", number(c.score_m)},
+          {"sharpness", number(c.sharpness)},
           {"pairs", c.pairs},
           {"suspect", c.suspect},
           {"reason", c.reason}};
@@ -63,6 +64,7 @@ rtk::RtkSelfCheck selfCheckFromJson(const nlohmann::json& j) {
   c.reported_sigma_m = j.at("reported_sigma_m").get<double>();
   c.ratio = numberFrom(j.at("ratio"));
   c.score_m = numberFrom(j.at("score_m"));
+  c.sharpness = numberFrom(j.at("sharpness"));
   c.pairs = j.at("pairs").get<size_t>();
   c.suspect = j.at("suspect").get<bool>();
   c.reason = j.at("reason").get<std::string>();

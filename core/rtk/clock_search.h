@@ -37,6 +37,11 @@ struct ClockSearchConfig {
   /// spread limit.
   double suspect_ratio = 5.0;
   double suspect_floor_m = 0.25;
+  /// Above the floor a misfit is still the odometry's drift while shifting the offset by 0.2 s
+  /// either way makes it this much worse (a sharp minimum at the offset); above the ceiling
+  /// the RTK is suspect regardless.
+  double min_sharpness = 1.3;
+  double suspect_ceiling_m = 1.0;
   double max_spread_s = 0.05;
   /// The start-up estimate is kept while it is this close to the best candidate, or its score
   /// is within 10 % plus this of the best candidate's.
@@ -103,6 +108,8 @@ struct RtkSelfCheck {
   double reported_sigma_m = 0.0;  ///< median reported horizontal σ of those epochs
   double ratio = 0.0;             ///< fixed_rmse / reported σ
   double score_m = 0.0;           ///< LocalFit::score_m over all epochs
+  /// The misfit 0.2 s off the offset over the misfit at it (computed only above the floor).
+  double sharpness = 0.0;
   size_t pairs = 0;
   bool suspect = false;
   std::string reason;  ///< empty when not suspect

@@ -22,6 +22,16 @@ Expected<MotionWindow> motionWindow(const TimedPositions& x, const MotionWindowC
       break;
     }
   }
+  // The baseline looks ahead: the crossing itself is the first neighbour-to-neighbour speed
+  // over the threshold from there on.
+  for (size_t i = start; i + 1 < n; ++i) {
+    const double dt = x.t_s[i + 1] - x.t_s[i];
+    if (dt > 0 && dt <= config.max_gap_s &&
+        (x.p[i + 1] - x.p[i]).norm() / dt > config.speed_threshold_mps) {
+      start = i;
+      break;
+    }
+  }
   if (start == n) {
     char text[96];
     std::snprintf(text, sizeof text,

@@ -1,6 +1,7 @@
 #include "rtk/rigid_align.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 namespace umf::rtk {
@@ -67,7 +68,11 @@ std::vector<double> similarityResiduals(const std::vector<Eigen::Vector3d>& src,
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1.0;
   const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
-  const double scale = var_s > 0 ? (svd.singularValues().asDiagonal() * D).trace() / var_s : 1.0;
+  // The scale absorbs the odometry's scale error (0.2 % on the presets), no more: a free scale
+  // collapses to zero where the RTK stands still, fitting any moving odometry to its noise.
+  const double free_scale =
+      var_s > 0 ? (svd.singularValues().asDiagonal() * D).trace() / var_s : 1.0;
+  const double scale = std::clamp(free_scale, 0.95, 1.05);
   std::vector<double> residuals(n);
   for (size_t i = 0; i < n; ++i)
     residuals[i] = (scale * R * (src[i] - mu_s) + mu_d - dst[i]).norm();

@@ -23,8 +23,8 @@ RigidAlignment rigidAlign(const std::vector<Eigen::Vector3d>& src,
                           const std::vector<Eigen::Vector3d>& dst,
                           AlignMode mode = AlignMode::Auto);
 
-/// RMSE of the best similarity fit (Umeyama with scale): insensitive to an odometry scale
-/// error, used to compare candidate time offsets.
+/// RMSE of the best similarity fit (Umeyama with scale, the scale held within 5 % of 1):
+/// insensitive to an odometry scale error, used to compare candidate time offsets.
 double similarityResidual(const std::vector<Eigen::Vector3d>& src,
                           const std::vector<Eigen::Vector3d>& dst);
 /// Each pair's residual after that similarity fit (empty for fewer than 3 pairs).

@@ -226,7 +226,8 @@ void correlationCandidates(const AlignmentContext& x, double half_range_s,
 }
 
 // The local fit of the odometry onto the GP means at `offset` over the whole session.
-LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offset) {
+LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offset,
+                    double segment_s) {
   std::vector<size_t> scans;
   std::vector<double> queries;
   double last = -1e300;
@@ -244,7 +245,21 @@ LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offs
     src.push_back(x.in.poses[scans[k]].T_world_body.translation());
     dst.push_back(p.mean), fixed.push_back(p.fix == io::FixType::RtkFixed);
   }
-  return localFit(t, src, dst, fixed, x.c.clock.segment_s);
+  return localFit(t, src, dst, fixed, segment_s);
+}
+
+// How much worse the self-check's fit gets 0.2 s either side of the offset (the smaller of
+// the two ratios).
+double offsetSharpness(const AlignmentContext& x, const SessionRtkResult& out,
+                       const LocalFit& at_offset, bool fixed_only) {
+  const auto misfit = [&](const LocalFit& f) { return fixed_only ? f.fixed_rmse_m : f.score_m; };
+  const double here = std::max(misfit(at_offset), 1e-6);
+  double sharpness = 1e9;
+  for (double d : {-0.2, 0.2})
+    sharpness = std::min(
+        sharpness,
+        misfit(gpLocalFit(x, out.gp.hyper, out.offset_s + d, x.c.clock.check_segment_s)) / here);
+  return sharpness;
 }
 
 // The scans of the excitation window around `centre`, empty when the window reaches into a
@@ -345,7 +360,9 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
         sum += pairingResidual(x.in, x.samples, out.gp.hyper, scans, offset, x.c);
       return sum / double(std::max<size_t>(1, windows_scans.size()));
     };
-    auto flight_score = [&](double offset) { return gpLocalFit(x, out.gp.hyper, offset).score_m; };
+    auto flight_score = [&](double offset) {
+      return gpLocalFit(x, out.gp.hyper, offset, x.c.clock.segment_s).score_m;
+    };
     const bool by_windows = windows_scans.size() >= 2;
     const double flight = scanThenGolden(flight_score, out.offset_s, 0.1, 0.01);
     candidates.push_back({"whole_flight", flight, std::nan(""), interpolatedScore(x, flight)});
@@ -431,18 +448,7 @@ bool predictAndFit(const AlignmentContext& x, SessionRtkResult& out) {
 // receiver reported for those epochs.
 RtkSelfCheck selfCheck(const AlignmentContext& x, const SessionRtkResult& out) {
   const auto& cc = x.c.clock;
-  std::vector<double> t;
-  std::vector<Eigen::Vector3d> src, dst;
-  std::vector<char> fixed;
-  double last = -1e300;
-  for (size_t i = 0; i < x.in.poses.size(); ++i) {
-    const auto& p = out.predictions[i];
-    if (!p.valid || p.in_gap || x.in.poses[i].t_s < last + 0.2) continue;
-    last = x.in.poses[i].t_s;
-    t.push_back(last), src.push_back(x.in.poses[i].T_world_body.translation());
-    dst.push_back(p.mean), fixed.push_back(p.fix == io::FixType::RtkFixed);
-  }
-  const auto fit = localFit(t, src, dst, fixed, cc.check_segment_s);
+  const auto fit = gpLocalFit(x, out.gp.hyper, out.offset_s, cc.check_segment_s);
   RtkSelfCheck check;
   check.score_m = fit.score_m;
   check.pairs = fit.pairs;
@@ -458,7 +464,12 @@ RtkSelfCheck selfCheck(const AlignmentContext& x, const SessionRtkResult& out) {
   if (!std::isfinite(check.fixed_rmse_m)) {
     check.suspect = true;
     check.reason = "no segment of the flight has RTK to compare with";
-  } else if (check.ratio > cc.suspect_ratio && check.fixed_rmse_m > cc.suspect_floor_m) {
+  } else if (check.ratio > cc.suspect_ratio && check.fixed_rmse_m > cc.suspect_floor_m &&
+             (check.fixed_rmse_m > cc.suspect_ceiling_m ||
+              (check.sharpness = offsetSharpness(x, out, fit, any_fixed)) < cc.min_sharpness)) {
+    // A misfit the odometry's own drift explains still has its minimum at the offset: a
+    // shift of 0.2 s either way fits clearly worse. A wrong offset, or RTK that wanders,
+    // does not.
     check.suspect = true;
     std::snprintf(text, sizeof text,
                   "odometry misses its RTK by %.3f m RMS on %s epochs, %.1f× the reported σ %.3f m",
