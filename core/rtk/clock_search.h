@@ -33,8 +33,8 @@ struct ClockSearchConfig {
   /// Segments of the self-check: short, so that the odometry's drift stays under the RTK's σ.
   double check_segment_s = 10.0;
   /// A session is suspect when the local fit on RTK-fixed epochs misses by more than this many
-  /// reported σ (and by more than the floor), or its window estimates disagree beyond the
-  /// spread limit.
+  /// reported σ (and by more than the floor), or misses by that many σ while its window
+  /// estimates disagree beyond the spread limit.
   double suspect_ratio = 5.0;
   double suspect_floor_m = 0.25;
   /// Above the floor a misfit is still the odometry's drift while shifting the offset by 0.2 s
@@ -42,7 +42,7 @@ struct ClockSearchConfig {
   /// the RTK is suspect regardless.
   double min_sharpness = 1.3;
   double suspect_ceiling_m = 1.0;
-  double max_spread_s = 0.05;
+  double max_spread_s = 0.15;
   /// The start-up estimate is kept while it is this close to the best candidate, or its score
   /// is within 10 % plus this of the best candidate's.
   double keep_startup_within_s = 0.25;

@@ -476,7 +476,10 @@ RtkSelfCheck selfCheck(const AlignmentContext& x, const SessionRtkResult& out) {
                   check.fixed_rmse_m, any_fixed ? "fixed" : "all", check.ratio,
                   check.reported_sigma_m);
     check.reason = text;
-  } else if (out.clock.window_offsets_s.size() >= 3 && out.clock.spread_s > cc.max_spread_s) {
+  } else if (out.clock.window_offsets_s.size() >= 3 && out.clock.spread_s > cc.max_spread_s &&
+             check.ratio > cc.suspect_ratio) {
+    // Windows scatter by tens of milliseconds on their own (5–60 ms measured at correct
+    // offsets): their disagreement counts only beside a misfit.
     check.suspect = true;
     std::snprintf(text, sizeof text,
                   "the %zu excitation windows disagree on the clock offset by %.3f s (1.48 MAD)",
