@@ -208,7 +208,7 @@ void printAblation(const nlohmann::json& row) {
 
 int ablationCommand(const Options& options) {
   const std::string which = options.valueOr("preset", "small");
-  const uint32_t seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
+  const uint32_t seed = uint32_t(options.integerOr("seed", 1));
   std::vector<std::string> names;
   if (which == "all")
     names = sim::scenePresetNames();

@@ -209,7 +209,7 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
 
 int benchLoopsCommand(const Options& options) {
   const std::string which = options.valueOr("preset", "small");
-  const uint32_t seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
+  const uint32_t seed = uint32_t(options.integerOr("seed", 1));
   std::vector<std::string> names;
   if (which == "all")
     names = sim::presetNames();
@@ -322,7 +322,7 @@ std::vector<std::string> presetList(const std::string& which) {
 // real descriptors, where one preset has a few hundred), the query time per size. The queries
 // are held out of the database, so none finds itself.
 int benchRetrievalCommand(const Options& options) {
-  const uint32_t seed = uint32_t(std::stoul(options.valueOr("seed", "5")));
+  const uint32_t seed = uint32_t(options.integerOr("seed", 5));
   const auto names = presetList(options.valueOr("preset", "all"));
   const bool quiet = options.has("quiet");
   const graph::SceneGraphConfig config;

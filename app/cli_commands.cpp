@@ -91,8 +91,8 @@ int simulate(const Options& options) {
     return 2;
   }
   sim::SurveyOptions survey;
-  survey.seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
-  survey.sessions = std::stoi(options.valueOr("sessions", "0"));
+  survey.seed = uint32_t(options.integerOr("seed", 1));
+  survey.sessions = int(options.integerOr("sessions", 0));
   survey.write_reference_map = !options.has("no-reference-map");
   const bool quiet = options.has("quiet");
   ProgressSink progress([quiet](double fraction, const std::string& message) {
@@ -165,7 +165,7 @@ int exportMapCommand(const Options& options) {
   mo.per_session = options.has("per-session");
   mo.write_ply = !options.has("no-ply");
   mo.write_las = !options.has("no-las");
-  mo.scan_stride = std::stoi(options.valueOr("stride", "1"));
+  mo.scan_stride = int(options.integerOr("stride", 1));
   std::filesystem::create_directories(*out);
   const bool quiet = options.has("quiet");
   ProgressSink progress([quiet](double fraction, const std::string& message) {
@@ -217,7 +217,7 @@ int rtkAlignCommand(const Options& options) {
   rtk::TimeAlignmentConfig config;
   config.estimate_offset = !options.has("no-time-alignment");
   if (const auto window = options.value("refine-window"))
-    config.refine_window_s = std::stod(*window);
+    config.refine_window_s = options.numberOr("refine-window", 0);
   nlohmann::json report = nlohmann::json::array();
   std::printf("%-10s %9s %12s %12s %12s %9s %9s %8s %8s %9s %9s %8s %12s %9s %8s %4s %7s %s\n",
               "session", "samples", "offset_dtw", "offset_ref", "truth", "dtw_err_ms", "ref_err_ms",
@@ -320,7 +320,15 @@ int runCommand(const std::string& command, const std::vector<std::string>& args)
     std::fprintf(stderr, "uav-mapfusion-cli %s: %s\n", command.c_str(), options.error().c_str());
     return 2;
   }
-  return it->second(*options);
+  // The command's own barrier: the error names the command the user ran.
+  try {
+    return it->second(*options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uav-mapfusion-cli %s: error: %s\n", command.c_str(), e.what());
+  } catch (...) {
+    std::fprintf(stderr, "uav-mapfusion-cli %s: error (unknown exception)\n", command.c_str());
+  }
+  return 1;
 }
 
 }  // namespace umf::cli

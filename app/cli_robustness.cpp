@@ -246,7 +246,7 @@ void printSummary(const json& s) {
 // One session of the preset made wrong: its clock offset off by seconds, or its RTK biased.
 int faultsCommand(const Options& options) {
   const std::string name = options.value("preset").value_or("small");
-  const uint32_t seed = uint32_t(std::stoul(options.value("seed").value_or("5")));
+  const uint32_t seed = uint32_t(options.integerOr("seed", 5));
   const bool quiet = options.has("quiet");
   auto folders = presetSessions(name, seed, quiet);
   if (!folders) return std::fprintf(stderr, "robustness: %s\n", folders.error().c_str()), 1;
@@ -321,9 +321,9 @@ int faultsCommand(const Options& options) {
 
 int robustnessCommand(const Options& options) {
   if (options.has("faults")) return faultsCommand(options);
-  const int count = std::stoi(options.value("count").value_or("40"));
-  const uint32_t seed = uint32_t(std::stoul(options.value("seed").value_or("1")));
-  const int first = std::stoi(options.value("first").value_or("0"));
+  const int count = int(options.integerOr("count", 40));
+  const uint32_t seed = uint32_t(options.integerOr("seed", 1));
+  const int first = int(options.integerOr("first", 0));
   const bool quiet = options.has("quiet");
   if (count < 1 || count > 10000)
     return std::fprintf(stderr, "robustness: --count must be 1..10000\n"), 2;

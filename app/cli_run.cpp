@@ -24,10 +24,11 @@ tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& a
     auto project = project::loadProject(args[0]);
     if (!project) return tl::unexpected(project.error().describe());
     std::vector<std::string> folders;
-    for (const auto& e : project->sessions) folders.push_back(e.path);
-    auto sessions = loadSessions(folders);
+    std::vector<int> ids;
+    for (const auto& e : project->sessions) folders.push_back(e.path), ids.push_back(e.id);
+    // The project's height reference applies exactly as in the GUI.
+    auto sessions = loadSessions(folders, pipeline::importOptionsFor(*project), ids);
     if (!sessions) return tl::unexpected(sessions.error());
-    for (size_t i = 0; i < sessions->size(); ++i) (*sessions)[i].info.id = project->sessions[i].id;
     auto options = pipeline::runOptionsFor(*project, *sessions);
     if (!options) return tl::unexpected(options.error().describe());
     in.options = std::move(*options);
@@ -47,7 +48,7 @@ int runPipelineCommand(const Options& options) {
   std::vector<std::string> inputs_given = options.positional;
   if (auto preset = options.value("preset")) {
     // A simulator preset: simulated once into the cache folder, then reused.
-    const auto seed = uint32_t(std::stoul(options.valueOr("seed", "1")));
+    const auto seed = uint32_t(options.integerOr("seed", 1));
     auto folders = presetSessions(*preset, seed, options.has("quiet"));
     if (!folders) {
       std::fprintf(stderr, "run: %s\n", folders.error().c_str());
@@ -86,7 +87,7 @@ int runPipelineCommand(const Options& options) {
   }
   if (options.has("no-rtk")) ro.use_rtk = false;
   if (options.has("no-time-alignment")) ro.time_alignment = false;
-  ro.nominal_clock_offset_s = std::stod(options.valueOr("clock-offset", "0"));
+  ro.nominal_clock_offset_s = options.numberOr("clock-offset", 0);
   auto progress = terminalProgress(quiet);
   auto result = pipeline::runPipeline(inputs->sessions, ro, progress);
   if (!quiet) std::fprintf(stderr, "\n");
@@ -99,7 +100,7 @@ int runPipelineCommand(const Options& options) {
   oo.write_map = !options.has("no-map");
   oo.map.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu
                                                       : exporter::CrsChoice::Utm;
-  oo.map.scan_stride = std::stoi(options.valueOr("stride", "1"));
+  oo.map.scan_stride = int(options.integerOr("stride", 1));
   auto export_progress = terminalProgress(quiet, "export ");
   if (auto ok = pipeline::writeRunOutputs(inputs->sessions, *result, ro, oo, *out, export_progress);
       !ok) {

@@ -16,15 +16,21 @@
 namespace umf::cli {
 
 tl::expected<std::vector<io::Session>, std::string> loadSessions(
-    const std::vector<std::string>& folders) {
+    const std::vector<std::string>& folders, const io::ImportOptions& import,
+    const std::vector<int>& ids) {
   std::vector<io::Session> sessions;
-  for (const auto& folder : folders) {
-    auto s = io::loadSession(folder);
+  for (size_t k = 0; k < folders.size(); ++k) {
+    auto s = io::loadSession(folders[k], import);
     if (!s) return tl::unexpected(s.error().describe());
+    if (k < ids.size()) s->info.id = ids[k];
     if (s->info.id == 0) s->info.id = int(sessions.size()) + 1;
     for (const auto& w : s->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     sessions.push_back(std::move(*s));
   }
+  std::vector<std::string> warnings;
+  if (auto ok = io::checkSessionSet(sessions, warnings); !ok)
+    return tl::unexpected(ok.error().describe());
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return sessions;
 }
 

@@ -14,7 +14,8 @@ namespace umf::cli {
 
 /// Loads the session folders, assigning ids in order where session.json gives none.
 tl::expected<std::vector<io::Session>, std::string> loadSessions(
-    const std::vector<std::string>& folders);
+    const std::vector<std::string>& folders, const io::ImportOptions& import = {},
+    const std::vector<int>& ids = {});
 
 /// A terminal progress bar on stderr (nothing when quiet).
 ProgressSink terminalProgress(bool quiet, const std::string& prefix = "");

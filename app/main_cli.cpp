@@ -1,12 +1,15 @@
 // uav-mapfusion-cli: the headless front end of the same engine.
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
 
 #include "cli_commands.h"
 #include "common/versions.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int dispatch(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     umf::cli::printUsage(stdout);
@@ -21,4 +24,19 @@ int main(int argc, char** argv) {
   const std::string command = args[0];
   args.erase(args.begin());
   return umf::cli::runCommand(command, args);
+}
+
+}  // namespace
+
+// The exception barrier: core reports expected failures as values, and whatever slips through
+// (a library that throws, std::bad_alloc) becomes one line and exit status 1, never terminate.
+int main(int argc, char** argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uav-mapfusion-cli: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "uav-mapfusion-cli: internal error (unknown exception)\n");
+  }
+  return 1;
 }

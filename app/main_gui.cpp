@@ -7,6 +7,7 @@
 #include <QTimer>
 #include <QTranslator>
 #include <cstdio>
+#include <exception>
 
 #include "common/versions.h"
 #include "ui/main_window.h"
@@ -25,7 +26,22 @@ void installTranslator(QApplication& app) {
 
 }  // namespace
 
+int runApplication(int argc, char** argv);
+
+// The exception barrier of the desktop application: the engine worker catches what its jobs
+// throw; what escapes start-up or the event loop ends with one line and status 1.
 int main(int argc, char** argv) {
+  try {
+    return runApplication(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uav-mapfusion: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "uav-mapfusion: internal error (unknown exception)\n");
+  }
+  return 1;
+}
+
+int runApplication(int argc, char** argv) {
   // --version must work without a display (e.g. right after installing the .deb).
   for (int i = 1; i < argc; ++i)
     if (QByteArray(argv[i]) == "--version") {

@@ -1,6 +1,9 @@
 # umf_core: the engine. Plain C++20 on Eigen, PCL, Ceres, GeographicLib, OpenCV; never Qt.
 add_library(umf_core STATIC
   common/error.cpp
+  common/input_file.cpp
+  common/atomic_file.cpp
+  common/json_input.cpp
   common/point_cloud.cpp
   common/memory.cpp
   common/pose.cpp

@@ -44,6 +44,8 @@ bool EngineController::start(const QString& title, Job job, Done done) {
           error = job(*sink);
         } catch (const std::exception& e) {  // a bug in core must not take the app down
           error = QStringLiteral("internal error: %1").arg(QString::fromUtf8(e.what()));
+        } catch (...) {
+          error = QStringLiteral("internal error (unknown exception)");
         }
         const bool cancelled = sink->cancelled();
         QMetaObject::invokeMethod(

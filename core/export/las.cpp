@@ -1,5 +1,8 @@
 #include "export/las.h"
 
+#include "common/atomic_file.h"
+#include "common/input_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -79,8 +82,10 @@ Expected<std::unique_ptr<LasWriter>> LasWriter::open(const std::string& path,
   w->options_ = options;
   if (!(options.scale > 0))
     return fail(ErrorCode::InvalidArgument, "LAS scale must be positive", path);
-  w->file_ = std::fopen(path.c_str(), "wb");
-  if (!w->file_) return fail(ErrorCode::WriteFailed, "cannot open for writing", path);
+  auto atomic = AtomicFile::create(path);
+  if (!atomic) return tl::unexpected(atomic.error());
+  w->atomic_ = std::move(*atomic);
+  w->file_ = w->atomic_->stream();
   w->record_length_ = uint16_t(36 + (options.residual_extra_bytes ? 4 : 0));
   w->min_ = Eigen::Vector3d::Constant(INFINITY);
   w->max_ = Eigen::Vector3d::Constant(-INFINITY);
@@ -104,9 +109,7 @@ Expected<std::unique_ptr<LasWriter>> LasWriter::open(const std::string& path,
   return w;
 }
 
-LasWriter::~LasWriter() {
-  if (file_) std::fclose(file_);
-}
+LasWriter::~LasWriter() = default;  // an unclosed writer's temporary is removed
 
 Expected<void> LasWriter::writeHeader() {
   std::vector<uint8_t> h;
@@ -194,16 +197,18 @@ Expected<void> LasWriter::write(const std::vector<LasPoint>& points) {
 Expected<void> LasWriter::close() {
   if (!file_) return {};
   auto ok = writeHeader();
-  const bool flushed = std::fflush(file_) == 0;
-  std::fclose(file_);
   file_ = nullptr;
-  if (!ok) return ok;
-  if (!flushed) return fail(ErrorCode::WriteFailed, "cannot flush", path_);
-  return {};
+  if (!ok) {
+    atomic_.reset();  // removes the temporary
+    return ok;
+  }
+  auto committed = atomic_->commit();
+  atomic_.reset();
+  return committed;
 }
 
 Expected<LasData> readLas(const std::string& path) {
-  if (!std::filesystem::exists(path)) return fail(ErrorCode::FileNotFound, "no such file", path);
+  if (auto file = checkInputFile(path); !file) return tl::unexpected(file.error());
   std::ifstream in(path, std::ios::binary);
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
@@ -237,6 +242,12 @@ Expected<LasData> readLas(const std::string& path) {
   if (h.point_format > 10)
     return fail(ErrorCode::BadHeader, "unknown point format " + std::to_string(h.point_format),
                 path);
+  if (header_size < 227 || header_size > bytes.size())
+    return fail(ErrorCode::BadHeader,
+                "header size " + std::to_string(header_size) + " is impossible", path, -1, 94);
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(h.scale[k]) || h.scale[k] == 0 || !std::isfinite(h.offset[k]))
+      return fail(ErrorCode::BadHeader, "scale / offset not finite and non-zero", path, -1, 131);
   size_t at = header_size;
   for (uint32_t v = 0; v < vlr_count && at + kVlrHeaderSize <= bytes.size(); ++v) {
     const std::string user = getText(b + at + 2, 16);
@@ -250,7 +261,16 @@ Expected<LasData> readLas(const std::string& path) {
                         h.point_format == 4 || h.point_format == 5;
   const bool has_rgb = h.point_format == 2 || h.point_format == 3 || h.point_format == 5 ||
                        h.point_format == 7 || h.point_format == 8 || h.point_format == 10;
-  if (uint64_t(point_offset) + h.point_count * h.record_length > bytes.size())
+  // Bytes each format's fields need (LAS 1.4 table of point data record formats).
+  static const int kMinRecord[11] = {20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67};
+  if (h.record_length < kMinRecord[h.point_format])
+    return fail(ErrorCode::BadHeader,
+                "record length " + std::to_string(h.record_length) + " is shorter than format " +
+                    std::to_string(h.point_format) + " needs (" +
+                    std::to_string(kMinRecord[h.point_format]) + ")",
+                path, -1, 105);
+  if (point_offset < header_size || point_offset > bytes.size() ||
+      h.point_count > (bytes.size() - point_offset) / h.record_length)
     return fail(ErrorCode::Truncated,
                 "point data truncated: " + std::to_string(h.point_count) + " records announced",
                 path, -1, int64_t(bytes.size()));

@@ -11,6 +11,10 @@
 
 #include "common/error.h"
 
+namespace umf {
+class AtomicFile;
+}
+
 namespace umf::exporter {
 
 struct LasPoint {
@@ -49,6 +53,7 @@ class LasWriter {
   Expected<void> writeHeader();
   std::string path_;
   LasOptions options_;
+  std::unique_ptr<AtomicFile> atomic_;  ///< the temporary, renamed over path_ by close()
   std::FILE* file_ = nullptr;
   uint32_t point_offset_ = 0, vlr_count_ = 0;
   uint16_t record_length_ = 36;

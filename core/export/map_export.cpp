@@ -7,6 +7,7 @@
 #include "export/crs_converter.h"
 #include "export/las.h"
 #include "export/ply.h"
+#include "io/session.h"
 
 namespace umf::exporter {
 namespace {
@@ -79,7 +80,8 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
   double done = 0.0;
   for (const auto& group : groups) {
     const std::string stem =
-        options.per_session ? out_stem + "_" + group.front()->session->info.name : out_stem;
+        options.per_session ? out_stem + "_" + io::safeFileName(group.front()->session->info.name)
+                            : out_stem;
     Sink sink;
     if (options.write_las) {
       LasOptions las;

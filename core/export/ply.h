@@ -10,6 +10,10 @@
 
 #include "common/error.h"
 
+namespace umf {
+class AtomicFile;
+}
+
 namespace umf::exporter {
 
 struct PlyOptions {
@@ -33,6 +37,7 @@ class PlyWriter {
   PlyWriter() = default;
   std::string path_;
   PlyOptions options_;
+  std::unique_ptr<AtomicFile> atomic_;  ///< the temporary, renamed over path_ by close()
   std::FILE* file_ = nullptr;
   long count_position_ = 0;
   uint64_t count_ = 0;

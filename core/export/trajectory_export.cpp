@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "common/atomic_file.h"
 #include "io/tum.h"
 
 namespace umf::exporter {
@@ -10,8 +11,9 @@ Expected<void> exportTrajectory(const Trajectory& poses, const io::EnuFrame& fra
                                 const std::string& stem) {
   if (auto ok = io::writeTum(stem + ".txt", poses); !ok) return ok;
   const std::string path = stem + ".csv";
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file) return fail(ErrorCode::WriteFailed, "cannot open for writing", path);
+  auto atomic = AtomicFile::create(path);
+  if (!atomic) return tl::unexpected(atomic.error());
+  std::FILE* file = (*atomic)->stream();
   std::fprintf(file, "t,e,n,u,qx,qy,qz,qw,lat,lon,alt\n");
   for (const auto& p : poses) {
     const Eigen::Vector3d t = p.T_world_body.translation();
@@ -20,10 +22,7 @@ Expected<void> exportTrajectory(const Trajectory& poses, const io::EnuFrame& fra
     std::fprintf(file, "%.6f,%.4f,%.4f,%.4f,%.9f,%.9f,%.9f,%.9f,%.10f,%.10f,%.4f\n", p.t_s, t.x(),
                  t.y(), t.z(), q.x(), q.y(), q.z(), q.w(), g.lat_deg, g.lon_deg, g.alt_m);
   }
-  const bool ok = std::fflush(file) == 0 && !std::ferror(file);
-  std::fclose(file);
-  if (!ok) return fail(ErrorCode::WriteFailed, "write error (disk full?)", path);
-  return {};
+  return (*atomic)->commit();
 }
 
 }  // namespace umf::exporter

@@ -1,4 +1,5 @@
 // NMEA 0183 reader: GGA (position, quality), GST (accuracy), ZDA / RMC (date).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -6,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "common/input_file.h"
 #include "io/rtk.h"
 
 namespace umf::io {
@@ -30,21 +32,36 @@ double toNumber(const std::string& s) {
   return end == s.c_str() ? NAN : v;
 }
 
-// ddmm.mmmm / dddmm.mmmm with hemisphere letter to signed degrees.
+// ddmm.mmmm / dddmm.mmmm with hemisphere letter to signed degrees; NaN when malformed.
 double toDegrees(const std::string& value, const std::string& hemisphere) {
   const double raw = toNumber(value);
-  if (!std::isfinite(raw)) return NAN;
+  if (!std::isfinite(raw) || raw < 0) return NAN;
   const double degrees = std::floor(raw / 100.0);
-  const double result = degrees + (raw - 100.0 * degrees) / 60.0;
-  return (hemisphere == "S" || hemisphere == "W") ? -result : result;
+  const double minutes = raw - 100.0 * degrees;
+  if (minutes >= 60.0) return NAN;
+  const double result = degrees + minutes / 60.0;
+  if (hemisphere == "S" || hemisphere == "W") return -result;
+  return (hemisphere == "N" || hemisphere == "E") ? result : NAN;
 }
 
-// hhmmss.sss to seconds of the day.
+// hhmmss.sss to seconds of the day; NaN for an impossible time (25:00, 12:61, ...).
 double toSecondsOfDay(const std::string& s) {
   const double raw = toNumber(s);
-  if (!std::isfinite(raw)) return NAN;
+  if (!std::isfinite(raw) || raw < 0 || raw >= 240000.0) return NAN;
   const int hh = int(raw / 10000), mm = int(raw / 100) % 100;
-  return hh * 3600.0 + mm * 60.0 + (raw - hh * 10000 - mm * 100);
+  const double ss = raw - hh * 10000 - mm * 100;
+  if (hh > 23 || mm > 59 || ss >= 61.0) return NAN;  // 60.x: a leap second
+  return hh * 3600.0 + mm * 60.0 + ss;
+}
+
+// Digits only, as an integer; -1 otherwise (std::stoi would throw).
+int toDigits(const std::string& s) {
+  if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), ::isdigit)) return -1;
+  return std::atoi(s.c_str());
+}
+
+bool plausibleDate(int year, int month, int day) {
+  return year >= 1980 && year <= 2200 && month >= 1 && month <= 12 && day >= 1 && day <= 31;
 }
 
 double unixDay(int year, int month, int day) {
@@ -62,15 +79,17 @@ struct PendingFix {
 }  // namespace
 
 Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& table) {
-  if (!std::filesystem::exists(path)) return fail(ErrorCode::FileNotFound, "no such file", path);
-  std::ifstream in(path);
+  if (auto file = checkInputFile(path); !file) return tl::unexpected(file.error());
+  std::ifstream in(path, std::ios::binary);
   if (!in) return fail(ErrorCode::CannotOpen, "cannot open for reading", path);
+  LineReader reader(in);
   RtkReadResult result;
+  int bad_dates = 0;
   std::vector<PendingFix> fixes;
   std::map<std::string, std::pair<double, double>> gst;  // time -> (sigma_h, sigma_v)
   double day_start = NAN;
   std::string line;
-  while (std::getline(in, line)) {
+  while (reader.next(line)) {
     while (!line.empty() && (line.back() == '\r' || line.back() == '\n')) line.pop_back();
     const auto dollar = line.find('$');
     if (dollar == std::string::npos) continue;
@@ -86,7 +105,8 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
       PendingFix fix;
       fix.time_key = f[1];
       fix.seconds_of_day = toSecondsOfDay(f[1]);
-      fix.sample.fix = FixType(std::atoi(f[6].c_str()));
+      const int quality = toDigits(f[6]);
+      fix.sample.fix = quality < 0 ? FixType::Invalid : FixType(std::min(quality, 255));
       const double geoid_separation = std::isfinite(toNumber(f[11])) ? toNumber(f[11]) : 0.0;
       fix.sample.position = {toDegrees(f[2], f[3]), toDegrees(f[4], f[5]),
                              toNumber(f[9]) + geoid_separation};
@@ -96,15 +116,24 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
       if (std::isfinite(lat) && std::isfinite(lon) && std::isfinite(alt))
         gst[f[1]] = {std::sqrt(0.5 * (lat * lat + lon * lon)), alt};
     } else if (type == "ZDA" && f.size() >= 5 && std::isnan(day_start)) {
-      if (!f[2].empty() && !f[3].empty() && !f[4].empty())
-        day_start =
-            unixDay(std::atoi(f[4].c_str()), std::atoi(f[3].c_str()), std::atoi(f[2].c_str()));
-    } else if (type == "RMC" && f.size() >= 10 && std::isnan(day_start) && f[9].size() == 6) {
-      const int dd = std::stoi(f[9].substr(0, 2)), mo = std::stoi(f[9].substr(2, 2));
-      const int yy = std::stoi(f[9].substr(4, 2));
-      day_start = unixDay(2000 + yy, mo, dd);
+      const int dd = toDigits(f[2]), mo = toDigits(f[3]), yyyy = toDigits(f[4]);
+      if (plausibleDate(yyyy, mo, dd))
+        day_start = unixDay(yyyy, mo, dd);
+      else
+        ++bad_dates;
+    } else if (type == "RMC" && f.size() >= 10 && std::isnan(day_start)) {
+      const int ddmmyy = f[9].size() == 6 ? toDigits(f[9]) : -1;
+      const int dd = ddmmyy / 10000, mo = ddmmyy / 100 % 100, yy = ddmmyy % 100;
+      if (ddmmyy >= 0 && plausibleDate(2000 + yy, mo, dd))
+        day_start = unixDay(2000 + yy, mo, dd);
+      else if (!f[9].empty())
+        ++bad_dates;
     }
   }
+  if (reader.tooLong()) return tl::unexpected(reader.tooLongError(path));
+  if (bad_dates)
+    result.warnings.push_back(path + ": " + std::to_string(bad_dates) +
+                              " ZDA / RMC sentences with an impossible date ignored");
   if (std::isnan(day_start)) {
     day_start = 0.0;
     result.warnings.push_back(path + ": no ZDA or RMC date; times are seconds of the UTC day");
@@ -112,9 +141,10 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
   double day_offset = 0.0, previous = -1.0;
   int without_gst = 0;
   for (auto& fix : fixes) {
-    if (previous >= 0 && fix.seconds_of_day + 43200.0 < previous)
-      day_offset += 86400.0;  // midnight
-    previous = fix.seconds_of_day;
+    // Midnight: the clock wraps from the day's last hour into the next day's first hour. A
+    // glitching epoch elsewhere must not add a day to every later fix.
+    if (previous >= 82800.0 && fix.seconds_of_day < 3600.0) day_offset += 86400.0;
+    if (std::isfinite(fix.seconds_of_day)) previous = fix.seconds_of_day;
     RtkSample s = fix.sample;
     s.t_s = day_start + day_offset + fix.seconds_of_day;
     if (auto it = gst.find(fix.time_key); it != gst.end()) {
@@ -123,21 +153,16 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
       table.apply(s);
       ++without_gst;
     }
-    const bool finite = std::isfinite(s.t_s) && std::isfinite(s.position.lat_deg) &&
-                        std::isfinite(s.position.lon_deg) && std::isfinite(s.position.alt_m);
-    if (s.fix == FixType::Invalid || !finite) {
-      ++result.dropped_invalid;
-      continue;
-    }
-    if (!result.samples.empty() && s.t_s <= result.samples.back().t_s) continue;  // repeated epoch
+    if (!admitRtkSample(s, result)) continue;
+    // The same epoch twice (two talkers, GP and GN) is one fix, not a glitch.
+    if (!result.samples.empty() && s.t_s == result.samples.back().t_s) continue;
     result.samples.push_back(s);
   }
+  dropTimeGlitches(result);
   if (result.bad_checksums)
     result.warnings.push_back(path + ": " + std::to_string(result.bad_checksums) +
                               " sentences with a bad checksum skipped");
-  if (result.dropped_invalid)
-    result.warnings.push_back(path + ": " + std::to_string(result.dropped_invalid) +
-                              " GGA fixes without a valid position dropped");
+  warnRtkDrops(path, result);
   if (without_gst)
     result.warnings.push_back(path + ": " + std::to_string(without_gst) +
                               " fixes without GST, sigma from the fix-type table");

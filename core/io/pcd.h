@@ -1,5 +1,6 @@
 #pragma once
-// PCD scans through PCL (ascii, binary, binary_compressed). The PCL types stay in pcd.cpp.
+// PCD scans (ascii, binary, binary_compressed): read by our own validating decoder, written
+// through PCL. The PCL types stay in pcd.cpp.
 #include <string>
 
 #include "common/error.h"
@@ -9,9 +10,10 @@ namespace umf::io {
 
 enum class PcdEncoding { Ascii, Binary, BinaryCompressed };
 
-/// Reads x y z and, when present, intensity and packed rgb / rgba. Checks the header before
-/// PCL parses the data, so that a bad header or truncated data gets a precise message; points
-/// with non-finite coordinates are an error (`allow_nonfinite` drops them instead).
+/// Reads x y z and, when present, intensity and packed rgb / rgba. Every header value is checked
+/// against the others and the file size before any allocation, so that a bad header, a short
+/// ASCII line or truncated / corrupt compressed data gets a precise message (line or byte);
+/// points with non-finite coordinates are an error (`allow_nonfinite` drops them instead).
 Expected<PointCloud> readPcd(const std::string& path, bool allow_nonfinite = false);
 
 /// Writes x y z intensity (and rgb when present).

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <map>
 
+#include "common/input_file.h"
+
 namespace umf::io {
 namespace {
 
@@ -69,11 +71,36 @@ bool nextRecord(const uint8_t*& p, const uint8_t* end, Record& r, std::string& w
   return true;
 }
 
+// Caps that keep a hostile bag from costing memory: real chunks are ~768 KB, real records far
+// under the header cap. A chunk may not claim to grow more than kMaxChunkRatio times.
+constexpr uint32_t kMaxRecordHeaderBytes = 1u << 20;
+constexpr uint64_t kMaxChunkBytes = 256ull << 20;
+constexpr uint64_t kMaxChunkRatio = 1000;
+constexpr uint64_t kMaxTotalDecompressedBytes = 64ull << 30;
+
+Expected<void> checkChunkSize(const std::string& kind, size_t size, uint64_t declared,
+                              const std::string& path, int64_t offset) {
+  auto refuse = [&](const std::string& why) {
+    return fail(ErrorCode::BadValue, "chunk " + why, path, -1, offset);
+  };
+  if (declared > kMaxChunkBytes)
+    return refuse("declares " + std::to_string(declared) + " bytes, over the 256 MB cap");
+  if (kind == "none" && declared != size)
+    return refuse("declares " + std::to_string(declared) + " bytes but holds " +
+                  std::to_string(size) + " uncompressed");
+  if (declared > uint64_t(size) * kMaxChunkRatio + 4096)
+    return refuse("claims to grow from " + std::to_string(size) + " to " +
+                  std::to_string(declared) + " bytes (corrupt size field)");
+  return {};
+}
+
 Expected<std::vector<uint8_t>> decompress(const std::string& kind, const uint8_t* data, size_t size,
                                           uint32_t expected, const std::string& path,
                                           int64_t offset) {
-  std::vector<uint8_t> out(expected);
+  if (auto ok = checkChunkSize(kind, size, expected, path, offset); !ok)
+    return tl::unexpected(ok.error());
   if (kind == "none") return std::vector<uint8_t>(data, data + size);
+  std::vector<uint8_t> out(expected);
   if (kind == "bz2") {
     unsigned int length = expected;
     const int rc = BZ2_bzBuffToBuffDecompress(
@@ -98,6 +125,58 @@ Expected<std::vector<uint8_t>> decompress(const std::string& kind, const uint8_t
   }
   return fail(ErrorCode::BadValue, "unknown chunk compression '" + kind + "'", path, -1, offset);
 }
+
+// Reads a bag record by record from disk: only one chunk is ever in memory.
+class BagStream {
+ public:
+  BagStream(std::ifstream& in, uint64_t file_size) : in_(in), file_size_(file_size) {}
+  uint64_t position() const { return position_; }
+  bool atEnd() const { return position_ >= file_size_; }
+  void seek(uint64_t position) {
+    position_ = position;
+    in_.seekg(std::streamoff(position));
+  }
+
+  // The record's header fields and its data (read only when `want_data`; skipped otherwise).
+  bool next(Record& r, std::vector<uint8_t>& data, bool want_data_for_all, std::string& why) {
+    uint32_t header_len = 0, data_len = 0;
+    if (!readBytes(&header_len, 4)) return why = "record header truncated", false;
+    if (header_len > kMaxRecordHeaderBytes || header_len > remaining())
+      return why = "record header length " + std::to_string(header_len) + " is impossible", false;
+    header_.resize(header_len);
+    if (!readBytes(header_.data(), header_len)) return why = "record header truncated", false;
+    r.header.clear();
+    if (!parseHeader(header_.data(), header_len, r.header))
+      return why = "malformed record header", false;
+    if (!readBytes(&data_len, 4)) return why = "record data length truncated", false;
+    if (data_len > remaining()) return why = "record data truncated", false;
+    const uint8_t op = r.op();
+    const bool wanted = want_data_for_all || op == 0x05 || op == 0x07 || op == 0x02;
+    if (!wanted || data_len > kMaxChunkBytes) {
+      seek(position_ + data_len);
+      r.data = nullptr, r.data_size = 0;
+      return true;
+    }
+    data.resize(data_len);
+    if (!readBytes(data.data(), data_len)) return why = "record data truncated", false;
+    r.data = data.data(), r.data_size = data_len;
+    return true;
+  }
+
+ private:
+  uint64_t remaining() const { return file_size_ > position_ ? file_size_ - position_ : 0; }
+  bool readBytes(void* out, uint64_t n) {
+    if (n > remaining()) return false;
+    in_.read(static_cast<char*>(out), std::streamsize(n));
+    if (!in_) return false;
+    position_ += n;
+    return true;
+  }
+  std::ifstream& in_;
+  uint64_t file_size_;
+  uint64_t position_ = 0;
+  std::vector<uint8_t> header_;
+};
 
 struct Connection {
   std::string topic, type;
@@ -138,12 +217,13 @@ FixType fixFromDjiSolution(int solution) {
 }
 
 Expected<RosbagRtk> readRosbagRtk(const std::string& path, const RosbagRtkOptions& options) {
-  if (!std::filesystem::exists(path)) return fail(ErrorCode::FileNotFound, "no such file", path);
+  auto file_size = checkInputFile(path);
+  if (!file_size) return tl::unexpected(file_size.error());
   std::ifstream in(path, std::ios::binary);
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
+  if (!in) return fail(ErrorCode::CannotOpen, "cannot open for reading", path);
   static const char kMagic[] = "#ROSBAG V2.0\n";
-  if (bytes.size() < 13 || std::memcmp(bytes.data(), kMagic, 13) != 0)
+  char magic[13] = {};
+  if (*file_size < 13 || !in.read(magic, 13) || std::memcmp(magic, kMagic, 13) != 0)
     return fail(ErrorCode::BadHeader, "not a ROS bag 2.0 (no '#ROSBAG V2.0' line)", path, 1);
   RosbagRtk out;
   std::map<uint32_t, Connection> connections;
@@ -172,19 +252,25 @@ Expected<RosbagRtk> readRosbagRtk(const std::string& path, const RosbagRtkOption
       }
     }
   };
-  const uint8_t* p = bytes.data() + 13;
-  const uint8_t* end = bytes.data() + bytes.size();
+  BagStream stream(in, *file_size);
+  stream.seek(13);
   Record record;
+  std::vector<uint8_t> record_data;
+  uint64_t decompressed_total = 0;
   std::string why;
-  while (p < end) {
-    const int64_t offset = int64_t(p - bytes.data());
-    if (!nextRecord(p, end, record, why)) return fail(ErrorCode::Truncated, why, path, -1, offset);
+  while (!stream.atEnd()) {
+    const int64_t offset = int64_t(stream.position());
+    if (!stream.next(record, record_data, false, why))
+      return fail(ErrorCode::Truncated, why, path, -1, offset);
     if (record.op() == 0x05) {
       ++out.chunks;
       auto data =
           decompress(record.header.count("compression") ? record.header.at("compression") : "none",
                      record.data, record.data_size, record.field<uint32_t>("size"), path, offset);
       if (!data) return tl::unexpected(data.error());
+      decompressed_total += data->size();
+      if (decompressed_total > kMaxTotalDecompressedBytes)
+        return fail(ErrorCode::BadValue, "chunks decompress to more than 64 GB", path, -1, offset);
       const uint8_t* q = data->data();
       const uint8_t* q_end = q + data->size();
       Record inner;
@@ -245,11 +331,7 @@ Expected<RosbagRtk> readRosbagRtk(const std::string& path, const RosbagRtkOption
     } else {
       options.sigma_table.apply(s);
     }
-    if (s.fix == FixType::Invalid || !std::isfinite(s.position.lat_deg) ||
-        !std::isfinite(s.position.alt_m)) {
-      ++out.rtk.dropped_invalid;
-      continue;
-    }
+    if (!admitRtkSample(s, out.rtk)) continue;
     out.rtk.samples.push_back(s);
   }
   std::sort(out.rtk.samples.begin(), out.rtk.samples.end(),
@@ -257,9 +339,7 @@ Expected<RosbagRtk> readRosbagRtk(const std::string& path, const RosbagRtkOption
   out.rtk.samples.erase(std::unique(out.rtk.samples.begin(), out.rtk.samples.end(),
                                     [](const auto& a, const auto& b) { return a.t_s == b.t_s; }),
                         out.rtk.samples.end());
-  if (out.rtk.dropped_invalid)
-    out.rtk.warnings.push_back(path + ": " + std::to_string(out.rtk.dropped_invalid) +
-                               " NavSatFix messages without a fix dropped");
+  warnRtkDrops(path, out.rtk);
   if (!out.rtk.samples.empty() && !out.rtk.samples.front().sigma_reported)
     out.rtk.warnings.push_back(path +
                                ": NavSatFix carries no covariance, sigma from the fix-type table");

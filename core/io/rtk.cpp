@@ -1,5 +1,7 @@
 #include "io/rtk.h"
 
+#include <cerrno>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +10,9 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/input_file.h"
 
 namespace umf::io {
 namespace {
@@ -30,8 +35,10 @@ std::string trim(std::string s) {
 bool parseDouble(const std::string& text, double& value) {
   if (text.empty()) return false;
   char* end = nullptr;
+  errno = 0;
   value = std::strtod(text.c_str(), &end);
-  return end != text.c_str() && *end == '\0';
+  // NaN / Inf are numbers here (the row is dropped and counted); 1e400 is not.
+  return end != text.c_str() && *end == '\0' && !(errno == ERANGE && std::isinf(value));
 }
 
 bool finite(const RtkSample& s) {
@@ -40,18 +47,79 @@ bool finite(const RtkSample& s) {
          std::isfinite(s.sigma_h_m) && std::isfinite(s.sigma_v_m);
 }
 
-Expected<void> checkIncreasing(const std::vector<RtkSample>& samples, const std::string& path) {
-  for (size_t i = 1; i < samples.size(); ++i)
-    if (samples[i].t_s <= samples[i - 1].t_s) {
-      char buffer[96];
-      std::snprintf(buffer, sizeof buffer, "RTK time %.3f is not after the previous %.3f",
-                    samples[i].t_s, samples[i - 1].t_s);
-      return fail(ErrorCode::NonIncreasingTime, buffer, path);
-    }
-  return {};
+bool knownFix(FixType fix) {
+  switch (fix) {
+    case FixType::Invalid:
+    case FixType::Single:
+    case FixType::Dgnss:
+    case FixType::RtkFixed:
+    case FixType::RtkFloat:
+      return true;
+  }
+  return false;
 }
 
 }  // namespace
+
+bool admitRtkSample(RtkSample& s, RtkReadResult& result) {
+  if (!knownFix(s.fix)) {
+    ++result.dropped_unknown_fix;
+    return false;
+  }
+  if (s.fix == FixType::Invalid || !finite(s)) {
+    ++result.dropped_invalid;
+    return false;
+  }
+  if (std::abs(s.position.lat_deg) > 90.0 || std::abs(s.position.lon_deg) > 180.0 ||
+      std::abs(s.position.alt_m) > kMaxRtkHeightM) {
+    ++result.dropped_out_of_range;
+    return false;
+  }
+  if (s.sigma_h_m < kMinRtkSigmaM || s.sigma_v_m < kMinRtkSigmaM) {
+    s.sigma_h_m = std::max(s.sigma_h_m, kMinRtkSigmaM);
+    s.sigma_v_m = std::max(s.sigma_v_m, kMinRtkSigmaM);
+    ++result.sigma_floored;
+  }
+  return true;
+}
+
+void warnRtkDrops(const std::string& path, RtkReadResult& result) {
+  auto warn = [&](int count, const std::string& what) {
+    if (count > 0) result.warnings.push_back(path + ": " + std::to_string(count) + " " + what);
+  };
+  warn(result.dropped_invalid, "fixes without a valid position (quality 0 or NaN) dropped");
+  warn(result.dropped_unknown_fix,
+       "fixes with a quality outside 1, 2, 4, 5 (dead reckoning, manual, simulator) dropped");
+  warn(result.dropped_out_of_range,
+       "fixes outside the Earth (|lat| > 90, |lon| > 180 or |h| > 10 km) dropped");
+  warn(result.dropped_time_glitch, "epochs out of time order with their neighbours dropped");
+  warn(result.sigma_floored, "sigmas below 5 mm raised to 5 mm");
+}
+
+void dropTimeGlitches(RtkReadResult& result) {
+  auto& samples = result.samples;
+  const size_t n = samples.size();
+  if (n < 2) return;
+  // Longest strictly increasing subsequence (patience sorting), then keep only its members.
+  std::vector<size_t> tail_index, previous(n, SIZE_MAX);
+  for (size_t i = 0; i < n; ++i) {
+    auto it = std::lower_bound(tail_index.begin(), tail_index.end(), samples[i].t_s,
+                               [&](size_t k, double t) { return samples[k].t_s < t; });
+    if (it != tail_index.begin()) previous[i] = *std::prev(it);
+    if (it == tail_index.end())
+      tail_index.push_back(i);
+    else
+      *it = i;
+  }
+  std::vector<bool> keep(n, false);
+  for (size_t k = tail_index.back(); k != SIZE_MAX; k = previous[k]) keep[k] = true;
+  std::vector<RtkSample> kept;
+  kept.reserve(tail_index.size());
+  for (size_t i = 0; i < n; ++i)
+    if (keep[i]) kept.push_back(samples[i]);
+  result.dropped_time_glitch += int(n - kept.size());
+  samples = std::move(kept);
+}
 
 void RtkSigmaTable::apply(RtkSample& s) const {
   s.sigma_reported = false;
@@ -74,12 +142,15 @@ void RtkSigmaTable::apply(RtkSample& s) const {
 Expected<RtkReadResult> readRtkCsv(const std::string& path,
                                    const std::optional<Geodetic>& enu_origin,
                                    const RtkSigmaTable& table) {
-  if (!std::filesystem::exists(path)) return fail(ErrorCode::FileNotFound, "no such file", path);
+  if (auto file = checkInputFile(path); !file) return tl::unexpected(file.error());
   std::ifstream in(path);
   if (!in) return fail(ErrorCode::CannotOpen, "cannot open for reading", path);
+  LineReader reader(in);
   std::string line;
-  if (!std::getline(in, line))
+  if (!reader.next(line)) {
+    if (reader.tooLong()) return tl::unexpected(reader.tooLongError(path));
     return fail(ErrorCode::BadHeader, "empty file: no header row", path, 1);
+  }
   std::map<std::string, size_t> column;
   const auto names = split(trim(line), ',');
   for (size_t k = 0; k < names.size(); ++k) column[trim(names[k])] = k;
@@ -94,9 +165,8 @@ Expected<RtkReadResult> readRtkCsv(const std::string& path,
   std::optional<EnuFrame> frame;
   if (!geodetic) frame.emplace(*enu_origin);
   RtkReadResult result;
-  int64_t line_number = 1;
-  while (std::getline(in, line)) {
-    ++line_number;
+  while (reader.next(line)) {
+    const int64_t line_number = reader.lineNumber();
     line = trim(line);
     if (line.empty() || line[0] == '#') continue;
     const auto cells = split(line, ',');
@@ -117,7 +187,8 @@ Expected<RtkReadResult> readRtkCsv(const std::string& path,
       if (!r) return tl::unexpected(r.error());
     if (column.count("fix"))
       if (auto r = number("fix", fix); !r) return tl::unexpected(r.error());
-    s.fix = FixType(int(fix));
+    // A fix code that is not a small integer cannot be cast safely; it is "unknown".
+    s.fix = (fix >= 0 && fix <= 255 && fix == std::floor(fix)) ? FixType(int(fix)) : FixType(-1);
     if (geodetic)
       s.position = {a, b, c};
     else
@@ -128,32 +199,31 @@ Expected<RtkReadResult> readRtkCsv(const std::string& path,
     } else {
       table.apply(s);
     }
-    if (s.fix == FixType::Invalid || !finite(s)) {
-      ++result.dropped_invalid;
-      continue;
+    if (!admitRtkSample(s, result)) continue;
+    if (!result.samples.empty() && s.t_s <= result.samples.back().t_s) {
+      char buffer[96];
+      std::snprintf(buffer, sizeof buffer, "RTK time %.3f is not after the previous %.3f", s.t_s,
+                    result.samples.back().t_s);
+      return fail(ErrorCode::NonIncreasingTime, buffer, path, reader.lineNumber());
     }
     result.samples.push_back(s);
   }
-  if (auto ok = checkIncreasing(result.samples, path); !ok) return tl::unexpected(ok.error());
-  if (result.dropped_invalid)
-    result.warnings.push_back(path + ": " + std::to_string(result.dropped_invalid) +
-                              " rows without a valid fix dropped");
+  if (reader.tooLong()) return tl::unexpected(reader.tooLongError(path));
+  warnRtkDrops(path, result);
   if (!has_sigma)
     result.warnings.push_back(path + ": no sigma_h/sigma_v columns, sigma from the fix-type table");
   return result;
 }
 
 Expected<void> writeRtkCsv(const std::string& path, const std::vector<RtkSample>& samples) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file) return fail(ErrorCode::WriteFailed, "cannot open for writing", path);
+  auto atomic = AtomicFile::create(path);
+  if (!atomic) return tl::unexpected(atomic.error());
+  std::FILE* file = (*atomic)->stream();
   std::fprintf(file, "t,lat,lon,alt,sigma_h,sigma_v,fix\n");
   for (const auto& s : samples)
     std::fprintf(file, "%.3f,%.10f,%.10f,%.4f,%.4f,%.4f,%d\n", s.t_s, s.position.lat_deg,
                  s.position.lon_deg, s.position.alt_m, s.sigma_h_m, s.sigma_v_m, int(s.fix));
-  const bool ok = std::fflush(file) == 0 && !std::ferror(file);
-  std::fclose(file);
-  if (!ok) return fail(ErrorCode::WriteFailed, "write error (disk full?)", path);
-  return {};
+  return (*atomic)->commit();
 }
 
 bool nmeaChecksumOk(const std::string& sentence) {

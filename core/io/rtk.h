@@ -34,8 +34,26 @@ struct RtkReadResult {
   std::vector<RtkSample> samples;  ///< time-ordered, fix > 0, finite
   int dropped_invalid = 0;         ///< rows / fixes with quality 0 or non-finite values
   int bad_checksums = 0;           ///< NMEA sentences skipped for a checksum mismatch
+  int dropped_out_of_range = 0;    ///< latitude, longitude or height outside the Earth
+  int dropped_unknown_fix = 0;     ///< fix codes outside FixType (dead reckoning, manual, ...)
+  int dropped_time_glitch = 0;     ///< epochs out of order with their neighbours
+  int sigma_floored = 0;           ///< sigmas <= 0 or below kMinRtkSigmaM raised to it
   std::vector<std::string> warnings;
 };
+
+/// Smallest sigma believed; a receiver reporting 0 or 1 mm would pin the solution.
+constexpr double kMinRtkSigmaM = 0.005;
+/// |height| above this is not a UAV flight on Earth (a wrong column or unit).
+constexpr double kMaxRtkHeightM = 10000.0;
+
+/// Screens one sample before it is kept: true to keep it. Counts each reason for dropping it
+/// in `result`; a sigma <= 0 or below kMinRtkSigmaM is raised to the floor and counted.
+bool admitRtkSample(RtkSample& sample, RtkReadResult& result);
+/// Appends one warning per non-zero count of `result`, naming `path`.
+void warnRtkDrops(const std::string& path, RtkReadResult& result);
+/// Keeps the longest run of strictly increasing times (in file order) and drops the rest as
+/// time glitches: one epoch jumping ahead costs that epoch, not every later fix.
+void dropTimeGlitches(RtkReadResult& result);
 
 /// `enu_origin` is needed when the file has e,n,u columns instead of lat,lon,alt.
 Expected<RtkReadResult> readRtkCsv(const std::string& path,

@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+
+#include "common/input_file.h"
+#include "common/json_input.h"
 
 #include "io/pcd.h"
 #include "io/rosbag.h"
@@ -19,40 +24,29 @@ namespace {
 Expected<SessionInfo> readSessionInfo(const fs::path& path, const std::string& default_name) {
   SessionInfo info;
   info.name = default_name;
-  if (!fs::exists(path)) return info;
-  std::ifstream in(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    return fail(ErrorCode::BadValue, std::string("invalid JSON: ") + e.what(), path.string());
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return info;
+  auto j = readJsonObjectFile(path.string());
+  if (!j) return tl::unexpected(j.error());
+  JsonFields fields(*j, "", path.string());
+  fields.text("name", info.name);
+  fields.integer("id", 1, 65535, info.id);
+  fields.text("lidar", info.lidar);
+  std::string frame = "body";
+  fields.text("scan_frame", frame);
+  if (frame != "body" && frame != "odom")
+    fields.failAt("scan_frame", "must be \"body\" or \"odom\", not \"" + frame + "\"");
+  info.scan_frame = frame == "odom" ? ScanFrame::Odometry : ScanFrame::Body;
+  std::vector<double> origin;
+  fields.numbers("enu_origin", 3, origin);
+  if (origin.size() == 3) {
+    if (std::abs(origin[0]) > 90 || std::abs(origin[1]) > 180 || std::abs(origin[2]) > 10000)
+      fields.failAt("enu_origin", "[lat, lon, h] outside the Earth");
+    info.enu_origin = Geodetic{origin[0], origin[1], origin[2]};
   }
-  try {
-    if (j.contains("name")) info.name = j.at("name").get<std::string>();
-    if (j.contains("id")) info.id = j.at("id").get<int>();
-    if (j.contains("lidar")) info.lidar = j.at("lidar").get<std::string>();
-    if (j.contains("scan_frame")) {
-      const auto frame = j.at("scan_frame").get<std::string>();
-      if (frame != "body" && frame != "odom")
-        return fail(ErrorCode::BadValue,
-                    "scan_frame must be \"body\" or \"odom\", not \"" + frame + "\"",
-                    path.string());
-      info.scan_frame = frame == "odom" ? ScanFrame::Odometry : ScanFrame::Body;
-    }
-    if (j.contains("enu_origin")) {
-      const auto o = j.at("enu_origin").get<std::vector<double>>();
-      if (o.size() != 3)
-        return fail(ErrorCode::BadValue, "enu_origin needs [lat, lon, alt]", path.string());
-      info.enu_origin = Geodetic{o[0], o[1], o[2]};
-    }
-    if (j.contains("allow_missing_scans"))
-      info.allow_missing_scans = j.at("allow_missing_scans").get<bool>();
-  } catch (const nlohmann::json::exception& e) {
-    return fail(ErrorCode::BadValue, std::string("wrong value type: ") + e.what(), path.string());
-  }
-  if (info.id < 0 || info.id > 65535)
-    return fail(ErrorCode::BadValue, "id " + std::to_string(info.id) + " is outside 1..65535",
-                path.string());
+  fields.boolean("allow_missing_scans", info.allow_missing_scans);
+  if (!fields.ok()) return tl::unexpected(fields.error());
+  if (info.name.empty()) info.name = default_name;
   return info;
 }
 
@@ -65,8 +59,11 @@ Expected<std::vector<std::string>> matchScans(const fs::path& dir, const Traject
   std::map<int64_t, size_t> by_microsecond;
   for (size_t i = 0; i < poses.size(); ++i) by_microsecond[std::llround(poses[i].t_s * 1e6)] = i;
   std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.path().extension() == ".pcd") files.push_back(entry.path());
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".pcd") files.push_back(it->path());
+  if (ec)
+    return fail(ErrorCode::CannotOpen, "cannot list the scans: " + ec.message(), dir.string());
   std::sort(files.begin(), files.end());
   int orphans = 0;
   for (const auto& file : files) {
@@ -74,8 +71,10 @@ Expected<std::vector<std::string>> matchScans(const fs::path& dir, const Traject
     const bool is_index = !stem.empty() && std::all_of(stem.begin(), stem.end(), ::isdigit);
     std::optional<size_t> index;
     if (is_index) {
-      const size_t k = std::stoull(stem);
-      if (k < poses.size()) index = k;
+      int64_t k = 0;
+      if (!parseInteger(stem, 0, INT64_MAX, k))
+        return fail(ErrorCode::ScanPoseMismatch, "scan index overflows", file.string());
+      if (uint64_t(k) < poses.size()) index = size_t(k);
     } else {
       char* end = nullptr;
       const double t = std::strtod(stem.c_str(), &end);
@@ -89,6 +88,11 @@ Expected<std::vector<std::string>> matchScans(const fs::path& dir, const Traject
       ++orphans;
       continue;
     }
+    if (!paths[*index].empty())
+      return fail(ErrorCode::ScanPoseMismatch,
+                  "maps to the same pose (line " + std::to_string(*index + 1) +
+                      " of the poses) as " + fs::path(paths[*index]).filename().string(),
+                  file.string());
     paths[*index] = file.string();
   }
   const auto missing = std::count(paths.begin(), paths.end(), std::string());
@@ -139,6 +143,60 @@ Expected<void> loadRtk(Session& s, const fs::path& folder, const ImportOptions& 
 
 }  // namespace
 
+std::string safeFileName(const std::string& name) {
+  std::string out;
+  for (size_t i = 0; i < name.size(); ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    // The length of a well-formed UTF-8 sequence starting here (0: not one).
+    size_t length = c < 0x80           ? 1
+                    : (c >> 5) == 0x6  ? 2
+                    : (c >> 4) == 0xe  ? 3
+                    : (c >> 3) == 0x1e ? 4
+                                       : 0;
+    for (size_t k = 1; k < length; ++k)
+      if (i + k >= name.size() || (static_cast<unsigned char>(name[i + k]) >> 6) != 0x2) length = 0;
+    if (length == 0) {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", c);
+      out += escaped;
+    } else if (length > 1) {
+      out.append(name, i, length);
+      i += length - 1;
+    } else if (c < 0x20 || c == 0x7f || c == '/' || c == '\\' || (c == '.' && out.empty())) {
+      out += '_';
+    } else {
+      out += char(c);
+    }
+  }
+  return out.empty() ? "session" : out;
+}
+
+Expected<void> checkSessionSet(std::vector<Session>& sessions, std::vector<std::string>& warnings) {
+  std::map<std::string, size_t> folders;
+  std::map<int, size_t> ids;
+  for (size_t i = 0; i < sessions.size(); ++i) {
+    const Session& s = sessions[i];
+    if (auto [it, fresh] = folders.emplace(s.folder, i); !fresh)
+      return fail(ErrorCode::InvalidArgument, "this session folder is listed twice", s.folder);
+    if (s.info.id != 0)
+      if (auto [it, fresh] = ids.emplace(s.info.id, i); !fresh)
+        return fail(ErrorCode::InvalidArgument,
+                    "session id " + std::to_string(s.info.id) + " is also used by " +
+                        sessions[it->second].folder,
+                    s.folder);
+  }
+  std::map<std::string, int> uses;
+  for (const auto& s : sessions) ++uses[safeFileName(s.info.name)];
+  for (auto& s : sessions) {
+    if (uses[safeFileName(s.info.name)] < 2) continue;
+    const std::string renamed = s.info.name + "-" + std::to_string(s.info.id);
+    warnings.push_back(s.folder + ": another session is also named \"" + s.info.name +
+                       "\"; its outputs are named \"" + renamed + "\"");
+    s.info.name = renamed;
+  }
+  return {};
+}
+
 size_t Session::scanCount() const {
   return size_t(std::count_if(scan_paths.begin(), scan_paths.end(),
                               [](const auto& p) { return !p.empty(); }));
@@ -159,7 +217,9 @@ Expected<Session> loadSession(const std::string& folder_text, const ImportOption
     s.layout = SessionLayout::FastLivo2Log;
     poses_path = folder / "Log" / "pcd" / "lidar_poses.txt", scans_dir = folder / "Log" / "pcd";
   } else {
-    for (const auto& entry : fs::directory_iterator(folder)) {
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+      const auto& entry = *it;
       const std::string stem = entry.path().stem().string();
       const bool numbered = !stem.empty() && std::all_of(stem.begin(), stem.end(), ::isdigit);
       if (entry.path().extension() != ".txt" || !numbered) continue;

@@ -54,6 +54,15 @@ struct Session {
   double durationS() const { return poses.empty() ? 0.0 : poses.back().t_s - poses.front().t_s; }
 };
 
+/// A session name as a file name: '/', '\\', control characters and a leading '.' become '_',
+/// bytes that are not UTF-8 become %XX; never empty, never "." or "..".
+std::string safeFileName(const std::string& name);
+
+/// Checks a set of sessions before they run together: the same folder twice or the same id twice
+/// is an error; names that would become the same output file name get a "-<id>" suffix (with a
+/// warning), so that no output overwrites another.
+Expected<void> checkSessionSet(std::vector<Session>& sessions, std::vector<std::string>& warnings);
+
 /// Detects the layout and imports a session folder; errors name the file and the line.
 Expected<Session> loadSession(const std::string& folder, const ImportOptions& options = {});
 

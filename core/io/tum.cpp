@@ -6,17 +6,20 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/atomic_file.h"
+#include "common/input_file.h"
+
 namespace umf::io {
 
 Expected<Trajectory> readTum(const std::string& path, double quaternion_tolerance) {
-  if (!std::filesystem::exists(path)) return fail(ErrorCode::FileNotFound, "no such file", path);
-  std::ifstream in(path);
+  if (auto file = checkInputFile(path); !file) return tl::unexpected(file.error());
+  std::ifstream in(path, std::ios::binary);
   if (!in) return fail(ErrorCode::CannotOpen, "cannot open for reading", path);
   Trajectory trajectory;
   std::string line;
-  int64_t line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
+  LineReader reader(in);
+  while (reader.next(line)) {
+    const int64_t line_number = reader.lineNumber();
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
     std::istringstream fields(line);
@@ -52,12 +55,14 @@ Expected<Trajectory> readTum(const std::string& path, double quaternion_toleranc
     }
     trajectory.push_back({v[0], makePose({v[1], v[2], v[3]}, q)});
   }
+  if (reader.tooLong()) return tl::unexpected(reader.tooLongError(path));
   return trajectory;
 }
 
 Expected<void> writeTum(const std::string& path, const Trajectory& trajectory) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file) return fail(ErrorCode::WriteFailed, "cannot open for writing", path);
+  auto atomic = AtomicFile::create(path);
+  if (!atomic) return tl::unexpected(atomic.error());
+  std::FILE* file = (*atomic)->stream();
   std::fprintf(file, "# timestamp tx ty tz qx qy qz qw\n");
   for (const auto& pose : trajectory) {
     const Eigen::Vector3d t = pose.T_world_body.translation();
@@ -65,10 +70,7 @@ Expected<void> writeTum(const std::string& path, const Trajectory& trajectory) {
     std::fprintf(file, "%.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", pose.t_s, t.x(), t.y(), t.z(),
                  q.x(), q.y(), q.z(), q.w());
   }
-  const bool ok = std::fflush(file) == 0 && !std::ferror(file);
-  std::fclose(file);
-  if (!ok) return fail(ErrorCode::WriteFailed, "write error (disk full?)", path);
-  return {};
+  return (*atomic)->commit();
 }
 
 }  // namespace umf::io

@@ -246,6 +246,13 @@ std::vector<graph::LoopOverride> loopOverrides(const project::Project& project,
   return overrides;
 }
 
+io::ImportOptions importOptionsFor(const project::Project& project) {
+  io::ImportOptions import;
+  import.rosbag.altitude_is_msl = project.height_reference == "msl";
+  import.rosbag.geoid_separation_m = project.geoid_separation_m;
+  return import;
+}
+
 Expected<RunOptions> runOptionsFor(const project::Project& project,
                                    const std::vector<io::Session>& sessions) {
   RunOptions options;

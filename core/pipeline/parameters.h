@@ -41,6 +41,10 @@ Expected<void> applyParameters(const project::Parameters& parameters, RunOptions
 
 /// RunOptions for a project's sessions: its parameters, ENU origin and loop decisions (by
 /// session id, matched to the indices of `sessions`).
+/// How to import the project's sessions: the height reference and geoid separation that RTK
+/// sources carrying either (DJI ROS bags: mean sea level) use. The GUI and the CLI both use it.
+io::ImportOptions importOptionsFor(const project::Project& project);
+
 Expected<RunOptions> runOptionsFor(const project::Project& project,
                                    const std::vector<io::Session>& sessions);
 

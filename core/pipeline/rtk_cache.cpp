@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/atomic_file.h"
 #include "pipeline/rtk_json.h"
 #include "project/project.h"
 
@@ -60,7 +61,8 @@ void saveRtkCache(const std::string& path, const std::string& key, const rtk::Se
       {"check", selfCheckJson(r.check)}};
   std::error_code ec;
   fs::create_directories(fs::path(path).parent_path(), ec);
-  std::ofstream(path) << j.dump(1);
+  // A cache is an optimisation: a failed write only costs the next run the alignment again.
+  (void)writeFileAtomically(path, j.dump(1));
 }
 
 std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const std::string& key,

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"
 #include "common/memory.h"
 #include "export/trajectory_export.h"
 #include "io/tum.h"
@@ -788,7 +789,8 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
                 out_dir);
   const io::EnuFrame frame(r.origin);
   for (size_t s = 0; s < sessions.size(); ++s)
-    if (auto ok = io::writeTum(out_dir + "/poses/" + sessions[s].info.name + ".txt", r.poses[s]);
+    if (auto ok = io::writeTum(
+            out_dir + "/poses/" + io::safeFileName(sessions[s].info.name) + ".txt", r.poses[s]);
         !ok)
       return tl::unexpected(ok.error());
   std::string crs = "local ENU";
@@ -845,13 +847,9 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
                          {"separation_p95_m", p.separation_p95_m}});
     r.timings_s["overlap_check"] = since(t1);
   }
-  std::ofstream report(out_dir + "/report.json");
   auto text = nlohmann::json::parse(reportJson(sessions, r, crs, peakRssMb()));
   text["overlap_qa"] = overlap;
-  report << text.dump(2) << "\n";
-  if (!report)
-    return fail(ErrorCode::WriteFailed, "cannot write report.json", out_dir + "/report.json");
-  return {};
+  return writeFileAtomically(out_dir + "/report.json", text.dump(2) + "\n");
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <unordered_map>
 
+#include "pipeline/parameters.h"
 #include "pipeline/rtk_cache.h"
 #include "sim/survey.h"
 
@@ -80,9 +81,7 @@ Expected<Workspace> openWorkspace(const project::Project& project, const std::st
   const size_t count = w.project.sessions.size();
   // The project says which height reference the RTK sources that can carry either (ROS bags
   // from DJI: mean sea level) use, and the constant geoid separation to add.
-  io::ImportOptions import;
-  import.rosbag.altitude_is_msl = w.project.height_reference == "msl";
-  import.rosbag.geoid_separation_m = w.project.geoid_separation_m;
+  const io::ImportOptions import = importOptionsFor(w.project);
   for (size_t k = 0; k < count; ++k) {
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "opening cancelled", path);
     const auto& entry = w.project.sessions[k];
@@ -95,6 +94,10 @@ Expected<Workspace> openWorkspace(const project::Project& project, const std::st
     s->info.id = entry.id;
     w.sessions.push_back(std::move(*s));
   }
+  std::vector<std::string> set_warnings;
+  if (auto ok = io::checkSessionSet(w.sessions, set_warnings); !ok)
+    return tl::unexpected(ok.error());
+  w.errors.insert(w.errors.end(), set_warnings.begin(), set_warnings.end());
   w.origin = w.project.enu_origin ? w.project.enu_origin : io::defaultProjectOrigin(w.sessions);
   const io::EnuFrame frame(w.origin.value_or(io::Geodetic{}));
   for (size_t k = 0; k < w.sessions.size(); ++k) {

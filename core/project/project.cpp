@@ -1,13 +1,14 @@
 #include "project/project.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+
+#include "common/atomic_file.h"
+#include "common/json_input.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -109,99 +110,156 @@ json toJson(const Project& p, const fs::path& base) {
   return j;
 }
 
+Expected<SessionEntry> sessionFrom(const json& e, const std::string& key_path, const fs::path& base,
+                                   const std::string& path) {
+  SessionEntry s;
+  JsonFields fields(e, key_path, path);
+  fields.require("path");
+  std::string stored;
+  fields.text("path", stored);
+  if (fields.ok() && stored.empty()) fields.failAt("path", "must not be empty");
+  fields.integer("id", 0, 65535, s.id);
+  fields.boolean("visible", s.visible);
+  fields.unsignedInteger("color", 0xffffff, s.color);
+  fields.boolean("fixed", s.fixed);
+  fields.boolean("force_rtk", s.force_rtk);
+  if (!fields.ok()) return tl::unexpected(fields.error());
+  const fs::path stored_path(stored);
+  s.path =
+      (stored_path.is_absolute() ? stored_path : (base / stored_path)).lexically_normal().string();
+  s.unknown_json = unknownKeys(e, kSessionKeys);
+  return s;
+}
+
+Expected<LoopDecision> decisionFrom(const json& e, const std::string& key_path,
+                                    const std::string& path) {
+  LoopDecision d;
+  JsonFields fields(e, key_path, path);
+  for (const char* key : {"session_a", "session_b", "time_a", "time_b"}) fields.require(key);
+  fields.integer("session_a", 1, 65535, d.session_a);
+  fields.integer("session_b", 1, 65535, d.session_b);
+  fields.number("time_a", -1e12, 1e12, d.time_a);
+  fields.number("time_b", -1e12, 1e12, d.time_b);
+  std::string verdict = "reject";
+  fields.text("verdict", verdict);
+  fields.text("note", d.note);
+  std::vector<double> T;
+  fields.numbers("T_a_b", 16, T);
+  if (!fields.ok()) return tl::unexpected(fields.error());
+  auto parsed = verdictFrom(verdict, path);
+  if (!parsed) {
+    fields.failAt("verdict", "unknown loop verdict '" + verdict + "' (reject, accept or add)");
+    return tl::unexpected(fields.error());
+  }
+  d.verdict = *parsed;
+  if (T.size() == 16)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) d.T_a_b(r, c) = T[size_t(4 * r + c)];
+  return d;
+}
+
+// Stage parameters: booleans, finite numbers and strings, by stage and key.
+Expected<void> parametersFrom(const json& parameters, Project& p, const std::string& path) {
+  for (const auto& [stage, values] : parameters.items()) {
+    JsonFields stage_fields(values, "parameters." + stage, path);
+    if (!stage_fields.ok()) return tl::unexpected(stage_fields.error());
+    for (const auto& [key, v] : values.items()) {
+      if (v.is_boolean())
+        p.parameters[stage][key] = v.get<bool>();
+      else if (v.is_number() && std::isfinite(v.get<double>()))
+        p.parameters[stage][key] = v.get<double>();
+      else if (v.is_string())
+        p.parameters[stage][key] = v.get<std::string>();
+      else
+        return fail(ErrorCode::BadValue,
+                    "parameters." + stage + "." + key +
+                        ": expected a number, true / false or a "
+                        "string, found " +
+                        v.dump(),
+                    path);
+    }
+  }
+  return {};
+}
+
 Expected<Project> fromJson(json j, const fs::path& base, const std::string& path) {
-  const int version = j.value("schema_version", 1);
+  JsonFields top(j, "", path);
+  int version = 1;
+  top.integer("schema_version", 1, 1000000, version);
+  if (!top.ok()) return tl::unexpected(top.error());
   if (version > kSchemaVersion)
     return fail(ErrorCode::UnsupportedVersion,
                 "project schema " + std::to_string(version) +
                     " is newer than this version supports (" + std::to_string(kSchemaVersion) +
                     "): update UAV-MapFusion",
                 path);
+  if (const json* old = top.array("sessions"); old && version == 1)
+    for (const auto& s : *old)
+      if (!s.is_string() && !s.is_object())
+        top.failAt("sessions", "schema 1 lists session folders as strings");
+  if (!top.ok()) return tl::unexpected(top.error());
   migrate(j);
+  JsonFields fields(j, "", path);
   Project p;
-  p.name = j.value("name", fs::path(path).stem().string());
-  // json::value() returns a temporary: keep each sub-document alive while iterating it.
-  const json sessions = j.value("sessions", json::array());
-  const json parameters = j.value("parameters", json::object());
-  const json decisions = j.value("loop_decisions", json::array());
-  const json caches = j.value("caches", json::object());
-  for (const auto& e : sessions) {
-    SessionEntry s;
-    const fs::path stored = e.at("path").get<std::string>();
-    s.path = (stored.is_absolute() ? stored : (base / stored)).lexically_normal().string();
-    s.id = e.value("id", 0);
-    s.visible = e.value("visible", true);
-    s.color = e.value("color", 0u);
-    s.fixed = e.value("fixed", false);
-    s.force_rtk = e.value("force_rtk", false);
-    s.unknown_json = unknownKeys(e, kSessionKeys);
-    p.sessions.push_back(s);
+  p.name = fs::path(path).stem().string();
+  fields.text("name", p.name);
+  const json* sessions = fields.array("sessions");
+  const json* parameters = fields.object("parameters");
+  const json* decisions = fields.array("loop_decisions");
+  const json* caches = fields.object("caches");
+  const json* exports = fields.object("export");
+  const json* height = fields.object("height");
+  std::vector<double> origin;
+  fields.numbers("enu_origin", 3, origin);
+  if (!fields.ok()) return tl::unexpected(fields.error());
+  for (size_t i = 0; sessions && i < sessions->size(); ++i) {
+    auto s = sessionFrom((*sessions)[i], jsonIndexPath("sessions", i), base, path);
+    if (!s) return tl::unexpected(s.error());
+    p.sessions.push_back(*s);
   }
-  for (const auto& [stage, values] : parameters.items())
-    for (const auto& [key, v] : values.items()) {
-      if (v.is_boolean())
-        p.parameters[stage][key] = v.get<bool>();
-      else if (v.is_number())
-        p.parameters[stage][key] = v.get<double>();
-      else if (v.is_string())
-        p.parameters[stage][key] = v.get<std::string>();
+  if (parameters)
+    if (auto ok = parametersFrom(*parameters, p, path); !ok) return tl::unexpected(ok.error());
+  for (size_t i = 0; decisions && i < decisions->size(); ++i) {
+    auto d = decisionFrom((*decisions)[i], jsonIndexPath("loop_decisions", i), path);
+    if (!d) return tl::unexpected(d.error());
+    p.loop_decisions.push_back(*d);
+  }
+  if (exports) {
+    JsonFields x(*exports, "export", path);
+    x.boolean("las", p.export_settings.las);
+    x.boolean("ply", p.export_settings.ply);
+    x.text("crs", p.export_settings.crs);
+    x.boolean("per_session", p.export_settings.per_session);
+    x.boolean("trajectories", p.export_settings.trajectories);
+    if (p.export_settings.crs != "utm" && p.export_settings.crs != "enu")
+      x.failAt("crs", "must be \"utm\" or \"enu\", not \"" + p.export_settings.crs + "\"");
+    if (!x.ok()) return tl::unexpected(x.error());
+  }
+  if (origin.size() == 3) {
+    if (std::abs(origin[0]) > 90 || std::abs(origin[1]) > 180 || std::abs(origin[2]) > 10000)
+      return fail(ErrorCode::BadValue, "enu_origin: [lat, lon, h] outside the Earth", path);
+    p.enu_origin = io::Geodetic{origin[0], origin[1], origin[2]};
+  }
+  if (height) {
+    JsonFields h(*height, "height", path);
+    h.text("reference", p.height_reference);
+    h.number("geoid_separation_m", -200, 200, p.geoid_separation_m);
+    if (p.height_reference != "ellipsoidal" && p.height_reference != "msl")
+      h.failAt("reference",
+               "must be \"ellipsoidal\" or \"msl\", not \"" + p.height_reference + "\"");
+    if (!h.ok()) return tl::unexpected(h.error());
+  }
+  if (caches)
+    for (const auto& [stage, c] : caches->items()) {
+      JsonFields cache(c, "caches." + stage, path);
+      CacheEntry entry;
+      cache.text("input_hash", entry.input_hash);
+      cache.text("file", entry.file);
+      if (!cache.ok()) return tl::unexpected(cache.error());
+      p.caches[stage] = entry;
     }
-  for (const auto& e : decisions) {
-    LoopDecision d;
-    d.session_a = e.at("session_a"), d.session_b = e.at("session_b");
-    d.time_a = e.at("time_a"), d.time_b = e.at("time_b");
-    auto verdict = verdictFrom(e.value("verdict", "reject"), path);
-    if (!verdict) return tl::unexpected(verdict.error());
-    d.verdict = *verdict;
-    d.note = e.value("note", "");
-    if (e.contains("T_a_b")) {
-      const auto T = e.at("T_a_b").get<std::vector<double>>();
-      if (T.size() != 16) return fail(ErrorCode::BadValue, "T_a_b needs 16 numbers", path);
-      for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) d.T_a_b(r, c) = T[size_t(4 * r + c)];
-    }
-    p.loop_decisions.push_back(d);
-  }
-  if (j.contains("export")) {
-    const auto& x = j["export"];
-    p.export_settings = {x.value("las", true), x.value("ply", true), x.value("crs", "utm"),
-                         x.value("per_session", false), x.value("trajectories", true)};
-  }
-  if (j.contains("enu_origin")) {
-    const auto o = j["enu_origin"].get<std::vector<double>>();
-    if (o.size() != 3) return fail(ErrorCode::BadValue, "enu_origin needs [lat, lon, alt]", path);
-    p.enu_origin = io::Geodetic{o[0], o[1], o[2]};
-  }
-  if (j.contains("height")) {
-    p.height_reference = j["height"].value("reference", "ellipsoidal");
-    p.geoid_separation_m = j["height"].value("geoid_separation_m", 0.0);
-  }
-  for (const auto& [stage, c] : caches.items())
-    p.caches[stage] = {c.value("input_hash", ""), c.value("file", "")};
   p.unknown_json = unknownKeys(j, kTopLevelKeys);
   return p;
-}
-
-Expected<void> writeAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) return fail(ErrorCode::WriteFailed, "cannot create " + temporary, path);
-  const bool written = ::write(fd, text.data(), text.size()) == ssize_t(text.size());
-  const bool synced = written && ::fsync(fd) == 0;
-  ::close(fd);
-  if (!synced) {
-    std::remove(temporary.c_str());
-    return fail(ErrorCode::WriteFailed, "cannot write the project (disk full?)", path);
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    return fail(ErrorCode::WriteFailed, "cannot replace the project file", path);
-  }
-  // Make the rename itself durable.
-  const int dir = ::open(
-      fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().c_str(), O_RDONLY);
-  if (dir >= 0) ::fsync(dir), ::close(dir);
-  return {};
 }
 
 }  // namespace
@@ -216,7 +274,10 @@ bool LoopDecision::sameLoop(const LoopDecision& o) const {
 
 std::string Project::checkConsistency() const {
   std::set<int> ids;
+  std::set<std::string> folders;
   for (const auto& s : sessions) {
+    if (!folders.insert(fs::path(s.path).lexically_normal().string()).second)
+      return "session folder " + s.path + " is listed twice";
     if (s.id < 1 || s.id > 65535)
       return "session " + s.path + " has id " + std::to_string(s.id) + " outside 1..65535";
     if (!ids.insert(s.id).second) return "session id " + std::to_string(s.id) + " is used twice";
@@ -243,16 +304,10 @@ const SessionEntry* Project::session(int id) const {
 
 Expected<Project> loadProject(const std::string& path) {
   if (!fs::exists(path)) return fail(ErrorCode::FileNotFound, "no such project file", path);
-  std::ifstream in(path);
-  if (!in) return fail(ErrorCode::CannotOpen, "cannot open for reading", path);
-  json j;
+  auto j = readJsonObjectFile(path);
+  if (!j) return tl::unexpected(j.error());
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    return fail(ErrorCode::BadValue, std::string("invalid JSON: ") + e.what(), path);
-  }
-  try {
-    auto p = fromJson(std::move(j), fs::absolute(path).parent_path(), path);
+    auto p = fromJson(std::move(*j), fs::absolute(path).parent_path(), path);
     if (p) {
       if (const auto why = p->checkConsistency(); !why.empty())
         return fail(ErrorCode::BadValue, why, path);
@@ -266,7 +321,8 @@ Expected<Project> loadProject(const std::string& path) {
 Expected<void> saveProject(const Project& project, const std::string& path) {
   if (const auto why = project.checkConsistency(); !why.empty())
     return fail(ErrorCode::InvalidArgument, why, path);
-  return writeAtomically(path, toJson(project, fs::absolute(path).parent_path()).dump(2) + "\n");
+  return writeFileAtomically(path,
+                             toJson(project, fs::absolute(path).parent_path()).dump(2) + "\n");
 }
 
 std::string autosavePath(const std::string& project_path) {
@@ -274,16 +330,28 @@ std::string autosavePath(const std::string& project_path) {
 }
 
 Expected<void> autosave(const Project& project, const std::string& project_path) {
+  if (const auto why = project.checkConsistency(); !why.empty())
+    return fail(ErrorCode::InvalidArgument, why, autosavePath(project_path));
   // Paths stay relative to the project's folder, so a recovered autosave opens as the project.
-  return writeAtomically(autosavePath(project_path),
-                         toJson(project, fs::absolute(project_path).parent_path()).dump(2) + "\n");
+  return writeFileAtomically(
+      autosavePath(project_path),
+      toJson(project, fs::absolute(project_path).parent_path()).dump(2) + "\n");
 }
 
 bool hasRecovery(const std::string& project_path) {
   const std::string a = autosavePath(project_path);
-  if (!fs::exists(a)) return false;
-  if (!fs::exists(project_path)) return true;
-  return fs::last_write_time(a) > fs::last_write_time(project_path);
+  std::error_code ec;
+  if (!fs::is_regular_file(a, ec)) return false;
+  if (!fs::exists(project_path, ec)) return true;
+  // By content: an autosave identical to the saved project holds nothing to recover, whatever
+  // the clocks say; one that differs is offered unless the project was saved after it.
+  auto read = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  if (read(a) == read(project_path)) return false;
+  const auto autosaved = fs::last_write_time(a, ec), saved = fs::last_write_time(project_path, ec);
+  return ec || autosaved >= saved;
 }
 
 void discardRecovery(const std::string& project_path) {

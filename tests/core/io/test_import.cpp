@@ -251,7 +251,8 @@ class TestImport : public QObject {
     writeText(folder / "session.json", R"({"scan_frame": "world"})");
     auto s = io::loadSession(folder.string());
     QVERIFY(!s);
-    QVERIFY(messageOf(s.error()).contains("scan_frame must be \"body\" or \"odom\""));
+    QVERIFY(
+        messageOf(s.error()).contains("session.json: scan_frame: must be \"body\" or \"odom\""));
     writeText(folder / "session.json", "{ not json");
     s = io::loadSession(folder.string());
     QVERIFY(messageOf(s.error()).contains("invalid JSON"));
