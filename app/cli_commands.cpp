@@ -14,6 +14,7 @@
 #include "export/trajectory_export.h"
 #include "io/session.h"
 #include "io/tum.h"
+#include "pipeline/input_check.h"
 #include "pipeline/rtk_json.h"
 #include "rtk/time_alignment.h"
 #include "sim/presets.h"
@@ -55,6 +56,10 @@ void printUsage(std::FILE* out) {
       "  robustness --faults [--preset NAME] [--seed N] [--out FILE.json]\n"
       "                                   one session's clock offset made wrong (0.5-10 s) or\n"
       "                                   its RTK biased (1-20 m): the others' ATE and its flag\n"
+      "  check <paths...> [--json]        reads each input with its reader (session folder and\n"
+      "                                   every scan, .pcd, .txt poses, RTK .csv, .nmea, .bag,\n"
+      "                                   .las, project .json): what it holds, what is dropped,\n"
+      "                                   the first error with file and line; exit 1 on any\n"
       "  eval <session folders...> --poses DIR\n"
       "                                   a run's poses against ground_truth/\n"
       "  bench-loops --preset NAME|all [--seed N] [--projection ground|largest-planes]\n"
@@ -70,6 +75,35 @@ void printUsage(std::FILE* out) {
 }
 
 namespace {
+
+int checkCommand(const Options& options) {
+  if (options.positional.empty()) {
+    std::fprintf(stderr, "check: give the files or session folders to check\n");
+    return 2;
+  }
+  nlohmann::json report = nlohmann::json::array();
+  bool all_ok = true;
+  for (const auto& path : options.positional) {
+    const pipeline::InputCheck c = pipeline::checkInput(path);
+    all_ok = all_ok && c.ok;
+    if (options.has("json")) {
+      report.push_back({{"path", c.path},
+                        {"kind", c.kind},
+                        {"ok", c.ok},
+                        {"summary", c.summary},
+                        {"warnings", c.warnings},
+                        {"error", c.ok ? "" : c.error.describe()}});
+      continue;
+    }
+    for (const auto& w : c.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    if (c.ok)
+      std::printf("ok: %s (%s): %s\n", c.path.c_str(), c.kind.c_str(), c.summary.c_str());
+    else
+      std::fprintf(stderr, "error: %s\n", c.error.describe().c_str());
+  }
+  if (options.has("json")) std::printf("%s\n", report.dump(2).c_str());
+  return all_ok ? 0 : 1;
+}
 
 int listPresets(const Options&) {
   for (const auto& name : sim::presetNames()) {
@@ -303,11 +337,17 @@ int rtkAlignCommand(const Options& options) {
 
 int runCommand(const std::string& command, const std::vector<std::string>& args) {
   const std::map<std::string, int (*)(const Options&)> commands = {
-      {"presets", &listPresets},           {"simulate", &simulate},
-      {"export", &exportMapCommand},       {"rtk-align", &rtkAlignCommand},
-      {"bench-loops", &benchLoopsCommand}, {"bench-retrieval", &benchRetrievalCommand},
-      {"run", &runPipelineCommand},        {"ablation", &ablationCommand},
-      {"robustness", &robustnessCommand},  {"eval", &evalCommand},
+      {"presets", &listPresets},
+      {"simulate", &simulate},
+      {"export", &exportMapCommand},
+      {"rtk-align", &rtkAlignCommand},
+      {"bench-loops", &benchLoopsCommand},
+      {"bench-retrieval", &benchRetrievalCommand},
+      {"run", &runPipelineCommand},
+      {"ablation", &ablationCommand},
+      {"robustness", &robustnessCommand},
+      {"eval", &evalCommand},
+      {"check", &checkCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

@@ -13,6 +13,7 @@ add_library(umf_core STATIC
   pipeline/rtk_cache.cpp
   pipeline/rtk_json.cpp
   pipeline/overlap_check.cpp
+  pipeline/input_check.cpp
   sim/scene.cpp
   sim/scene_sampler.cpp
   sim/presets.cpp

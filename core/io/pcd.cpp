@@ -260,9 +260,10 @@ Expected<std::vector<uint8_t>> readAscii(std::istream& in, const PcdHeader& h, u
                                          const std::string& path) {
   int64_t values_per_point = 0;
   for (int c : h.counts) values_per_point += c;
-  // Every value takes at least two bytes ("0 "): a header claiming more points than that lies.
+  // Every value takes at least one byte: a header claiming more points than that lies, and
+  // the records allocated below stay within a few times the file's size.
   const uint64_t available = file_size - uint64_t(h.data_offset);
-  if (uint64_t(h.points) * uint64_t(values_per_point) > available / 2 + 1)
+  if (uint64_t(h.points) * uint64_t(values_per_point) > available)
     return fail(ErrorCode::Truncated,
                 std::to_string(h.points) + " points declared but the file holds " +
                     std::to_string(available) + " bytes of ASCII data",
