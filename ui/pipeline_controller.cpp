@@ -366,8 +366,8 @@ bool PipelineController::exportDeliverables(const project::ExportSettings& setti
         }
         if (settings.trajectories)
           for (size_t s = 0; s < ws->sessions.size(); ++s) {
-            const std::string t_stem =
-                (folder + QStringLiteral("/trajectory_") + snap->session_names[s]).toStdString();
+            const std::string t_stem = folder.toStdString() + "/trajectory_" +
+                                       io::safeFileName(snap->session_names[s].toStdString());
             if (auto ok = exporter::exportTrajectory(snap->poses[s], frame, t_stem); !ok)
               return QString::fromStdString(ok.error().describe());
             outcome->files << QString::fromStdString(t_stem + ".txt")

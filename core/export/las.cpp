@@ -151,6 +151,14 @@ Expected<void> LasWriter::writeHeader() {
   return {};
 }
 
+bool LasWriter::representable(const Eigen::Vector3d& xyz) const {
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(xyz[k]) ||
+        std::abs(std::round((xyz[k] - options_.offset[k]) / options_.scale)) > 2147483647.0)
+      return false;
+  return true;
+}
+
 Expected<void> LasWriter::write(const LasPoint& p) {
   if (!file_) return fail(ErrorCode::WriteFailed, "writer is closed", path_);
   if (!p.xyz.allFinite())

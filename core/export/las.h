@@ -47,6 +47,8 @@ class LasWriter {
   /// Writes the final header (counts, bounds from the quantised coordinates) and closes.
   Expected<void> close();
   uint64_t count() const { return count_; }
+  /// True when `xyz` is finite and fits the int32 coordinates of this file's scale and offset.
+  bool representable(const Eigen::Vector3d& xyz) const;
 
  private:
   LasWriter() = default;

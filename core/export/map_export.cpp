@@ -104,6 +104,10 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
           forEachPoint(*in, crs, options, progress, done / passes, 1.0 / passes,
                        [&](const Eigen::Vector3d& p, const PointCloud& scan, size_t k,
                            double t) -> Expected<void> {
+                         if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
+                           ++result.points_dropped;
+                           return {};
+                         }
                          const float intensity = scan.hasIntensity() ? scan.intensity[k] : 0.f;
                          const uint32_t rgb = scan.hasRgb() ? scan.rgb[k] : 0u;
                          if (sink.las) {

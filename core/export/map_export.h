@@ -32,6 +32,9 @@ struct SessionMapInput {
 struct MapExportResult {
   std::vector<std::string> files;
   uint64_t points = 0;
+  /// Points that could not be projected to the CRS or stored in the LAS coordinates (a wild
+  /// return thousands of kilometres away): dropped and counted, not a failed export.
+  uint64_t points_dropped = 0;
   std::string crs_wkt;   ///< empty for local ENU
   std::string crs_name;  ///< "EPSG:32650" or "local ENU"
 };

@@ -2,6 +2,7 @@
 
 #include <GeographicLib/LocalCartesian.hpp>
 #include <GeographicLib/UTMUPS.hpp>
+#include <cmath>
 
 namespace umf::io {
 
@@ -43,7 +44,11 @@ Eigen::Vector3d toUtm(const Geodetic& g, const UtmZone& zone) {
   int z = 0;
   bool north = true;
   double x = 0, y = 0;
-  GeographicLib::UTMUPS::Forward(g.lat_deg, g.lon_deg, z, north, x, y, zone.zone);
+  try {
+    GeographicLib::UTMUPS::Forward(g.lat_deg, g.lon_deg, z, north, x, y, zone.zone);
+  } catch (const GeographicLib::GeographicErr&) {  // too far from the zone, or not a latitude
+    return Eigen::Vector3d::Constant(NAN);
+  }
   return {x, y, g.alt_m};
 }
 

@@ -37,7 +37,8 @@ struct UtmZone {
 };
 
 UtmZone utmZoneOf(const Geodetic& g);
-/// Easting / northing / height of `g` in `zone`.
+/// Easting / northing / height of `g` in `zone`; NaN where `g` cannot be projected to it
+/// (GeographicLib refuses points too far from the zone).
 Eigen::Vector3d toUtm(const Geodetic& g, const UtmZone& zone);
 
 }  // namespace umf::io

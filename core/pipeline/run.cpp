@@ -822,6 +822,10 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
       auto result = exporter::exportMap(inputs, frame, mo, stem, sub);
       if (!result) return tl::unexpected(result.error());
       if (g == 0) crs = result->crs_name;
+      if (result->points_dropped)
+        r.warnings.push_back(stem + ": " + std::to_string(result->points_dropped) +
+                             " points could not be projected to " + result->crs_name +
+                             " or stored in the LAS coordinates, dropped");
     }
   }
   r.timings_s["export"] = since(t0);
