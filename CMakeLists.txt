@@ -15,6 +15,7 @@ option(UMF_WARNINGS_AS_ERRORS "Treat compiler warnings in project code as errors
 option(UMF_BUILD_GUI "Build the Qt6 widgets, application layer and GUI executable" ON)
 option(UMF_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(UMF_BUILD_TESTS "Build the Qt Test suites" ON)
+option(UMF_BUILD_FUZZERS "Build only the libFuzzer targets of the readers (clang)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -28,6 +29,11 @@ include(UmfWarnings)
 add_custom_target(check_layout ALL
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake
   COMMENT "Checking the core / widgets / ui layout rules" VERBATIM)
+
+if(UMF_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(core)
 if(UMF_BUILD_GUI)

@@ -14,6 +14,8 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   # VTK 9 (only its non-Qt modules are linked)
   libvtk9-dev
+  # Fuzz targets (libFuzzer via clang: scripts/fuzz.sh)
+  clang libclang-rt-14-dev
   # Tests, benchmarks, packaging
   xvfb xauth libgl1-mesa-dri mesa-utils libbenchmark-dev dpkg-dev file
 )

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds (warnings as errors) and runs the whole test suite under one
 # Xvfb, then the core tests again under AddressSanitizer + UBSan, then builds and installs the
-# Debian package and runs the installed executables. Exits non-zero on any failure.
+# Debian package and runs the installed executables. Between the two, every reader's fuzz target
+# runs for a fixed budget on its seed corpus. Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -21,5 +22,7 @@ echo "== core tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake --preset asan-ubsan
 cmake --build --preset asan-ubsan
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan-ubsan -j2
+echo "== fuzz targets of the readers (libFuzzer, ASan + UBSan), ${UMF_FUZZ_SECONDS:-30} s each"
+bash scripts/fuzz.sh "${UMF_FUZZ_SECONDS:-30}"
 echo "== Debian package"
 bash scripts/package.sh build/ci

@@ -79,8 +79,10 @@ json toJson(const Project& p, const fs::path& base) {
   }
   j["parameters"] = json::object();
   for (const auto& [stage, values] : p.parameters)
-    for (const auto& [key, value] : values)
-      std::visit([&](const auto& v) { j["parameters"][stage][key] = v; }, value);
+    for (const auto& [key, value] : values) {
+      json& slot = j["parameters"][stage][key];  // (clang 14 cannot capture a binding)
+      std::visit([&slot](const auto& v) { slot = v; }, value);
+    }
   j["loop_decisions"] = json::array();
   for (const auto& d : p.loop_decisions) {
     json e = {{"session_a", d.session_a},          {"time_a", d.time_a},

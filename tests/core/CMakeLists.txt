@@ -1,5 +1,6 @@
 umf_add_test(test_point_cloud SOURCES common/test_point_cloud.cpp LIBS umf_core LABELS core)
 umf_add_test(test_error SOURCES common/test_error.cpp LIBS umf_core LABELS core)
+umf_add_test(test_atomic_file SOURCES common/test_atomic_file.cpp LIBS umf_core LABELS core TIMEOUT 600)
 umf_add_test(test_scene SOURCES sim/test_scene.cpp LIBS umf_core LABELS core)
 umf_add_test(test_survey SOURCES sim/test_survey.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core TIMEOUT 600)
 umf_add_test(test_import SOURCES io/test_import.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core)

@@ -49,6 +49,7 @@ class TestMalformed : public QObject {
     QStringList lines;
     for (const auto& w : check.warnings) lines << QString::fromStdString(w);
     if (!check.ok) lines << QString::fromStdString(check.error.describe());
+    lines << QString::fromStdString(check.summary);
     return lines.join('\n');
   }
 
@@ -57,10 +58,10 @@ class TestMalformed : public QObject {
     const auto all = cases();
     QVERIFY2(all.size() >= 60, qPrintable(QString::number(all.size())));
     for (const char* kind :
-         {"pcd/", "tum/", "rtk-csv/", "nmea/", "rosbag/", "las/", "project/", "session/"}) {
+         {"pcd/", "tum/", "rtk-csv/", "nmea/", "rosbag/", "las/", "project/", "session/", "valid/"}) {
       const auto n = std::count_if(all.begin(), all.end(),
                                    [&](const Case& c) { return c.path.startsWith(kind); });
-      QVERIFY2(n >= 5, kind);
+      QVERIFY2(n >= 5, kind);  // valid/: the readers accept good data, and the fuzzers start there
     }
   }
 
@@ -85,8 +86,9 @@ class TestMalformed : public QObject {
     QVERIFY(cli.waitForFinished(60000));
     QCOMPARE(cli.exitStatus(), QProcess::NormalExit);  // no signal: no abort, no segfault
     const QString err = QString::fromUtf8(cli.readAllStandardError());
+    const QString out = QString::fromUtf8(cli.readAllStandardOutput());
     QCOMPARE(cli.exitCode(), status);
-    QVERIFY2(err.contains(fragment), qPrintable(err));
+    QVERIFY2((err + out).contains(fragment), qPrintable(err + out));
     QVERIFY2(!err.contains("internal error"), qPrintable(err));
   }
 

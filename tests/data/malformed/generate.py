@@ -404,8 +404,107 @@ def session_cases():
          "1 epochs out of time order with their neighbours dropped")
 
 
+def lzf_literals(data):
+    """LZF made of literal runs only (valid LZF, the simplest encoder)."""
+    out = bytearray()
+    for i in range(0, len(data), 32):
+        run = data[i:i + 32]
+        out += bytes([len(run) - 1]) + run
+    return bytes(out)
+
+
+def navsatfix(sec, lat, lon, alt, status=2):
+    frame = b"gps"
+    return (struct.pack("<III", 0, sec, 0) + struct.pack("<I", len(frame)) + frame +
+            struct.pack("<bH", status, 1) + struct.pack("<ddd", lat, lon, alt) +
+            struct.pack("<9d", 0.0004, 0, 0, 0, 0.0004, 0, 0, 0, 0.0009) + b"\x02")
+
+
+def message(conn, sec, data):
+    return bag_record([("op", b"\x02"), ("conn", struct.pack("<I", conn)),
+                       ("time", struct.pack("<II", sec, 0))], data)
+
+
+def valid_cases():
+    """Well-formed inputs of every kind: they must be read, and they seed the fuzzers."""
+    rows = "1 2 3\n4 5 6\n7 8 9\n"
+    write("valid/ascii.pcd", pcd() + rows)
+    case("valid/ascii.pcd", 0, "3 points")
+    xyz = struct.pack("<9f", *[float(v) for v in range(1, 10)])
+    write("valid/binary.pcd", pcd(data="binary").encode() + xyz)
+    case("valid/binary.pcd", 0, "3 points")
+    # Compressed data are stored field by field: x of every point, then y, then z.
+    soa = b"".join(struct.pack("<3f", *[float(3 * i + k + 1) for i in range(3)]) for k in range(3))
+    packed = lzf_literals(soa)
+    write("valid/compressed.pcd", pcd(data="binary_compressed").encode() +
+          struct.pack("<II", len(packed), len(soa)) + packed)
+    case("valid/compressed.pcd", 0, "3 points")
+    # A back reference: four zero bytes, then "copy 8 bytes from 4 back" (ctrl 0xC0, 0x03).
+    zeros = bytes([3, 0, 0, 0, 0] + [0xC0, 0x03] * 4)
+    write("valid/compressed-backref.pcd", pcd(data="binary_compressed").encode() +
+          struct.pack("<II", len(zeros), 36) + zeros)
+    case("valid/compressed-backref.pcd", 0, "3 points")
+    write("valid/intensity.pcd", pcd(fields="x y z intensity", size="4 4 4 2", type_="F F F U",
+                                     count="1 1 1 1") + "1 2 3 100\n4 5 6 200\n7 8 9 65535\n")
+    case("valid/intensity.pcd", 0, "3 points")
+    write("valid/poses.txt", "".join(f"{100 + 0.1 * i:.1f} {i} 0 50 0 0 0 1\n" for i in range(4)))
+    case("valid/poses.txt", 0, "4 poses")
+    write("valid/rtk.csv", CSV_HEAD + csv_rows(3))
+    case("valid/rtk.csv", 0, "3 fixes kept")
+    gst = nmea("GPGST,100001.00,0.5,0.02,0.01,0.0,0.02,0.02,0.03")
+    write("valid/rtk.nmea", ZDA + gga("100000.00") + gga("100001.00") + gst + gga("100002.00"))
+    case("valid/rtk.nmea", 0, "3 fixes kept")
+    fixes = b"".join(message(0, 1700000000 + i, navsatfix(1700000000 + i, 22.3, 114.2, 50.0))
+                     for i in range(3))
+    inner = connection(0, "/rtk/fix", "sensor_msgs/NavSatFix") + fixes
+    import bz2
+    plain = bag_record([("op", b"\x05"), ("compression", b"none"),
+                        ("size", struct.pack("<I", len(inner)))], inner)
+    write("valid/rtk-plain.bag", MAGIC + plain)
+    case("valid/rtk-plain.bag", 0, "3 fixes kept")
+    packed_chunk = bag_record([("op", b"\x05"), ("compression", b"bz2"),
+                               ("size", struct.pack("<I", len(inner)))], bz2.compress(inner))
+    write("valid/rtk-bz2.bag", MAGIC + packed_chunk)
+    case("valid/rtk-bz2.bag", 0, "3 fixes kept")
+    point = struct.pack("<iiiH", 1000, 2000, 3000, 7) + b"\x11\x00\x02\x00" + \
+        struct.pack("<hHd", 0, 1, 1.5)
+    write("valid/points.las", las_header(count=1) + point)
+    case("valid/points.las", 0, "1 points, LAS 1.4")
+    write("valid/project.json", project('"sessions": [' + SESSION + ', {"path": "s2", "id": 2}], '
+                                        '"loop_decisions": [{"session_a": 1, "session_b": 2, '
+                                        '"time_a": 100.5, "time_b": 200.25, "verdict": "accept"}], '
+                                        '"parameters": {"coarse": {"rtk_weight": 1.5}}, '
+                                        '"height": {"reference": "msl", "geoid_separation_m": -2.5}'))
+    case("valid/project.json", 0, "2 sessions, 1 loop decisions")
+    case(session("valid-session", extra={"rtk.csv": CSV_HEAD + csv_rows(3)}), 0,
+         "3 poses, 3 scans (9 points), 3 RTK fixes")
+
+
+# Which corpus folders seed which fuzz target (tests/fuzz/corpus/<target>/).
+FUZZ_SEEDS = {"pcd": ("pcd", ".pcd"), "tum": ("tum", ".txt"), "rtk_csv": ("rtk-csv", ".csv"),
+              "nmea": ("nmea", ".nmea"), "rosbag": ("rosbag", ".bag"), "las": ("las", ".las"),
+              "project": ("project", ".json")}
+
+
+def fuzz_seeds():
+    root = os.path.join(HERE, "..", "..", "fuzz", "corpus")
+    for target, (folder, extension) in FUZZ_SEEDS.items():
+        out = os.path.join(root, target)
+        os.makedirs(out, exist_ok=True)
+        for name in os.listdir(out):
+            if name.startswith("seed-"):
+                os.remove(os.path.join(out, name))
+        sources = [os.path.join(folder, n) for n in sorted(os.listdir(os.path.join(HERE, folder)))]
+        sources += [os.path.join("valid", n) for n in sorted(os.listdir(os.path.join(HERE, "valid")))
+                    if n.endswith(extension)]
+        for rel in sources:
+            if os.path.getsize(os.path.join(HERE, rel)) > 16384:
+                continue  # long-line cases: the fuzzer's -max_len would cut them anyway
+            shutil.copy(os.path.join(HERE, rel), os.path.join(out, "seed-" + rel.replace("/", "-")))
+
+
 def main():
-    for sub in ("pcd", "tum", "rtk-csv", "nmea", "rosbag", "las", "project", "session"):
+    for sub in ("pcd", "tum", "rtk-csv", "nmea", "rosbag", "las", "project", "session", "valid"):
         shutil.rmtree(os.path.join(HERE, sub), ignore_errors=True)
     pcd_cases()
     tum_cases()
@@ -415,6 +514,8 @@ def main():
     las_cases()
     project_cases()
     session_cases()
+    valid_cases()
+    fuzz_seeds()
     with open(os.path.join(HERE, "cases.tsv"), "w") as f:
         f.write("# path\texit status of `check`\tmessage fragment (see generate.py)\n")
         for path, status, fragment in CASES:
