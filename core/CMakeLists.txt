@@ -25,6 +25,7 @@ add_library(umf_core STATIC
   io/pcd.cpp
   io/geo.cpp
   io/rtk.cpp
+  io/time_base.cpp
   io/nmea.cpp
   io/rosbag.cpp
   io/session.cpp

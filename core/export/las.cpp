@@ -116,8 +116,8 @@ Expected<void> LasWriter::writeHeader() {
   h.reserve(kHeaderSize);
   putText(h, "LASF", 4);
   put<uint16_t>(h, options_.file_source_id);
-  put<uint16_t>(
-      h, uint16_t(kGlobalEncodingAdjustedGps | (options_.wkt.empty() ? 0 : kGlobalEncodingWkt)));
+  put<uint16_t>(h, uint16_t((options_.adjusted_standard_time ? kGlobalEncodingAdjustedGps : 0) |
+                            (options_.wkt.empty() ? 0 : kGlobalEncodingWkt)));
   h.insert(h.end(), 16, 0);  // project GUID
   h.push_back(1), h.push_back(4);
   putText(h, options_.system_identifier, 32);

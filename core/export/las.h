@@ -22,7 +22,8 @@ struct LasPoint {
   uint16_t intensity = 0;
   uint16_t red = 0, green = 0, blue = 0;
   uint16_t source_id = 1;  ///< session id, >= 1
-  double gps_time = 0.0;   ///< Adjusted Standard GPS time (GPS seconds − 1e9)
+  /// Adjusted Standard GPS time (GPS seconds − 1e9), or GPS week time when the file says so
+  double gps_time = 0.0;
   uint8_t classification = 0;
   bool overlap = false;
   float residual = 0.f;  ///< written only when the residual Extra Bytes field is on
@@ -35,6 +36,9 @@ struct LasOptions {
   uint16_t file_source_id = 0;                       ///< 0 for merged files
   std::string system_identifier = "MERGE";
   bool residual_extra_bytes = false;  ///< per-point float "residual" (metres)
+  /// Global encoding bit 0: point times are Adjusted Standard GPS time; clear: GPS week time
+  /// (seconds of the week, for RTK clocks whose week is not known).
+  bool adjusted_standard_time = true;
 };
 
 class LasWriter {
@@ -49,6 +53,7 @@ class LasWriter {
   uint64_t count() const { return count_; }
   /// True when `xyz` is finite and fits the int32 coordinates of this file's scale and offset.
   bool representable(const Eigen::Vector3d& xyz) const;
+  bool adjustedStandardTime() const { return options_.adjusted_standard_time; }
 
  private:
   LasWriter() = default;

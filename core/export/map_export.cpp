@@ -59,7 +59,23 @@ Eigen::Vector3d lasOffset(const std::vector<const SessionMapInput*>& group,
   return lo.allFinite() ? Eigen::Vector3d(lo.array().floor()) : Eigen::Vector3d::Zero();
 }
 
+// Adjusted Standard GPS time needs every session's absolute time; else the file carries GPS
+// week time, which needs at least the time within the week.
+bool allAbsolute(const std::vector<const SessionMapInput*>& group) {
+  for (const auto* in : group) {
+    const double t = in->poses_enu.empty() ? 0.0 : in->poses_enu.front().t_s;
+    if (!io::toGpsTime(in->session->rtk_time_base, t - in->time_offset_s).absolute) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+double lasTimeOf(const io::TimeBase& base, double t_odometry, double time_offset_s, bool adjusted) {
+  const io::GpsTime g = io::toGpsTime(base, t_odometry - time_offset_s);
+  if (adjusted) return g.absolute ? g.gps_s - 1e9 : NAN;
+  return g.of_week ? g.seconds_of_week : NAN;
+}
 
 Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
                                     const io::EnuFrame& frame, const MapExportOptions& options,
@@ -89,6 +105,8 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
       las.wkt = crs.wkt();
       las.file_source_id = options.per_session ? uint16_t(group.front()->session->info.id) : 0;
       las.system_identifier = options.per_session ? "UAV-MapFusion" : "MERGE";
+      las.adjusted_standard_time = allAbsolute(group);
+      result.adjusted_standard_time = result.adjusted_standard_time && las.adjusted_standard_time;
       auto w = LasWriter::open(stem + ".las", las);
       if (!w) return tl::unexpected(w.error());
       sink.las = std::move(*w);
@@ -100,33 +118,46 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
     }
     for (const auto* in : group) {
       const uint16_t source_id = uint16_t(std::max(1, in->session->info.id));
-      auto ok =
-          forEachPoint(*in, crs, options, progress, done / passes, 1.0 / passes,
-                       [&](const Eigen::Vector3d& p, const PointCloud& scan, size_t k,
-                           double t) -> Expected<void> {
-                         if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
-                           ++result.points_dropped;
-                           return {};
-                         }
-                         const float intensity = scan.hasIntensity() ? scan.intensity[k] : 0.f;
-                         const uint32_t rgb = scan.hasRgb() ? scan.rgb[k] : 0u;
-                         if (sink.las) {
-                           LasPoint lp;
-                           lp.xyz = p;
-                           lp.intensity = uint16_t(std::clamp(intensity * 256.f, 0.f, 65535.f));
-                           lp.red = uint16_t(((rgb >> 16) & 0xff) * 257),
-                           lp.green = uint16_t(((rgb >> 8) & 0xff) * 257);
-                           lp.blue = uint16_t((rgb & 0xff) * 257);
-                           lp.source_id = source_id;
-                           lp.gps_time = unixToAdjustedGps(t - in->time_offset_s);
-                           if (auto w = sink.las->write(lp); !w) return w;
-                         }
-                         if (sink.ply)
-                           if (auto w = sink.ply->write(p, rgb, intensity); !w) return w;
-                         ++result.points;
-                         return {};
-                       });
+      const bool adjusted = sink.las && sink.las->adjustedStandardTime();
+      uint64_t without_time = 0;
+      auto ok = forEachPoint(
+          *in, crs, options, progress, done / passes, 1.0 / passes,
+          [&](const Eigen::Vector3d& p, const PointCloud& scan, size_t k,
+              double t) -> Expected<void> {
+            if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
+              ++result.points_dropped;
+              return {};
+            }
+            const float intensity = scan.hasIntensity() ? scan.intensity[k] : 0.f;
+            const uint32_t rgb = scan.hasRgb() ? scan.rgb[k] : 0u;
+            if (sink.las) {
+              LasPoint lp;
+              lp.xyz = p;
+              lp.intensity = uint16_t(std::clamp(intensity * 256.f, 0.f, 65535.f));
+              lp.red = uint16_t(((rgb >> 16) & 0xff) * 257),
+              lp.green = uint16_t(((rgb >> 8) & 0xff) * 257);
+              lp.blue = uint16_t((rgb & 0xff) * 257);
+              lp.source_id = source_id;
+              lp.gps_time = lasTimeOf(in->session->rtk_time_base, t, in->time_offset_s, adjusted);
+              if (!std::isfinite(lp.gps_time)) lp.gps_time = 0.0, ++without_time;
+              if (auto w = sink.las->write(lp); !w) return w;
+            }
+            if (sink.ply)
+              if (auto w = sink.ply->write(p, rgb, intensity); !w) return w;
+            ++result.points;
+            return {};
+          });
       if (!ok) return tl::unexpected(ok.error());
+      if (without_time)
+        result.time_warnings.push_back(
+            in->session->info.name + ": " + std::to_string(without_time) +
+            " points without a GPS time (RTK clock in UTC seconds of the day and no date): "
+            "LAS time 0; declare \"rtk_date\" in session.json");
+      if (sink.las && !adjusted && in == group.front())
+        result.time_warnings.push_back(
+            stem +
+            ".las: GPS week time (global encoding bit 0 clear): a session's RTK clock "
+            "does not give the GPS week");
       done += 1.0;
     }
     if (sink.las) {

@@ -10,6 +10,7 @@
 #include "export/crs_converter.h"
 #include "io/geo.h"
 #include "io/session.h"
+#include "io/time_base.h"
 #include "pipeline/progress.h"
 
 namespace umf::exporter {
@@ -23,6 +24,11 @@ struct MapExportOptions {
   int scan_stride = 1;       ///< export every n-th scan (1: all)
 };
 
+/// The LAS time of a point taken at `t_odometry` in a session whose RTK clock runs
+/// `time_offset_s` behind (t_rtk = t_odometry − offset) and counts in `base`: Adjusted Standard
+/// GPS time when `adjusted`, else GPS seconds of the week; NaN when the base cannot tell.
+double lasTimeOf(const io::TimeBase& base, double t_odometry, double time_offset_s, bool adjusted);
+
 struct SessionMapInput {
   const io::Session* session = nullptr;
   Trajectory poses_enu;        ///< one pose per scan, project ENU frame
@@ -35,6 +41,10 @@ struct MapExportResult {
   /// Points that could not be projected to the CRS or stored in the LAS coordinates (a wild
   /// return thousands of kilometres away): dropped and counted, not a failed export.
   uint64_t points_dropped = 0;
+  /// Whether the LAS point times are Adjusted Standard GPS time (every session's RTK clock pins
+  /// the absolute time) or GPS week time; `time_warnings` says what could not be converted.
+  bool adjusted_standard_time = true;
+  std::vector<std::string> time_warnings;
   std::string crs_wkt;   ///< empty for local ENU
   std::string crs_name;  ///< "EPSG:32650" or "local ENU"
 };

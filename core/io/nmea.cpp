@@ -100,6 +100,10 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
       continue;
     }
     const auto f = fieldsOf(line);
+    if (f.empty()) {  // "$*00": a valid checksum over nothing (found by fuzz_nmea)
+      ++result.bad_checksums;
+      continue;
+    }
     const std::string type = f[0].size() >= 5 ? f[0].substr(f[0].size() - 3) : f[0];
     if (type == "GGA" && f.size() >= 12) {
       PendingFix fix;
@@ -136,7 +140,10 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
                               " ZDA / RMC sentences with an impossible date ignored");
   if (std::isnan(day_start)) {
     day_start = 0.0;
-    result.warnings.push_back(path + ": no ZDA or RMC date; times are seconds of the UTC day");
+    result.time_base.kind = TimeBaseKind::UtcSecondsOfDay;
+    result.warnings.push_back(path +
+                              ": no ZDA or RMC date; times are seconds of the UTC day (declare "
+                              "\"rtk_date\" in session.json for GPS time in the LAS)");
   }
   double day_offset = 0.0, previous = -1.0;
   int without_gst = 0;

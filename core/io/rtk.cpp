@@ -1,5 +1,6 @@
 #include "io/rtk.h"
 
+#include <cctype>
 #include <cerrno>
 
 #include <algorithm>
@@ -210,6 +211,11 @@ Expected<RtkReadResult> readRtkCsv(const std::string& path,
   }
   if (reader.tooLong()) return tl::unexpected(reader.tooLongError(path));
   warnRtkDrops(path, result);
+  if (!result.samples.empty()) {
+    std::string assumed;
+    result.time_base = detectCsvTimeBase(result.samples.front().t_s, assumed);
+    if (!assumed.empty()) result.warnings.push_back(path + ": " + assumed);
+  }
   if (!has_sigma)
     result.warnings.push_back(path + ": no sigma_h/sigma_v columns, sigma from the fix-type table");
   return result;
@@ -233,6 +239,10 @@ bool nmeaChecksumOk(const std::string& sentence) {
     return false;
   uint8_t sum = 0;
   for (size_t i = 1; i < star; ++i) sum ^= uint8_t(sentence[i]);
+  // Exactly two hex digits: sscanf("%2x") alone would take "0Z" as 0.
+  if (!std::isxdigit(static_cast<unsigned char>(sentence[star + 1])) ||
+      !std::isxdigit(static_cast<unsigned char>(sentence[star + 2])))
+    return false;
   unsigned expected = 0;
   if (std::sscanf(sentence.c_str() + star + 1, "%2x", &expected) != 1) return false;
   return sum == expected;

@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "io/geo.h"
+#include "io/time_base.h"
 
 namespace umf::io {
 
@@ -38,6 +39,7 @@ struct RtkReadResult {
   int dropped_unknown_fix = 0;     ///< fix codes outside FixType (dead reckoning, manual, ...)
   int dropped_time_glitch = 0;     ///< epochs out of order with their neighbours
   int sigma_floored = 0;           ///< sigmas <= 0 or below kMinRtkSigmaM raised to it
+  TimeBase time_base;              ///< what the file's times are, as far as it tells
   std::vector<std::string> warnings;
 };
 

@@ -45,6 +45,24 @@ Expected<SessionInfo> readSessionInfo(const fs::path& path, const std::string& d
     info.enu_origin = Geodetic{origin[0], origin[1], origin[2]};
   }
   fields.boolean("allow_missing_scans", info.allow_missing_scans);
+  if (fields.has("rtk_time_base")) {
+    std::string name;
+    fields.text("rtk_time_base", name);
+    TimeBase base;
+    base.declared = true;
+    if (auto kind = timeBaseFromName(name))
+      base.kind = *kind;
+    else if (fields.ok())
+      fields.failAt("rtk_time_base", kind.error().message);
+    fields.integer("gps_week", 0, 10000, base.gps_week);
+    std::string date;
+    fields.text("rtk_date", date);
+    if (!date.empty() &&
+        (std::sscanf(date.c_str(), "%4d-%2d-%2d", &base.year, &base.month, &base.day) != 3 ||
+         base.year < 1980 || base.month < 1 || base.month > 12 || base.day < 1 || base.day > 31))
+      fields.failAt("rtk_date", "expected a date YYYY-MM-DD, found \"" + date + "\"");
+    info.rtk_time_base = base;
+  }
   if (!fields.ok()) return tl::unexpected(fields.error());
   if (info.name.empty()) info.name = default_name;
   return info;
@@ -133,6 +151,15 @@ Expected<void> loadRtk(Session& s, const fs::path& folder, const ImportOptions& 
     return {};
   }
   if (!read) return tl::unexpected(read.error());
+  s.rtk_time_base = read->time_base;
+  if (s.info.rtk_time_base) {
+    // The declaration wins; a date declared for a dateless NMEA log completes it.
+    s.rtk_time_base = *s.info.rtk_time_base;
+    std::erase_if(read->warnings, [](const std::string& w) {
+      return w.find("seconds of the UTC day") != std::string::npos ||
+             w.find("RTK times under one week") != std::string::npos;
+    });
+  }
   s.rtk = std::move(read->samples);
   s.rtk_bad_checksums = read->bad_checksums;
   s.warnings.insert(s.warnings.end(), read->warnings.begin(), read->warnings.end());
@@ -271,6 +298,16 @@ Expected<void> writeSessionInfo(const std::string& path, const SessionInfo& info
   if (info.enu_origin)
     j["enu_origin"] = {info.enu_origin->lat_deg, info.enu_origin->lon_deg, info.enu_origin->alt_m};
   j["allow_missing_scans"] = info.allow_missing_scans;
+  if (info.rtk_time_base) {
+    const TimeBase& base = *info.rtk_time_base;
+    j["rtk_time_base"] = timeBaseName(base.kind);
+    if (base.gps_week >= 0) j["gps_week"] = base.gps_week;
+    if (base.hasDate()) {
+      char date[40];
+      std::snprintf(date, sizeof date, "%04d-%02d-%02d", base.year, base.month, base.day);
+      j["rtk_date"] = date;
+    }
+  }
   std::ofstream out(path);
   if (!out) return fail(ErrorCode::WriteFailed, "cannot open for writing", path);
   out << j.dump(2) << "\n";

@@ -28,6 +28,8 @@ struct SessionInfo {
   ScanFrame scan_frame = ScanFrame::Body;
   std::optional<Geodetic> enu_origin;
   bool allow_missing_scans = false;
+  /// "rtk_time_base" (+ "gps_week" / "rtk_date"): what the RTK clock counts; unset: detected.
+  std::optional<TimeBase> rtk_time_base;
 };
 
 struct ImportOptions {
@@ -47,6 +49,7 @@ struct Session {
   std::string rtk_path;                 ///< empty: no RTK file
   std::vector<RtkSample> rtk;           ///< GNSS clock, valid fixes only
   int rtk_bad_checksums = 0;
+  TimeBase rtk_time_base;             ///< declared in session.json, else detected from the RTK file
   std::vector<std::string> warnings;  ///< shown to the user, e.g. "runs LiDAR-only"
 
   bool hasRtk() const { return !rtk.empty(); }

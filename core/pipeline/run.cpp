@@ -826,6 +826,8 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
         r.warnings.push_back(stem + ": " + std::to_string(result->points_dropped) +
                              " points could not be projected to " + result->crs_name +
                              " or stored in the LAS coordinates, dropped");
+      r.warnings.insert(r.warnings.end(), result->time_warnings.begin(),
+                        result->time_warnings.end());
     }
   }
   r.timings_s["export"] = since(t0);

@@ -7,7 +7,7 @@ set(core ${PROJECT_SOURCE_DIR}/core)
 add_library(umf_readers STATIC
   ${core}/common/error.cpp ${core}/common/input_file.cpp ${core}/common/json_input.cpp
   ${core}/common/atomic_file.cpp ${core}/common/point_cloud.cpp ${core}/common/pose.cpp
-  ${core}/common/versions.cpp ${core}/io/pcd.cpp ${core}/io/geo.cpp ${core}/io/rtk.cpp
+  ${core}/common/versions.cpp ${core}/io/pcd.cpp ${core}/io/geo.cpp ${core}/io/rtk.cpp ${core}/io/time_base.cpp
   ${core}/io/nmea.cpp ${core}/io/rosbag.cpp ${core}/io/tum.cpp ${core}/export/las.cpp
   ${core}/project/project.cpp)
 target_include_directories(umf_readers PUBLIC ${core})

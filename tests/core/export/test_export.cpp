@@ -3,6 +3,7 @@
 #include <QtTest>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
@@ -13,6 +14,7 @@
 #include "export/ply.h"
 #include "export/trajectory_export.h"
 #include "io/geo.h"
+#include "io/pcd.h"
 #include "io/ply_reader.h"
 #include "io/session.h"
 #include "io/tum.h"
@@ -78,6 +80,98 @@ class TestExport : public QObject {
   void gpsTimeIsAdjustedStandard() {
     // 2024-04-05 19:14:38 UTC = GPS week 2308; adjusted GPS = GPS seconds − 1e9.
     QCOMPARE(unixToAdjustedGps(1712344478.0), 1712344478.0 - 315964800.0 + 18.0 - 1e9);
+  }
+
+  // One scan taken at a known UTC instant, its RTK log written in each time base the receivers
+  // use: the LAS point time must be that instant in GPS terms, to 1 ms, or GPS week time when
+  // the week cannot be known, never a wrong adjusted standard time.
+  void lasTimeForEveryTimeBase_data() {
+    QTest::addColumn<QString>("declared");  // session.json; "" = detected
+    QTest::addColumn<int>("week");
+    QTest::addColumn<QString>("date");
+    QTest::addColumn<QString>("clock");   // what the RTK log counts
+    QTest::addColumn<QString>("expect");  // adjusted | week | none
+    QTest::newRow("unix utc") << "unix_utc" << -1 << ""
+                              << "unix"
+                              << "adjusted";
+    QTest::newRow("unix utc, detected") << "" << -1 << ""
+                                        << "unix"
+                                        << "adjusted";
+    QTest::newRow("gps seconds") << "gps" << -1 << ""
+                                 << "gps"
+                                 << "adjusted";
+    QTest::newRow("gps week + seconds") << "gps_week" << 2395 << ""
+                                        << "sow"
+                                        << "adjusted";
+    QTest::newRow("gps seconds of week") << "gps_week" << -1 << ""
+                                         << "sow"
+                                         << "week";
+    QTest::newRow("seconds of week, detected") << "" << -1 << ""
+                                               << "sow"
+                                               << "week";
+    QTest::newRow("utc day + date") << "utc_day" << -1 << "2025-12-06"
+                                    << "sod"
+                                    << "adjusted";
+    QTest::newRow("utc day, no date") << "utc_day" << -1 << ""
+                                      << "sod"
+                                      << "none";
+  }
+  void lasTimeForEveryTimeBase() {
+    QFETCH(QString, declared);
+    QFETCH(int, week);
+    QFETCH(QString, date);
+    QFETCH(QString, clock);
+    QFETCH(QString, expect);
+    // Truth: 2025-12-06 05:46:40.25 UTC = GPS week 2395, 539218.25 s (GPS - UTC = 18 s).
+    const double unix_truth = 1765000000.25, gps_truth = unix_truth - 315964800.0 + 18.0;
+    const double sow_truth = gps_truth - 2395 * 604800.0, sod_truth = unix_truth - 1764979200.0;
+    QCOMPARE(sow_truth, 539218.25);
+    const double rtk_clock = clock == "unix"  ? unix_truth
+                             : clock == "gps" ? gps_truth
+                             : clock == "sow" ? sow_truth
+                                              : sod_truth;
+    const double t_odometry = 5000.25;  // the LiDAR's own clock
+    const std::string folder = dir() + "/timebase-" + std::string(QTest::currentDataTag());
+    std::filesystem::create_directories(folder + "/scans");
+    {
+      std::ofstream(folder + "/poses.txt") << "5000.25 0 0 0 0 0 0 1\n";
+      std::ofstream rtk(folder + "/rtk.csv");
+      rtk << "t,lat,lon,alt,sigma_h,sigma_v,fix\n";
+      for (int k = -1; k <= 1; ++k)
+        rtk << std::fixed << std::setprecision(3) << rtk_clock + k
+            << ",22.3,114.2,50,0.02,0.03,4\n";
+      nlohmann::json info = {{"name", "f"}};
+      if (!declared.isEmpty()) info["rtk_time_base"] = declared.toStdString();
+      if (week >= 0) info["gps_week"] = week;
+      if (!date.isEmpty()) info["rtk_date"] = date.toStdString();
+      std::ofstream(folder + "/session.json") << info.dump();
+    }
+    PointCloud scan;
+    for (int i = 0; i < 5; ++i) scan.points.emplace_back(5.0f + i, 1.0f, 0.0f);
+    QVERIFY(io::writePcd(folder + "/scans/0.pcd", scan));
+    auto session = io::loadSession(folder);
+    QVERIFY2(session, session ? "" : session.error().describe().c_str());
+    SessionMapInput in;
+    in.session = &*session;
+    in.poses_enu = session->poses;
+    in.time_offset_s = t_odometry - rtk_clock;  // t_rtk + offset = t_odometry
+    MapExportOptions options;
+    options.crs = CrsChoice::LocalEnu;
+    options.write_ply = false;
+    auto result = exportMap({in}, io::EnuFrame({22.3, 114.2, 50}), options, folder + "/map");
+    QVERIFY2(result, result ? "" : result.error().describe().c_str());
+    auto las = readLas(folder + "/map.las");
+    QVERIFY(las);
+    QCOMPARE(las->points.size(), size_t(5));
+    const bool adjusted_bit = las->header.global_encoding & 1;
+    QCOMPARE(adjusted_bit, expect == "adjusted");
+    const double wanted = expect == "adjusted" ? gps_truth - 1e9
+                          : expect == "week"   ? sow_truth
+                                               : 0.0;
+    for (const auto& p : las->points)
+      QVERIFY2(std::abs(p.gps_time - wanted) < 1e-3,
+               qPrintable(QString("%1 vs %2").arg(p.gps_time, 0, 'f', 4).arg(wanted, 0, 'f', 4)));
+    if (expect != "adjusted") QVERIFY(!result->time_warnings.empty());
   }
 
   void realLasFilesReadAndAgree() {

@@ -202,6 +202,9 @@ def nmea_cases():
     case("nmea/quality-letter.nmea", 0, "1 fixes without a valid position (quality 0 or NaN)")
     write("nmea/long-line.nmea", ZDA + "$" + "A" * 70000 + "\r\n")
     case("nmea/long-line.nmea", 1, "long-line.nmea:2: line longer than 65536 bytes")
+    # Found by fuzz_nmea: a checksum over an empty sentence used to index an empty field list.
+    write("nmea/empty-body.nmea", ZDA + fixes + "$*00\r\n$*0ZA1GP\x00\r]\n")
+    case("nmea/empty-body.nmea", 0, "1 sentences with a bad checksum skipped")
     write("nmea/no-date.nmea", fixes)
     case("nmea/no-date.nmea", 0, "no ZDA or RMC date; times are seconds of the UTC day")
 
