@@ -1,5 +1,6 @@
 #include "pipeline/overlap_check.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "pipeline/workspace.h"
@@ -12,6 +13,16 @@ bool linked(const RunResult& r, int a, int b) {
     if (l.accepted &&
         ((l.session_a == a && l.session_b == b) || (l.session_a == b && l.session_b == a)))
       return true;
+  return false;
+}
+
+// True when the two sessions were solved in one scene (joined through other sessions' loops).
+bool sameScene(const RunResult& r, int a, int b) {
+  for (const auto& scene : r.scenes) {
+    const auto& s = scene.sessions;
+    if (std::find(s.begin(), s.end(), a) != s.end() && std::find(s.begin(), s.end(), b) != s.end())
+      return true;
+  }
   return false;
 }
 
@@ -37,9 +48,14 @@ std::vector<Flag> overlapFlags(const std::vector<io::Session>& sessions, const R
           {"overlap_disagreement", p.session_a, p.session_b, p.dz_abs_p95_m, "m", text, stage});
     }
     if (p.overlap_area_m2 >= c.unlinked_area_m2 && !linked(r, p.session_a, p.session_b)) {
+      // In one scene the pair is held together through other sessions' loops; otherwise only
+      // RTK (or nothing) places one against the other.
       std::snprintf(text, sizeof text,
-                    "%s and %s overlap over %.0f m² but no loop between them was verified: "
-                    "their relative placement rests on RTK alone",
+                    sameScene(r, p.session_a, p.session_b)
+                        ? "%s and %s overlap over %.0f m² but no loop directly between them was "
+                          "verified: they are joined only through other sessions"
+                        : "%s and %s overlap over %.0f m² but no loop between them was verified: "
+                          "their relative placement rests on RTK alone",
                     a.c_str(), b.c_str(), p.overlap_area_m2);
       flags.push_back(
           {"overlap_without_loop", p.session_a, p.session_b, p.overlap_area_m2, "m²", text, stage});

@@ -246,6 +246,40 @@ class TestImport : public QObject {
     QVERIFY(!r->samples[0].sigma_reported);
   }
 
+  void sessionNamesBecomeSafeFileNames() {
+    QCOMPARE(io::safeFileName("flight-01"), std::string("flight-01"));
+    QCOMPARE(io::safeFileName("../../etc/passwd"), std::string("_._.._etc_passwd"));
+    QCOMPARE(io::safeFileName(".."), std::string("_."));
+    QCOMPARE(io::safeFileName("a\tb\nc"), std::string("a_b_c"));
+    QCOMPARE(io::safeFileName("Fl\xc3\xbcge"), std::string("Fl\xc3\xbcge"));  // UTF-8 kept
+    QCOMPARE(io::safeFileName("bad\xff\xc3"), std::string("bad%FF%C3"));      // not UTF-8
+    QCOMPARE(io::safeFileName(""), std::string("session"));
+  }
+
+  void sessionSetRefusesTwinsAndRenamesClashes() {
+    auto a = io::loadSession(makeSession(root(), "twin-a").string());
+    auto b = io::loadSession(makeSession(root(), "twin-b").string());
+    QVERIFY(a && b);
+    a->info.id = 1, b->info.id = 2;
+    a->info.name = b->info.name = "flight/01";
+    std::vector<io::Session> set{*a, *b};
+    std::vector<std::string> warnings;
+    QVERIFY(io::checkSessionSet(set, warnings));
+    QCOMPARE(set[0].info.name, std::string("flight/01-1"));
+    QCOMPARE(set[1].info.name, std::string("flight/01-2"));
+    QCOMPARE(warnings.size(), size_t(2));
+    set = {*a, *a};
+    set[1].info.id = 3;
+    auto twice = io::checkSessionSet(set, warnings);
+    QVERIFY(!twice);
+    QVERIFY(messageOf(twice.error()).contains("this session folder is listed twice"));
+    set = {*a, *b};
+    set[1].info.id = 1;
+    auto same_id = io::checkSessionSet(set, warnings);
+    QVERIFY(!same_id);
+    QVERIFY(messageOf(same_id.error()).contains("session id 1 is also used by"));
+  }
+
   void badSessionJson() {
     const auto folder = makeSession(root(), "json");
     writeText(folder / "session.json", R"({"scan_frame": "world"})");
