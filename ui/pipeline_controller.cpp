@@ -221,14 +221,10 @@ bool PipelineController::startJob(const QString& title, const QString& label, St
   return engine_->start(
       title,
       [run, ws, truth, previous, result, label, step](ProgressSink& progress) -> QString {
-        ProgressSink step_progress([&](double f, const std::string& m) {
-          progress.report(0.8 * f, m);
-          if (progress.cancelled()) step_progress.cancel();
-        });
+        ProgressSink step_progress = progress.child(0.0, 0.8);
         auto ok = step(*run, step_progress);
         // Even a failed or cancelled step leaves a consistent state worth showing.
-        ProgressSink snap_progress(
-            [&](double f, const std::string& m) { progress.report(0.8 + 0.2 * f, m); });
+        ProgressSink snap_progress = progress.child(0.8, 1.0);
         *result = makeSnapshot(*run, ws->sessions, truth, previous.get(), label, snap_progress);
         if (!ok) return QString::fromStdString(ok.error().describe());
         return QString();

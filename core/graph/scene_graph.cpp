@@ -169,7 +169,7 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
                                            ProgressSink& progress) {
   SceneGraphResult r;
   auto t0 = std::chrono::steady_clock::now();
-  ProgressSink kf_progress([&](double f, const std::string& m) { progress.report(0.7 * f, m); });
+  ProgressSink kf_progress = progress.child(0.0, 0.7);
   auto keyframes = buildKeyframes(sessions, c.keyframes, c.btc, kf_progress);
   if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
   if (!keyframes) return tl::unexpected(keyframes.error());
@@ -179,14 +179,8 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   // Loop detection 70–95 %, then the RTK prior and its proposed loops.
   const bool with_rtk = c.graph.rtk_gate || c.proposals.enabled;
   const double detection_end = with_rtk ? 0.95 : 1.0;
-  ProgressSink loop_progress([&](double f, const std::string& m) {
-    progress.report(0.7 + (detection_end - 0.7) * f, m);
-    if (progress.cancelled()) loop_progress.cancel();
-  });
-  ProgressSink proposal_progress([&](double f, const std::string& m) {
-    progress.report(detection_end + (1.0 - detection_end) * f, m);
-    if (progress.cancelled()) proposal_progress.cancel();
-  });
+  ProgressSink loop_progress = progress.child(0.7, detection_end);
+  ProgressSink proposal_progress = progress.child(detection_end, 1.0);
   auto detection = detectLoops(r.keyframes, c.btc, c.loops, loop_progress);
   if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
   r.loops = std::move(detection.loops);

@@ -288,10 +288,7 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
   }
   evaluateTypes(problem, blocks, out.factors, false);
   problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
-  ProgressSink solve_progress([&](double f, const std::string& m) {
-    progress.report(0.1 + 0.9 * f, m);
-    if (progress.cancelled()) solve_progress.cancel();
-  });
+  ProgressSink solve_progress = progress.child(0.1, 1.0);
   solveInto(problem, blocks, poses, c.solver_iterations, solve_progress, "fine: planes", t0, out);
   return out;
 }
@@ -372,11 +369,9 @@ std::vector<StepResult> optimizeFine(const Problem& in, const std::vector<Eigen:
   FineStepper stepper(in, start, c);
   while (!stepper.done()) {
     const int it = stepper.iteration();
-    ProgressSink step_progress([&](double f, const std::string& m) {
-      progress.report((it + f) / c.max_iterations,
-                      "iteration " + std::to_string(it + 1) + ": " + m);
-      if (progress.cancelled()) step_progress.cancel();
-    });
+    ProgressSink step_progress =
+        progress.child(double(it) / c.max_iterations, double(it + 1) / c.max_iterations,
+                       "iteration " + std::to_string(it + 1) + ": ");
     steps.push_back(stepper.step(step_progress));
     if (steps.back().cancelled) break;
   }

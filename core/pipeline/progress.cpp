@@ -13,6 +13,14 @@ void ProgressSink::report(double fraction, const std::string& message) {
   if (callback_) callback_(fraction, message);
 }
 
+ProgressSink ProgressSink::child(double from, double to, std::string prefix) {
+  return ProgressSink(
+      [this, from, to, prefix = std::move(prefix)](double f, const std::string& m) {
+        report(from + (to - from) * f, prefix.empty() ? m : prefix + m);
+      },
+      this);
+}
+
 ProgressSink& nullProgress() {
   thread_local ProgressSink sink;
   return sink;

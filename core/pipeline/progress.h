@@ -17,11 +17,19 @@ class ProgressSink {
   /// fraction in [0, 1] of the current stage; reports closer than 0.5 % are dropped.
   void report(double fraction, const std::string& message);
   void cancel() { cancelled_.store(true); }
-  bool cancelled() const { return cancelled_.load(); }
+  /// Its own flag or any ancestor's: a child sees the user's Cancel at once.
+  bool cancelled() const { return cancelled_.load() || (parent_ && parent_->cancelled()); }
   double lastFraction() const { return last_fraction_.load(); }
 
+  /// A sink for one part of this sink's work: its [0, 1] maps to [from, to] here, its messages
+  /// get `prefix`, and it is cancelled whenever this sink is. The child must not outlive it.
+  ProgressSink child(double from, double to, std::string prefix = {});
+
  private:
+  ProgressSink(Callback callback, const ProgressSink* parent)
+      : callback_(std::move(callback)), parent_(parent) {}
   Callback callback_;
+  const ProgressSink* parent_ = nullptr;
   std::atomic<bool> cancelled_{false};
   std::atomic<double> last_fraction_{-1.0};
 };

@@ -28,11 +28,9 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// A sub-range [from, to) of the overall progress.
+// A sub-range [from, to) of the overall progress, cancelled with it.
 ProgressSink subProgress(ProgressSink& parent, double from, double to) {
-  return ProgressSink([&parent, from, to](double f, const std::string& m) {
-    parent.report(from + (to - from) * f, m);
-  });
+  return parent.child(from, to);
 }
 
 // One rigid ENU <- root transform for a scene from every RTK-aligned session's scans.
@@ -735,11 +733,9 @@ Expected<void> StagedRun::runFine(ProgressSink& progress) {
   const int budget = std::max(1, options_.fine.max_iterations);
   for (int it = 0; !fineDone(); ++it) {
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "fine stage cancelled");
-    ProgressSink step_progress([&](double f, const std::string& m) {
-      progress.report(std::min(1.0, (it + f) / budget),
-                      "fine iteration " + std::to_string(it + 1) + ": " + m);
-      if (progress.cancelled()) step_progress.cancel();
-    });
+    ProgressSink step_progress =
+        progress.child(std::min(1.0, double(it) / budget), std::min(1.0, double(it + 1) / budget),
+                       "fine iteration " + std::to_string(it + 1) + ": ");
     auto more = stepFine(step_progress);
     if (!more) return tl::unexpected(more.error());
   }

@@ -56,6 +56,23 @@ class TestPointCloud : public QObject {
     sink.cancel();
     QVERIFY(sink.cancelled());
   }
+  void childSinksMapProgressAndSeeTheParentsCancel() {
+    double last = -1;
+    std::string message;
+    ProgressSink root([&](double f, const std::string& m) { last = f, message = m; });
+    ProgressSink stage = root.child(0.5, 1.0);
+    ProgressSink step = stage.child(0.0, 0.5, "iteration 2: ");
+    step.report(0.5, "planes");
+    QVERIFY(std::abs(last - 0.625) < 1e-12);  // 0.5 + 0.5 * (0.5 * 0.5)
+    QCOMPARE(message, std::string("iteration 2: planes"));
+    QVERIFY(!step.cancelled());
+    root.cancel();  // the user's Cancel reaches the innermost running loop at once
+    QVERIFY(stage.cancelled() && step.cancelled());
+    ProgressSink other([](double, const std::string&) {});
+    ProgressSink own = other.child(0, 1);
+    own.cancel();  // a child's own cancel does not cancel its parent
+    QVERIFY(own.cancelled() && !other.cancelled());
+  }
 };
 
 QTEST_APPLESS_MAIN(TestPointCloud)
