@@ -16,19 +16,20 @@ mkdir -p "$artifacts"
 targets=(pcd nmea rtk_csv tum rosbag las project)
 
 run_target() {
-  local target=$1 work
-  work=$(mktemp -d)  # new inputs land here, the checked-in seeds stay as they are
-  if build/fuzz/tests/fuzz/fuzz_"$target" -max_total_time="$seconds" -timeout=10 \
+  local target=$1 work scratch
+  work=$(mktemp -d)     # new inputs land here, the checked-in seeds stay as they are
+  scratch=$(mktemp -d)  # the file each input is written to
+  if TMPDIR=$scratch build/fuzz/tests/fuzz/fuzz_"$target" -max_total_time="$seconds" -timeout=10 \
        -rss_limit_mb=2048 -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
        -artifact_prefix="$artifacts/$target-" "$work" "tests/fuzz/corpus/$target" \
        >"$artifacts/$target.log" 2>&1; then
     echo "fuzz_$target: ok ($(grep -o 'stat::number_of_executed_units: *[0-9]*' \
       "$artifacts/$target.log" | grep -o '[0-9]*$') inputs in ${seconds} s)"
-    rm -rf "$work"
+    rm -rf "$work" "$scratch"
   else
     echo "fuzz_$target: FAILED, see $artifacts/$target.log"
     tail -30 "$artifacts/$target.log"
-    rm -rf "$work"
+    rm -rf "$work" "$scratch"
     return 1
   fi
 }

@@ -130,6 +130,23 @@ Expected<std::vector<std::string>> matchScans(const fs::path& dir, const Traject
   return paths;
 }
 
+// Receivers log at 0.05 to 20 Hz. Epochs a median of minutes apart (or under a millisecond)
+// mean a time column in another unit, milliseconds or hours, not RTK that DTW could align.
+std::string implausibleRtkRate(const std::vector<RtkSample>& rtk) {
+  if (rtk.size() < 3) return {};
+  std::vector<double> steps;
+  for (size_t i = 1; i < rtk.size(); ++i) steps.push_back(rtk[i].t_s - rtk[i - 1].t_s);
+  std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
+  const double median = steps[steps.size() / 2];
+  if (median <= 30.0 && median >= 1e-3) return {};
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "RTK epochs are a median %.6g s apart, not a receiver's 0.05-20 Hz: is the time "
+                "column in %s?",
+                median, median > 30.0 ? "milliseconds or microseconds" : "hours or days");
+  return text;
+}
+
 Expected<void> loadRtk(Session& s, const fs::path& folder, const ImportOptions& options) {
   Expected<RtkReadResult> read = RtkReadResult{};
   if (fs::exists(folder / "rtk.csv")) {
@@ -161,10 +178,15 @@ Expected<void> loadRtk(Session& s, const fs::path& folder, const ImportOptions& 
     });
   }
   s.rtk = std::move(read->samples);
+  const std::string implausible = implausibleRtkRate(s.rtk);
   s.rtk_bad_checksums = read->bad_checksums;
   s.warnings.insert(s.warnings.end(), read->warnings.begin(), read->warnings.end());
-  if (s.rtk.empty())
+  if (!implausible.empty()) {
+    s.warnings.push_back(s.rtk_path + ": " + implausible + ": the session runs LiDAR-only");
+    s.rtk.clear();
+  } else if (s.rtk.empty()) {
     s.warnings.push_back(s.rtk_path + ": no RTK fix at all: the session runs LiDAR-only");
+  }
   return {};
 }
 

@@ -402,6 +402,10 @@ def session_cases():
          "rtk.csv:4: RTK time 100.000 is not after the previous")
     case(session("rtk-no-fix", extra={"rtk.csv": CSV_HEAD + "100.0,22.3,114.2,50,0.02,0.03,0\n"}), 0,
          "no RTK fix at all: the session runs LiDAR-only")
+    millis = "".join(f"{100000 + 200 * k},22.3,114.2,50,0.02,0.03,4\n" for k in range(5))
+    case(session("rtk-milliseconds", extra={"rtk.csv": CSV_HEAD + millis}), 0,
+         "RTK epochs are a median 200 s apart, not a receiver's 0.05-20 Hz: is the time column "
+         "in milliseconds or microseconds?: the session runs LiDAR-only")
     case(session("rtk-nmea-glitch", extra={"rtk.nmea": ZDA + gga("100000.00") + gga("235959.00") +
                                             gga("100001.00") + gga("100002.00")}), 0,
          "1 epochs out of time order with their neighbours dropped")
