@@ -45,6 +45,16 @@ tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& a
 
 int runPipelineCommand(const Options& options) {
   const auto out = options.value("out");
+  // Usage errors before any work (simulating a preset or importing takes a while).
+  std::optional<pipeline::Stage> until_stage;
+  if (auto until = options.value("until")) {
+    auto stage = pipeline::parseStage(*until);
+    if (!stage) {
+      std::fprintf(stderr, "run: %s\n", stage.error().message.c_str());
+      return 2;
+    }
+    until_stage = *stage;
+  }
   std::vector<std::string> inputs_given = options.positional;
   if (auto preset = options.value("preset")) {
     // A simulator preset: simulated once into the cache folder, then reused.
@@ -73,14 +83,7 @@ int runPipelineCommand(const Options& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The command line overrides the project's own settings.
   pipeline::RunOptions ro = inputs->options;
-  if (auto until = options.value("until")) {
-    auto stage = pipeline::parseStage(*until);
-    if (!stage) {
-      std::fprintf(stderr, "run: %s\n", stage.error().message.c_str());
-      return 2;
-    }
-    ro.until = *stage;
-  }
+  if (until_stage) ro.until = *until_stage;
   if (auto set = applySetOption(options, ro); !set) {
     std::fprintf(stderr, "run: %s\n", set.error().c_str());
     return 2;

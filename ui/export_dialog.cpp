@@ -131,7 +131,9 @@ void ExportDialog::onFinished(const ExportOutcome& outcome) {
   result_->setText(
       tr("Wrote %n file(s), %1 points, CRS %2:\n%3", nullptr, int(outcome.files.size()))
           .arg(outcome.points)
-          .arg(outcome.crs, outcome.files.join('\n')));
+          .arg(outcome.crs, outcome.files.join('\n')) +
+      (outcome.warnings.isEmpty() ? QString()
+                                  : QStringLiteral("\n\n") + outcome.warnings.join('\n')));
   Q_EMIT exported(outcome.files);
 }
 

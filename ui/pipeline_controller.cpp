@@ -359,6 +359,14 @@ bool PipelineController::exportDeliverables(const project::ExportSettings& setti
           for (const auto& f : result->files) outcome->files << QString::fromStdString(f);
           outcome->points = result->points;
           outcome->crs = QString::fromStdString(result->crs_name);
+          if (result->points_dropped)
+            outcome->warnings << QStringLiteral(
+                                     "%1 points could not be projected to %2 or stored in the "
+                                     "LAS coordinates, dropped")
+                                     .arg(result->points_dropped)
+                                     .arg(outcome->crs);
+          for (const auto& w : result->time_warnings)
+            outcome->warnings << QString::fromStdString(w);
         }
         if (settings.trajectories)
           for (size_t s = 0; s < ws->sessions.size(); ++s) {

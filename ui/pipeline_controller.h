@@ -82,6 +82,7 @@ struct ExportOutcome {
   QStringList files;
   quint64 points = 0;
   QString crs;
+  QStringList warnings;  ///< points dropped (not projectable), LAS time base, ...
 };
 
 class PipelineController : public QObject {

@@ -21,6 +21,21 @@ namespace fs = std::filesystem;
 namespace umf::io {
 namespace {
 
+// Filesystem queries that never throw (an unreadable folder or an over-long path is "absent").
+bool pathExists(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+bool isDirectory(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_directory(p, ec);
+}
+fs::path absoluteOf(const fs::path& p) {
+  std::error_code ec;
+  const fs::path a = fs::absolute(p, ec);
+  return (ec ? p : a).lexically_normal();
+}
+
 Expected<SessionInfo> readSessionInfo(const fs::path& path, const std::string& default_name) {
   SessionInfo info;
   info.name = default_name;
@@ -73,7 +88,7 @@ Expected<std::vector<std::string>> matchScans(const fs::path& dir, const Traject
                                               bool allow_missing,
                                               std::vector<std::string>& warnings) {
   std::vector<std::string> paths(poses.size());
-  if (!fs::is_directory(dir)) return fail(ErrorCode::FileNotFound, "no scans folder", dir.string());
+  if (!isDirectory(dir)) return fail(ErrorCode::FileNotFound, "no scans folder", dir.string());
   std::map<int64_t, size_t> by_microsecond;
   for (size_t i = 0; i < poses.size(); ++i) by_microsecond[std::llround(poses[i].t_s * 1e6)] = i;
   std::vector<fs::path> files;
@@ -149,13 +164,13 @@ std::string implausibleRtkRate(const std::vector<RtkSample>& rtk) {
 
 Expected<void> loadRtk(Session& s, const fs::path& folder, const ImportOptions& options) {
   Expected<RtkReadResult> read = RtkReadResult{};
-  if (fs::exists(folder / "rtk.csv")) {
+  if (pathExists(folder / "rtk.csv")) {
     s.rtk_path = (folder / "rtk.csv").string();
     read = readRtkCsv(s.rtk_path, s.info.enu_origin, options.sigma_table);
-  } else if (fs::exists(folder / "rtk.nmea")) {
+  } else if (pathExists(folder / "rtk.nmea")) {
     s.rtk_path = (folder / "rtk.nmea").string();
     read = readNmea(s.rtk_path, options.sigma_table);
-  } else if (fs::exists(folder / "rtk.bag")) {
+  } else if (pathExists(folder / "rtk.bag")) {
     s.rtk_path = (folder / "rtk.bag").string();
     RosbagRtkOptions bag = options.rosbag;
     bag.sigma_table = options.sigma_table;
@@ -253,16 +268,16 @@ size_t Session::scanCount() const {
 
 Expected<Session> loadSession(const std::string& folder_text, const ImportOptions& options) {
   const fs::path folder(folder_text);
-  if (!fs::is_directory(folder))
+  if (!isDirectory(folder))
     return fail(ErrorCode::FileNotFound, "no such session folder", folder_text);
   Session s;
-  s.folder = fs::absolute(folder).lexically_normal().string();
-  const std::string default_name = fs::absolute(folder).lexically_normal().filename().string();
+  s.folder = absoluteOf(folder).string();
+  const std::string default_name = absoluteOf(folder).filename().string();
   fs::path poses_path, scans_dir;
-  if (fs::exists(folder / "poses.txt")) {
+  if (pathExists(folder / "poses.txt")) {
     s.layout = SessionLayout::SessionFolder;
     poses_path = folder / "poses.txt", scans_dir = folder / "scans";
-  } else if (fs::exists(folder / "Log" / "pcd" / "lidar_poses.txt")) {
+  } else if (pathExists(folder / "Log" / "pcd" / "lidar_poses.txt")) {
     s.layout = SessionLayout::FastLivo2Log;
     poses_path = folder / "Log" / "pcd" / "lidar_poses.txt", scans_dir = folder / "Log" / "pcd";
   } else {
@@ -274,7 +289,7 @@ Expected<Session> loadSession(const std::string& folder_text, const ImportOption
       if (entry.path().extension() != ".txt" || !numbered) continue;
       s.layout = SessionLayout::Lamm;
       poses_path = entry.path();
-      scans_dir = fs::is_directory(folder / stem) ? folder / stem : folder;
+      scans_dir = isDirectory(folder / stem) ? folder / stem : folder;
       break;
     }
     if (poses_path.empty())

@@ -110,7 +110,10 @@ Expected<Workspace> openWorkspace(const project::Project& project, const std::st
     if (w.origin) {
       const std::string key = rtkCacheKey(s, *w.origin, config);
       const std::string file = ".umf-cache/rtk_" + std::to_string(s.info.id) + ".json";
-      const std::string cache_path = (fs::absolute(path).parent_path() / file).string();
+      std::error_code ec;
+      const fs::path absolute = fs::absolute(path, ec);
+      const std::string cache_path =
+          ((ec ? fs::path(path) : absolute).parent_path() / file).string();
       if (auto hit = loadRtkCache(cache_path, key, s, frame, config)) {
         r = std::move(*hit), cached = true;
       } else {
@@ -140,7 +143,8 @@ Expected<Workspace> openWorkspace(const project::Project& project, const std::st
 
 Expected<std::string> ensureDemoProject(const std::string& folder, ProgressSink& progress) {
   const fs::path project_path = fs::path(folder) / "demo.umf.json";
-  if (fs::exists(project_path)) return project_path.string();
+  std::error_code ec;
+  if (fs::exists(project_path, ec)) return project_path.string();
   auto preset = sim::preset("demo");
   auto survey =
       sim::simulateSurvey(*preset, {.seed = 1, .write_reference_map = true}, folder, progress);

@@ -16,6 +16,13 @@ using nlohmann::json;
 namespace umf::project {
 namespace {
 
+// The folder relative paths in the project are stored against (never throws).
+fs::path folderOf(const std::string& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  return (ec ? fs::path(path) : absolute).parent_path();
+}
+
 const std::set<std::string> kTopLevelKeys = {"schema_version", "name",           "sessions",
                                              "parameters",     "loop_decisions", "export",
                                              "enu_origin",     "height",         "caches"};
@@ -305,11 +312,12 @@ const SessionEntry* Project::session(int id) const {
 }
 
 Expected<Project> loadProject(const std::string& path) {
-  if (!fs::exists(path)) return fail(ErrorCode::FileNotFound, "no such project file", path);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return fail(ErrorCode::FileNotFound, "no such project file", path);
   auto j = readJsonObjectFile(path);
   if (!j) return tl::unexpected(j.error());
   try {
-    auto p = fromJson(std::move(*j), fs::absolute(path).parent_path(), path);
+    auto p = fromJson(std::move(*j), folderOf(path), path);
     if (p) {
       if (const auto why = p->checkConsistency(); !why.empty())
         return fail(ErrorCode::BadValue, why, path);
@@ -323,8 +331,7 @@ Expected<Project> loadProject(const std::string& path) {
 Expected<void> saveProject(const Project& project, const std::string& path) {
   if (const auto why = project.checkConsistency(); !why.empty())
     return fail(ErrorCode::InvalidArgument, why, path);
-  return writeFileAtomically(path,
-                             toJson(project, fs::absolute(path).parent_path()).dump(2) + "\n");
+  return writeFileAtomically(path, toJson(project, folderOf(path)).dump(2) + "\n");
 }
 
 std::string autosavePath(const std::string& project_path) {
@@ -335,9 +342,8 @@ Expected<void> autosave(const Project& project, const std::string& project_path)
   if (const auto why = project.checkConsistency(); !why.empty())
     return fail(ErrorCode::InvalidArgument, why, autosavePath(project_path));
   // Paths stay relative to the project's folder, so a recovered autosave opens as the project.
-  return writeFileAtomically(
-      autosavePath(project_path),
-      toJson(project, fs::absolute(project_path).parent_path()).dump(2) + "\n");
+  return writeFileAtomically(autosavePath(project_path),
+                             toJson(project, folderOf(project_path)).dump(2) + "\n");
 }
 
 bool hasRecovery(const std::string& project_path) {

@@ -1,4 +1,5 @@
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -127,6 +128,41 @@ class TestAtomicFile : public QObject {
     QCOMPARE(status, 7);
     QCOMPARE(readAll(path), before);
     QVERIFY(strays(folder, {"survey.umf.json"}).empty());
+  }
+
+  // A real full file system: a 256 KB tmpfs (needs root / CAP_SYS_ADMIN, as on the CI machine;
+  // elsewhere the RLIMIT_FSIZE cases above stand in for it).
+  void tinyFileSystemGivesACleanError() {
+    const auto mount_point = root() / "tmpfs";
+    fs::create_directories(mount_point);
+    if (::mount("tmpfs", mount_point.c_str(), "tmpfs", 0, "size=256k") != 0)
+      QSKIP("cannot mount a tmpfs here (not root): the RLIMIT_FSIZE tests cover a full disk");
+    struct Unmount {  // also when an assertion below fails
+      std::string at;
+      ~Unmount() { ::umount(at.c_str()); }
+    } unmount{mount_point.string()};
+    const auto path = (mount_point / "map.las").string();
+    const auto project_path = (mount_point / "survey.umf.json").string();
+    QVERIFY(project::saveProject(bigProject("old", 3), project_path));
+    const std::string before = readAll(project_path);
+    auto writer = exporter::LasWriter::open(path, exporter::LasOptions{});
+    QVERIFY(writer);
+    bool failed = false;
+    for (int i = 0; i < 20000 && !failed; ++i) {
+      exporter::LasPoint p;
+      p.xyz = {i * 0.01, 0.0, 1.0};
+      failed = !(*writer)->write(p);
+    }
+    auto closed = failed ? Expected<void>{} : (*writer)->close();
+    writer->reset();
+    QVERIFY(failed || !closed);
+    QVERIFY(!fs::exists(path));
+    auto saved = project::saveProject(bigProject("new", 5000), project_path);
+    QVERIFY(!saved);
+    QVERIFY2(saved.error().message.find("No space left on device") != std::string::npos,
+             saved.error().message.c_str());
+    QCOMPARE(readAll(project_path), before);
+    QVERIFY(strays(mount_point, {"survey.umf.json"}).empty());
   }
 
   // kill -9 at a random moment while a child saves a large project over and over: the file on
