@@ -55,6 +55,10 @@ int runPipelineCommand(const Options& options) {
     }
     until_stage = *stage;
   }
+  if (pipeline::RunOptions scratch; !applySetOption(options, scratch)) {
+    std::fprintf(stderr, "run: %s\n", applySetOption(options, scratch).error().c_str());
+    return 2;
+  }
   std::vector<std::string> inputs_given = options.positional;
   if (auto preset = options.value("preset")) {
     // A simulator preset: simulated once into the cache folder, then reused.

@@ -57,8 +57,8 @@ class TestMalformed : public QObject {
   void corpusIsLargeAndCoversEveryReader() {
     const auto all = cases();
     QVERIFY2(all.size() >= 60, qPrintable(QString::number(all.size())));
-    for (const char* kind :
-         {"pcd/", "tum/", "rtk-csv/", "nmea/", "rosbag/", "las/", "project/", "session/", "valid/"}) {
+    for (const char* kind : {"pcd/", "tum/", "rtk-csv/", "nmea/", "rosbag/", "las/", "project/",
+                             "session/", "valid/"}) {
       const auto n = std::count_if(all.begin(), all.end(),
                                    [&](const Case& c) { return c.path.startsWith(kind); });
       QVERIFY2(n >= 5, kind);  // valid/: the readers accept good data, and the fuzzers start there
@@ -124,6 +124,15 @@ class TestMalformed : public QObject {
     QCOMPARE(code, 2);
     QVERIFY2(err.contains("option --stride: 'abc' is not a whole number in 1..100000"),
              qPrintable(err));
+    // Checked before the (slow) preset simulation or import: exit 2 at once.
+    std::tie(code, err) = run({"run", "--preset", "no-such", "--out", "/nonexistent", "--set",
+                               "fine.no_such_parameter=3"});
+    QCOMPARE(code, 2);
+    QVERIFY2(err.contains("no parameter fine.no_such_parameter"), qPrintable(err));
+    std::tie(code, err) =
+        run({"run", "--preset", "no-such", "--out", "/nonexistent", "--until", "bogus"});
+    QCOMPARE(code, 2);
+    QVERIFY2(err.contains("unknown stage 'bogus'"), qPrintable(err));
     std::tie(code, err) = run({"robustness", "--count", "-3"});
     QCOMPARE(code, 2);
     QVERIFY(err.contains("option --count: '-3'"));
