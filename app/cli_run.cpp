@@ -55,8 +55,9 @@ int runPipelineCommand(const Options& options) {
     }
     until_stage = *stage;
   }
-  if (pipeline::RunOptions scratch; !applySetOption(options, scratch)) {
-    std::fprintf(stderr, "run: %s\n", applySetOption(options, scratch).error().c_str());
+  pipeline::RunOptions scratch;
+  if (auto set = applySetOption(options, scratch); !set) {
+    std::fprintf(stderr, "run: %s\n", set.error().c_str());
     return 2;
   }
   std::vector<std::string> inputs_given = options.positional;

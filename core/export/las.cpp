@@ -2,6 +2,7 @@
 
 #include "common/atomic_file.h"
 #include "common/input_file.h"
+#include "io/time_base.h"
 
 #include <algorithm>
 #include <cmath>
@@ -71,8 +72,7 @@ std::vector<uint8_t> residualDescriptor() {
 }  // namespace
 
 double unixToAdjustedGps(double unix_seconds) {
-  constexpr double kGpsEpochUnix = 315964800.0, kLeapSeconds = 18.0;
-  return unix_seconds - kGpsEpochUnix + kLeapSeconds - 1e9;
+  return io::toGpsTime(io::TimeBase{}, unix_seconds).gps_s - 1e9;
 }
 
 Expected<std::unique_ptr<LasWriter>> LasWriter::open(const std::string& path,

@@ -70,7 +70,7 @@ class LasWriter {
   std::vector<uint8_t> buffer_;
 };
 
-/// Converts Unix UTC seconds to Adjusted Standard GPS time (leap seconds of 2017 onwards: 18).
+/// Converts Unix UTC seconds to Adjusted Standard GPS time (leap seconds from io::toGpsTime).
 double unixToAdjustedGps(double unix_seconds);
 
 struct LasHeaderInfo {

@@ -141,9 +141,9 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
   if (std::isnan(day_start)) {
     day_start = 0.0;
     result.time_base.kind = TimeBaseKind::UtcSecondsOfDay;
-    result.warnings.push_back(path +
-                              ": no ZDA or RMC date; times are seconds of the UTC day (declare "
-                              "\"rtk_date\" in session.json for GPS time in the LAS)");
+    result.time_base_assumed = path +
+                               ": no ZDA or RMC date; times are seconds of the UTC day (declare "
+                               "\"rtk_date\" in session.json for GPS time in the LAS)";
   }
   double day_offset = 0.0, previous = -1.0;
   int without_gst = 0;

@@ -214,7 +214,7 @@ Expected<RtkReadResult> readRtkCsv(const std::string& path,
   if (!result.samples.empty()) {
     std::string assumed;
     result.time_base = detectCsvTimeBase(result.samples.front().t_s, assumed);
-    if (!assumed.empty()) result.warnings.push_back(path + ": " + assumed);
+    if (!assumed.empty()) result.time_base_assumed = path + ": " + assumed;
   }
   if (!has_sigma)
     result.warnings.push_back(path + ": no sigma_h/sigma_v columns, sigma from the fix-type table");

@@ -40,6 +40,9 @@ struct RtkReadResult {
   int dropped_time_glitch = 0;     ///< epochs out of order with their neighbours
   int sigma_floored = 0;           ///< sigmas <= 0 or below kMinRtkSigmaM raised to it
   TimeBase time_base;              ///< what the file's times are, as far as it tells
+  /// What was assumed about the time base, when the file does not say (empty: it does); the
+  /// caller shows it unless session.json declares the base.
+  std::string time_base_assumed;
   std::vector<std::string> warnings;
 };
 

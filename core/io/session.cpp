@@ -183,15 +183,11 @@ Expected<void> loadRtk(Session& s, const fs::path& folder, const ImportOptions& 
     return {};
   }
   if (!read) return tl::unexpected(read.error());
-  s.rtk_time_base = read->time_base;
-  if (s.info.rtk_time_base) {
-    // The declaration wins; a date declared for a dateless NMEA log completes it.
-    s.rtk_time_base = *s.info.rtk_time_base;
-    std::erase_if(read->warnings, [](const std::string& w) {
-      return w.find("seconds of the UTC day") != std::string::npos ||
-             w.find("RTK times under one week") != std::string::npos;
-    });
-  }
+  // A declaration wins (a date declared for a dateless NMEA log completes it); what the reader
+  // had to assume is shown only without one.
+  s.rtk_time_base = s.info.rtk_time_base ? *s.info.rtk_time_base : read->time_base;
+  if (!s.info.rtk_time_base && !read->time_base_assumed.empty())
+    s.warnings.push_back(read->time_base_assumed);
   s.rtk = std::move(read->samples);
   const std::string implausible = implausibleRtkRate(s.rtk);
   s.rtk_bad_checksums = read->bad_checksums;

@@ -25,6 +25,7 @@ std::string lowercaseExtension(const std::string& path) {
 void takeRtk(InputCheck& check, const io::RtkReadResult& r) {
   check.summary = std::to_string(r.samples.size()) + " fixes kept";
   check.warnings.insert(check.warnings.end(), r.warnings.begin(), r.warnings.end());
+  if (!r.time_base_assumed.empty()) check.warnings.push_back(r.time_base_assumed);
   if (r.samples.empty()) check.warnings.push_back(check.path + ": no usable fix");
 }
 
