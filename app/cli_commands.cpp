@@ -50,6 +50,7 @@ void printUsage(std::FILE* out) {
       "                                   Raw / coarse w/o ST / w/ ST / +fine / LiDAR-only /\n"
       "                                   RTK-only / true poses: AWD, SCS, ATE, RPE, time\n"
       "  robustness [--count N] [--seed S] [--first K] [--out FILE.json] [--quiet]\n"
+      "             [--simulate-only]\n"
       "                                   the randomized proving ground: N surveys unlike the\n"
       "                                   presets, each run end to end against its truth;\n"
       "                                   prints worst / p95 / median per metric\n"

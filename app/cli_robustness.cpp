@@ -81,17 +81,22 @@ std::vector<std::pair<int, int>> overlappingPairs(const std::vector<Trajectory>&
   return out;
 }
 
+// Simulates the survey into `dir` unless a complete copy is there already; the error, or "".
+std::string simulateOnce(const sim::RandomSurvey& draw, const fs::path& dir, bool quiet) {
+  if (fs::exists(dir / "complete")) return {};
+  fs::remove_all(dir);
+  sim::SurveyOptions options;
+  options.seed = 1, options.sessions = draw.sessions;
+  auto progress = terminalProgress(quiet, "simulate " + draw.preset.name + " ");
+  auto r = sim::simulateSurvey(draw.preset, options, dir.string(), progress);
+  if (!r) return r.error().describe();
+  std::ofstream(dir / "complete") << "simulated\n";
+  return {};
+}
+
 json evaluateSurvey(const sim::RandomSurvey& draw, const fs::path& dir, bool quiet) {
   json row{{"survey", draw.preset.name}, {"description", draw.description}};
-  if (!fs::exists(dir / "complete")) {
-    fs::remove_all(dir);
-    sim::SurveyOptions options;
-    options.seed = 1, options.sessions = draw.sessions;
-    auto progress = terminalProgress(quiet, "simulate " + draw.preset.name + " ");
-    auto r = sim::simulateSurvey(draw.preset, options, dir.string(), progress);
-    if (!r) return row["error"] = r.error().describe(), row;
-    std::ofstream(dir / "complete") << "simulated\n";
-  }
+  if (auto error = simulateOnce(draw, dir, quiet); !error.empty()) return row["error"] = error, row;
   std::vector<std::string> folders;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.is_directory()) folders.push_back(e.path().string());
@@ -334,6 +339,11 @@ int robustnessCommand(const Options& options) {
     if (!quiet)
       std::fprintf(stderr, "%s: %s\n", draw.preset.name.c_str(), draw.description.c_str());
     const fs::path dir = cacheRoot() / "robustness" / draw.preset.name;
+    if (options.has("simulate-only")) {
+      if (auto error = simulateOnce(draw, dir, quiet); !error.empty())
+        std::fprintf(stderr, "%s: %s\n", draw.preset.name.c_str(), error.c_str());
+      continue;
+    }
     surveys.push_back(evaluateSurvey(draw, dir, quiet));
     printSurvey(surveys.back());
     std::fflush(stdout);
@@ -345,6 +355,7 @@ int robustnessCommand(const Options& options) {
                                       .dump(2)
                                << "\n";
   }
+  if (options.has("simulate-only")) return 0;
   const auto s = summarise(surveys);
   printSummary(s);
   return 0;

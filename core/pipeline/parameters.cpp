@@ -80,10 +80,18 @@ std::vector<ParameterSpec> makeSpecs() {
       number("rtk", "dtw_window_s", "DTW window", "s",
              "Seconds of motion the DTW compares (longer windows pick up odometry scale error)",
              S::Rtk, 2, 120, [](RunOptions& o) -> double& { return o.rtk.dtw_window_s; }),
-      number("rtk", "refined_offset_sigma_s", "Clock offset uncertainty", "s",
-             "σ of the refined clock offset, carried into the RTK covariance along the track "
-             "(σ² v²)",
+      number("rtk", "refined_offset_sigma_s", "Clock offset uncertainty floor", "s",
+             "Least σ of the refined clock offset (the pooled fit's own σ when larger), carried "
+             "into the RTK covariance along the track (σ² v²)",
              S::Rtk, 0, 0.1, [](RunOptions& o) -> double& { return o.rtk.refined_offset_sigma_s; }),
+      flag("rtk", "pooled_refinement", "Refine the offset over the whole flight",
+           "The chosen clock offset refined on every RTK-fixed segment at once (similarity plus "
+           "drift per segment); off: the start-up or window estimate as it is",
+           S::Rtk, [](RunOptions& o) -> bool& { return o.rtk.clock.pooled_refinement; }),
+      number("rtk", "max_offset_sigma_s", "Clock offset σ limit", "s",
+             "A session whose clock offset σ exceeds this is flagged clock_offset_uncertain",
+             S::Rtk, 0.0001, 10,
+             [](RunOptions& o) -> double& { return o.rtk.clock.max_offset_sigma_s; }),
       flag("rtk", "time_alignment", "Estimate the clock offset",
            "Off: RTK is used with its raw timestamps", S::Rtk,
            [](RunOptions& o) -> bool& { return o.time_alignment; }),

@@ -29,7 +29,12 @@ nlohmann::json clockEvidenceJson(const rtk::ClockEvidence& e) {
           {"window_median_s", e.window_median_s},
           {"spread_s", e.spread_s},
           {"search_half_range_s", e.half_range_s},
-          {"retried_wide", e.retried_wide}};
+          {"retried_wide", e.retried_wide},
+          {"pooled",
+           {{"segments", e.pooled_segments},
+            {"scans", e.pooled_scans},
+            {"sigma_s", e.pooled_sigma_s},
+            {"rms_m", e.pooled_rms_m}}}};
 }
 
 nlohmann::json selfCheckJson(const rtk::RtkSelfCheck& c) {
@@ -55,6 +60,11 @@ rtk::ClockEvidence clockEvidenceFromJson(const nlohmann::json& j) {
   e.spread_s = j.at("spread_s").get<double>();
   e.half_range_s = j.at("search_half_range_s").get<double>();
   e.retried_wide = j.at("retried_wide").get<bool>();
+  const auto& pooled = j.at("pooled");
+  e.pooled_segments = pooled.at("segments").get<size_t>();
+  e.pooled_scans = pooled.at("scans").get<size_t>();
+  e.pooled_sigma_s = pooled.at("sigma_s").get<double>();
+  e.pooled_rms_m = pooled.at("rms_m").get<double>();
   return e;
 }
 

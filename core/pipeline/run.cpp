@@ -562,7 +562,17 @@ void StagedRun::raiseRtkFlags(int s) {
   const auto& name = (*sessions_)[size_t(s)].info.name;
   const auto& forced = options_.forced_rtk_sessions;
   a.forced = a.rejected && std::find(forced.begin(), forced.end(), s) != forced.end();
-  if (!a.ok || !a.check.suspect) return;
+  if (!a.ok) return;
+  const double max_sigma_s = options_.rtk.clock.max_offset_sigma_s;
+  if (!a.rejected && a.offset_sigma_s > max_sigma_s) {
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  "%s: clock offset uncertain: σ %.0f ms (over %.0f ms) from %zu RTK-fixed "
+                  "segments; its RTK is weighted by that σ along the track",
+                  name.c_str(), 1e3 * a.offset_sigma_s, 1e3 * max_sigma_s, a.clock.pooled_segments);
+    raiseFlag({"clock_offset_uncertain", s, -1, 1e3 * a.offset_sigma_s, "ms", text, Stage::Rtk});
+  }
+  if (!a.check.suspect) return;
   const double figure = a.check.ratio;
   if (!a.rejected)
     raiseFlag({"rtk_suspect", s, -1, figure, "σ", name + ": RTK suspect (" + a.check.reason + ")",

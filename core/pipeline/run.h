@@ -60,8 +60,8 @@ struct RunOptions {
 /// A self-check that failed, with the figure behind it: report.json's `flags` (first lines),
 /// the Sessions table's red row and the log.
 struct Flag {
-  /// rtk_suspect, rtk_rejected, rtk_forced, rtk_loop_disagreement, rtk_bias_corrected,
-  /// overlap_disagreement, overlap_without_loop
+  /// rtk_suspect, rtk_rejected, rtk_forced, clock_offset_uncertain, rtk_loop_disagreement,
+  /// rtk_bias_corrected, overlap_disagreement, overlap_without_loop
   std::string code;
   int session = -1, other_session = -1;  ///< session indices; -1: none
   double figure = 0.0;

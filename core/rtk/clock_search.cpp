@@ -1,5 +1,7 @@
 #include "rtk/clock_search.h"
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -234,6 +236,37 @@ void robustSpread(std::vector<double> values, double& median, double& spread) {
   median = mid(values);
   for (double& v : values) v = std::abs(v - median);
   spread = 1.4826 * mid(values);
+}
+
+double driftFreeSquares(const std::vector<Eigen::Vector3d>& src,
+                        const std::vector<Eigen::Vector3d>& dst, const std::vector<double>& t_s) {
+  const long n = long(src.size());
+  if (n < 4 || dst.size() != src.size() || t_s.size() != src.size()) return 0.0;
+  Eigen::Matrix3Xd S(3, n), D(3, n);
+  Eigen::VectorXd tau(n);
+  for (long i = 0; i < n; ++i) S.col(i) = src[size_t(i)], D.col(i) = dst[size_t(i)];
+  for (long i = 0; i < n; ++i) tau[i] = t_s[size_t(i)];
+  // Variable projection: the translation and the drift rate enter linearly, so both point
+  // sets lose their components along [1, τ] and the rotation and scale come from what is left
+  // in closed form (the similarity fit of the projected sets is the exact minimiser).
+  tau.array() -= tau.mean();
+  const double tau_norm = std::max(tau.squaredNorm(), 1e-12);
+  auto project = [&](Eigen::Matrix3Xd& M) {
+    M.colwise() -= M.rowwise().mean();
+    M -= (M * tau / tau_norm) * tau.transpose();
+  };
+  project(S), project(D);
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(D * S.transpose(),
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d sign(1.0, 1.0, 1.0);
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) sign.z() = -1.0;
+  const Eigen::Matrix3d R = svd.matrixU() * sign.asDiagonal() * svd.matrixV().transpose();
+  const double spread = S.squaredNorm();
+  // The odometry's scale error is a few per cent; a free scale would shrink a segment whose
+  // motion the projection left nearly empty (a straight line at constant speed).
+  const double scale =
+      spread > 1e-12 ? std::clamp(svd.singularValues().dot(sign) / spread, 0.9, 1.1) : 1.0;
+  return (D - scale * R * S).squaredNorm();
 }
 
 }  // namespace umf::rtk

@@ -47,6 +47,17 @@ struct ClockSearchConfig {
   /// is within 10 % plus this of the best candidate's.
   double keep_startup_within_s = 0.25;
   double keep_startup_tolerance_m = 0.02;
+  /// The last refinement of whichever candidate won: the RTK-fixed scans of the whole flight
+  /// in segments of `pooled_segment_s`, each fitted by a similarity plus a velocity-bias
+  /// drift, and the offset within ±pooled_half_range_s minimising their pooled squared
+  /// residuals. Its σ is the curvature's, widened for residuals that are correlated over
+  /// `residual_correlation_s` (the odometry's drift and the GP's smoothing).
+  bool pooled_refinement = true;
+  double pooled_segment_s = 20.0;
+  double pooled_half_range_s = 0.1;
+  double residual_correlation_s = 5.0;
+  /// A session whose offset σ exceeds this is flagged clock_offset_uncertain.
+  double max_offset_sigma_s = 0.02;
   bool operator==(const ClockSearchConfig&) const = default;
 };
 
@@ -100,6 +111,10 @@ struct ClockEvidence {
   double window_median_s = 0.0, spread_s = 0.0;  ///< spread: 1.4826 × MAD of the windows
   double half_range_s = 0.0;                     ///< of the coarse search that was run
   bool retried_wide = false;  ///< the first result was suspect and the search was widened
+  /// The pooled refinement: segments and scans used (0 when it did not run), the σ from its
+  /// curvature and the RMS residual at its minimum.
+  size_t pooled_segments = 0, pooled_scans = 0;
+  double pooled_sigma_s = 0.0, pooled_rms_m = 0.0;
 };
 
 /// The result's own check: the local fit of odometry onto the GP means at the chosen offset.
@@ -121,6 +136,13 @@ struct RtkSelfCheck {
 LocalFit interpolatedFit(const TimedPositions& odometry, const TimedPositions& rtk,
                          const std::vector<char>& rtk_fixed, double offset_s, double segment_s,
                          double max_gap_s, double spacing_s = 0.2);
+
+/// Squared residuals, summed, of dst ≈ s·R·src + a + b·(t − t̄): a similarity plus a
+/// velocity-bias drift that grows linearly over the segment (the odometry's dominant error over
+/// tens of seconds), fitted exactly by variable projection. An offset error survives it wherever
+/// the velocity changes direction or size, which neither term can follow.
+double driftFreeSquares(const std::vector<Eigen::Vector3d>& src,
+                        const std::vector<Eigen::Vector3d>& dst, const std::vector<double>& t_s);
 
 /// Median and 1.4826 × median absolute deviation.
 void robustSpread(std::vector<double> values, double& median, double& spread);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 
 namespace umf::rtk {
 namespace {
@@ -323,6 +324,94 @@ void windowEstimates(const AlignmentContext& x, const GpHyper& hyper, double aro
   robustSpread(evidence.window_offsets_s, evidence.window_median_s, evidence.spread_s);
 }
 
+// The scans whose RTK is fixed and covered for every offset within ±reach of `around`, cut
+// into segments of `segment_s` (each at least 8 scans): the pooled refinement's support. The
+// set is chosen once, so that the objective does not jump where a scan enters or leaves it.
+std::vector<std::vector<size_t>> pooledSegments(const AlignmentContext& x, const GpHyper& hyper,
+                                                double around, double reach, double segment_s) {
+  std::vector<char> usable(x.in.poses.size(), 1);
+  for (double d : {-reach, 0.0, reach}) {
+    std::vector<double> queries;
+    for (const auto& p : x.in.poses) queries.push_back(p.t_s - around - d);
+    const auto predictions = predict(x.samples, hyper, queries, x.c.gp);
+    for (size_t i = 0; i < predictions.size(); ++i) {
+      const auto& p = predictions[i];
+      usable[i] = usable[i] && p.valid && !p.in_gap && p.fix == io::FixType::RtkFixed;
+    }
+  }
+  std::vector<std::vector<size_t>> segments;
+  std::vector<size_t> current;
+  for (size_t i = 0; i < x.in.poses.size(); ++i) {
+    if (!usable[i]) continue;
+    if (!current.empty() && x.in.poses[i].t_s >= x.in.poses[current.front()].t_s + segment_s) {
+      if (current.size() >= 8) segments.push_back(current);
+      current.clear();
+    }
+    current.push_back(i);
+  }
+  if (current.size() >= 8) segments.push_back(current);
+  return segments;
+}
+
+// The pooled objective: over the segments, the squared residuals of the scan positions against
+// the GP means at t_scan − offset after each segment's similarity-plus-drift fit.
+double pooledResidual(const AlignmentContext& x, const GpHyper& hyper,
+                      const std::vector<std::vector<size_t>>& segments, double offset) {
+  std::vector<double> queries;
+  for (const auto& segment : segments)
+    for (size_t i : segment) queries.push_back(x.in.poses[i].t_s - offset);
+  const auto predictions = predict(x.samples, hyper, queries, x.c.gp);
+  double sum = 0.0;
+  size_t k = 0;
+  for (const auto& segment : segments) {
+    std::vector<Eigen::Vector3d> src, dst;
+    std::vector<double> t;
+    for (size_t i : segment) {
+      src.push_back(x.in.poses[i].T_world_body.translation());
+      dst.push_back(predictions[k++].mean);
+      t.push_back(x.in.poses[i].t_s);
+    }
+    sum += driftFreeSquares(src, dst, t);
+  }
+  return sum;
+}
+
+struct PooledEstimate {
+  double offset_s = 0.0, sigma_s = 0.0, rms_m = 0.0;
+  size_t segments = 0, scans = 0;
+};
+
+// The pooled refinement near `around` and its σ: the curvature of the objective at its minimum
+// gives the least-squares σ for independent residuals; neighbouring scans' residuals share the
+// odometry's drift, so it is widened by √(scans per correlation time). Empty without fixed RTK.
+std::optional<PooledEstimate> pooledEstimate(const AlignmentContext& x, const GpHyper& hyper,
+                                             double around) {
+  const auto& cc = x.c.clock;
+  const auto segments =
+      pooledSegments(x, hyper, around, cc.pooled_half_range_s + 0.05, cc.pooled_segment_s);
+  PooledEstimate e;
+  double seconds = 0.0;
+  for (const auto& segment : segments) {
+    e.scans += segment.size();
+    seconds += x.in.poses[segment.back()].t_s - x.in.poses[segment.front()].t_s;
+  }
+  if (segments.empty() || seconds <= 0.0) return std::nullopt;
+  e.segments = segments.size();
+  auto objective = [&](double offset) { return pooledResidual(x, hyper, segments, offset); };
+  const double step = 0.01;
+  e.offset_s = scanThenGolden(objective, around, cc.pooled_half_range_s, step);
+  const double f0 = objective(e.offset_s);
+  const double curvature =
+      (objective(e.offset_s + step) + objective(e.offset_s - step) - 2.0 * f0) / (step * step);
+  // Three coordinates per scan, ten parameters per segment (similarity and drift rate).
+  const double dof = std::max(1.0, 3.0 * double(e.scans) - 10.0 * double(e.segments));
+  const double per_correlation = std::max(1.0, cc.residual_correlation_s * e.scans / seconds);
+  e.sigma_s = curvature > 0.0 ? std::sqrt(f0 / dof / (0.5 * curvature) * per_correlation)
+                              : cc.pooled_half_range_s;
+  e.rms_m = std::sqrt(f0 / double(e.scans));
+  return e;
+}
+
 // The offset used and its σ: the start-up estimate while the whole flight does not score
 // another candidate clearly better, else the median of the windows around the best one.
 void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkResult& out,
@@ -376,15 +465,33 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
     out.offset_s = refined, out.clock.chosen = source;
     windowEstimates(x, out.gp.hyper, out.offset_s, out.clock);
   }
-  out.clock.candidates = std::move(candidates);
   // The windows' agreement is the offset's uncertainty: their spread over √n, the standard
   // error of an estimate that pools them (one window alone scatters by 5–15 ms on `small`
   // where the refined start-up is 2 ms off). The configured σ is its floor, and a flight
   // without three excitations keeps at least the DTW-only σ.
   const double floor_s =
       windows >= 3 ? offsetSigma(x.c) : std::max(offsetSigma(x.c), x.c.dtw_offset_sigma_s);
-  const double pooled_s = windows >= 3 ? out.clock.spread_s / std::sqrt(double(windows)) : 0.0;
-  out.offset_sigma_s = std::max(floor_s, pooled_s);
+  const double windows_s = windows >= 3 ? out.clock.spread_s / std::sqrt(double(windows)) : 0.0;
+  out.offset_sigma_s = std::max(floor_s, windows_s);
+  const auto pooled =
+      cc.pooled_refinement ? pooledEstimate(x, out.gp.hyper, out.offset_s) : std::nullopt;
+  if (pooled) {
+    candidates.push_back(
+        {"pooled", pooled->offset_s, std::nan(""), interpolatedScore(x, pooled->offset_s)});
+    out.clock.pooled_segments = pooled->segments, out.clock.pooled_scans = pooled->scans;
+    out.clock.pooled_sigma_s = pooled->sigma_s, out.clock.pooled_rms_m = pooled->rms_m;
+    if (out.clock.chosen.rfind("startup", 0) == 0) {
+      // The start-up estimate is the sharper one where it holds (the drone accelerates from
+      // rest before the odometry has drifted: 0.6–2 ms on `small` where the pooled fit is
+      // 2–11 ms off); the pooled fit is its independent check, their disagreement its σ.
+      out.offset_sigma_s =
+          std::max(out.offset_sigma_s, 0.5 * std::abs(pooled->offset_s - out.offset_s));
+    } else {
+      out.offset_s = pooled->offset_s, out.clock.chosen = "pooled";
+      out.offset_sigma_s = std::max(offsetSigma(x.c), pooled->sigma_s);
+    }
+  }
+  out.clock.candidates = std::move(candidates);
 }
 
 // Predictions at every scan, the RTK-to-scene transform from the start-up window (or, when

@@ -138,6 +138,24 @@ class TestRobustness : public QObject {
     QVERIFY2(o.ate_m[2] < 0.1, qPrintable(QString::number(o.ate_m[2])));
   }
 
+  // A clock offset the flight does not pin down (its pooled σ over the limit) is flagged on
+  // its session, with the σ as the figure; here the limit is set under the 2 ms floor.
+  void anUncertainClockOffsetIsFlagged() {
+    pipeline::RunOptions options;
+    options.rtk.clock.max_offset_sigma_s = 0.001;
+    const auto o = runWith(sessions_, options);
+    for (int s = 0; s < int(sessions_.size()); ++s) {
+      const pipeline::Flag* flag = nullptr;
+      for (const auto* f : o.run.flagsOf(s))
+        if (f->code == "clock_offset_uncertain") flag = f;
+      QVERIFY2(flag, qPrintable(QString("session %1").arg(s)));
+      QVERIFY(flag->figure >= 2.0 && flag->unit == "ms");
+      QVERIFY(QString::fromStdString(flag->message)
+                  .startsWith(QString::fromStdString(sessions_[size_t(s)].info.name)));
+      QVERIFY(o.run.rtk[size_t(s)].usable());  // weighted by its σ, not left out
+    }
+  }
+
   // The user keeps the rejected RTK: the status says so and the coarse graph uses it again.
   void aRejectedRtkCanBeForcedIn() {
     pipeline::RunOptions options;

@@ -92,6 +92,29 @@ class TestClockSearch : public QObject {
     QVERIFY(spread < 0.2);
   }
 
+  // A similarity plus a drift that grows linearly leaves no residual; a 20 ms shift of the
+  // clock over a turn does, growing with its square.
+  void driftFreeFitSeparatesDriftFromAClockError() {
+    const auto truth = lawnMower(10.0, 1010.0, 20.0, 0.0);  // a strip and its turn
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d drift_rate(0.02, -0.015, 0.01);  // m/s
+    std::vector<Eigen::Vector3d> drifted;
+    for (size_t i = 0; i < truth.p.size(); ++i)
+      drifted.push_back(1.01 * R * truth.p[i] + Eigen::Vector3d(5, -3, 2) +
+                        drift_rate * (truth.t_s[i] - 1010.0));
+    const double clean = rtk::driftFreeSquares(drifted, truth.p, truth.t_s);
+    qInfo("no shift: RMS %.6f m", std::sqrt(clean / truth.p.size()));
+    QVERIFY(clean < 1e-8);
+    double previous = 0.0;
+    for (double shift : {0.01, 0.02, 0.04}) {
+      const auto late = lawnMower(10.0, 1010.0 - shift, 20.0, shift);
+      const double squares = rtk::driftFreeSquares(drifted, late.p, truth.t_s);
+      qInfo("shift %.0f ms: RMS %.4f m", shift * 1e3, std::sqrt(squares / truth.p.size()));
+      QVERIFY(squares > 3.5 * previous && squares > 1e-4);  // grows as the shift squared
+      previous = squares;
+    }
+  }
+
   // A pair metres apart and a large overlap without a loop become flags naming the pair; a
   // small overlap is not judged.
   void overlapFlagsNameThePair() {

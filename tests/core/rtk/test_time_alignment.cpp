@@ -61,22 +61,34 @@ class TestTimeAlignment : public QObject {
       const double truth = survey_.sessions[k].rtk_time_offset_s;
       const double dtw_ms = 1000 * std::abs(r.offset_dtw_s - truth);
       const double refined_ms = 1000 * std::abs(r.offset_refined_s - truth);
-      qInfo("%s: DTW error %.1f ms, refined %.1f ms, RTK-to-scene RMSE %.3f m (fixed %.3f m)",
-            s.info.name.c_str(), dtw_ms, refined_ms, r.residual_rmse_m, r.residual_fixed_rmse_m);
+      const double used_ms = 1000 * std::abs(r.offset_s - truth);
+      qInfo(
+          "%s: DTW error %.1f ms, refined %.1f ms, used %.1f ms (σ %.1f ms), RTK-to-scene "
+          "RMSE %.3f m (fixed %.3f m)",
+          s.info.name.c_str(), dtw_ms, refined_ms, used_ms, 1000 * r.offset_sigma_s,
+          r.residual_rmse_m, r.residual_fixed_rmse_m);
       QVERIFY2(dtw_ms < 25.0, qPrintable(QString::number(dtw_ms)));
       QVERIFY2(refined_ms < 5.0, qPrintable(QString::number(refined_ms)));
+      QVERIFY2(used_ms < 3.0 * 1000 * r.offset_sigma_s, qPrintable(QString::number(used_ms)));
       QVERIFY(r.residual_fixed_rmse_m < 0.12);
       QCOMPARE(r.predictions.size(), s.poses.size());
       QCOMPARE(r.cov_root.size(), s.poses.size());
       QVERIFY(r.gp.hyper.length_s > 0);
-      // The self-check passes on clean data, the start-up estimate is kept, and the offset's
-      // σ comes from the excitation windows (floored by the configured 2 ms).
+      // The self-check passes on clean data, the start-up estimate is kept, the pooled fit
+      // over the whole flight agrees with it, and the σ covers their disagreement.
       QVERIFY2(!r.check.suspect, r.check.reason.c_str());
       QVERIFY2(r.check.ratio < 5.0, qPrintable(QString::number(r.check.ratio)));
       QVERIFY(!r.rejected);
       QCOMPARE(r.clock.chosen, std::string("startup_refined"));
+      QVERIFY(r.clock.pooled_segments >= 2);
+      const auto pooled = std::find_if(r.clock.candidates.begin(), r.clock.candidates.end(),
+                                       [](const auto& k) { return k.source == "pooled"; });
+      QVERIFY(pooled != r.clock.candidates.end());
+      QVERIFY2(std::abs(pooled->offset_s - truth) < 0.015,
+               qPrintable(QString::number(pooled->offset_s - truth)));
+      QVERIFY(r.offset_sigma_s >= 0.5 * std::abs(pooled->offset_s - r.offset_s));
       QVERIFY(r.offset_sigma_s >= 0.002 && r.offset_sigma_s < 0.02);
-      QVERIFY(r.clock.candidates.size() >= 3);
+      QVERIFY(r.clock.candidates.size() >= 4);
     }
   }
 
@@ -94,7 +106,9 @@ class TestTimeAlignment : public QObject {
           1000 * (r.offset_s - truth), r.clock.chosen.c_str());
     QVERIFY(std::abs(r.offset_refined_s - truth) > 1.0);  // the start-up estimate fails …
     QVERIFY2(std::abs(r.offset_s - truth) < 0.02, qPrintable(QString::number(r.offset_s - truth)));
-    QVERIFY(r.clock.chosen != "startup_refined");  // … and the whole flight overrides it
+    QCOMPARE(r.clock.chosen, std::string("pooled"));  // … and the whole flight overrides it
+    QVERIFY2(std::abs(r.offset_s - truth) < 3.0 * r.offset_sigma_s,
+             qPrintable(QString::number(r.offset_sigma_s)));
     QVERIFY(!r.check.suspect && !r.rejected);
   }
 
