@@ -69,6 +69,9 @@ void printUsage(std::FILE* out) {
       "  bench-retrieval [--preset NAME,NAME,...|all] [--seed N] [--out FILE.json]\n"
       "                                   BTC query time versus database size over the pooled\n"
       "                                   keyframes of several presets\n"
+      "  bench-cancel [--preset NAME] [--seed N] [--trials K] [--stage STAGE] [--out FILE.json]\n"
+      "                                   Cancel at K random moments inside each stage: time\n"
+      "                                   until the worker stops (median / max per stage)\n"
       "  --version                        versions of the engine's libraries\n"
       "\n"
       "--set takes the parameter names of the project file and the GUI's parameter tab,\n"
@@ -347,6 +350,7 @@ int runCommand(const std::string& command, const std::vector<std::string>& args)
       {"run", &runPipelineCommand},
       {"ablation", &ablationCommand},
       {"robustness", &robustnessCommand},
+      {"bench-cancel", &benchCancelCommand},
       {"eval", &evalCommand},
       {"check", &checkCommand},
   };

@@ -47,6 +47,7 @@ const std::map<std::string, NumericRange>& numericOptions() {
       {"stride", {true, 1, 100000}},         {"count", {true, 1, 100000}},
       {"first", {true, 0, 100000}},          {"clock-offset", {false, -1e10, 1e10}},
       {"refine-window", {false, 0.01, 600}}, {"voxel", {false, 1e-4, 100}},
+      {"trials", {true, 1, 1000}},
   };
   return ranges;
 }
@@ -76,7 +77,7 @@ tl::expected<Options, std::string> parseOptions(const std::vector<std::string>& 
   static const std::set<std::string> with_value = {
       "out",           "preset", "seed",     "sessions", "until", "gt",           "points",
       "format",        "crs",    "poses",    "stride",   "voxel", "clock-offset", "projection",
-      "refine-window", "set",    "variants", "count",    "first"};
+      "refine-window", "set",    "variants", "count",    "first", "trials",       "stage"};
   Options options;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];

@@ -46,5 +46,6 @@ int runPipelineCommand(const Options& options);
 int evalCommand(const Options& options);
 int ablationCommand(const Options& options);
 int robustnessCommand(const Options& options);
+int benchCancelCommand(const Options& options);
 
 }  // namespace umf::cli

@@ -114,7 +114,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
       for (const auto& p : world) acc[k].add(p - origin);
     }
   }
-  while (first_open < chosen.size()) finish(first_open++);
+  while (first_open < chosen.size() && !cancelled.load()) finish(first_open++);
   if (missing)
     out.warnings.push_back(s.info.name + ": " + std::to_string(missing) +
                            " scans missing, submaps built without them");
@@ -134,12 +134,13 @@ Expected<KeyframeSet> buildKeyframes(const std::vector<io::Session>& sessions,
   std::atomic<bool> cancelled{false};
   std::mutex report_mutex;
   auto scan_done = [&] {
+    // Polled after every scan (a few milliseconds each): Cancel stops within one scan.
+    if (progress.cancelled()) cancelled.store(true);
     const size_t d = ++done;
     if (d % 50 == 0) {
       std::lock_guard lock(report_mutex);
       progress.report(double(d) / double(std::max<size_t>(1, total_scans)),
                       "keyframe submaps and descriptors");
-      if (progress.cancelled()) cancelled.store(true);
     }
   };
   oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t i) {

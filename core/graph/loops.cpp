@@ -159,6 +159,7 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
     const auto t0 = Clock::now();
     const place::IcpTarget target(set.keyframes[groups[g].first].cloud, c.icp);
     for (const auto& v : groups[g].second) {
+      if (progress.cancelled()) return;  // a group may hold dozens of candidates
       Loop loop = makeLoop(set, v.kf_a, v.kf_b);
       loop.votes = v.votes, loop.consistent_pairs = v.match.consistent_pairs;
       loop.plane_overlap = v.match.plane_overlap;

@@ -37,7 +37,8 @@ std::vector<std::string> isolationWarnings(const std::vector<int>& ids,
 // keyframe by a fit over the scans around it (centimetres where RTK is fixed).
 RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
                        double local_window_s, const rtk::TimeAlignmentConfig& config,
-                       std::vector<rtk::SessionRtkResult>& own_rtk, io::Geodetic& own_origin) {
+                       std::vector<rtk::SessionRtkResult>& own_rtk, io::Geodetic& own_origin,
+                       const ProgressSink& cancel) {
   RtkPrior out;
   own_rtk.assign(sessions.size(), {});
   out.T_enu_odom.resize(sessions.size());
@@ -49,8 +50,10 @@ RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeS
   oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t s) {
     if (!sessions[s].hasRtk()) return;
     const auto& poses = sessions[s].poses;
+    // Its own sink (the sessions run in parallel): reports stay quiet, Cancel reaches it.
+    ProgressSink quiet = cancel.silentChild();
     own_rtk[s] =
-        rtk::alignSessionRtk({sessions[s].info.name, poses, sessions[s].rtk}, frame, config);
+        rtk::alignSessionRtk({sessions[s].info.name, poses, sessions[s].rtk}, frame, config, quiet);
     const auto& a = own_rtk[s];
     if (!a.ok) return;
     auto usable = [&](size_t i) {
@@ -189,7 +192,8 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   if (with_rtk) {
     progress.report(detection_end, "aligning each session's RTK for the prior");
     auto placement = rtkPlacements(sessions, r.keyframes, c.proposals.local_window_s,
-                                   c.rtk_alignment, r.own_rtk, r.own_rtk_origin);
+                                   c.rtk_alignment, r.own_rtk, r.own_rtk_origin, progress);
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
     r.own_rtk_config = c.rtk_alignment;
     if (c.proposals.enabled) {
       const auto pairs = proposalPairs(r.keyframes, r.loops, placement, c.proposals);

@@ -24,6 +24,9 @@ class ProgressSink {
   /// A sink for one part of this sink's work: its [0, 1] maps to [from, to] here, its messages
   /// get `prefix`, and it is cancelled whenever this sink is. The child must not outlive it.
   ProgressSink child(double from, double to, std::string prefix = {});
+  /// A sink that reports nothing and is cancelled whenever this one is: for work running in
+  /// parallel, whose reports would race.
+  ProgressSink silentChild() const { return ProgressSink(Callback{}, this); }
 
  private:
   ProgressSink(Callback callback, const ProgressSink* parent)

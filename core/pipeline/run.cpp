@@ -511,7 +511,8 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
                                                               r.scene_graph.own_rtk[s], rc,
                                                               r.scene_graph.graph.T_root_odom[s]))
                      : rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk},
-                                            frame, rc);
+                                            frame, rc, progress);
+      if (progress.cancelled()) return fail(ErrorCode::Cancelled, "RTK alignment cancelled");
       if (const auto fault = options_.injected_clock_error_s.find(int(s));
           fault != options_.injected_clock_error_s.end() && r.rtk[s].ok)
         r.rtk[s] = withClockError({sessions[s].info.name, root_poses[s], sessions[s].rtk}, frame,

@@ -150,6 +150,10 @@ struct AlignmentContext {
   std::vector<char> rtk_fixed;
   double rtk_max_gap_s = 1.0;
   MotionWindow odometry_window;
+  const ProgressSink* progress = nullptr;
+  /// Cancelled: every objective returns at once, so that a search ends within one evaluation
+  /// and alignSessionRtk can give up at its next phase.
+  bool stopped() const { return progress && progress->cancelled(); }
 };
 
 // Median sample interval of the RTK log, and from it how far apart two samples may be for a
@@ -189,6 +193,7 @@ void startupOffset(AlignmentContext& x, SessionRtkResult& out,
   const auto refine_scans =
       pairingScans(x.in.poses, odom_refine ? *odom_refine : x.odometry_window, c.hover_lead_s);
   auto residual = [&](double offset) {
+    if (x.stopped()) return 0.0;
     return pairingResidual(x.in, x.samples, out.gp.hyper, refine_scans, offset, c);
   };
   // A coarse scan guards against a local minimum, then golden-section search.
@@ -202,6 +207,7 @@ void startupOffset(AlignmentContext& x, SessionRtkResult& out,
 }
 
 double interpolatedScore(const AlignmentContext& x, double offset) {
+  if (x.stopped()) return 0.0;
   return interpolatedFit(x.odom_line, x.rtk_line, x.rtk_fixed, offset, x.c.clock.segment_s,
                          x.rtk_max_gap_s)
       .score_m;
@@ -229,6 +235,7 @@ void correlationCandidates(const AlignmentContext& x, double half_range_s,
 // The local fit of the odometry onto the GP means at `offset` over the whole session.
 LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offset,
                     double segment_s) {
+  if (x.stopped()) return {};
   std::vector<size_t> scans;
   std::vector<double> queries;
   double last = -1e300;
@@ -294,6 +301,7 @@ std::vector<std::vector<size_t>> excitationScans(const AlignmentContext& x, cons
 
 // The offset minimising the pairing residual of one excitation window, near `around`.
 double windowOffset(const AlignmentContext& x, const GpHyper& hyper, double centre, double around) {
+  if (x.stopped()) return std::nan("");
   const auto scans = windowScans(x, hyper, centre, around);
   if (scans.empty()) return std::nan("");
   auto residual = [&](double offset) {
@@ -357,6 +365,7 @@ std::vector<std::vector<size_t>> pooledSegments(const AlignmentContext& x, const
 // the GP means at t_scan − offset after each segment's similarity-plus-drift fit.
 double pooledResidual(const AlignmentContext& x, const GpHyper& hyper,
                       const std::vector<std::vector<size_t>>& segments, double offset) {
+  if (x.stopped()) return 0.0;
   std::vector<double> queries;
   for (const auto& segment : segments)
     for (size_t i : segment) queries.push_back(x.in.poses[i].t_s - offset);
@@ -446,7 +455,7 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
     auto windows_score = [&](double offset) {
       double sum = 0.0;
       for (const auto& scans : windows_scans)
-        sum += pairingResidual(x.in, x.samples, out.gp.hyper, scans, offset, x.c);
+        if (!x.stopped()) sum += pairingResidual(x.in, x.samples, out.gp.hyper, scans, offset, x.c);
       return sum / double(std::max<size_t>(1, windows_scans.size()));
     };
     auto flight_score = [&](double offset) {
@@ -608,7 +617,13 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   }
   TimeAlignmentConfig adapted = c;
   adapted.gp = gpConfigFor(c.gp, in.rtk);
-  AlignmentContext x{in, adapted, {}, {}, {}, {}, 1.0, {}};
+  AlignmentContext x{in, adapted, {}, {}, {}, {}, 1.0, {}, &progress};
+  auto cancelled = [&] {
+    if (!progress.cancelled()) return false;
+    out = {};
+    out.message = in.name + ": RTK alignment cancelled";
+    return true;
+  };
   for (const auto& r : in.rtk) {
     const Eigen::Vector3d enu = frame.toEnu(r.position);
     x.samples.push_back({r.t_s, enu, r.sigma_h_m, r.sigma_v_m, r.fix});
@@ -635,10 +650,12 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   if (rtk_window) out.rtk_window = *rtk_window;
   progress.report(0.15, in.name + ": GP hyper-parameters");
   out.gp = fitHyperParameters(x.samples, x.c.gp);
+  if (cancelled()) return out;
   std::vector<OffsetCandidate> startup;
   if (c.estimate_offset) {
     progress.report(0.3, in.name + ": DTW time offset");
     startupOffset(x, out, startup);
+    if (cancelled()) return out;
     if (startup.empty() && !search) return out;  // the message says why
   }
   out.offset_s =
@@ -647,10 +664,12 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   if (search) {
     progress.report(0.5, in.name + ": clock offset over the whole flight");
     estimateOffset(x, c.clock.half_range_s, out, startup);
+    if (cancelled()) return out;
   }
   progress.report(0.8, in.name + ": RTK at every scan time");
   if (!predictAndFit(x, out)) return out;
   out.check = selfCheck(x, out);
+  if (cancelled()) return out;
   if (search && out.check.suspect) {
     progress.report(0.85, in.name + ": suspect, clock search widened");
     SessionRtkResult wide = out;
@@ -660,6 +679,7 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
       if (wide.check.fixed_rmse_m < out.check.fixed_rmse_m) out = std::move(wide);
     }
     out.clock.retried_wide = true;
+    if (cancelled()) return out;
   }
   out.rejected = out.check.suspect && c.estimate_offset;
   if (out.rejected)
