@@ -59,7 +59,7 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
                                           const std::vector<io::Session>& sessions,
                                           const std::vector<Trajectory>& truth,
                                           const RunSnapshot* previous, const QString& label,
-                                          ProgressSink& progress) {
+                                          bool cancelled, ProgressSink& progress) {
   auto snap = std::make_shared<RunSnapshot>();
   const auto& r = run.result();
   snap->reached = r.reached;
@@ -101,15 +101,24 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
     snap->keyframes.push_back(
         {kf.session, kf.t_s, kf.scan,
          r.poses[size_t(kf.session)][kf.scan].T_world_body.translation().cast<float>()});
-  progress.report(0.2, "map preview");
-  pipeline::PreviewConfig preview;
-  const auto clouds = sessionClouds(sessions, r.poses, preview);
-  for (const auto& c : clouds) snap->cloud.append(c);
-  progress.report(0.6, "overlap QA");
-  // 2 m DSM cells: the preview keeps every 10th scan at 0.5 m voxels.
-  eval::OverlapConfig qa;
-  qa.cell_m = 2.0, qa.min_points_cell = 3;
-  snap->overlap = eval::overlapQa(clouds, qa);
+  // A cancelled step must leave at once: the map preview and its overlap QA (a second or more
+  // of reading scans) stay those of the last completed step until the next one completes.
+  const bool reuse_preview = cancelled && previous;
+  if (reuse_preview) {
+    snap->cloud = previous->cloud;
+    snap->overlap = previous->overlap;
+    snap->preview_stale = true;
+  } else {
+    progress.report(0.2, "map preview");
+    pipeline::PreviewConfig preview;
+    const auto clouds = sessionClouds(sessions, r.poses, preview);
+    for (const auto& c : clouds) snap->cloud.append(c);
+    progress.report(0.6, "overlap QA");
+    // 2 m DSM cells: the preview keeps every 10th scan at 0.5 m voxels.
+    eval::OverlapConfig qa;
+    qa.cell_m = 2.0, qa.min_points_cell = 3;
+    snap->overlap = eval::overlapQa(clouds, qa);
+  }
   // The overlap check's flags, on both sessions of each pair (report.json has the same).
   pipeline::OverlapCheckConfig check;
   check.max_dz_p95_m = run.options().overlap_warning_m;
@@ -123,7 +132,11 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
     snap->overlap_unoptimised = snap->overlap;
   else if (previous && atLeast(r.reached, Stage::Rtk))
     snap->overlap_unoptimised = previous->overlap_unoptimised;
-  if (previous) {
+  if (reuse_preview) {
+    snap->cloud_before = previous->cloud_before;
+    snap->overlap_before = previous->overlap_before;
+    snap->before_label = previous->before_label;
+  } else if (previous) {
     snap->cloud_before = previous->cloud;
     snap->overlap_before = previous->overlap;
     snap->before_label = previous->metrics.label;
@@ -141,7 +154,10 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
       m.cost = (std::isnan(m.cost) ? 0.0 : m.cost) + scene.coarse.cost_after;
   }
   // Sharpness at a loose planarity test, so that a blurred map's thick planes still count.
-  if (atLeast(r.reached, Stage::SceneGraph)) m.thickness_m = run.mapThickness(0.2);
+  if (reuse_preview)
+    m.thickness_m = previous->metrics.thickness_m;
+  else if (atLeast(r.reached, Stage::SceneGraph))
+    m.thickness_m = run.mapThickness(0.2);
   if (!truth.empty() && atLeast(r.reached, Stage::Rtk)) {
     const auto error = eval::trajectoryError(r.poses, truth);
     m.ate_m = error.ate_m, m.ate_aligned_m = error.ate_aligned_m;
@@ -225,7 +241,8 @@ bool PipelineController::startJob(const QString& title, const QString& label, St
         auto ok = step(*run, step_progress);
         // Even a failed or cancelled step leaves a consistent state worth showing.
         ProgressSink snap_progress = progress.child(0.8, 1.0);
-        *result = makeSnapshot(*run, ws->sessions, truth, previous.get(), label, snap_progress);
+        *result = makeSnapshot(*run, ws->sessions, truth, previous.get(), label,
+                               progress.cancelled(), snap_progress);
         if (!ok) return QString::fromStdString(ok.error().describe());
         return QString();
       },

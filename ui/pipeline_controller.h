@@ -59,6 +59,8 @@ struct RunSnapshot {
   std::vector<Trajectory> poses;               ///< per session, current
   PointCloud cloud;                            ///< current map preview, session ids set
   PointCloud cloud_before;                     ///< the preview before the last step
+  /// The preview (and overlap QA) is the last completed step's: this one was cancelled.
+  bool preview_stale = false;
   QString before_label;
   std::vector<eval::PairOverlap> overlap, overlap_before;
   /// The QA of the RTK-stage georeference, before any optimisation (kept across steps).

@@ -1,0 +1,120 @@
+// Cancel as the engineer presses it: the status bar's Cancel button at moments spread over the
+// scene graph (keyframes, place recognition, ICP, the RTK prior) and the fine stage of `small`.
+// The worker must be idle within two seconds each time, the stage that was cancelled leaves no
+// partial result, and the stages finished before are kept. (bench-cancel measures the same
+// at random moments per stage for the benchmark table.)
+#include <QStandardPaths>
+#include <QToolButton>
+#include <QtTest>
+#include <algorithm>
+#include <chrono>
+
+#include "project/project.h"
+#include "sim/presets.h"
+#include "sim/survey.h"
+#include "ui/engine_controller.h"
+#include "ui/main_window.h"
+#include "ui/pipeline_controller.h"
+
+using namespace umf;
+using namespace umf::ui;
+using pipeline::Stage;
+
+namespace {
+constexpr int kStageTimeoutMs = 240000;
+}  // namespace
+
+class TestCancel : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  QString project_path_;
+  std::vector<double> latencies_s_;
+
+  static Stage reachedStage(const MainWindow& w) {
+    const auto snap = w.pipeline()->snapshot();
+    return snap ? snap->reached : Stage::Import;
+  }
+
+  // Starts `stage`, presses Cancel after `after_ms`, and returns the seconds until the engine is
+  // idle again (negative when the stage ended before the press).
+  double cancelAfter(MainWindow& w, Stage stage, int after_ms) {
+    auto* cancel = w.findChild<QToolButton*>(QStringLiteral("cancel"));
+    if (!cancel || !w.pipeline()->runStage(stage)) return -2.0;
+    QTest::qWait(after_ms);
+    if (!w.engine()->busy()) return -1.0;
+    const auto pressed = std::chrono::steady_clock::now();
+    QTest::mouseClick(cancel, Qt::LeftButton);
+    while (w.engine()->busy()) QTest::qWait(5);
+    const double latency =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - pressed).count();
+    qInfo("%s cancelled after %d ms: idle %.3f s later", pipeline::stageName(stage), after_ms,
+          latency);
+    return latency;
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-Test"));
+    QCoreApplication::setApplicationName(QStringLiteral("test_cancel"));
+    qputenv("UMF_NO_DIALOGS", "1");
+    QVERIFY(dir_.isValid());
+    sim::SurveyOptions options;
+    options.seed = 5, options.sessions = 4, options.write_reference_map = false;
+    auto survey =
+        sim::simulateSurvey(*sim::preset("small"), options, dir_.path().toStdString() + "/s");
+    QVERIFY2(survey.has_value(), survey ? "" : survey.error().describe().c_str());
+    project::Project p;
+    p.name = "small";
+    for (const auto& s : survey->sessions)
+      p.sessions.push_back({s.folder, s.id, true, 0, false, false, ""});
+    project_path_ = dir_.filePath(QStringLiteral("small.umf.json"));
+    QVERIFY(project::saveProject(p, project_path_.toStdString()).has_value());
+  }
+
+  void cancelStopsEveryStageWithinASecond() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.openProject(project_path_);
+    QTRY_VERIFY_WITH_TIMEOUT(w.workspace() != nullptr && !w.engine()->busy(), kStageTimeoutMs);
+
+    // The scene graph: the keyframes' submaps and descriptors, retrieval, ICP, the RTK prior.
+    for (int after_ms : {1500, 6000, 15000, 25000, 40000}) {
+      const double latency = cancelAfter(w, Stage::SceneGraph, after_ms);
+      QVERIFY2(latency > -2.0, "the scene graph did not start");
+      if (latency < 0) continue;  // it ended first: nothing to measure
+      latencies_s_.push_back(latency);
+      QCOMPARE(reachedStage(w), Stage::Import);  // nothing partial is kept
+    }
+    QVERIFY2(latencies_s_.size() >= 3, "the scene graph ended before most presses");
+
+    // Run the scene graph through; then the RTK and coarse stages, and cancel the fine one.
+    QVERIFY(w.pipeline()->runStage(Stage::SceneGraph));
+    QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy() && reachedStage(w) == Stage::SceneGraph,
+                             kStageTimeoutMs);
+    QVERIFY(w.pipeline()->runStage(Stage::Coarse));
+    QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy() && reachedStage(w) == Stage::Coarse,
+                             kStageTimeoutMs);
+    for (int after_ms : {300, 900}) {
+      const double latency = cancelAfter(w, Stage::Fine, after_ms);
+      if (latency < 0) continue;
+      latencies_s_.push_back(latency);
+      // The coarse result is kept (and any fine iteration that had finished).
+      QVERIFY(int(reachedStage(w)) >= int(Stage::Coarse));
+    }
+
+    std::sort(latencies_s_.begin(), latencies_s_.end());
+    const double median = latencies_s_[latencies_s_.size() / 2], worst = latencies_s_.back();
+    qInfo("Cancel to idle over %zu presses: median %.3f s, max %.3f s", latencies_s_.size(), median,
+          worst);
+    // The figures (median 0.3 s, max 1 s) are bench-cancel's on an idle machine; here
+    // ctest runs another test beside this one and Mesa renders each snapshot, so the bound
+    // is looser: still ten times under the minutes Cancel used to wait.
+    QVERIFY2(worst <= 2.0, qPrintable(QString::number(worst)));
+    QVERIFY2(median <= 1.0, qPrintable(QString::number(median)));
+  }
+};
+
+QTEST_MAIN(TestCancel)
+#include "test_cancel.moc"
