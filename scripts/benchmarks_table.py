@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Markdown tables for docs/benchmarks.md from the CLI's JSON outputs.
+
+  robustness --count N --seed S --out pg.json   ->  scripts/benchmarks_table.py proving-ground pg.json
+  bench-cancel --out cancel.json                ->  scripts/benchmarks_table.py cancel cancel.json
+
+Only the standard library: the figures come from the JSON, nothing is recomputed here except
+the per-survey rows' worst offset.
+"""
+import json
+import sys
+
+METRICS = [
+    ("offset_error_ms", "clock-offset error, ms (all sessions)"),
+    ("offset_error_unflagged_ms", "clock-offset error, ms (unflagged)"),
+    ("rtk_fit_m", "RTK self-check misfit on fixed epochs, m"),
+    ("session_ate_m", "session ATE, m (all)"),
+    ("session_ate_unflagged_m", "session ATE, m (unflagged)"),
+    ("session_ate_rtk_ok_m", "session ATE, m (RTK status ok)"),
+    ("awd_ratio_unflagged", "AWD ÷ truth-pose floor (unflagged surveys)"),
+]
+
+COUNTS = [
+    "unflagged_sessions_ate_over_0.2m",
+    "unflagged_surveys_awd_over_1.5",
+    "unflagged_surveys_worse_than_raw_and_rtk_only",
+    "overlapping_pairs",
+    "connected_pairs",
+    "overlapping_pairs_relief_le_10m",
+    "connected_pairs_relief_le_10m",
+    "surveys",
+]
+
+
+def number(value):
+    return "–" if value is None else f"{value:.4g}"
+
+
+def proving_ground(path):
+    data = json.load(open(path))
+    summary = data["summary"]
+    print("| metric | n | worst | p95 | median |")
+    print("|---|---|---|---|---|")
+    for key, label in METRICS:
+        m = summary.get(key, {})
+        print(f"| {label} | {m.get('n', 0)} | {number(m.get('worst'))} | "
+              f"{number(m.get('p95'))} | {number(m.get('median'))} |")
+    print()
+    for key in COUNTS:
+        print(f"- {key}: {summary.get(key)}")
+    flagged = sum(1 for s in data["surveys"] if s.get("flagged"))
+    print(f"- flagged surveys: {flagged}")
+    codes = {}
+    for s in data["surveys"]:
+        for f in s.get("flags", []):
+            code = f.get("code") if isinstance(f, dict) else str(f).split(":")[0]
+            codes[code] = codes.get(code, 0) + 1
+    print("- flags raised: " + ", ".join(f"{c} {n}" for c, n in sorted(codes.items())))
+    print()
+    print("| survey | sessions | ATE m | raw m | RTK-only m | AWD ÷ floor | worst offset ms "
+          "| pairs connected | flagged |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for s in data["surveys"]:
+        if "error" in s:
+            print(f"| {s['survey']} | error: {s['error']} |||||||")
+            continue
+        worst = max((x.get("offset_error_ms") or 0.0) for x in s["sessions"])
+        print(f"| {s['survey']} | {len(s['sessions'])} | {s['ate_m']:.3f} | {s['ate_raw_m']:.3f} "
+              f"| {s['ate_rtk_only_m']:.3f} | {s['awd_ratio']:.2f} | {worst:.1f} "
+              f"| {s['connected_pairs']}/{s['overlapping_pairs']} | "
+              f"{'yes' if s['flagged'] else ''} |")
+
+
+def cancel(path):
+    rows = json.load(open(path))
+    print("| stage | stage duration s | presses | median s | max s |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        if "error" in r:
+            print(f"| {r['stage']} | error: {r['error']} ||||")
+            continue
+        print(f"| {r['stage']} | {r['duration_s']:.2f} | {len(r['latencies_s'])} | "
+              f"{number(r.get('median_s'))} | {number(r.get('max_s'))} |")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] not in ("proving-ground", "cancel"):
+        sys.exit(__doc__)
+    (proving_ground if sys.argv[1] == "proving-ground" else cancel)(sys.argv[2])
