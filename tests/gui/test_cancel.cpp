@@ -9,9 +9,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "project/project.h"
-#include "sim/presets.h"
-#include "sim/survey.h"
+#include "support/small_project.h"
 #include "ui/engine_controller.h"
 #include "ui/main_window.h"
 #include "ui/pipeline_controller.h"
@@ -59,20 +57,12 @@ class TestCancel : public QObject {
     QCoreApplication::setApplicationName(QStringLiteral("test_cancel"));
     qputenv("UMF_NO_DIALOGS", "1");
     QVERIFY(dir_.isValid());
-    sim::SurveyOptions options;
-    options.seed = 5, options.sessions = 4, options.write_reference_map = false;
-    auto survey =
-        sim::simulateSurvey(*sim::preset("small"), options, dir_.path().toStdString() + "/s");
-    QVERIFY2(survey.has_value(), survey ? "" : survey.error().describe().c_str());
-    project::Project p;
-    p.name = "small";
-    for (const auto& s : survey->sessions)
-      p.sessions.push_back({s.folder, s.id, true, 0, false, false, ""});
-    project_path_ = dir_.filePath(QStringLiteral("small.umf.json"));
-    QVERIFY(project::saveProject(p, project_path_.toStdString()).has_value());
+    std::string error;
+    project_path_ = test::makeSmallProject(dir_.path(), error);
+    QVERIFY2(!project_path_.isEmpty(), error.c_str());
   }
 
-  void cancelStopsEveryStageWithinASecond() {
+  void cancelStopsEveryStageAndKeepsTheFinishedOnes() {
     MainWindow w;
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));

@@ -22,10 +22,9 @@
 
 #include "export/las.h"
 #include "project/project.h"
-#include "sim/presets.h"
-#include "sim/survey.h"
 #include "support/copc_validator.h"
 #include "support/screenshot.h"
+#include "support/small_project.h"
 #include "ui/engine_controller.h"
 #include "ui/export_dialog.h"
 #include "ui/loops_panel.h"
@@ -125,18 +124,9 @@ class TestWorkflow : public QObject {
       QVERIFY(QFile::exists(project_path_));
       return;
     }
-    auto preset = sim::preset("small");
-    sim::SurveyOptions options;
-    options.seed = 5, options.sessions = 4, options.write_reference_map = false;
-    const std::string out = dir_.path().toStdString() + "/survey";
-    auto survey = sim::simulateSurvey(*preset, options, out);
-    QVERIFY2(survey.has_value(), survey ? "" : survey.error().describe().c_str());
-    project::Project p;
-    p.name = "small";
-    for (const auto& s : survey->sessions)
-      p.sessions.push_back({s.folder, s.id, true, 0, false, false, ""});
-    project_path_ = dir_.filePath(QStringLiteral("small.umf.json"));
-    QVERIFY(project::saveProject(p, project_path_.toStdString()).has_value());
+    std::string error;
+    project_path_ = test::makeSmallProject(dir_.path(), error);
+    QVERIFY2(!project_path_.isEmpty(), error.c_str());
   }
 
   void wholeWorkflow() {
