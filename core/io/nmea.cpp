@@ -9,6 +9,7 @@
 
 #include "common/input_file.h"
 #include "io/rtk.h"
+#include "io/time_base.h"
 
 namespace umf::io {
 namespace {
@@ -64,12 +65,6 @@ bool plausibleDate(int year, int month, int day) {
   return year >= 1980 && year <= 2200 && month >= 1 && month <= 12 && day >= 1 && day <= 31;
 }
 
-double unixDay(int year, int month, int day) {
-  std::tm t{};
-  t.tm_year = year - 1900, t.tm_mon = month - 1, t.tm_mday = day;
-  return double(timegm(&t));
-}
-
 struct PendingFix {
   double seconds_of_day;
   RtkSample sample;
@@ -122,14 +117,14 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
     } else if (type == "ZDA" && f.size() >= 5 && std::isnan(day_start)) {
       const int dd = toDigits(f[2]), mo = toDigits(f[3]), yyyy = toDigits(f[4]);
       if (plausibleDate(yyyy, mo, dd))
-        day_start = unixDay(yyyy, mo, dd);
+        day_start = unixOfDate(yyyy, mo, dd);
       else
         ++bad_dates;
     } else if (type == "RMC" && f.size() >= 10 && std::isnan(day_start)) {
       const int ddmmyy = f[9].size() == 6 ? toDigits(f[9]) : -1;
       const int dd = ddmmyy / 10000, mo = ddmmyy / 100 % 100, yy = ddmmyy % 100;
       if (ddmmyy >= 0 && plausibleDate(2000 + yy, mo, dd))
-        day_start = unixDay(2000 + yy, mo, dd);
+        day_start = unixOfDate(2000 + yy, mo, dd);
       else if (!f[9].empty())
         ++bad_dates;
     }

@@ -1,7 +1,8 @@
 #include "io/time_base.h"
 
+#include <algorithm>
 #include <cmath>
-#include <ctime>
+#include <vector>
 
 namespace umf::io {
 namespace {
@@ -9,13 +10,26 @@ namespace {
 constexpr double kGpsEpochUnix = 315964800.0;  // 1980-01-06T00:00:00Z
 constexpr double kWeek = 604800.0;
 
-double unixOfDate(int year, int month, int day) {
-  std::tm t{};
-  t.tm_year = year - 1900, t.tm_mon = month - 1, t.tm_mday = day;
-  return double(timegm(&t));
+bool isLeapYear(int year) {
+  return (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+}
+
+// Leap years in [1, year].
+long leapYearsThrough(int year) {
+  return year / 4 - year / 100 + year / 400;
 }
 
 }  // namespace
+
+double unixOfDate(int year, int month, int day) {
+  // By arithmetic, not timegm(): the LAS export converts every point's time, and timegm()
+  // consults the time zone each call (three quarters of the export's time, measured).
+  static const int kDaysBeforeMonth[12] = {0, 31, 59, 90, 120, 151, 181, 212, 243, 273, 304, 334};
+  const int m = std::clamp(month, 1, 12);
+  const long days = 365L * (year - 1970) + (leapYearsThrough(year - 1) - leapYearsThrough(1969)) +
+                    kDaysBeforeMonth[m - 1] + (m > 2 && isLeapYear(year)) + (day - 1);
+  return 86400.0 * double(days);
+}
 
 const char* timeBaseName(TimeBaseKind kind) {
   switch (kind) {
@@ -45,10 +59,13 @@ int gpsLeapSeconds(double unix_utc_s) {
       {1981, 7, 1}, {1982, 7, 1}, {1983, 7, 1}, {1985, 7, 1}, {1988, 1, 1}, {1990, 1, 1},
       {1991, 1, 1}, {1992, 7, 1}, {1993, 7, 1}, {1994, 7, 1}, {1996, 1, 1}, {1997, 7, 1},
       {1999, 1, 1}, {2006, 1, 1}, {2009, 1, 1}, {2012, 7, 1}, {2015, 7, 1}, {2017, 1, 1}};
-  int leap = 0;
-  for (const auto& step : kSteps)
-    if (unix_utc_s >= unixOfDate(step[0], step[1], step[2])) ++leap;
-  return leap;
+  static const std::vector<double> kStepsUnix = [] {
+    std::vector<double> out;
+    for (const auto& step : kSteps) out.push_back(unixOfDate(step[0], step[1], step[2]));
+    return out;
+  }();
+  return int(std::upper_bound(kStepsUnix.begin(), kStepsUnix.end(), unix_utc_s) -
+             kStepsUnix.begin());
 }
 
 GpsTime toGpsTime(const TimeBase& base, double t_s) {

@@ -30,6 +30,8 @@ Expected<TimeBaseKind> timeBaseFromName(const std::string& name);
 
 /// GPS - UTC in seconds at a Unix UTC time (leap seconds since 1980; 18 from 2017).
 int gpsLeapSeconds(double unix_utc_s);
+/// Unix seconds of 00:00 UTC on a date of the proleptic Gregorian calendar (year ≥ 1).
+double unixOfDate(int year, int month, int day);
 
 /// One RTK-clock time in GPS terms. `gps_s`: seconds since the GPS epoch, when the base pins
 /// the absolute time; `seconds_of_week`: when at least the time in the GPS week is known.

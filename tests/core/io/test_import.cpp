@@ -1,11 +1,13 @@
 #include <QTemporaryDir>
 #include <QtTest>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 
 #include "io/pcd.h"
 #include "io/rtk.h"
 #include "io/session.h"
+#include "io/time_base.h"
 #include "io/tum.h"
 
 using namespace umf;
@@ -57,6 +59,26 @@ class TestImport : public QObject {
   fs::path root() const { return tmp_.path().toStdString(); }
 
  private Q_SLOTS:
+  // The calendar arithmetic against libc's timegm on every day from 1970 to 2100, and the
+  // GPS - UTC steps on both sides of their dates.
+  void datesAndLeapSecondsMatchTheCalendar() {
+    for (int year = 1970; year <= 2100; ++year)
+      for (int month = 1; month <= 12; ++month)
+        for (int day = 1; day <= 31; ++day) {
+          std::tm t{};
+          t.tm_year = year - 1900, t.tm_mon = month - 1, t.tm_mday = day;
+          const double expected = double(timegm(&t));
+          if (t.tm_mday != day) continue;  // 31 April and the like
+          QCOMPARE(io::unixOfDate(year, month, day), expected);
+        }
+    QCOMPARE(io::gpsLeapSeconds(io::unixOfDate(1980, 1, 6)), 0);
+    QCOMPARE(io::gpsLeapSeconds(io::unixOfDate(1981, 7, 1) - 1.0), 0);
+    QCOMPARE(io::gpsLeapSeconds(io::unixOfDate(1981, 7, 1)), 1);
+    QCOMPARE(io::gpsLeapSeconds(io::unixOfDate(2016, 12, 31) + 86399.5), 17);
+    QCOMPARE(io::gpsLeapSeconds(io::unixOfDate(2017, 1, 1)), 18);
+    QCOMPARE(io::gpsLeapSeconds(1765000000.0), 18);
+  }
+
   void validSessionImports() {
     auto s = io::loadSession(makeSession(root(), "valid").string());
     QVERIFY2(s, s ? "" : s.error().describe().c_str());
