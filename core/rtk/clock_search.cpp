@@ -11,20 +11,6 @@
 namespace umf::rtk {
 namespace {
 
-// Position at time t interpolated between the samples around it; false across a gap.
-bool positionAt(const TimedPositions& line, double t, double max_gap_s, Eigen::Vector3d& p) {
-  const auto it = std::lower_bound(line.t_s.begin(), line.t_s.end(), t);
-  if (it == line.t_s.end()) return false;
-  const size_t b = size_t(it - line.t_s.begin());
-  if (line.t_s[b] == t) return p = line.p[b], true;
-  if (b == 0) return false;
-  const double t0 = line.t_s[b - 1], t1 = line.t_s[b];
-  if (t1 - t0 > max_gap_s || t1 <= t0) return false;
-  const double f = (t - t0) / (t1 - t0);
-  p = line.p[b - 1] + f * (line.p[b] - line.p[b - 1]);
-  return true;
-}
-
 // The three frame-invariant features of a profile sample: horizontal speed, vertical speed and
 // lateral (turning) acceleration, from the velocities one second apart around it.
 bool features(const MotionProfile& m, size_t k, size_t step, Eigen::Vector3d& f) {
@@ -68,6 +54,19 @@ FeatureSeries standardisedFeatures(const MotionProfile& m) {
 }
 
 }  // namespace
+
+bool positionAt(const TimedPositions& line, double t, double max_gap_s, Eigen::Vector3d& p) {
+  const auto it = std::lower_bound(line.t_s.begin(), line.t_s.end(), t);
+  if (it == line.t_s.end()) return false;
+  const size_t b = size_t(it - line.t_s.begin());
+  if (line.t_s[b] == t) return p = line.p[b], true;
+  if (b == 0) return false;
+  const double t0 = line.t_s[b - 1], t1 = line.t_s[b];
+  if (t1 - t0 > max_gap_s || t1 <= t0) return false;
+  const double f = (t - t0) / (t1 - t0);
+  p = line.p[b - 1] + f * (line.p[b] - line.p[b - 1]);
+  return true;
+}
 
 MotionProfile motionProfile(const TimedPositions& line, double grid_s, double max_gap_s) {
   MotionProfile m;

@@ -72,6 +72,10 @@ struct MotionProfile {
 
 MotionProfile motionProfile(const TimedPositions& line, double grid_s, double max_gap_s);
 
+/// Position at time t interpolated linearly between the samples around it; false outside the
+/// line or across a gap longer than `max_gap_s`.
+bool positionAt(const TimedPositions& line, double t, double max_gap_s, Eigen::Vector3d& p);
+
 struct OffsetCandidate {
   std::string source;  ///< startup_dtw, startup_refined, correlation, windows
   double offset_s = 0.0;

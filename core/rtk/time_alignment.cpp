@@ -361,23 +361,42 @@ std::vector<std::vector<size_t>> pooledSegments(const AlignmentContext& x, const
   return segments;
 }
 
+// The GP mean on a 20 ms grid over every segment's RTK times for offsets within ±reach of
+// `around`: one prediction pass, after which each evaluation of the pooled objective only
+// interpolates (linearly: under 0.3 mm in a 5 m/s² turn) instead of predicting every scan.
+constexpr double kPooledGridS = 0.02;
+
+TimedPositions pooledMeanGrid(const AlignmentContext& x, const GpHyper& hyper,
+                              const std::vector<std::vector<size_t>>& segments, double around,
+                              double reach) {
+  std::vector<double> queries;
+  for (const auto& segment : segments) {
+    const double t0 = x.in.poses[segment.front()].t_s - around - reach - kPooledGridS;
+    const double t1 = x.in.poses[segment.back()].t_s - around + reach + kPooledGridS;
+    double t = queries.empty() ? t0 : std::max(t0, queries.back() + kPooledGridS);
+    for (; t <= t1; t += kPooledGridS) queries.push_back(t);
+  }
+  TimedPositions grid;
+  for (const auto& p : predict(x.samples, hyper, queries, x.c.gp))
+    grid.t_s.push_back(p.t_s), grid.p.push_back(p.mean);
+  return grid;
+}
+
 // The pooled objective: over the segments, the squared residuals of the scan positions against
 // the GP means at t_scan − offset after each segment's similarity-plus-drift fit.
-double pooledResidual(const AlignmentContext& x, const GpHyper& hyper,
+double pooledResidual(const AlignmentContext& x, const TimedPositions& mean_grid,
                       const std::vector<std::vector<size_t>>& segments, double offset) {
   if (x.stopped()) return 0.0;
-  std::vector<double> queries;
-  for (const auto& segment : segments)
-    for (size_t i : segment) queries.push_back(x.in.poses[i].t_s - offset);
-  const auto predictions = predict(x.samples, hyper, queries, x.c.gp);
   double sum = 0.0;
-  size_t k = 0;
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<double> t;
   for (const auto& segment : segments) {
-    std::vector<Eigen::Vector3d> src, dst;
-    std::vector<double> t;
+    src.clear(), dst.clear(), t.clear();
     for (size_t i : segment) {
+      Eigen::Vector3d mean;
+      if (!positionAt(mean_grid, x.in.poses[i].t_s - offset, 1.5 * kPooledGridS, mean)) continue;
       src.push_back(x.in.poses[i].T_world_body.translation());
-      dst.push_back(predictions[k++].mean);
+      dst.push_back(mean);
       t.push_back(x.in.poses[i].t_s);
     }
     sum += driftFreeSquares(src, dst, t);
@@ -406,7 +425,8 @@ std::optional<PooledEstimate> pooledEstimate(const AlignmentContext& x, const Gp
   }
   if (segments.empty() || seconds <= 0.0) return std::nullopt;
   e.segments = segments.size();
-  auto objective = [&](double offset) { return pooledResidual(x, hyper, segments, offset); };
+  const auto mean_grid = pooledMeanGrid(x, hyper, segments, around, cc.pooled_half_range_s + 0.05);
+  auto objective = [&](double offset) { return pooledResidual(x, mean_grid, segments, offset); };
   const double step = 0.01;
   e.offset_s = scanThenGolden(objective, around, cc.pooled_half_range_s, step);
   const double f0 = objective(e.offset_s);
