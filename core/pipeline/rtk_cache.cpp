@@ -28,7 +28,7 @@ std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
                         const rtk::TimeAlignmentConfig& c) {
   std::ostringstream text;
   text.precision(17);
-  text << "rtk-alignment-v3|" << s.folder << "|" << fileStamp(s.folder + "/poses.txt") << "|"
+  text << "rtk-alignment-v4|" << s.folder << "|" << fileStamp(s.folder + "/poses.txt") << "|"
        << fileStamp(s.rtk_path) << "|" << s.poses.size() << "|" << s.rtk.size() << "|" << o.lat_deg
        << "," << o.lon_deg << "," << o.alt_m << "|" << c.window.speed_threshold_mps << ","
        << c.window.speed_baseline_s << "," << c.window.window_s << "," << c.dtw_window_s << ","

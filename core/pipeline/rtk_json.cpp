@@ -31,10 +31,11 @@ nlohmann::json clockEvidenceJson(const rtk::ClockEvidence& e) {
           {"search_half_range_s", e.half_range_s},
           {"retried_wide", e.retried_wide},
           {"pooled",
-           {{"segments", e.pooled_segments},
-            {"scans", e.pooled_scans},
-            {"sigma_s", e.pooled_sigma_s},
-            {"rms_m", e.pooled_rms_m}}}};
+           {{"offset_s", e.pooled.offset_s},
+            {"segments", e.pooled.segments},
+            {"scans", e.pooled.scans},
+            {"sigma_s", e.pooled.sigma_s},
+            {"rms_m", e.pooled.rms_m}}}};
 }
 
 nlohmann::json selfCheckJson(const rtk::RtkSelfCheck& c) {
@@ -61,10 +62,11 @@ rtk::ClockEvidence clockEvidenceFromJson(const nlohmann::json& j) {
   e.half_range_s = j.at("search_half_range_s").get<double>();
   e.retried_wide = j.at("retried_wide").get<bool>();
   const auto& pooled = j.at("pooled");
-  e.pooled_segments = pooled.at("segments").get<size_t>();
-  e.pooled_scans = pooled.at("scans").get<size_t>();
-  e.pooled_sigma_s = pooled.at("sigma_s").get<double>();
-  e.pooled_rms_m = pooled.at("rms_m").get<double>();
+  e.pooled.offset_s = pooled.at("offset_s").get<double>();
+  e.pooled.segments = pooled.at("segments").get<size_t>();
+  e.pooled.scans = pooled.at("scans").get<size_t>();
+  e.pooled.sigma_s = pooled.at("sigma_s").get<double>();
+  e.pooled.rms_m = pooled.at("rms_m").get<double>();
   return e;
 }
 

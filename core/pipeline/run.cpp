@@ -570,7 +570,7 @@ void StagedRun::raiseRtkFlags(int s) {
     std::snprintf(text, sizeof text,
                   "%s: clock offset uncertain: σ %.0f ms (over %.0f ms) from %zu RTK-fixed "
                   "segments; its RTK is weighted by that σ along the track",
-                  name.c_str(), 1e3 * a.offset_sigma_s, 1e3 * max_sigma_s, a.clock.pooled_segments);
+                  name.c_str(), 1e3 * a.offset_sigma_s, 1e3 * max_sigma_s, a.clock.pooled.segments);
     raiseFlag({"clock_offset_uncertain", s, -1, 1e3 * a.offset_sigma_s, "ms", text, Stage::Rtk});
   }
   if (!a.check.suspect) return;

@@ -106,6 +106,14 @@ LocalFit localFit(const std::vector<double>& t_s, const std::vector<Eigen::Vecto
                   const std::vector<Eigen::Vector3d>& dst, const std::vector<char>& fixed,
                   double segment_s);
 
+/// The pooled whole-flight fit of the clock offset (see ClockSearchConfig::pooled_refinement).
+struct PooledFit {
+  double offset_s = 0.0;
+  double sigma_s = 0.0;  ///< from the objective's curvature, widened for correlated residuals
+  double rms_m = 0.0;    ///< RMS residual at the minimum
+  size_t segments = 0, scans = 0;  ///< 0 segments: the fit did not run
+};
+
 /// What the whole-flight search considered for one session (report.json, the RTK dock).
 struct ClockEvidence {
   std::vector<OffsetCandidate> candidates;       ///< every offset scored, chosen one included
@@ -115,10 +123,7 @@ struct ClockEvidence {
   double window_median_s = 0.0, spread_s = 0.0;  ///< spread: 1.4826 × MAD of the windows
   double half_range_s = 0.0;                     ///< of the coarse search that was run
   bool retried_wide = false;  ///< the first result was suspect and the search was widened
-  /// The pooled refinement: segments and scans used (0 when it did not run), the σ from its
-  /// curvature and the RMS residual at its minimum.
-  size_t pooled_segments = 0, pooled_scans = 0;
-  double pooled_sigma_s = 0.0, pooled_rms_m = 0.0;
+  PooledFit pooled;
 };
 
 /// The result's own check: the local fit of odometry onto the GP means at the chosen offset.

@@ -404,20 +404,15 @@ double pooledResidual(const AlignmentContext& x, const TimedPositions& mean_grid
   return sum;
 }
 
-struct PooledEstimate {
-  double offset_s = 0.0, sigma_s = 0.0, rms_m = 0.0;
-  size_t segments = 0, scans = 0;
-};
-
 // The pooled refinement near `around` and its σ: the curvature of the objective at its minimum
 // gives the least-squares σ for independent residuals; neighbouring scans' residuals share the
 // odometry's drift, so it is widened by √(scans per correlation time). Empty without fixed RTK.
-std::optional<PooledEstimate> pooledEstimate(const AlignmentContext& x, const GpHyper& hyper,
-                                             double around) {
+std::optional<PooledFit> pooledEstimate(const AlignmentContext& x, const GpHyper& hyper,
+                                        double around) {
   const auto& cc = x.c.clock;
   const auto segments =
       pooledSegments(x, hyper, around, cc.pooled_half_range_s + 0.05, cc.pooled_segment_s);
-  PooledEstimate e;
+  PooledFit e;
   double seconds = 0.0;
   for (const auto& segment : segments) {
     e.scans += segment.size();
@@ -507,8 +502,7 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
   if (pooled) {
     candidates.push_back(
         {"pooled", pooled->offset_s, std::nan(""), interpolatedScore(x, pooled->offset_s)});
-    out.clock.pooled_segments = pooled->segments, out.clock.pooled_scans = pooled->scans;
-    out.clock.pooled_sigma_s = pooled->sigma_s, out.clock.pooled_rms_m = pooled->rms_m;
+    out.clock.pooled = *pooled;
     if (out.clock.chosen.rfind("startup", 0) == 0) {
       // The start-up estimate is the sharper one where it holds (the drone accelerates from
       // rest before the odometry has drifted: 0.6–2 ms on `small` where the pooled fit is

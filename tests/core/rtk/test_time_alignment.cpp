@@ -80,7 +80,7 @@ class TestTimeAlignment : public QObject {
       QVERIFY2(r.check.ratio < 5.0, qPrintable(QString::number(r.check.ratio)));
       QVERIFY(!r.rejected);
       QCOMPARE(r.clock.chosen, std::string("startup_refined"));
-      QVERIFY(r.clock.pooled_segments >= 2);
+      QVERIFY(r.clock.pooled.segments >= 2);
       const auto pooled = std::find_if(r.clock.candidates.begin(), r.clock.candidates.end(),
                                        [](const auto& k) { return k.source == "pooled"; });
       QVERIFY(pooled != r.clock.candidates.end());
