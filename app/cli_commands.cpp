@@ -29,10 +29,12 @@ void printUsage(std::FILE* out) {
       "\n"
       "commands:\n"
       "  presets                          list the simulator presets\n"
-      "  simulate --preset NAME [--seed N] [--sessions K] [--no-reference-map] --out DIR\n"
-      "                                   write a simulated multi-session survey\n"
+      "  simulate --preset NAME [--seed N] [--sessions K] [--scale K] [--no-reference-map]\n"
+      "           --out DIR              write a simulated multi-session survey; --scale:\n"
+      "                                   K x longer flights over a K x larger area at the\n"
+      "                                   same density\n"
       "  export <session folders...> --out DIR [--poses truth|odometry] [--crs utm|enu]\n"
-      "         [--stride N] [--per-session] [--no-ply] [--no-las]\n"
+      "         [--stride N] [--per-session] [--formats las,ply] [--no-ply] [--no-las]\n"
       "                                   write the map placed with the given poses\n"
       "  rtk-align <session folders...> [--no-time-alignment] [--json]\n"
       "                                   RTK time offset, GP and RTK-to-scene transform per\n"
@@ -40,9 +42,12 @@ void printUsage(std::FILE* out) {
       "                                   with ground_truth/ when present\n"
       "  run <project.json | session folders... | --preset NAME [--seed N]> --out DIR\n"
       "      [--until STAGE] [--no-rtk] [--set group.name=value,...]\n"
-      "      [--no-time-alignment] [--no-map] [--crs utm|enu] [--stride N] [--quiet] [--json]\n"
+      "      [--no-time-alignment] [--no-map] [--formats las,ply] [--crs utm|enu] [--stride N]\n"
+      "      [--quiet] [--json]\n"
       "                                   the whole pipeline: scene graph, RTK alignment,\n"
-      "                                   coarse and fine optimisation, map and report.json;\n"
+      "                                   coarse and fine optimisation, map (LAS unless\n"
+      "                                   --formats says otherwise) and report.json with\n"
+      "                                   every sub-stage's wall / CPU time (also printed);\n"
       "                                   STAGE: import|scene_graph|rtk|coarse|fine\n"
       "  ablation --preset NAME|all [--seed N] [--set group.name=value,...] [--out FILE.json]\n"
       "           [--variants \"NAME:group.name=value,...;NAME:...\"] (extra columns: the full\n"
@@ -110,7 +115,9 @@ int checkCommand(const Options& options) {
 }
 
 int listPresets(const Options&) {
-  for (const auto& name : sim::presetNames()) {
+  auto names = sim::presetNames();
+  for (const auto& name : sim::benchmarkPresetNames()) names.push_back(name);
+  for (const auto& name : names) {
     const auto p = sim::preset(name);
     std::printf("%-11s %s\n", name.c_str(), p->character.c_str());
   }
@@ -124,6 +131,8 @@ int simulate(const Options& options) {
     return 2;
   }
   auto preset = sim::preset(options.valueOr("preset", "small"));
+  if (preset && options.value("scale"))
+    preset = sim::scaledPreset(*preset, options.numberOr("scale", 1.0));
   if (!preset) {
     std::fprintf(stderr, "simulate: %s\n", preset.error().describe().c_str());
     return 2;
@@ -201,8 +210,12 @@ int exportMapCommand(const Options& options) {
   mo.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu
                                                   : exporter::CrsChoice::Utm;
   mo.per_session = options.has("per-session");
-  mo.write_ply = !options.has("no-ply");
-  mo.write_las = !options.has("no-las");
+  if (auto formats = applyFormatsOption(options, "las,ply", mo); !formats) {
+    std::fprintf(stderr, "export: %s\n", formats.error().c_str());
+    return 2;
+  }
+  mo.write_ply = mo.write_ply && !options.has("no-ply");
+  mo.write_las = mo.write_las && !options.has("no-las");
   mo.scan_stride = int(options.integerOr("stride", 1));
   std::filesystem::create_directories(*out);
   const bool quiet = options.has("quiet");

@@ -47,7 +47,7 @@ const std::map<std::string, NumericRange>& numericOptions() {
       {"stride", {true, 1, 100000}},         {"count", {true, 1, 100000}},
       {"first", {true, 0, 100000}},          {"clock-offset", {false, -1e10, 1e10}},
       {"refine-window", {false, 0.01, 600}}, {"voxel", {false, 1e-4, 100}},
-      {"trials", {true, 1, 1000}},
+      {"trials", {true, 1, 1000}},           {"scale", {false, 0.01, 64}},
   };
   return ranges;
 }
@@ -75,9 +75,10 @@ std::string checkNumeric(const std::string& name, const std::string& text) {
 
 tl::expected<Options, std::string> parseOptions(const std::vector<std::string>& args) {
   static const std::set<std::string> with_value = {
-      "out",           "preset", "seed",     "sessions", "until", "gt",           "points",
-      "format",        "crs",    "poses",    "stride",   "voxel", "clock-offset", "projection",
-      "refine-window", "set",    "variants", "count",    "first", "trials",       "stage"};
+      "out",          "preset",     "seed",          "sessions", "until",    "gt",
+      "points",       "format",     "crs",           "poses",    "stride",   "voxel",
+      "clock-offset", "projection", "refine-window", "set",      "variants", "count",
+      "first",        "trials",     "stage",         "scale",    "formats"};
   Options options;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];

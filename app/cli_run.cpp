@@ -79,7 +79,9 @@ int runPipelineCommand(const Options& options) {
   }
   const bool quiet = options.has("quiet");
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = processCpuSeconds();
   auto inputs = runInputs(inputs_given);
+  const double import_cpu_s = processCpuSeconds() - cpu0;
   if (!inputs) {
     std::fprintf(stderr, "run: %s\n", inputs.error().c_str());
     return 1;
@@ -104,11 +106,20 @@ int runPipelineCommand(const Options& options) {
     return 1;
   }
   result->timings_s["import"] = import_s;
+  StageTiming import_timing;
+  import_timing.name = "import", import_timing.wall_s = import_s;
+  import_timing.cpu_s = import_cpu_s;
+  import_timing.items = double(inputs->sessions.size()), import_timing.unit = "sessions";
+  result->stage_timings.insert(result->stage_timings.begin(), import_timing);
   pipeline::OutputOptions oo;
   oo.write_map = !options.has("no-map");
   oo.map.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu
                                                       : exporter::CrsChoice::Utm;
   oo.map.scan_stride = int(options.integerOr("stride", 1));
+  if (auto formats = applyFormatsOption(options, "las", oo.map); !formats) {
+    std::fprintf(stderr, "run: %s\n", formats.error().c_str());
+    return 2;
+  }
   auto export_progress = terminalProgress(quiet, "export ");
   if (auto ok = pipeline::writeRunOutputs(inputs->sessions, *result, ro, oo, *out, export_progress);
       !ok) {
@@ -136,8 +147,12 @@ int runPipelineCommand(const Options& options) {
   for (const char* stage : {"import", "scene_graph", "rtk", "coarse", "fine", "export"})
     if (result->timings_s.count(stage)) std::printf(" %s %.1f s,", stage, result->timings_s[stage]);
   std::printf(" peak RSS %.0f MB\n", peakRssMb());
+  std::printf("%s", formatTimingTable(result->stage_timings).c_str());
   for (const auto& w : result->warnings) std::printf("warning: %s\n", w.c_str());
-  std::printf("outputs in %s (report.json, poses/, map.las, map.ply)\n", out->c_str());
+  std::string written = "report.json, poses/";
+  if (oo.write_map && oo.map.write_las) written += ", map.las";
+  if (oo.write_map && oo.map.write_ply) written += ", map.ply";
+  std::printf("outputs in %s (%s)\n", out->c_str(), written.c_str());
   return 0;
 }
 

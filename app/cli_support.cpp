@@ -98,6 +98,25 @@ tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::Run
   return applySetList(*list, options);
 }
 
+tl::expected<void, std::string> applyFormatsOption(const Options& cli, const std::string& fallback,
+                                                   exporter::MapExportOptions& map) {
+  const std::string list = cli.valueOr("formats", fallback);
+  map.write_las = map.write_ply = false;
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t end = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, end - start);
+    if (name == "las")
+      map.write_las = true;
+    else if (name == "ply")
+      map.write_ply = true;
+    else
+      return tl::unexpected("--formats: unknown map format '" + name + "' (known: las, ply)");
+    start = end + 1;
+  }
+  return {};
+}
+
 tl::expected<void, std::string> applySetList(const std::string& text_list,
                                              pipeline::RunOptions& options) {
   const std::string* list = &text_list;

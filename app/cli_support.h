@@ -31,6 +31,11 @@ tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::Run
 tl::expected<void, std::string> applySetList(const std::string& list,
                                              pipeline::RunOptions& options);
 
+/// `--formats las,ply` (any of them, comma-separated) into the map options; without the option
+/// the map gets `fallback` ("las" for run, "las,ply" for export). An unknown name is an error.
+tl::expected<void, std::string> applyFormatsOption(const Options& cli, const std::string& fallback,
+                                                   exporter::MapExportOptions& map);
+
 /// The simulator's truth of the sessions, in the project ENU frame.
 struct Truth {
   std::vector<Trajectory> poses;           ///< per session, in the project ENU frame

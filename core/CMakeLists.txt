@@ -6,6 +6,7 @@ add_library(umf_core STATIC
   common/json_input.cpp
   common/point_cloud.cpp
   common/memory.cpp
+  common/stage_timing.cpp
   common/pose.cpp
   common/versions.cpp
   pipeline/progress.cpp

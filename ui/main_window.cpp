@@ -12,6 +12,7 @@
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFontDatabase>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -219,6 +220,7 @@ void MainWindow::createDocks() {
   log_->setObjectName(QStringLiteral("log"));
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(10000);
+  log_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));  // the timing tables
   auto* log_dock = addDock(log_, tr("Log"), QStringLiteral("logDock"), Qt::BottomDockWidgetArea);
   point_info_ = new QLabel(tr("Click a point to inspect it."));
   point_info_->setObjectName(QStringLiteral("pointInfo"));
@@ -541,6 +543,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
                    .arg(snapshot->root_frame.loops_used)
                    .arg(snapshot->root_frame.scenes_refined)
                    .arg(snapshot->root_frame.seconds, 0, 'f', 2));
+  logStageTimings(*snapshot);
   const auto& m = snapshot->metrics;
   logMessage(tr("%1: %2 loops accepted, %3 rejected, plane thickness %4 mm%5")
                  .arg(m.label)
@@ -705,6 +708,19 @@ void MainWindow::showCloud(const PointCloud& cloud, const QString& title) {
   viewport_->setCloud(cloud);
   applyColorMode();
   logMessage(tr("Showing %1: %2 points").arg(title).arg(cloud.size()));
+}
+
+void MainWindow::logStageTimings(const RunSnapshot& snapshot) {
+  // The step's own stage: the scene graph's sub-stages, or the fine iteration just run.
+  StageTimings step;
+  for (const auto& t : snapshot.stage_timings)
+    if (pipeline::stageOfTiming(t) == snapshot.reached) step.push_back(t);
+  if (snapshot.reached == pipeline::Stage::Fine && step.size() > 1)
+    step.erase(step.begin(), step.end() - 1);
+  if (step.empty()) return;
+  QString table = QString::fromStdString(formatTimingTable(step));
+  if (table.endsWith(QLatin1Char('\n'))) table.chop(1);
+  logMessage(tr("stage timings:\n%1").arg(table));
 }
 
 void MainWindow::logMessage(const QString& text) {

@@ -89,6 +89,8 @@ class MainWindow : public QMainWindow {
   void showLoopSubmaps(int loop, bool after_icp);
   void drapeOverlap(const umf::eval::PairOverlap& pair);
   void logMessage(const QString& text);
+  /// The timing table of the stage a snapshot's step ran (the CLI prints the same).
+  void logStageTimings(const RunSnapshot& snapshot);
   void logError(const QString& text);
   void showAbout();
   void showPreferences();

@@ -74,6 +74,7 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   snap->scenes = r.scenes;
   snap->poses = r.poses;
   snap->warnings = r.warnings;
+  snap->stage_timings = r.stage_timings;
   for (const auto& a : r.rtk) snap->time_offsets_s.push_back(a.ok ? a.offset_s : 0.0);
   for (size_t s = 0; s < r.rtk.size(); ++s) {
     snap->rtk_status.push_back(pipeline::rtkStatus(r, int(s)));

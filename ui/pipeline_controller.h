@@ -67,6 +67,7 @@ struct RunSnapshot {
   std::vector<eval::PairOverlap> overlap_unoptimised;
   MetricRow metrics;
   std::vector<std::string> warnings;
+  StageTimings stage_timings;           ///< every stage and sub-stage run so far
   std::vector<double> time_offsets_s;   ///< per session: t_rtk + offset = t_odometry
   std::vector<std::string> rtk_status;  ///< per session: pipeline::rtkStatus
   /// Per session: the messages of the self-check flags that concern it (empty: none).

@@ -159,8 +159,7 @@ bool LasWriter::representable(const Eigen::Vector3d& xyz) const {
   return true;
 }
 
-Expected<void> LasWriter::write(const LasPoint& p) {
-  if (!file_) return fail(ErrorCode::WriteFailed, "writer is closed", path_);
+Expected<void> LasWriter::encode(const LasPoint& p) {
   if (!p.xyz.allFinite())
     return fail(ErrorCode::NonFinite, "point " + std::to_string(count_) + " is not finite", path_);
   int32_t q[3];
@@ -174,7 +173,6 @@ Expected<void> LasWriter::write(const LasPoint& p) {
     min_[k] = std::min(min_[k], stored);
     max_[k] = std::max(max_[k], stored);
   }
-  buffer_.clear();
   for (int32_t v : q) put<int32_t>(buffer_, v);
   put<uint16_t>(buffer_, p.intensity);
   buffer_.push_back(uint8_t(1 | (1 << 4)));          // return 1 of 1
@@ -188,18 +186,35 @@ Expected<void> LasWriter::write(const LasPoint& p) {
   put<uint16_t>(buffer_, p.green);
   put<uint16_t>(buffer_, p.blue);
   if (options_.residual_extra_bytes) put<float>(buffer_, p.residual);
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
-    return fail(ErrorCode::WriteFailed,
-                "write error after " + std::to_string(count_) + " points (disk full?)", path_);
   ++count_;
   ++by_return_[0];
   return {};
 }
 
-Expected<void> LasWriter::write(const std::vector<LasPoint>& points) {
-  for (const auto& p : points)
-    if (auto ok = write(p); !ok) return ok;
+Expected<void> LasWriter::flush(uint64_t points_before) {
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+    return fail(ErrorCode::WriteFailed,
+                "write error after " + std::to_string(points_before) + " points (disk full?)",
+                path_);
   return {};
+}
+
+Expected<void> LasWriter::write(const LasPoint& p) {
+  return write(std::span<const LasPoint>(&p, 1));
+}
+
+Expected<void> LasWriter::write(std::span<const LasPoint> points) {
+  if (!file_) return fail(ErrorCode::WriteFailed, "writer is closed", path_);
+  // Encoded together and written with one call: a scan's points cost one fwrite, not one each.
+  const uint64_t before = count_;
+  buffer_.clear();
+  buffer_.reserve(points.size() * record_length_);
+  for (const auto& p : points)
+    if (auto ok = encode(p); !ok) {
+      if (auto written = flush(before); !written) return written;
+      return ok;
+    }
+  return flush(before);
 }
 
 Expected<void> LasWriter::close() {

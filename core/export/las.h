@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,9 @@ class LasWriter {
                                                    const LasOptions& options);
   ~LasWriter();
   Expected<void> write(const LasPoint& point);
-  Expected<void> write(const std::vector<LasPoint>& points);
+  /// Points encoded into one buffer and written with one call; on a bad point, the points
+  /// before it are written and the error names it.
+  Expected<void> write(std::span<const LasPoint> points);
   /// Writes the final header (counts, bounds from the quantised coordinates) and closes.
   Expected<void> close();
   uint64_t count() const { return count_; }
@@ -58,6 +61,8 @@ class LasWriter {
  private:
   LasWriter() = default;
   Expected<void> writeHeader();
+  Expected<void> encode(const LasPoint& point);  ///< appends to buffer_
+  Expected<void> flush(uint64_t points_before);  ///< writes buffer_
   std::string path_;
   LasOptions options_;
   std::unique_ptr<AtomicFile> atomic_;  ///< the temporary, renamed over path_ by close()

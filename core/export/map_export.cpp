@@ -1,6 +1,7 @@
 #include "export/map_export.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -17,32 +18,40 @@ struct Sink {
   std::unique_ptr<PlyWriter> ply;
 };
 
-// Visits every exported point of `input` in the output CRS: visit(point, scan, index in the
-// scan, scan time).
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Visits every exported scan of `input`: visit(scan, its points placed in the output CRS, their
+// indices in the scan, scan time). Reading and placing are timed into `result`.
 template <class Visit>
-Expected<void> forEachPoint(const SessionMapInput& input, const CrsConverter& crs,
-                            const MapExportOptions& options, ProgressSink& progress,
-                            double progress_from, double progress_span, Visit visit) {
+Expected<void> forEachScan(const SessionMapInput& input, const CrsConverter& crs,
+                           const MapExportOptions& options, ProgressSink& progress,
+                           double progress_from, double progress_span, MapExportResult& result,
+                           Visit visit) {
   const auto& session = *input.session;
   const size_t n = std::min(session.scan_paths.size(), input.poses_enu.size());
   std::vector<Eigen::Vector3d> placed;
   std::vector<size_t> index_in_scan;
+  const double min_r2 = options.min_range_m * options.min_range_m;
   for (size_t i = 0; i < n; i += size_t(std::max(1, options.scan_stride))) {
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "export cancelled", session.folder);
     if (session.scan_paths[i].empty()) continue;
+    const auto read0 = std::chrono::steady_clock::now();
     auto scan = io::loadScan(session, i);
+    result.read_s += secondsSince(read0);
     if (!scan) return tl::unexpected(scan.error());
-    const Eigen::Isometry3d& T = input.poses_enu[i].T_world_body;
+    const auto place0 = std::chrono::steady_clock::now();
+    const Eigen::Isometry3d& T = input.poses_enu[i].T_world_body;  // once per scan
     placed.clear(), index_in_scan.clear();
     for (size_t k = 0; k < scan->size(); ++k) {
       const Eigen::Vector3d body = scan->points[k].cast<double>();
-      if (body.norm() < options.min_range_m) continue;
+      if (body.squaredNorm() < min_r2) continue;
       placed.push_back(T * body), index_in_scan.push_back(k);
     }
     crs.convert(placed);
-    for (size_t k = 0; k < placed.size(); ++k)
-      if (auto ok = visit(placed[k], *scan, index_in_scan[k], input.poses_enu[i].t_s); !ok)
-        return ok;
+    result.place_s += secondsSince(place0);
+    if (auto ok = visit(*scan, placed, index_in_scan, input.poses_enu[i].t_s); !ok) return ok;
     progress.report(progress_from + progress_span * double(i + 1) / double(n),
                     "exporting " + session.info.name);
   }
@@ -120,31 +129,52 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
       const uint16_t source_id = uint16_t(std::max(1, in->session->info.id));
       const bool adjusted = sink.las && sink.las->adjustedStandardTime();
       uint64_t without_time = 0;
-      auto ok = forEachPoint(
-          *in, crs, options, progress, done / passes, 1.0 / passes,
-          [&](const Eigen::Vector3d& p, const PointCloud& scan, size_t k,
-              double t) -> Expected<void> {
-            if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
-              ++result.points_dropped;
-              return {};
+      std::vector<LasPoint> las_points;
+      std::vector<PlyPoint> ply_points;
+      auto ok = forEachScan(
+          *in, crs, options, progress, done / passes, 1.0 / passes, result,
+          [&](const PointCloud& scan, const std::vector<Eigen::Vector3d>& placed,
+              const std::vector<size_t>& index, double t) -> Expected<void> {
+            // The scan's time stamps its points (the scans carry no per-point times).
+            double gps_time = lasTimeOf(in->session->rtk_time_base, t, in->time_offset_s, adjusted);
+            const bool timed = std::isfinite(gps_time);
+            if (!timed) gps_time = 0.0;
+            las_points.clear(), ply_points.clear();
+            const auto encode0 = std::chrono::steady_clock::now();
+            for (size_t m = 0; m < placed.size(); ++m) {
+              const Eigen::Vector3d& p = placed[m];
+              if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
+                ++result.points_dropped;
+                continue;
+              }
+              const size_t k = index[m];
+              const float intensity = scan.hasIntensity() ? scan.intensity[k] : 0.f;
+              const uint32_t rgb = scan.hasRgb() ? scan.rgb[k] : 0u;
+              if (sink.las) {
+                LasPoint& lp = las_points.emplace_back();
+                lp.xyz = p;
+                lp.intensity = uint16_t(std::clamp(intensity * 256.f, 0.f, 65535.f));
+                lp.red = uint16_t(((rgb >> 16) & 0xff) * 257),
+                lp.green = uint16_t(((rgb >> 8) & 0xff) * 257);
+                lp.blue = uint16_t((rgb & 0xff) * 257);
+                lp.source_id = source_id;
+                lp.gps_time = gps_time;
+                without_time += timed ? 0 : 1;
+              }
+              if (sink.ply) ply_points.push_back({p, rgb, intensity});
+              ++result.points;
             }
-            const float intensity = scan.hasIntensity() ? scan.intensity[k] : 0.f;
-            const uint32_t rgb = scan.hasRgb() ? scan.rgb[k] : 0u;
+            result.place_s += secondsSince(encode0);
             if (sink.las) {
-              LasPoint lp;
-              lp.xyz = p;
-              lp.intensity = uint16_t(std::clamp(intensity * 256.f, 0.f, 65535.f));
-              lp.red = uint16_t(((rgb >> 16) & 0xff) * 257),
-              lp.green = uint16_t(((rgb >> 8) & 0xff) * 257);
-              lp.blue = uint16_t((rgb & 0xff) * 257);
-              lp.source_id = source_id;
-              lp.gps_time = lasTimeOf(in->session->rtk_time_base, t, in->time_offset_s, adjusted);
-              if (!std::isfinite(lp.gps_time)) lp.gps_time = 0.0, ++without_time;
-              if (auto w = sink.las->write(lp); !w) return w;
+              const auto las0 = std::chrono::steady_clock::now();
+              if (auto w = sink.las->write(las_points); !w) return w;
+              result.las_s += secondsSince(las0);
             }
-            if (sink.ply)
-              if (auto w = sink.ply->write(p, rgb, intensity); !w) return w;
-            ++result.points;
+            if (sink.ply) {
+              const auto ply0 = std::chrono::steady_clock::now();
+              if (auto w = sink.ply->write(ply_points); !w) return w;
+              result.ply_s += secondsSince(ply0);
+            }
             return {};
           });
       if (!ok) return tl::unexpected(ok.error());

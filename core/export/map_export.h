@@ -45,6 +45,9 @@ struct MapExportResult {
   /// the absolute time) or GPS week time; `time_warnings` says what could not be converted.
   bool adjusted_standard_time = true;
   std::vector<std::string> time_warnings;
+  /// Where the time went (seconds, one thread): reading scans, placing and projecting their
+  /// points, encoding and writing each format.
+  double read_s = 0.0, place_s = 0.0, las_s = 0.0, ply_s = 0.0;
   std::string crs_wkt;   ///< empty for local ENU
   std::string crs_name;  ///< "EPSG:32650" or "local ENU"
 };

@@ -64,6 +64,24 @@ Expected<void> PlyWriter::write(const Eigen::Vector3d& xyz, uint32_t rgb, float 
   return {};
 }
 
+Expected<void> PlyWriter::write(std::span<const PlyPoint> points) {
+  if (!options_.scalar_names.empty())
+    return fail(ErrorCode::InvalidArgument, "the header declares scalars", path_);
+  buffer_.clear();
+  for (const auto& p : points) {
+    for (int k = 0; k < 3; ++k) put<double>(buffer_, p.xyz[k]);
+    if (options_.rgb)
+      buffer_.push_back(uint8_t(p.rgb >> 16)), buffer_.push_back(uint8_t(p.rgb >> 8)),
+          buffer_.push_back(uint8_t(p.rgb));
+    if (options_.intensity) put<float>(buffer_, p.intensity);
+  }
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+    return fail(ErrorCode::WriteFailed, "write error after " + std::to_string(count_) + " vertices",
+                path_);
+  count_ += points.size();
+  return {};
+}
+
 Expected<void> PlyWriter::close() {
   if (!file_) return {};
   bool ok = std::fseek(file_, count_position_, SEEK_SET) == 0;

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,12 @@ struct PlyOptions {
   std::vector<std::string> scalar_names;  ///< written as scalar_<name>
 };
 
+struct PlyPoint {
+  Eigen::Vector3d xyz;
+  uint32_t rgb = 0;
+  float intensity = 0.0f;
+};
+
 class PlyWriter {
  public:
   static Expected<std::unique_ptr<PlyWriter>> open(const std::string& path,
@@ -30,6 +37,8 @@ class PlyWriter {
   /// `scalars` must hold one value per scalar name.
   Expected<void> write(const Eigen::Vector3d& xyz, uint32_t rgb, float intensity,
                        const std::vector<float>& scalars = {});
+  /// Vertices without scalars (the file has none), encoded together and written with one call.
+  Expected<void> write(std::span<const PlyPoint> points);
   Expected<void> close();
   uint64_t count() const { return count_; }
 

@@ -36,9 +36,14 @@ namespace {
 struct SessionKeyframes {
   std::vector<Keyframe> keyframes;
   std::string error;
-  double descriptor_s = 0.0;
+  double descriptor_s = 0.0, read_s = 0.0, submap_s = 0.0;
+  size_t scans_read = 0, points_read = 0;
   std::vector<std::string> warnings;
 };
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // Scans on each side of a keyframe: enough for `submap_min_points`, judged from the
 // session's first readable scans.
@@ -83,8 +88,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
     acc[k] = place::VoxelAccumulator(float(c.descriptor_voxel_m));  // free it
     out.keyframes[k].descriptor = place::extractBtc(dense, btc);
     out.keyframes[k].cloud = place::voxelDownsample(dense, float(c.cloud_voxel_m));
-    out.descriptor_s +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.descriptor_s += secondsSince(t0);
   };
   const float min_r2 = float(c.min_range_m * c.min_range_m);
   int missing = 0;
@@ -96,7 +100,9 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
       needed = true;
     scan_done();
     if (!needed) continue;
+    const auto read0 = std::chrono::steady_clock::now();
     auto scan = io::loadScan(s, size_t(i));
+    out.read_s += secondsSince(read0);
     if (!scan) {
       if (s.info.allow_missing_scans) {
         ++missing;
@@ -105,6 +111,8 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
       out.error = scan.error().describe();
       return out;
     }
+    ++out.scans_read, out.points_read += scan->points.size();
+    const auto submap0 = std::chrono::steady_clock::now();
     const Eigen::Isometry3f T = s.poses[size_t(i)].T_world_body.cast<float>();
     world.clear();
     for (const auto& p : scan->points)
@@ -113,6 +121,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
       const Eigen::Vector3f origin = out.keyframes[k].T_odom_submap.translation().cast<float>();
       for (const auto& p : world) acc[k].add(p - origin);
     }
+    out.submap_s += secondsSince(submap0);
   }
   while (first_open < chosen.size() && !cancelled.load()) finish(first_open++);
   if (missing)
@@ -153,12 +162,15 @@ Expected<KeyframeSet> buildKeyframes(const std::vector<io::Session>& sessions,
   for (size_t i = 0; i < per.size(); ++i) {
     if (!per[i].error.empty()) return fail(ErrorCode::BadValue, per[i].error, sessions[i].folder);
     descriptor_s += per[i].descriptor_s;
+    set.read_s += per[i].read_s, set.submap_s += per[i].submap_s;
+    set.scans_read += per[i].scans_read, set.points_read += per[i].points_read;
     for (auto& w : per[i].warnings) set.warnings.push_back(w);
     for (auto& kf : per[i].keyframes) {
       set.by_session[i].push_back(set.keyframes.size());
       set.keyframes.push_back(std::move(kf));
     }
   }
+  set.descriptor_s = descriptor_s;
   set.descriptor_ms_per_keyframe =
       set.keyframes.empty() ? 0.0 : 1000.0 * descriptor_s / double(set.keyframes.size());
   set.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -44,6 +44,10 @@ struct KeyframeSet {
   std::vector<Keyframe> keyframes;              ///< session by session, in time order
   std::vector<std::vector<size_t>> by_session;  ///< keyframe indices of each session
   double descriptor_ms_per_keyframe = 0.0, load_s = 0.0;
+  /// The pass's parts, each summed over the sessions' threads: reading scans, adding them to
+  /// the submaps' voxel grids, the descriptors and downsampled clouds of finished submaps.
+  double read_s = 0.0, submap_s = 0.0, descriptor_s = 0.0;
+  size_t scans_read = 0, points_read = 0;
   std::vector<std::string> warnings;
 };
 

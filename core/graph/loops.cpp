@@ -99,9 +99,16 @@ Loop makeLoop(const KeyframeSet& set, size_t kf_a, size_t kf_b) {
 LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, const LoopConfig& c,
                           ProgressSink& progress) {
   LoopDetection out;
+  StageClock database_clock;
   place::BtcDatabase db(btc);
-  for (const auto& kf : set.keyframes) db.add(kf.descriptor);
+  size_t triangles = 0;
+  for (const auto& kf : set.keyframes)
+    db.add(kf.descriptor), triangles += kf.descriptor.triangles.size();
+  db.prepare();
+  out.timings.push_back(
+      database_clock.stop("scene_graph/descriptor_database", double(triangles), "triangles"));
   const size_t n = set.keyframes.size();
+  StageClock retrieval_clock;
 
   // Retrieval and descriptor verification, every keyframe against all the others except its
   // own session's neighbours in time; a pair found from both ends is kept once, below.
@@ -141,6 +148,13 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
       progress.report(0.6 * double(d) / double(n), "place recognition");
     }
   });
+  out.timings.push_back(
+      retrieval_clock.stop("scene_graph/place_recognition", double(n), "queries"));
+  out.timings.push_back(threadSummed("scene_graph/retrieval", 1e-9 * double(retrieval_ns.load()),
+                                     double(n), "queries"));
+  out.timings.push_back(threadSummed("scene_graph/descriptor_verification",
+                                     1e-9 * double(verify_ns.load()), double(candidates.load()),
+                                     "candidates"));
   out.stats.queries = n;
   out.stats.candidates = candidates.load();
   out.stats.retrieval_ms_per_query = n ? 1e-6 * double(retrieval_ns.load()) / double(n) : 0.0;
@@ -148,6 +162,7 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
       candidates.load() ? 1e-6 * double(verify_ns.load()) / double(candidates.load()) : 0.0;
 
   // ICP, grouped by target keyframe so that each target's k-d tree and normals are built once.
+  StageClock icp_clock;
   std::map<size_t, std::vector<Verified>> by_target;
   for (auto& v : uniquePairs(verified)) by_target[v.kf_a].push_back(v);
   std::vector<std::pair<size_t, std::vector<Verified>>> groups(by_target.begin(), by_target.end());
@@ -173,6 +188,8 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
   });
   for (auto& list : group_loops)
     for (auto& loop : list) out.loops.push_back(std::move(loop));
+  out.timings.push_back(
+      icp_clock.stop("scene_graph/icp_verification", double(out.loops.size()), "candidates"));
   std::sort(out.loops.begin(), out.loops.end(), [](const Loop& x, const Loop& y) {
     return x.kf_a != y.kf_a ? x.kf_a < y.kf_a : x.kf_b < y.kf_b;
   });

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/stage_timing.h"
 #include "graph/keyframes.h"
 #include "pipeline/progress.h"
 #include "place/btc.h"
@@ -73,6 +74,9 @@ struct LoopStatistics {
 struct LoopDetection {
   std::vector<Loop> loops;  ///< every loop that reached ICP, accepted or not
   LoopStatistics stats;
+  /// Database build, the retrieval loop (with its retrieval and descriptor-verification parts
+  /// summed over threads) and the ICP verification.
+  StageTimings timings;
 };
 
 LoopDetection detectLoops(const KeyframeSet& keyframes, const place::BtcConfig& btc,

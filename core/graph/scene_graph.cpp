@@ -172,12 +172,22 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
                                            ProgressSink& progress) {
   SceneGraphResult r;
   auto t0 = std::chrono::steady_clock::now();
+  StageClock keyframe_clock;
   ProgressSink kf_progress = progress.child(0.0, 0.7);
   auto keyframes = buildKeyframes(sessions, c.keyframes, c.btc, kf_progress);
   if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
   if (!keyframes) return tl::unexpected(keyframes.error());
   r.keyframes = std::move(*keyframes);
   r.keyframes_s = secondsSince(t0);
+  const auto& kfs = r.keyframes;
+  r.timings.push_back(
+      keyframe_clock.stop("scene_graph/keyframe_pass", double(kfs.scans_read), "scans"));
+  r.timings.push_back(
+      threadSummed("scene_graph/read_scans", kfs.read_s, double(kfs.points_read), "points"));
+  r.timings.push_back(
+      threadSummed("scene_graph/submaps", kfs.submap_s, double(kfs.points_read), "points"));
+  r.timings.push_back(threadSummed("scene_graph/descriptors", kfs.descriptor_s,
+                                   double(kfs.keyframes.size()), "keyframes"));
   t0 = std::chrono::steady_clock::now();
   // Loop detection 70–95 %, then the RTK prior and its proposed loops.
   const bool with_rtk = c.graph.rtk_gate || c.proposals.enabled;
@@ -188,17 +198,24 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
   r.loops = std::move(detection.loops);
   r.stats = detection.stats;
+  r.timings.insert(r.timings.end(), detection.timings.begin(), detection.timings.end());
   r.loops_s = secondsSince(t0);
   if (with_rtk) {
     progress.report(detection_end, "aligning each session's RTK for the prior");
+    StageClock prior_clock;
     auto placement = rtkPlacements(sessions, r.keyframes, c.proposals.local_window_s,
                                    c.rtk_alignment, r.own_rtk, r.own_rtk_origin, progress);
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
     r.own_rtk_config = c.rtk_alignment;
+    r.timings.push_back(
+        prior_clock.stop("scene_graph/rtk_prior", double(sessions.size()), "sessions"));
     if (c.proposals.enabled) {
+      StageClock proposal_clock;
       const auto pairs = proposalPairs(r.keyframes, r.loops, placement, c.proposals);
       auto proposed = verifyProposals(r.keyframes, placement, pairs, c.loops, proposal_progress);
       if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+      r.timings.push_back(
+          proposal_clock.stop("scene_graph/rtk_proposals", double(pairs.size()), "candidates"));
       for (auto& l : proposed) r.loops.push_back(std::move(l));
       r.stats.rtk_proposed = proposed.size();
     }
@@ -217,11 +234,20 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
 
 void reresolveSceneGraph(SceneGraphResult& r, const std::vector<int>& ids,
                          const std::vector<LoopOverride>& overrides, const SessionGraphConfig& c) {
+  std::erase_if(r.timings, [](const StageTiming& t) {
+    return t.name == "scene_graph/session_graph" || t.name == "scene_graph/root_frame";
+  });
+  StageClock graph_clock;
   r.graph = buildSessionGraph(r.keyframes, r.loops, ids, overrides, c, r.rtk_prior);
+  r.timings.push_back(
+      graph_clock.stop("scene_graph/session_graph", double(r.loops.size()), "loops"));
   r.root_frame = {};
+  StageClock root_clock;
   if (c.refine_root_frame)
     r.graph.T_root_keyframe = refineRootFrame(r.keyframes, r.loops, r.graph, c.refine_iterations,
                                               c.refine_gate_m, &r.root_frame);
+  r.timings.push_back(
+      root_clock.stop("scene_graph/root_frame", double(r.keyframes.keyframes.size()), "keyframes"));
 }
 
 }  // namespace umf::graph

@@ -46,6 +46,9 @@ struct SceneGraphResult {
   LoopStatistics stats;
   SessionGraph graph;
   double keyframes_s = 0.0, loops_s = 0.0;
+  /// Every sub-stage's wall and CPU time with its items (keyframe pass, retrieval, ICP, the RTK
+  /// prior, RANSAC, the root-frame refinement); reresolveSceneGraph replaces its own two.
+  StageTimings timings;
   std::vector<std::string> warnings;  ///< e.g. sessions that overlap nothing
   RtkPrior rtk_prior;  ///< the sessions' RTK-only placement; empty when the gate is off
   /// Per session: its RTK aligned in its own odometry frame with `own_rtk_config` (ok =

@@ -158,6 +158,13 @@ std::vector<ParameterSpec> makeSpecs() {
       whole("scene_graph", "keypoint_min_bins", "Keypoint height bins",
             "Occupied 0.25 m height bins a BTC keypoint cell needs", S::SceneGraph, 1, 60,
             [](RunOptions& o) -> int& { return o.scene_graph.btc.summary_min; }),
+      whole("scene_graph", "retrieval_neighbours", "Retrieval neighbours per triangle",
+            "Nearest database triangles each query triangle votes for", S::SceneGraph, 1, 1024,
+            [](RunOptions& o) -> int& { return o.scene_graph.btc.neighbours_per_triangle; }),
+      whole("scene_graph", "query_triangles", "Triangles per query",
+            "A query searches at most this many of its triangles, spread evenly (0: all)",
+            S::SceneGraph, 0, 100000,
+            [](RunOptions& o) -> int& { return o.scene_graph.btc.query_triangles; }),
   };
   return specs;
 }

@@ -252,6 +252,29 @@ const char* stageName(Stage s) {
   return "?";
 }
 
+Stage stageOfTiming(const StageTiming& timing) {
+  const std::string stage = timing.name.substr(0, timing.name.find('/'));
+  return parseStage(stage).value_or(Stage::Export);
+}
+
+namespace {
+
+// Replaces the entries of `stage` (all of them, or only the one named `name`) by `entries`.
+void recordTimings(RunResult& r, const StageTimings& entries) {
+  for (const auto& t : entries) {
+    std::erase_if(r.stage_timings, [&](const StageTiming& old) { return old.name == t.name; });
+    r.stage_timings.push_back(t);
+  }
+}
+
+void eraseTimingsAfter(RunResult& r, Stage stage) {
+  std::erase_if(r.stage_timings, [&](const StageTiming& t) {
+    return static_cast<int>(stageOfTiming(t)) > static_cast<int>(stage);
+  });
+}
+
+}  // namespace
+
 // Per scene: the optimisation problem (pointing into the sessions and the scene graph's
 // keyframes) and the fine stepper working on it.
 struct StagedRun::FineState {
@@ -298,6 +321,7 @@ void StagedRun::resetTo(Stage stage) {
   }
   if (static_cast<int>(result_.reached) <= static_cast<int>(stage)) return;
   auto& r = result_;
+  eraseTimingsAfter(r, stage);
   std::erase_if(r.flags,
                 [&](const Flag& f) { return static_cast<int>(f.stage) > static_cast<int>(stage); });
   if (static_cast<int>(stage) <= static_cast<int>(Stage::Rtk))
@@ -362,6 +386,7 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
   auto& r = result_;
   if (sessions.empty()) return fail(ErrorCode::InvalidArgument, "no sessions to process");
   const auto t0 = Clock::now();
+  const StageClock clock;
   if (options_.precomputed_scene_graph) {
     r.scene_graph = *options_.precomputed_scene_graph;
     reresolve();
@@ -381,6 +406,10 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     reresolve();
   }
   r.timings_s["scene_graph"] = since(t0);
+  eraseTimingsAfter(r, Stage::Import);
+  recordTimings(r, {clock.stop("scene_graph", double(r.scene_graph.keyframes.keyframes.size()),
+                               "keyframes")});
+  recordTimings(r, r.scene_graph.timings);
   adoptSceneGraph();
   return {};
 }
@@ -491,6 +520,7 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
   const auto& sessions = *sessions_;
   auto& r = result_;
   const auto t0 = Clock::now();
+  const StageClock clock;
   const io::EnuFrame frame(r.origin);
   std::vector<Trajectory> root_poses = r.initial_poses;
   if (options_.use_rtk && r.has_origin) {
@@ -542,6 +572,7 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
   }
   r.poses = r.coarse_poses = r.initial_poses;
   r.timings_s["rtk"] = since(t0);
+  recordTimings(r, {clock.stop("rtk", double(sessions.size()), "sessions")});
   r.reached = Stage::Rtk;
   return {};
 }
@@ -648,6 +679,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
   auto state = std::make_unique<FineState>();
   state->problems.reserve(r.scenes.size());
   const auto t0 = Clock::now();
+  const StageClock clock;
   for (size_t k = 0; k < r.scenes.size(); ++k) {
     auto& scene = r.scenes[k];
     scene.keyframes.clear();
@@ -713,6 +745,8 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
   fine_ = std::move(state);
   r.poses = r.coarse_poses;
   r.timings_s["coarse"] = since(t0);
+  recordTimings(
+      r, {clock.stop("coarse", double(r.scene_graph.keyframes.keyframes.size()), "keyframes")});
   r.timings_s["fine"] = 0.0;
   r.reached = Stage::Coarse;
   return {};
@@ -723,6 +757,8 @@ Expected<bool> StagedRun::stepFine(ProgressSink& progress) {
     if (auto ok = runCoarse(progress); !ok) return tl::unexpected(ok.error());
   auto& r = result_;
   const auto t0 = Clock::now();
+  const StageClock clock;
+  size_t iteration = 0;
   for (size_t k = 0; k < r.scenes.size(); ++k) {
     auto& stepper = *fine_->steppers[k];
     if (stepper.done()) continue;
@@ -731,9 +767,12 @@ Expected<bool> StagedRun::stepFine(ProgressSink& progress) {
     auto step = stepper.step(sub);
     if (step.cancelled) return fail(ErrorCode::Cancelled, "fine step cancelled; poses kept");
     r.scenes[k].fine.push_back(std::move(step));
+    iteration = std::max(iteration, r.scenes[k].fine.size());
     applyScenePoses(fine_->problems[k], stepper.poses(), r.poses);
   }
   r.timings_s["fine"] += since(t0);
+  recordTimings(r, {clock.stop("fine/iteration " + std::to_string(iteration),
+                               double(r.scene_graph.keyframes.keyframes.size()), "keyframes")});
   r.reached = Stage::Fine;
   return !fineDone();
 }
@@ -789,6 +828,8 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
                                const RunOptions& options, const OutputOptions& output,
                                const std::string& out_dir, ProgressSink& progress) {
   const auto t0 = Clock::now();
+  const StageClock clock;
+  exporter::MapExportResult parts;  // the time of every map's parts, summed
   std::error_code ec;
   std::filesystem::create_directories(out_dir + "/poses", ec);
   if (ec)
@@ -829,6 +870,9 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
       auto result = exporter::exportMap(inputs, frame, mo, stem, sub);
       if (!result) return tl::unexpected(result.error());
       if (g == 0) crs = result->crs_name;
+      parts.points += result->points;
+      parts.read_s += result->read_s, parts.place_s += result->place_s;
+      parts.las_s += result->las_s, parts.ply_s += result->ply_s;
       if (result->points_dropped)
         r.warnings.push_back(stem + ": " + std::to_string(result->points_dropped) +
                              " points could not be projected to " + result->crs_name +
@@ -838,6 +882,14 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
     }
   }
   r.timings_s["export"] = since(t0);
+  const double points = double(parts.points);
+  recordTimings(r, {clock.stop("export", points, "points"),
+                    threadSummed("export/read_scans", parts.read_s, points, "points"),
+                    threadSummed("export/place_points", parts.place_s, points, "points")});
+  if (output.write_map && output.map.write_las)
+    recordTimings(r, {threadSummed("export/las", parts.las_s, points, "points")});
+  if (output.write_map && output.map.write_ply)
+    recordTimings(r, {threadSummed("export/ply", parts.ply_s, points, "points")});
   nlohmann::json overlap = nlohmann::json::array();
   if (output.check_overlap && static_cast<int>(r.reached) >= static_cast<int>(Stage::SceneGraph)) {
     // The delivered map's own check: where sessions overlap, do their surfaces agree?
@@ -859,6 +911,8 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
                          {"separation_mean_m", p.separation_mean_m},
                          {"separation_p95_m", p.separation_p95_m}});
     r.timings_s["overlap_check"] = since(t1);
+    recordTimings(r,
+                  {threadSummed("export/overlap_check", since(t1), double(pairs.size()), "pairs")});
   }
   auto text = nlohmann::json::parse(reportJson(sessions, r, crs, peakRssMb()));
   text["overlap_qa"] = overlap;
@@ -1023,6 +1077,16 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
          {"message", f.message}});
   j["timings_s"] = nlohmann::json::object();
   for (const auto& [k, v] : r.timings_s) j["timings_s"][k] = v;
+  j["stage_timings"] = nlohmann::json::array();
+  for (const auto& t : r.stage_timings)
+    j["stage_timings"].push_back({{"name", t.name},
+                                  {"wall_s", t.wall_s},
+                                  {"cpu_s", t.cpu_s},
+                                  {"cpu_per_wall", t.parallelism()},
+                                  {"items", t.items},
+                                  {"unit", t.unit},
+                                  {"items_per_s", t.itemsPerSecond()},
+                                  {"summed_over_threads", t.summed_over_threads}});
   j["peak_rss_mb"] = peak_rss_mb;
   j["warnings"] = r.warnings;
   return j.dump(2) + "\n";

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/stage_timing.h"
 #include "export/map_export.h"
 #include "graph/scene_graph.h"
 #include "io/session.h"
@@ -22,6 +23,8 @@ namespace umf::pipeline {
 enum class Stage { Import, SceneGraph, Rtk, Coarse, Fine, Export };
 Expected<Stage> parseStage(const std::string& name);
 const char* stageName(Stage stage);
+/// The stage a timing entry belongs to: the part of its name before '/' ("fine/iteration 2").
+Stage stageOfTiming(const StageTiming& timing);
 
 struct ManualLoop {
   int session_a = 0, session_b = 0;   ///< session indices
@@ -101,6 +104,9 @@ struct RunResult {
   std::vector<Trajectory> coarse_poses;   ///< per session after the coarse stage
   std::vector<Trajectory> poses;          ///< per session, final
   std::map<std::string, double> timings_s;
+  /// Every stage and sub-stage in run order, "stage/part" (wall, CPU, items): the timing
+  /// report of report.json, the CLI and the GUI's log.
+  StageTimings stage_timings;
   std::vector<std::string> warnings;
   std::vector<Flag> flags;
   /// Sessions whose RTK the coarse stage left out because it disagreed with their loops.

@@ -366,6 +366,10 @@ size_t BtcDatabase::add(BtcDescriptor descriptor) {
   return frame;
 }
 
+void BtcDatabase::prepare() const {
+  impl_->currentTree();
+}
+
 size_t BtcDatabase::size() const {
   return impl_->frames.size();
 }
@@ -379,28 +383,29 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
   const SideTree& tree = impl_->currentTree();
   std::unordered_map<size_t, BtcCandidate> by_frame;
   constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
-  // The caller's filter, asked once per frame rather than once per triangle entry. The
-  // per-thread cache is reset only where it was written, so a query costs nothing per
-  // database frame it does not touch.
-  thread_local std::vector<int8_t> accepted;
-  thread_local std::vector<uint32_t> touched;
-  if (accepted.size() < impl_->frames.size()) accepted.resize(impl_->frames.size(), -1);
-  const std::function<bool(uint32_t)> accept_frame = [&](uint32_t frame) {
-    int8_t& ok = accepted[frame];
-    if (ok < 0) ok = accept(frame) ? 1 : 0, touched.push_back(frame);
-    return ok > 0;
-  };
+  // The caller's filter as a table, asked once per frame: the tree's inner loop then reads a
+  // byte per entry instead of calling through two std::functions.
+  thread_local std::vector<uint8_t> accepted;
+  accepted.resize(impl_->frames.size());
+  for (size_t f = 0; f < accepted.size(); ++f) accepted[f] = accept(f) ? 1 : 0;
   std::vector<SideNeighbour> near;
   // The search ball: the side tolerance and, weighted, the heights' tolerance.
   const double height_radius = c.height_key_weight * c.height_key_tolerance_m;
   const double radius = std::hypot(c.side_tolerance_m, height_radius);
   const float tolerance2 = float(c.side_tolerance_m * c.side_tolerance_m);
-  for (size_t t = 0; t < q.triangles.size(); ++t) {
+  // At most `query_triangles` of the query's triangles, spread evenly over its list (which
+  // runs keypoint by keypoint, strongest first): a dense submap's thousands of triangles
+  // vote with a bounded share, so a query's cost does not grow with the point density.
+  const size_t n_query = q.triangles.size();
+  const size_t used =
+      c.query_triangles > 0 ? std::min(n_query, size_t(c.query_triangles)) : n_query;
+  for (size_t u = 0; u < used; ++u) {
+    const size_t t = used == n_query ? u : u * n_query / used;
     const Triangle& qt = q.triangles[t];
     uint64_t bits[3];
     for (int k = 0; k < 3; ++k) bits[k] = q.keypoints[size_t(qt.vertex[k])].bits;
-    tree.nearest(triangleKey(qt.sides, bits, c), float(radius), c.neighbours_per_triangle,
-                 accept_frame, near);
+    tree.nearest(triangleKey(qt.sides, bits, c), float(radius), c.neighbours_per_triangle, accepted,
+                 near);
     for (const auto& n : near) {
       const SideEntry& ref = tree.entries()[n.entry];
       if ((ref.sides - qt.sides).squaredNorm() > tolerance2) continue;
@@ -414,8 +419,6 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
       if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({uint32_t(t), ref.triangle});
     }
   }
-  for (uint32_t frame : touched) accepted[frame] = -1;
-  touched.clear();
   std::vector<BtcCandidate> out;
   for (auto& [f, cand] : by_frame)
     if (cand.votes >= c.min_votes) out.push_back(std::move(cand));

@@ -65,6 +65,7 @@ struct BtcConfig {
   // ~0.3 % of the entries within the side tolerance do on the `small` preset).
   double side_tolerance_m = 0.75;       ///< norm of the sorted-sides difference
   int neighbours_per_triangle = 128;    ///< nearest database triangles voted per query triangle
+  int query_triangles = 0;              ///< query triangles searched, spread evenly; 0: all
   double height_key_weight = 1.0;       ///< weight of the vertices' mean heights in the key
   double height_key_tolerance_m = 2.0;  ///< the mean heights' part of the search ball
   double similarity_min = 0.5;          ///< mean Dice similarity of the three vertices' bits
@@ -138,6 +139,9 @@ class BtcDatabase {
   /// Adds a descriptor; returns its frame index.
   size_t add(BtcDescriptor descriptor);
   size_t size() const;
+  /// Builds the search tree now (else the first query does): timing and concurrency are then
+  /// the queries' own.
+  void prepare() const;
   const BtcDescriptor& descriptor(size_t frame) const;
   /// Candidate frames for a query, best first; `accept(frame)` filters frames (e.g. the
   /// query's own neighbourhood) before voting.

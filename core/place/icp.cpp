@@ -66,8 +66,9 @@ size_t IcpTarget::size() const {
 bool IcpTarget::nearest(const Eigen::Vector3f& p, float max_distance_m, Eigen::Vector3f& point,
                         Eigen::Vector3f& normal) const {
   if (impl_->cloud->size() < 5) return false;
-  std::vector<int> index(1);
-  std::vector<float> d2(1);
+  // Reused: two heap allocations per query were a third of the ICP's time.
+  thread_local std::vector<int> index(1);
+  thread_local std::vector<float> d2(1);
   if (impl_->tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, index, d2) < 1)
     return false;
   if (d2[0] > max_distance_m * max_distance_m) return false;

@@ -59,6 +59,21 @@ uint32_t SideTree::build(uint32_t begin, uint32_t end) {
 void SideTree::nearest(const TriangleKey& key, float radius, int k,
                        const std::function<bool(uint32_t)>& accept,
                        std::vector<SideNeighbour>& out) const {
+  search(key, radius, k, accept, out);
+}
+
+void SideTree::nearest(const TriangleKey& key, float radius, int k,
+                       const std::vector<uint8_t>& accepted_frames,
+                       std::vector<SideNeighbour>& out) const {
+  const auto accept = [&](uint32_t frame) {
+    return frame < accepted_frames.size() && accepted_frames[frame] != 0;
+  };
+  search(key, radius, k, accept, out);
+}
+
+template <class Accept>
+void SideTree::search(const TriangleKey& key, float radius, int k, const Accept& accept,
+                      std::vector<SideNeighbour>& out) const {
   out.clear();
   if (nodes_.empty() || k <= 0) return;
   BoundedNearest best{out, size_t(k), radius * radius};

@@ -39,6 +39,10 @@ class SideTree {
   void nearest(const TriangleKey& key, float radius, int k,
                const std::function<bool(uint32_t frame)>& accept,
                std::vector<SideNeighbour>& out) const;
+  /// The same with the filter as a table, frame -> nonzero when accepted (frames beyond its
+  /// end are rejected): no call per entry, for the retrieval's inner loop.
+  void nearest(const TriangleKey& key, float radius, int k,
+               const std::vector<uint8_t>& accepted_frames, std::vector<SideNeighbour>& out) const;
 
   const std::vector<SideEntry>& entries() const { return entries_; }
   size_t size() const { return entries_.size(); }
@@ -50,6 +54,9 @@ class SideTree {
     uint32_t begin = 0, end = 0;  ///< leaf: entry range; inner: children indices
   };
   uint32_t build(uint32_t begin, uint32_t end);
+  template <class Accept>
+  void search(const TriangleKey& key, float radius, int k, const Accept& accept,
+              std::vector<SideNeighbour>& out) const;
 
   std::vector<SideEntry> entries_;
   std::vector<TriangleKey> keys_;  ///< entries_' keys, contiguous for the leaf scans

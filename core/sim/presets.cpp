@@ -1,5 +1,8 @@
 #include "sim/presets.h"
 
+#include <cmath>
+#include <cstdio>
+
 namespace umf::sim {
 namespace {
 
@@ -21,6 +24,31 @@ std::vector<std::string> presetNames() {
   auto names = scenePresetNames();
   names.insert(names.begin(), {"small", "demo"});
   return names;
+}
+
+std::vector<std::string> benchmarkPresetNames() {
+  return {"survey"};
+}
+
+Expected<Preset> scaledPreset(Preset p, double k) {
+  if (!std::isfinite(k) || k <= 0.0 || k > 64.0)
+    return fail(ErrorCode::InvalidArgument,
+                "scale factor must be in (0, 64], got " + std::to_string(k));
+  const double side = std::sqrt(k);
+  p.scene.half_extent_m *= side;
+  p.scene.relief_wavelength_m *= side;
+  p.flight.block_m *= side;
+  p.flight.max_duration_s *= k;
+  auto count = [k](int n) { return int(std::lround(double(n) * k)); };
+  SceneConfig& s = p.scene;
+  s.buildings = count(s.buildings), s.trees = count(s.trees), s.cars = count(s.cars);
+  s.poles = count(s.poles), s.roads = std::max(1, int(std::lround(double(s.roads) * side)));
+  if (k != 1.0) {
+    char suffix[32];
+    std::snprintf(suffix, sizeof suffix, "-x%g", k);
+    p.name += suffix;
+  }
+  return p;
 }
 
 Expected<Preset> preset(const std::string& name) {
@@ -67,12 +95,22 @@ Expected<Preset> preset(const std::string& name) {
     p.character = "strong relief: steep slopes on both sides";
     s.relief_m = 60, s.relief_wavelength_m = 400, s.roughness = 0.55, s.buildings = 8;
     s.trees = 1500;
+  } else if (name == "survey") {
+    // An independent survey's size: four flights of 4 min at 5 Hz, 24 k points per scan
+    // (Livox Avia density), 4 800 scans and 115 M points together.
+    p.character = "survey density: 4 flights x 4 min, 24 k points per 5 Hz scan, 115 M points";
+    s.half_extent_m = 420, s.buildings = 70, s.trees = 1500, s.roads = 4, s.cars = 60;
+    s.poles = 40, s.relief_m = 8;
+    f.altitude_m = 90, f.block_m = 440, f.strip_spacing_m = 70, f.speed_mps = 10;
+    f.max_duration_s = 240, f.scan_rate_hz = 5, f.points_per_second = 120000;
   } else {
     std::string known;
     for (const auto& n : presetNames()) known.append(known.empty() ? "" : ", ").append(n);
+    for (const auto& n : benchmarkPresetNames()) known.append(", ").append(n);
     return fail(ErrorCode::InvalidArgument, "unknown preset '" + name + "' (known: " + known + ")");
   }
-  if (name != "small" && name != "demo")  // scene presets: 12 k points per scan, 150 s
+  if (name != "small" && name != "demo" &&
+      name != "survey")  // scene presets: 12 k points per scan, 150 s
     f.points_per_second = 120000, f.max_duration_s = 150;
   if (name == "forest" || name == "valley") p.rtk.mean_fixed_s = 30, p.rtk.mean_float_s = 12;
   return p;

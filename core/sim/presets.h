@@ -64,6 +64,14 @@ struct Preset {
 std::vector<std::string> presetNames();
 /// The eight scene presets of the paper (no `small`, `demo`).
 std::vector<std::string> scenePresetNames();
+/// Presets for benchmarks, not in presetNames() (the ablation's "all" would take hours):
+/// `survey`, a four-flight job at a real survey's density (115 M points).
+std::vector<std::string> benchmarkPresetNames();
 Expected<Preset> preset(const std::string& name);
+
+/// The preset with K× longer flights over a K× larger area at the same point density, scene
+/// density and flying height: block sides, the scene's extent and the flight's duration cap
+/// grow by √K and K, object counts by K. K ≤ 0 or not finite is an error.
+Expected<Preset> scaledPreset(Preset preset, double k);
 
 }  // namespace umf::sim

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <span>
 
 #include "export/crs_converter.h"
 #include "export/las.h"
@@ -75,6 +76,47 @@ class TestExport : public QObject {
     p.xyz = {1e8, 0, 0};
     QVERIFY(QString::fromStdString((*writer)->write(p).error().message).contains("int32 range"));
     QVERIFY(!LasWriter::open("/nonexistent-dir/x.las", {}));
+  }
+
+  void batchesWriteTheSameBytesAsSinglePointsAndStopAtABadOne() {
+    std::vector<LasPoint> points(300);
+    for (size_t i = 0; i < points.size(); ++i)
+      points[i].xyz = {0.25 * double(i), -1.5 * double(i), 3.0}, points[i].gps_time = double(i);
+    auto one = LasWriter::open(dir() + "/one.las", {});
+    auto batch = LasWriter::open(dir() + "/batch.las", {});
+    QVERIFY(one && batch);
+    for (const auto& p : points) QVERIFY((*one)->write(p));
+    QVERIFY((*batch)->write(std::span<const LasPoint>(points).first(100)));
+    QVERIFY((*batch)->write(std::span<const LasPoint>(points).subspan(100)));
+    QVERIFY((*one)->close() && (*batch)->close());
+    auto bytes = [](const std::string& path) {
+      std::ifstream in(path, std::ios::binary);
+      std::string b((std::istreambuf_iterator<char>(in)), {});
+      return b.size() > 110 ? b.substr(0, 90) + b.substr(94) : b;  // without the creation date
+    };
+    QCOMPARE(bytes(dir() + "/batch.las"), bytes(dir() + "/one.las"));
+    // A non-finite point in a batch: the points before it are in the file, the error names it.
+    auto bad = LasWriter::open(dir() + "/bad-batch.las", {});
+    QVERIFY(bad);
+    points[150].xyz.x() = NAN;
+    const auto error = (*bad)->write(points);
+    QVERIFY(!error);
+    QVERIFY(QString::fromStdString(error.error().message).contains("point 150"));
+    QVERIFY((*bad)->close());
+    QCOMPARE(readLas(dir() + "/bad-batch.las")->header.point_count, uint64_t(150));
+
+    std::vector<PlyPoint> vertices;
+    for (int i = 0; i < 500; ++i)
+      vertices.push_back({{i * 0.5, 2.0, -i * 0.25}, 0x0a0b0cu, 0.5f * i});
+    auto ply = PlyWriter::open(dir() + "/batch.ply", PlyOptions{});
+    QVERIFY(ply && (*ply)->write(vertices) && (*ply)->write(std::span(vertices).first(10)));
+    QVERIFY((*ply)->close());
+    auto back = io::readPly(dir() + "/batch.ply");
+    QVERIFY(back);
+    QCOMPARE(back->xyz.size(), size_t(510));
+    QCOMPARE(back->xyz[499], Eigen::Vector3d(249.5, 2.0, -124.75));
+    QCOMPARE(back->rgb[3], 0x0a0b0cu);
+    QCOMPARE(back->intensity[505], 2.5f);
   }
 
   void gpsTimeIsAdjustedStandard() {

@@ -3,6 +3,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "eval/ground_truth.h"
@@ -14,6 +15,47 @@
 #include "sim/survey.h"
 
 using namespace umf;
+
+namespace {
+
+// Every sub-stage once, in run order, with times that add up and counts that are the run's.
+void checkStageTimings(const nlohmann::json& timings, const pipeline::RunResult& r,
+                       const std::vector<io::Session>& sessions_) {
+  std::map<std::string, nlohmann::json> by_name;
+  std::vector<std::string> order;
+  for (const auto& t : timings) {
+    const std::string name = t["name"].get<std::string>();
+    QVERIFY2(!by_name.count(name), name.c_str());
+    by_name[name] = t, order.push_back(name);
+    QVERIFY2(t["wall_s"].get<double>() >= 0.0 && t["cpu_s"].get<double>() >= 0.0, name.c_str());
+  }
+  for (const char* name :
+       {"scene_graph", "scene_graph/keyframe_pass", "scene_graph/read_scans",
+        "scene_graph/descriptors", "scene_graph/place_recognition", "scene_graph/retrieval",
+        "scene_graph/icp_verification", "scene_graph/rtk_prior", "scene_graph/session_graph",
+        "scene_graph/root_frame", "rtk", "coarse", "fine/iteration 1", "export"})
+    QVERIFY2(by_name.count(name), name);
+  QCOMPARE(order.front(), std::string("scene_graph"));
+  size_t scans = 0;
+  for (const auto& s : sessions_) scans += s.poses.size();
+  QCOMPARE(by_name["scene_graph/keyframe_pass"]["items"].get<double>(), double(scans));
+  QCOMPARE(by_name["scene_graph/retrieval"]["items"].get<double>(),
+           double(r.scene_graph.keyframes.keyframes.size()));
+  QCOMPARE(by_name["scene_graph/icp_verification"]["items"].get<double>(),
+           double(r.scene_graph.stats.descriptor_verified));
+  // The parts lie within their stage's wall time (summed-over-threads parts excepted).
+  double parts = 0.0;
+  for (const auto& [name, t] : by_name)
+    if (name.rfind("scene_graph/", 0) == 0 && !t["summed_over_threads"].get<bool>())
+      parts += t["wall_s"].get<double>();
+  const double stage = by_name["scene_graph"]["wall_s"].get<double>();
+  QVERIFY2(parts <= stage * 1.001 + 1e-3 && parts > 0.8 * stage,
+           qPrintable(QString("parts %1 s, stage %2 s").arg(parts).arg(stage)));
+  QVERIFY(by_name["scene_graph"]["cpu_s"].get<double>() > 0.0);
+  QCOMPARE(by_name["export"]["items"].get<double>(), 0.0);  // no map written here
+}
+
+}  // namespace
 
 class TestRun : public QObject {
   Q_OBJECT
@@ -141,6 +183,7 @@ class TestRun : public QObject {
                      truth_[0].rtk_time_offset_s) < 0.025);
     QCOMPARE(j["loops"][0]["T_a_b"].size(), size_t(16));
     QVERIFY(j["timings_s"].contains("coarse") && j["timings_s"].contains("fine"));
+    checkStageTimings(j["stage_timings"], *r, sessions_);
   }
 
   void withoutTimeAlignmentTheTrajectoryIsWorse() {

@@ -105,12 +105,17 @@ class TestPlace : public QObject {
     }
     const place::SideTree tree(entries);
     const auto accept = [](uint32_t frame) { return frame % 3 != 0; };
-    std::vector<place::SideNeighbour> found;
+    std::vector<uint8_t> table(50);
+    for (uint32_t f = 0; f < table.size(); ++f) table[f] = accept(f);
+    std::vector<place::SideNeighbour> found, by_table;
     for (int q = 0; q < 20; ++q) {
       place::TriangleKey key;
       for (int k = 0; k < 6; ++k) key[k] = u(rng);
       const float radius = 6.0f;
       tree.nearest(key, radius, 16, accept, found);
+      tree.nearest(key, radius, 16, table, by_table);  // the filter as a table: the same
+      QCOMPARE(by_table.size(), found.size());
+      for (size_t k = 0; k < found.size(); ++k) QCOMPARE(by_table[k].entry, found[k].entry);
       std::vector<float> brute;  // squared distances of every accepted entry in the ball
       for (const auto& e : entries)
         if (accept(e.frame) && (e.key - key).squaredNorm() <= radius * radius)

@@ -1,5 +1,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,6 +10,7 @@
 #include "io/pcd.h"
 #include "io/session.h"
 #include "io/tum.h"
+#include "sim/presets.h"
 #include "sim/survey.h"
 
 using namespace umf;
@@ -118,6 +121,30 @@ class TestSurvey : public QObject {
     QVERIFY2(chi2_per_axis > 0.6 && chi2_per_axis < 1.6,
              qPrintable(QString::number(chi2_per_axis)));
     QVERIFY(fixed > other);
+  }
+
+  void scaledPresetsKeepTheDensityAndTheSurveyHasItsSize() {
+    const auto small = *sim::preset("small");
+    const auto x4 = sim::scaledPreset(small, 4.0);
+    QVERIFY(x4);
+    QCOMPARE(x4->flight.block_m, 2.0 * small.flight.block_m);
+    QCOMPARE(x4->scene.half_extent_m, 2.0 * small.scene.half_extent_m);
+    QCOMPARE(x4->flight.max_duration_s, 4.0 * small.flight.max_duration_s);
+    QCOMPARE(x4->scene.buildings, 4 * small.scene.buildings);
+    QCOMPARE(x4->scene.trees, 4 * small.scene.trees);
+    QCOMPARE(x4->flight.points_per_second, small.flight.points_per_second);
+    QCOMPARE(x4->flight.altitude_m, small.flight.altitude_m);
+    QCOMPARE(x4->name, std::string("small-x4"));
+    for (double bad : {0.0, -1.0, double(NAN), 1e3}) QVERIFY(!sim::scaledPreset(small, bad));
+    // The benchmark preset: four 4-minute flights of 24 k-point scans at 5 Hz, 115 M points.
+    const auto survey = sim::preset("survey");
+    QVERIFY(survey);
+    const auto& f = survey->flight;
+    QCOMPARE(f.points_per_second / f.scan_rate_hz, 24000.0);
+    const double points = survey->flight.max_duration_s * f.points_per_second * 4;
+    QVERIFY(points > 110e6 && points < 120e6);
+    const auto names = sim::presetNames();
+    QVERIFY(std::find(names.begin(), names.end(), "survey") == names.end());  // not in "all"
   }
 
   void deterministicForASeed() {
