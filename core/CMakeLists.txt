@@ -47,6 +47,7 @@ add_library(umf_core STATIC
   place/btc.cpp
   place/side_tree.cpp
   place/icp.cpp
+  place/point_tree.cpp
   graph/keyframes.cpp
   graph/loops.cpp
   graph/session_graph.cpp

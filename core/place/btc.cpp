@@ -12,6 +12,7 @@
 
 #include "place/side_tree.h"
 #include "place/voxel_grid.h"
+#include "place/voxel_table.h"
 #include "rtk/rigid_align.h"
 
 namespace umf::place {
@@ -35,11 +36,13 @@ Eigen::Vector3f orientNormal(Eigen::Vector3f n) {
 
 std::vector<PlaneVoxel> planeVoxels(const std::vector<Eigen::Vector3f>& points,
                                     const BtcConfig& c) {
-  std::unordered_map<VoxelKey, Moments> voxels;
+  VoxelTable<Moments> voxels;
   for (const auto& p : points)
     voxels[voxelKey(voxelIndex(p, float(c.plane_voxel_m)))].add(p.cast<double>());
   std::vector<std::pair<VoxelKey, PlaneVoxel>> planes;
-  for (const auto& [key, m] : voxels) {
+  for (size_t v = 0; v < voxels.size(); ++v) {
+    const VoxelKey key = voxels.keys()[v];
+    const Moments& m = voxels.values()[v];
     if (m.n < c.plane_min_points) continue;
     const Eigen::Vector3d mean = m.sum / m.n;
     const Eigen::Matrix3d cov = m.outer / m.n - mean * mean.transpose();
@@ -48,7 +51,7 @@ std::vector<PlaneVoxel> planeVoxels(const std::vector<Eigen::Vector3f>& points,
     planes.push_back(
         {key, {mean.cast<float>(), orientNormal(eig.eigenvectors().col(0).cast<float>()), m.n}});
   }
-  // Hash-map order is not deterministic across library versions: sort by key.
+  // By key, so that the planes' order does not depend on the points' order.
   std::sort(planes.begin(), planes.end(), [](auto& a, auto& b) { return a.first < b.first; });
   std::vector<PlaneVoxel> out;
   for (auto& p : planes) out.push_back(p.second);
@@ -109,28 +112,34 @@ std::vector<ProjectionPlane> largestPlanes(const std::vector<PlaneVoxel>& planes
 
 // Lowest return within ± window ground cells, per ground cell (the HorizontalGround model).
 class GroundModel {
+  struct Lowest {
+    float z = INFINITY;
+  };
+
  public:
   GroundModel(const std::vector<Eigen::Vector3f>& points, const BtcConfig& c)
       : cell_(float(c.ground_cell_m)) {
-    std::unordered_map<VoxelKey, float> lowest;
+    VoxelTable<Lowest> lowest;
     for (const auto& p : points) {
-      const auto [it, inserted] = lowest.try_emplace(key(p), p.z());
-      if (!inserted) it->second = std::min(it->second, p.z());
+      float& z = lowest[key(p)].z;
+      z = std::min(z, p.z());
     }
     const int w = c.ground_window_cells;
-    for (const auto& [k, z] : lowest) {
+    for (size_t v = 0; v < lowest.size(); ++v) {
+      const VoxelKey k = lowest.keys()[v];
+      const float z = lowest.values()[v].z;
       const int i = cellX(k), j = cellY(k);
       for (int di = -w; di <= w; ++di)
         for (int dj = -w; dj <= w; ++dj) {
-          const auto [it, inserted] = ground_.try_emplace(voxelKey(i + di, j + dj, 0), z);
-          if (!inserted) it->second = std::min(it->second, z);
+          float& g = ground_[voxelKey(i + di, j + dj, 0)].z;
+          g = std::min(g, z);
         }
     }
   }
   bool height(const Eigen::Vector3f& p, float& h) const {
-    const auto it = ground_.find(key(p));
-    if (it == ground_.end()) return false;
-    h = p.z() - it->second;
+    const Lowest* g = ground_.find(key(p));
+    if (!g) return false;
+    h = p.z() - g->z;
     return true;
   }
 
@@ -142,7 +151,7 @@ class GroundModel {
   static int cellX(VoxelKey k) { return signExtend(k >> 42); }
   static int cellY(VoxelKey k) { return signExtend(k >> 21); }
   float cell_;
-  std::unordered_map<VoxelKey, float> ground_;
+  VoxelTable<Lowest> ground_;
 };
 
 struct Cell {
@@ -157,7 +166,7 @@ template <class HeightFn>
 std::vector<Cell> occupancyCells(const std::vector<Eigen::Vector3f>& points,
                                  const ProjectionPlane& plane, HeightFn height,
                                  const BtcConfig& c) {
-  std::unordered_map<VoxelKey, Cell> cells;
+  VoxelTable<Cell> cells;
   const float cell = float(c.image_cell_m), bin = float(c.height_bin_m);
   const int bins = std::min(64, int(std::ceil((c.height_max_m - c.height_min_m) / bin)));
   for (const auto& p : points) {
@@ -173,9 +182,7 @@ std::vector<Cell> occupancyCells(const std::vector<Eigen::Vector3f>& points,
     ++cl.n;
     cl.i = i, cl.j = j;
   }
-  std::vector<Cell> out;
-  out.reserve(cells.size());
-  for (auto& [k, cl] : cells) out.push_back(cl);
+  std::vector<Cell> out = std::move(cells.values());
   std::sort(out.begin(), out.end(),
             [](const Cell& a, const Cell& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   return out;
@@ -187,16 +194,16 @@ int floorDiv(int a, int b) {
 
 std::vector<Keypoint> patchKeypoints(const std::vector<Cell>& cells, int plane,
                                      const BtcConfig& c) {
-  std::unordered_map<VoxelKey, const Cell*> best;  // patch -> best cell
+  VoxelTable<const Cell*> best;  // patch -> best cell
   for (const auto& cl : cells) {
     const int summary = std::popcount(cl.bits);
     if (summary < c.summary_min) continue;
     const auto key = voxelKey(floorDiv(cl.i, c.patch_cells), floorDiv(cl.j, c.patch_cells), 0);
-    auto [it, inserted] = best.try_emplace(key, &cl);
-    if (!inserted && std::popcount(it->second->bits) < summary) it->second = &cl;
+    const Cell*& b = best[key];
+    if (!b || std::popcount(b->bits) < summary) b = &cl;
   }
   std::vector<Keypoint> out;
-  for (const auto& [k, cl] : best)
+  for (const Cell* cl : best.values())
     out.push_back({cl->sum / float(cl->n), cl->bits, std::popcount(cl->bits), plane});
   return out;
 }

@@ -63,8 +63,11 @@ struct BtcConfig {
   // bounded work per triangle, so a query grows with log(database), not with bucket sizes.
   // The height part makes the nearest entries likely to pass the similarity gate (only
   // ~0.3 % of the entries within the side tolerance do on the `small` preset).
-  double side_tolerance_m = 0.75;       ///< norm of the sorted-sides difference
-  int neighbours_per_triangle = 128;    ///< nearest database triangles voted per query triangle
+  double side_tolerance_m = 0.75;  ///< norm of the sorted-sides difference
+  /// Nearest database triangles voted per query triangle. 32, not 128: `bench-loops` found as
+  /// many verified loops or more (small 85 vs 81 descriptor-verified, valley 43 vs 39; kept
+  /// 77 vs 71 and 53 vs 50) at a third of the retrieval time.
+  int neighbours_per_triangle = 32;
   int query_triangles = 0;              ///< query triangles searched, spread evenly; 0: all
   double height_key_weight = 1.0;       ///< weight of the vertices' mean heights in the key
   double height_key_tolerance_m = 2.0;  ///< the mean heights' part of the search ball

@@ -1,31 +1,28 @@
 #include "place/icp.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
-
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <unordered_map>
 
+#include "place/point_tree.h"
 #include "place/voxel_grid.h"
+#include "place/voxel_table.h"
 
 namespace umf::place {
 
 struct IcpTarget::Impl {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  std::vector<Eigen::Vector3f> points;
+  // Our own exact k-d tree, not PCL's FLANN one: FLANN enters an OpenMP region on every
+  // query, and its spinning worker threads took as much CPU as the searches themselves.
+  PointTree tree;
   std::vector<Eigen::Vector3f> normals;  // NaN where the neighbourhood is not planar
 };
 
 IcpTarget::IcpTarget(const std::vector<Eigen::Vector3f>& points, const IcpConfig& c)
     : impl_(std::make_unique<Impl>()) {
-  auto& cloud = *impl_->cloud;
-  cloud.resize(points.size());
-  for (size_t i = 0; i < points.size(); ++i)
-    cloud[i] = pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z());
+  impl_->points = points;
   impl_->normals.assign(points.size(), Eigen::Vector3f::Constant(NAN));
   if (points.size() < 5) return;
-  impl_->tree.setInputCloud(impl_->cloud);
+  impl_->tree = PointTree(points);
   // Normals from the covariance of each normal voxel (linear time, unlike a k-NN per point):
   // the points of a voxel share its plane when the voxel is planar enough.
   struct Moments {
@@ -34,47 +31,46 @@ IcpTarget::IcpTarget(const std::vector<Eigen::Vector3f>& points, const IcpConfig
     Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
   };
   const float voxel = float(c.normal_voxel_m);
-  std::unordered_map<VoxelKey, Moments> voxels;
+  struct VoxelNormal {
+    Moments moments;
+    Eigen::Vector3f normal = Eigen::Vector3f::Constant(NAN);
+  };
+  VoxelTable<VoxelNormal> voxels;
   std::vector<VoxelKey> key_of(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     key_of[i] = voxelKey(voxelIndex(points[i], voxel));
-    auto& m = voxels[key_of[i]];
+    auto& m = voxels[key_of[i]].moments;
     const Eigen::Vector3d p = points[i].cast<double>();
     ++m.n, m.sum += p, m.outer += p * p.transpose();
   }
-  std::unordered_map<VoxelKey, Eigen::Vector3f> normal_of;
-  for (const auto& [key, m] : voxels) {
+  for (auto& v : voxels.values()) {
+    const Moments& m = v.moments;
     if (m.n < c.normal_min_points) continue;
     const Eigen::Vector3d mean = m.sum / m.n;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.outer / m.n - mean * mean.transpose());
     const double total = eig.eigenvalues().sum();
     if (total <= 0.0 || eig.eigenvalues()(0) / total > c.normal_max_curvature) continue;
-    normal_of[key] = eig.eigenvectors().col(0).cast<float>();
+    v.normal = eig.eigenvectors().col(0).cast<float>();
   }
-  for (size_t i = 0; i < points.size(); ++i)
-    if (const auto it = normal_of.find(key_of[i]); it != normal_of.end())
-      impl_->normals[i] = it->second;
+  for (size_t i = 0; i < points.size(); ++i) impl_->normals[i] = voxels.find(key_of[i])->normal;
 }
 
 IcpTarget::~IcpTarget() = default;
 IcpTarget::IcpTarget(IcpTarget&&) noexcept = default;
 IcpTarget& IcpTarget::operator=(IcpTarget&&) noexcept = default;
 size_t IcpTarget::size() const {
-  return impl_->cloud->size();
+  return impl_->points.size();
 }
 
 bool IcpTarget::nearest(const Eigen::Vector3f& p, float max_distance_m, Eigen::Vector3f& point,
                         Eigen::Vector3f& normal) const {
-  if (impl_->cloud->size() < 5) return false;
-  // Reused: two heap allocations per query were a third of the ICP's time.
-  thread_local std::vector<int> index(1);
-  thread_local std::vector<float> d2(1);
-  if (impl_->tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, index, d2) < 1)
-    return false;
-  if (d2[0] > max_distance_m * max_distance_m) return false;
-  normal = impl_->normals[size_t(index[0])];
+  if (impl_->points.size() < 5) return false;
+  float d2 = 0.0f;
+  const int index = impl_->tree.nearest(p, max_distance_m * max_distance_m, d2);
+  if (index < 0) return false;
+  normal = impl_->normals[size_t(index)];
   if (!std::isfinite(normal.x())) return false;
-  point = (*impl_->cloud)[size_t(index[0])].getVector3fMap();
+  point = impl_->points[size_t(index)];
   return true;
 }
 

@@ -4,6 +4,7 @@
 
 #include "place/btc.h"
 #include "place/icp.h"
+#include "place/point_tree.h"
 #include "place/side_tree.h"
 #include "place/voxel_grid.h"
 #include "sim/scene_sampler.h"
@@ -127,6 +128,33 @@ class TestPlace : public QObject {
         QVERIFY(accept(tree.entries()[found[k].entry].frame));
       }
     }
+  }
+
+  void pointTreeFindsTheBruteForceNearestWithinTheGate() {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-30.0f, 30.0f);
+    std::vector<Eigen::Vector3f> points(20000);
+    for (auto& p : points) p = {u(rng), u(rng), 0.1f * u(rng)};
+    points.push_back(points[17]);  // a duplicate: either copy is right
+    const place::PointTree tree(points);
+    QCOMPARE(tree.size(), points.size());
+    for (int q = 0; q < 500; ++q) {
+      const Eigen::Vector3f p(u(rng), u(rng), u(rng));
+      const float gate2 = q % 2 ? 1.0f : 9.0f;
+      float best2 = INFINITY;
+      for (const auto& x : points) best2 = std::min(best2, (x - p).squaredNorm());
+      float d2 = -1.0f;
+      const int found = tree.nearest(p, gate2, d2);
+      if (best2 > gate2) {
+        QCOMPARE(found, -1);
+        continue;
+      }
+      QVERIFY(found >= 0);
+      QCOMPARE(d2, best2);
+      QCOMPARE((points[size_t(found)] - p).squaredNorm(), best2);
+    }
+    float unused = 0.0f;
+    QCOMPARE(place::PointTree().nearest({0, 0, 0}, 1e9f, unused), -1);
   }
 
   void icpConvergesFromAPerturbedGuessWithInformation() {

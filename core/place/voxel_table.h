@@ -1,0 +1,76 @@
+#pragma once
+// A hash table from voxel keys to values, open addressing with linear probing: the descriptor
+// and ICP passes look up a voxel for every point of a dense submap, where a node-based
+// std::unordered_map spends most of its time allocating nodes and chasing pointers. Values
+// are kept in insertion order, so a walk over the table is deterministic.
+#include <algorithm>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "place/voxel_grid.h"
+
+namespace umf::place {
+
+template <class Value>
+class VoxelTable {
+ public:
+  /// The value of `key`, default-constructed on first use.
+  Value& operator[](VoxelKey key) {
+    if (2 * (values_.size() + 1) > slots_.size()) grow();
+    size_t slot = probe(key);
+    if (slots_[slot] == kEmpty) {
+      slots_[slot] = key, index_[slot] = uint32_t(values_.size());
+      keys_.push_back(key), values_.emplace_back();
+    }
+    return values_[index_[slot]];
+  }
+
+  const Value* find(VoxelKey key) const {
+    if (slots_.empty()) return nullptr;
+    const size_t slot = probe(key);
+    return slots_[slot] == kEmpty ? nullptr : &values_[index_[slot]];
+  }
+
+  size_t size() const { return values_.size(); }
+  /// Keys and values in insertion order.
+  const std::vector<VoxelKey>& keys() const { return keys_; }
+  const std::vector<Value>& values() const { return values_; }
+  std::vector<Value>& values() { return values_; }
+
+ private:
+  // No key has its top bit set (three 21-bit fields), so it marks an empty slot.
+  static constexpr VoxelKey kEmpty = ~VoxelKey(0);
+
+  // splitmix64's finaliser: neighbouring voxels differ in a few low bits of each field.
+  static uint64_t mix(uint64_t x) {
+    x ^= x >> 30;
+    x *= 0xbf58476d1ce4e5b9ULL;
+    x ^= x >> 27;
+    x *= 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  }
+
+  size_t probe(VoxelKey key) const {
+    const size_t mask = slots_.size() - 1;
+    size_t slot = mix(key) & mask;
+    while (slots_[slot] != kEmpty && slots_[slot] != key) slot = (slot + 1) & mask;
+    return slot;
+  }
+
+  void grow() {
+    slots_.assign(std::max<size_t>(256, 2 * slots_.size()), kEmpty);
+    index_.assign(slots_.size(), 0);
+    for (uint32_t i = 0; i < keys_.size(); ++i) {
+      const size_t slot = probe(keys_[i]);
+      slots_[slot] = keys_[i], index_[slot] = i;
+    }
+  }
+
+  std::vector<VoxelKey> slots_;  // slot -> key, kEmpty when free
+  std::vector<uint32_t> index_;  // slot -> index into keys_ / values_
+  std::vector<VoxelKey> keys_;
+  std::vector<Value> values_;
+};
+
+}  // namespace umf::place
