@@ -255,7 +255,7 @@ int evalCommand(const Options& options) {
     return 1;
   }
   const io::EnuFrame project(*origin);
-  auto truth = readTruth(*sessions, project);
+  auto truth = readTruth(*sessions, project, false);
   if (!truth) {
     std::fprintf(stderr, "eval: %s\n", truth.error().c_str());
     return 1;
@@ -268,6 +268,19 @@ int evalCommand(const Options& options) {
       return 1;
     }
     poses.push_back(std::move(*t));
+  }
+  if (truth->reference.empty()) {
+    // Simulated without a reference map (the scale benchmark): the trajectory figures alone.
+    const auto e = eval::trajectoryError(poses, truth->poses);
+    nlohmann::json j = {{"label", "poses"},
+                        {"ate_m", e.ate_m},
+                        {"ate_aligned_m", e.ate_aligned_m},
+                        {"ate_max_m", e.ate_max_m},
+                        {"rpe_percent", e.rpe_percent},
+                        {"poses", e.poses},
+                        {"map_metrics", "no ground_truth/map.pcd: AWD and SCS not computed"}};
+    std::printf("%s\n", j.dump().c_str());
+    return 0;
   }
   auto cache = eval::loadScanCache(*sessions, 2);
   if (!cache) {

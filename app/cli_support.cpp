@@ -73,7 +73,7 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
 }
 
 tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
-                                           const io::EnuFrame& project) {
+                                           const io::EnuFrame& project, bool need_map) {
   Truth t;
   for (const auto& s : sessions) {
     auto gt = eval::readGroundTruth(s.folder);
@@ -88,7 +88,8 @@ tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessi
       for (const auto& p : map->points) t.reference.push_back(Tf * p);
     }
   }
-  if (t.reference.empty()) return tl::unexpected(std::string("no ground_truth/map.pcd"));
+  if (t.reference.empty() && need_map)
+    return tl::unexpected(std::string("no ground_truth/map.pcd"));
   return t;
 }
 

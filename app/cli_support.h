@@ -41,9 +41,9 @@ struct Truth {
   std::vector<Trajectory> poses;           ///< per session, in the project ENU frame
   std::vector<Eigen::Vector3f> reference;  ///< reference map, project ENU frame
 };
-/// Fails when a session has no ground_truth/ or none has a reference map.
+/// Fails when a session has no ground_truth/, or none has a reference map and `need_map`.
 tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
-                                           const io::EnuFrame& project);
+                                           const io::EnuFrame& project, bool need_map = true);
 
 int benchLoopsCommand(const Options& options);
 int benchRetrievalCommand(const Options& options);

@@ -2,6 +2,7 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -45,16 +46,32 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Scans on each side of a keyframe: enough for `submap_min_points`, judged from the
-// session's first readable scans.
+// Scans on each side of a keyframe: those within `submap_half_path_m` of path at the
+// session's typical spacing (the median step while moving), and enough for
+// `submap_min_points` judged from the session's first readable scans. A window in scans alone
+// made a 5 Hz survey's submaps twice as long, and twice as costly, as a 10 Hz one's.
 long submapHalfScans(const io::Session& s, const KeyframeConfig& c) {
+  std::vector<double> steps;
+  for (size_t i = 1; i < s.poses.size(); ++i) {
+    const double step =
+        (s.poses[i].T_world_body.translation() - s.poses[i - 1].T_world_body.translation()).norm();
+    if (step > 0.05) steps.push_back(step);  // not hovering
+  }
+  long by_path = c.submap_half_scans;
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
+    by_path = std::lround(c.submap_half_path_m / steps[steps.size() / 2]);
+  }
   size_t points = 0, scans = 0;
   for (size_t i = 0; i < s.poses.size() && scans < 5; i += std::max<size_t>(1, s.poses.size() / 5))
     if (auto scan = io::loadScan(s, i)) points += scan->points.size(), ++scans;
-  if (!scans || !points) return c.submap_half_scans;
-  const double per_scan = double(points) / double(scans);
-  const long needed = long(std::ceil(double(c.submap_min_points) / (2.0 * per_scan)));
-  return std::clamp<long>(needed, c.submap_half_scans, c.submap_max_half_scans);
+  long by_points = 0;
+  if (scans && points) {
+    const double per_scan = double(points) / double(scans);
+    by_points = long(std::ceil(double(c.submap_min_points) / (2.0 * per_scan)));
+  }
+  return std::clamp<long>(std::max(by_path, by_points), c.submap_half_scans,
+                          c.submap_max_half_scans);
 }
 
 // One pass over a session's scans; each scan is added to the submaps of the keyframes within

@@ -18,10 +18,13 @@ namespace umf::graph {
 struct KeyframeConfig {
   double translation_m = 10.0;  ///< a new keyframe after this much travel …
   double rotation_deg = 20.0;   ///< … or this much rotation
-  int submap_half_scans = 20;   ///< scans on each side of the keyframe in its submap, at least …
+  /// A submap spans the scans within this much flown path on each side of its keyframe (at the
+  /// session's typical scan spacing: ±20 scans of a 10 Hz sensor at 10 m/s, ±10 at 5 Hz) …
+  double submap_half_path_m = 20.0;
+  int submap_half_scans = 5;  ///< … and at least this many scans on each side …
   /// … and more on sparse sensors, until a submap holds about this many returns: BTC keypoints
   /// are repeatable only on dense submaps (on the 4 k-point scans of `small`, ±31 scans
-  /// found 5× the loops of ±20); a Livox Avia (24 k points a scan) keeps ±20.
+  /// found 5× the loops of ±20).
   size_t submap_min_points = 250'000;
   int submap_max_half_scans = 60;
   double descriptor_voxel_m = 0.25;  ///< accumulation voxel the descriptor reads
