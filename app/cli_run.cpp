@@ -60,6 +60,11 @@ int runPipelineCommand(const Options& options) {
     std::fprintf(stderr, "run: %s\n", set.error().c_str());
     return 2;
   }
+  exporter::MapExportOptions formats;  // checked before any work starts
+  if (auto ok = applyFormatsOption(options, "las", formats); !ok) {
+    std::fprintf(stderr, "run: %s\n", ok.error().c_str());
+    return 2;
+  }
   std::vector<std::string> inputs_given = options.positional;
   if (auto preset = options.value("preset")) {
     // A simulator preset: simulated once into the cache folder, then reused.
@@ -116,10 +121,7 @@ int runPipelineCommand(const Options& options) {
   oo.map.crs = options.valueOr("crs", "utm") == "enu" ? exporter::CrsChoice::LocalEnu
                                                       : exporter::CrsChoice::Utm;
   oo.map.scan_stride = int(options.integerOr("stride", 1));
-  if (auto formats = applyFormatsOption(options, "las", oo.map); !formats) {
-    std::fprintf(stderr, "run: %s\n", formats.error().c_str());
-    return 2;
-  }
+  oo.map.write_las = formats.write_las, oo.map.write_ply = formats.write_ply;
   auto export_progress = terminalProgress(quiet, "export ");
   if (auto ok = pipeline::writeRunOutputs(inputs->sessions, *result, ro, oo, *out, export_progress);
       !ok) {

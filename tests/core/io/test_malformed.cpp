@@ -133,6 +133,13 @@ class TestMalformed : public QObject {
         run({"run", "--preset", "no-such", "--out", "/nonexistent", "--until", "bogus"});
     QCOMPARE(code, 2);
     QVERIFY2(err.contains("unknown stage 'bogus'"), qPrintable(err));
+    std::tie(code, err) =
+        run({"run", "--preset", "no-such", "--out", "/nonexistent", "--formats", "las,laz"});
+    QCOMPARE(code, 2);
+    QVERIFY2(err.contains("unknown map format 'laz'"), qPrintable(err));
+    std::tie(code, err) = run({"simulate", "--preset", "small", "--scale", "0", "--out", "/x"});
+    QCOMPARE(code, 2);
+    QVERIFY2(err.contains("option --scale: '0'"), qPrintable(err));
     std::tie(code, err) = run({"robustness", "--count", "-3"});
     QCOMPARE(code, 2);
     QVERIFY(err.contains("option --count: '-3'"));
