@@ -1,5 +1,7 @@
 #include "pipeline/overlap_check.h"
 
+#include <oneapi/tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -67,9 +69,12 @@ std::vector<Flag> overlapFlags(const std::vector<io::Session>& sessions, const R
 std::vector<eval::PairOverlap> runOverlapQa(const std::vector<io::Session>& sessions,
                                             const RunResult& r) {
   PreviewConfig preview;
-  std::vector<PointCloud> clouds;
-  for (size_t s = 0; s < sessions.size() && s < r.poses.size(); ++s)
-    clouds.push_back(sessionPreview(sessions[s], r.poses[s], preview));
+  // Each session's preview reads its own scans: the sessions in parallel.
+  std::vector<PointCloud> clouds(std::min(sessions.size(), r.poses.size()));
+  oneapi::tbb::parallel_for(size_t(0), clouds.size(), [&](size_t s) {
+    ProgressSink quiet;
+    clouds[s] = sessionPreview(sessions[s], r.poses[s], preview, quiet);
+  });
   eval::OverlapConfig qa;
   qa.cell_m = 2.0, qa.min_points_cell = 3;
   return eval::overlapQa(clouds, qa);

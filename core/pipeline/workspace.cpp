@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
-#include <unordered_map>
 
 #include "pipeline/parameters.h"
 #include "pipeline/rtk_cache.h"
+#include "place/voxel_table.h"
 #include "sim/survey.h"
 
 namespace fs = std::filesystem;
@@ -39,7 +39,7 @@ SessionSummary summarise(const io::Session& s, const rtk::SessionRtkResult& r) {
 
 PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
                           const PreviewConfig& config, ProgressSink& progress) {
-  std::unordered_map<int64_t, size_t> occupied;
+  place::VoxelTable<uint8_t> occupied;  // one point per preview voxel
   PointCloud out;
   const size_t n = std::min(poses.size(), session.scan_paths.size());
   const uint16_t id = uint16_t(std::max(1, session.info.id));
@@ -52,10 +52,11 @@ PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
     const Eigen::Isometry3f T = poses[i].T_world_body.cast<float>();
     for (size_t k = 0; k < scan->size(); ++k) {
       const Eigen::Vector3f p = T * scan->points[k];
-      const int64_t key = (int64_t(std::floor(p.x() * inv)) & 0x1fffff) << 42 |
-                          (int64_t(std::floor(p.y() * inv)) & 0x1fffff) << 21 |
-                          (int64_t(std::floor(p.z() * inv)) & 0x1fffff);
-      if (!occupied.emplace(key, out.size()).second) continue;
+      const place::VoxelKey key = place::voxelKey(
+          int(std::floor(p.x() * inv)), int(std::floor(p.y() * inv)), int(std::floor(p.z() * inv)));
+      const size_t before = occupied.size();
+      occupied[key];
+      if (occupied.size() == before) continue;
       out.points.push_back(p);
       out.intensity.push_back(scan->hasIntensity() ? scan->intensity[k] : 0.f);
       out.session_id.push_back(id);
