@@ -64,10 +64,11 @@ struct BtcConfig {
   // The height part makes the nearest entries likely to pass the similarity gate (only
   // ~0.3 % of the entries within the side tolerance do on the `small` preset).
   double side_tolerance_m = 0.75;  ///< norm of the sorted-sides difference
-  /// Nearest database triangles voted per query triangle. 32, not 128: `bench-loops` found as
-  /// many verified loops or more (small 85 vs 81 descriptor-verified, valley 43 vs 39; kept
-  /// 77 vs 71 and 53 vs 50) at a third of the retrieval time.
-  int neighbours_per_triangle = 32;
+  /// Nearest database triangles voted per query triangle. Fewer is faster on dense surveys
+  /// (32: a third of the retrieval time on the `survey` preset, as many loops on `small` and
+  /// `valley`) but loses loops on sparse ones (random-2026-0: 9 descriptor-verified loops at
+  /// 32, 15 at 64, 21 at 128): 128 until the retrieval stops voting for near-duplicates.
+  int neighbours_per_triangle = 128;
   int query_triangles = 0;              ///< query triangles searched, spread evenly; 0: all
   double height_key_weight = 1.0;       ///< weight of the vertices' mean heights in the key
   double height_key_tolerance_m = 2.0;  ///< the mean heights' part of the search ball
