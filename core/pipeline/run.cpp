@@ -259,7 +259,7 @@ Stage stageOfTiming(const StageTiming& timing) {
 
 namespace {
 
-// Replaces the entries of `stage` (all of them, or only the one named `name`) by `entries`.
+// Adds `entries`, each replacing an earlier entry of the same name (a re-run step).
 void recordTimings(RunResult& r, const StageTimings& entries) {
   for (const auto& t : entries) {
     std::erase_if(r.stage_timings, [&](const StageTiming& old) { return old.name == t.name; });
