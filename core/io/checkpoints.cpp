@@ -1,6 +1,5 @@
 #include "io/checkpoints.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -28,14 +27,6 @@ std::vector<std::string> splitTrimmed(const std::string& line) {
   }
   if (!line.empty() && line.back() == ',') parts.emplace_back();
   return parts;
-}
-
-bool parseNumber(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(text.c_str(), &end);
-  return end != text.c_str() && *end == '\0' && errno != ERANGE && std::isfinite(value);
 }
 
 // The CRS named by a "# crs: EPSG:NNNN" comment: 4979, or a WGS 84 / UTM zone.
@@ -76,7 +67,7 @@ Expected<Checkpoint> parseRow(const std::vector<std::string>& cells, const Crs& 
   const char* names[5] = {crs.geographic ? "lat" : "E", crs.geographic ? "lon" : "N", "h",
                           "sigma_h", "sigma_v"};
   for (int k = 0; k < 5; ++k)
-    if (!parseNumber(cells[size_t(k + 1)], v[k]))
+    if (!parseFiniteDouble(cells[size_t(k + 1)], v[k]))
       return bad(c.id + ": " + names[k] + " '" + cells[size_t(k + 1)] + "' is not a finite number");
   if (std::abs(v[2]) > kMaxHeightM) return bad(c.id + ": height out of range");
   if (v[3] < 0 || v[4] < 0 || v[3] > kMaxSigmaM || v[4] > kMaxSigmaM)
