@@ -11,7 +11,6 @@
 #include "eval/map_eval.h"
 #include "eval/trajectory_eval.h"
 #include "io/pcd.h"
-#include "io/tum.h"
 #include "pipeline/run.h"
 #include "pipeline/step_json.h"
 #include "rtk/rigid_align.h"
@@ -260,15 +259,12 @@ int evalCommand(const Options& options) {
     std::fprintf(stderr, "eval: %s\n", truth.error().c_str());
     return 1;
   }
-  std::vector<Trajectory> poses;
-  for (const auto& s : *sessions) {
-    auto t = io::readTum(*dir + "/" + s.info.name + ".txt");
-    if (!t) {
-      std::fprintf(stderr, "eval: %s\n", t.error().describe().c_str());
-      return 1;
-    }
-    poses.push_back(std::move(*t));
+  auto run_poses = readRunPoses(*sessions, *dir);
+  if (!run_poses) {
+    std::fprintf(stderr, "eval: %s\n", run_poses.error().c_str());
+    return 1;
   }
+  const std::vector<Trajectory>& poses = *run_poses;
   if (truth->reference.empty()) {
     // Simulated without a reference map (the scale benchmark): the trajectory figures alone.
     const auto e = eval::trajectoryError(poses, truth->poses);

@@ -4,7 +4,6 @@
 
 #include "cli_support.h"
 #include "eval/checkpoint_json.h"
-#include "io/tum.h"
 
 namespace umf::cli {
 
@@ -32,15 +31,12 @@ int checkpointsCommand(const Options& options) {
     std::fprintf(stderr, "checkpoints: %s\n", points.error().describe().c_str());
     return 1;
   }
-  std::vector<Trajectory> poses;
-  for (const auto& s : *sessions) {
-    auto t = io::readTum(*dir + "/" + s.info.name + ".txt");
-    if (!t) {
-      std::fprintf(stderr, "checkpoints: %s\n", t.error().describe().c_str());
-      return 1;
-    }
-    poses.push_back(std::move(*t));
+  auto run_poses = readRunPoses(*sessions, *dir);
+  if (!run_poses) {
+    std::fprintf(stderr, "checkpoints: %s\n", run_poses.error().c_str());
+    return 1;
   }
+  const std::vector<Trajectory>& poses = *run_poses;
   eval::CheckpointConfig config;
   config.scan_stride = std::max(1, std::atoi(options.valueOr("stride", "1").c_str()));
   auto progress = terminalProgress(options.has("quiet"));

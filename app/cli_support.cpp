@@ -9,6 +9,7 @@
 #include "eval/ground_truth.h"
 #include "eval/trajectory_eval.h"
 #include "io/pcd.h"
+#include "io/tum.h"
 #include "pipeline/parameters.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
@@ -91,6 +92,17 @@ tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessi
   if (t.reference.empty() && need_map)
     return tl::unexpected(std::string("no ground_truth/map.pcd"));
   return t;
+}
+
+tl::expected<std::vector<Trajectory>, std::string> readRunPoses(
+    const std::vector<io::Session>& sessions, const std::string& dir) {
+  std::vector<Trajectory> poses;
+  for (const auto& s : sessions) {
+    auto t = io::readTum(dir + "/" + io::safeFileName(s.info.name) + ".txt");
+    if (!t) return tl::unexpected(t.error().describe());
+    poses.push_back(std::move(*t));
+  }
+  return poses;
 }
 
 tl::expected<void, std::string> applySetOption(const Options& cli, pipeline::RunOptions& options) {

@@ -45,6 +45,11 @@ struct Truth {
 tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
                                            const io::EnuFrame& project, bool need_map = true);
 
+/// A run's optimised poses, `<dir>/<safe session name>.txt` (TUM) as the run wrote them, one
+/// trajectory per session in order; an error names the file.
+tl::expected<std::vector<Trajectory>, std::string> readRunPoses(
+    const std::vector<io::Session>& sessions, const std::string& dir);
+
 int benchLoopsCommand(const Options& options);
 int benchRetrievalCommand(const Options& options);
 int runPipelineCommand(const Options& options);
