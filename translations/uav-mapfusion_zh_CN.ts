@@ -4,6 +4,10 @@
 <context>
     <name>LoopText</name>
     <message>
+        <source>%1 at t = %2 s (odometry clock)</source>
+        <translation>%1 于 t = %2 s（里程计时钟）</translation>
+    </message>
+    <message>
         <source>Loop</source>
         <translation>回环</translation>
     </message>
@@ -284,16 +288,16 @@
         <translation>%1 个回环</translation>
     </message>
     <message>
-        <source>Add manual loop %1 @%2 s ↔ %3 @%4 s</source>
-        <translation>添加手动回环 %1 @%2 s ↔ %3 @%4 s</translation>
+        <source>Add manual loop %1 ↔ %2</source>
+        <translation>添加手动回环 %1 ↔ %2</translation>
     </message>
     <message>
         <source>Add Manual Loop</source>
         <translation>添加手动回环</translation>
     </message>
     <message>
-        <source>t = %1 s</source>
-        <translation>t = %1 s</translation>
+        <source>Keys: A accept, R reject, U clear, J / K next / previous, Enter show the pair</source>
+        <translation>按键：A 接受，R 拒绝，U 清除决定，J / K 下一个 / 上一个，Enter 在视图中显示这一对</translation>
     </message>
     <message>
         <source>First session</source>

@@ -23,13 +23,27 @@ QStringList loopColumns() {
           LoopText::tr("Reason")};
 }
 
+QString sessionTime(const RunSnapshot& s, int session, double t_s) {
+  const size_t k = size_t(session);
+  const QString name = k < s.session_names.size() ? s.session_names[k] : QStringLiteral("?");
+  const double start = k < s.session_start_s.size() ? s.session_start_s[k] : 0.0;
+  return QStringLiteral("%1 +%2 s").arg(name).arg(t_s - start, 0, 'f', 1);
+}
+
 QString loopName(const RunSnapshot& s, size_t i) {
   const auto& l = s.loops[i];
-  return QStringLiteral("%1 @%2 s ↔ %3 @%4 s")
-      .arg(s.session_names[size_t(l.session_a)])
-      .arg(l.time_a, 0, 'f', 1)
-      .arg(s.session_names[size_t(l.session_b)])
-      .arg(l.time_b, 0, 'f', 1);
+  return QStringLiteral("%1 ↔ %2").arg(sessionTime(s, l.session_a, l.time_a),
+                                       sessionTime(s, l.session_b, l.time_b));
+}
+
+QString loopAbsoluteTimes(const RunSnapshot& s, size_t i) {
+  const auto& l = s.loops[i];
+  auto absolute = [&](int session, double t) {
+    return LoopText::tr("%1 at t = %2 s (odometry clock)")
+        .arg(s.session_names[size_t(session)])
+        .arg(t, 0, 'f', 3);
+  };
+  return absolute(l.session_a, l.time_a) + QStringLiteral("\n") + absolute(l.session_b, l.time_b);
 }
 
 QStringList loopRow(const RunSnapshot& s, size_t i) {

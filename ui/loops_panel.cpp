@@ -6,10 +6,13 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QKeyEvent>
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <set>
 
 #include "ui/loop_text.h"
@@ -61,11 +64,18 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   auto* buttons = new QHBoxLayout;
   for (auto* b : {reject_, accept_, clear_, reverify_, manual_}) buttons->addWidget(b);
   buttons->addStretch();
+  auto* keys = new QLabel(
+      tr("Keys: A accept, R reject, U clear, J / K next / previous, Enter show the pair"));
+  keys->setObjectName(QStringLiteral("loopKeys"));
+  keys->setWordWrap(true);
+  keys->setEnabled(false);  // drawn as a quiet hint
+  table_->installEventFilter(this);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addLayout(filters);
   layout->addWidget(table_, 1);
   layout->addLayout(buttons);
+  layout->addWidget(keys);
   connect(status_, &QComboBox::currentIndexChanged, this, &LoopsPanel::refill);
   connect(search_, &QLineEdit::textChanged, this, &LoopsPanel::refill);
   connect(reject_, &QPushButton::clicked, this, &LoopsPanel::rejectSelected);
@@ -76,6 +86,84 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
     if (const int loop = loopAtRow(row); loop >= 0) Q_EMIT showLoopSubmaps(loop, true);
   });
+  connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) {
+    if (refilling_ || !snapshot_) return;
+    if (const int loop = loopAtRow(row); loop >= 0)
+      focus_ = loopDecision(*snapshot_, size_t(loop), project::LoopVerdict::Accept);
+  });
+}
+
+int LoopsPanel::currentLoop() const {
+  return loopAtRow(table_->currentRow());
+}
+
+bool LoopsPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == table_ && event->type() == QEvent::KeyPress) {
+    const auto* key = static_cast<QKeyEvent*>(event);
+    if (key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier))
+      return QWidget::eventFilter(watched, event);
+    if (reviewKey(key->key())) return true;
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+bool LoopsPanel::reviewKey(int key) {
+  switch (key) {
+    case Qt::Key_A:
+    case Qt::Key_R: {
+      const int row = table_->currentRow();
+      if (row < 0) return true;
+      selectOnly(row);  // the key decides on the current loop, not a stale multi-selection
+      const int next = loopAtRow(row + 1);
+      decide(key == Qt::Key_A ? project::LoopVerdict::Accept : project::LoopVerdict::Reject,
+             key == Qt::Key_A ? tr("Accept") : tr("Reject"));
+      // Move on; a refill (now or when the recomputation ends) keeps that loop current.
+      if (next >= 0 && snapshot_) {
+        focus_ = loopDecision(*snapshot_, size_t(next), project::LoopVerdict::Accept);
+        selectOnly(rowOfFocus());
+      }
+      return true;
+    }
+    case Qt::Key_U:
+      if (table_->currentRow() >= 0) selectOnly(table_->currentRow());
+      clearSelected();
+      return true;
+    case Qt::Key_J:
+      moveCurrent(+1);
+      return true;
+    case Qt::Key_K:
+      moveCurrent(-1);
+      return true;
+    case Qt::Key_Return:
+    case Qt::Key_Enter:
+      if (const int loop = currentLoop(); loop >= 0) Q_EMIT showLoopSubmaps(loop, true);
+      return true;
+    default:
+      return false;
+  }
+}
+
+void LoopsPanel::moveCurrent(int step) {
+  if (table_->rowCount() == 0) return;
+  const int row = table_->currentRow() < 0 ? 0 : table_->currentRow() + step;
+  selectOnly(row);
+}
+
+void LoopsPanel::selectOnly(int row) {
+  if (row < 0 || table_->rowCount() == 0) return;
+  row = std::min(row, table_->rowCount() - 1);
+  table_->clearSelection();
+  table_->setCurrentCell(row, 0);
+  table_->selectRow(row);
+  table_->scrollToItem(table_->item(row, 0));
+}
+
+int LoopsPanel::rowOfFocus() const {
+  if (!focus_ || !snapshot_) return -1;
+  for (int r = 0; r < int(rows_.size()); ++r)
+    if (loopDecision(*snapshot_, size_t(rows_[size_t(r)]), focus_->verdict).sameLoop(*focus_))
+      return r;
+  return -1;
 }
 
 void LoopsPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
@@ -98,9 +186,13 @@ int LoopsPanel::loopAtRow(int row) const {
 }
 
 void LoopsPanel::refill() {
+  refilling_ = true;
   table_->setRowCount(0);
   rows_.clear();
-  if (!snapshot_) return;
+  if (!snapshot_) {
+    refilling_ = false;
+    return;
+  }
   const auto& s = *snapshot_;
   const int filter = status_->currentIndex();
   const QString text = search_->text();
@@ -122,9 +214,12 @@ void LoopsPanel::refill() {
       if (!l.accepted) item->setForeground(QColor(200, 70, 60));
       table_->setItem(row, c, item);
     }
+    table_->item(row, 0)->setToolTip(loopAbsoluteTimes(s, i));
     rows_.push_back(int(i));
   }
   table_->resizeColumnsToContents();
+  refilling_ = false;
+  if (const int row = rowOfFocus(); row >= 0) selectOnly(row);
 }
 
 std::vector<int> LoopsPanel::selectedLoops() const {
@@ -175,13 +270,15 @@ void LoopsPanel::clearSelected() {
 }
 
 void LoopsPanel::reverifySelected() {
+  if (!controller_) return;
   const auto loops = selectedLoops();
   std::vector<size_t> indices(loops.begin(), loops.end());
   controller_->reverifyLoops(indices);
 }
 
 void LoopsPanel::addManualLoop(size_t kf_a, size_t kf_b) {
-  if (!snapshot_ || kf_a >= snapshot_->keyframes.size() || kf_b >= snapshot_->keyframes.size())
+  if (!controller_ || !snapshot_ || kf_a >= snapshot_->keyframes.size() ||
+      kf_b >= snapshot_->keyframes.size())
     return;
   const auto& a = snapshot_->keyframes[kf_a];
   const auto& b = snapshot_->keyframes[kf_b];
@@ -192,11 +289,9 @@ void LoopsPanel::addManualLoop(size_t kf_a, size_t kf_b) {
   d.verdict = project::LoopVerdict::AddManual;
   d.T_a_b = controller_->currentRelativePose(kf_a, kf_b).matrix();
   d.note = "added in the loop review";
-  document_->setLoopDecision(d, tr("Add manual loop %1 @%2 s ↔ %3 @%4 s")
-                                    .arg(snapshot_->session_names[size_t(a.session)])
-                                    .arg(a.t_s, 0, 'f', 1)
-                                    .arg(snapshot_->session_names[size_t(b.session)])
-                                    .arg(b.t_s, 0, 'f', 1));
+  document_->setLoopDecision(d, tr("Add manual loop %1 ↔ %2")
+                                    .arg(sessionTime(*snapshot_, a.session, a.t_s),
+                                         sessionTime(*snapshot_, b.session, b.t_s)));
 }
 
 // Two keyframe pickers: session, then the keyframe by time.
@@ -213,8 +308,9 @@ void LoopsPanel::openManualLoopDialog() {
       keyframe->clear();
       for (size_t k = 0; k < snapshot_->keyframes.size(); ++k)
         if (snapshot_->keyframes[k].session == session->currentIndex())
-          keyframe->addItem(tr("t = %1 s").arg(snapshot_->keyframes[k].t_s, 0, 'f', 1),
-                            qulonglong(k));
+          keyframe->addItem(
+              sessionTime(*snapshot_, session->currentIndex(), snapshot_->keyframes[k].t_s),
+              qulonglong(k));
     };
     connect(session, &QComboBox::currentIndexChanged, &dialog, fill);
     fill();

@@ -67,6 +67,7 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   for (const auto& s : sessions) {
     snap->session_names.push_back(QString::fromStdString(s.info.name));
     snap->session_ids.push_back(s.info.id);
+    snap->session_start_s.push_back(s.poses.empty() ? 0.0 : s.poses.front().t_s);
   }
   snap->graph = r.scene_graph.graph;
   snap->root_frame = r.scene_graph.root_frame;

@@ -51,6 +51,8 @@ struct RunSnapshot {
   bool fine_done = false;
   std::vector<QString> session_names;
   std::vector<int> session_ids;
+  /// Per session: its first scan's time on its odometry clock (labels are relative to it).
+  std::vector<double> session_start_s;
   graph::SessionGraph graph;
   graph::RootFrameStatistics root_frame;  ///< the loop-only pose graph after the rigid BFS
   std::vector<graph::Loop> loops;
