@@ -135,6 +135,107 @@
     </message>
 </context>
 <context>
+    <name>umf::ui::CheckpointsPanel</name>
+    <message>
+        <source>roof corner</source>
+        <translation>屋角</translation>
+    </message>
+    <message>
+        <source>ground</source>
+        <translation>地面</translation>
+    </message>
+    <message>
+        <source>RMSE_V %1 m over %2 (mean dz %3 m)</source>
+        <translation>RMSE_V %1 m，共 %2 个（平均 dz %3 m）</translation>
+    </message>
+    <message>
+        <source>RMSE_V not assessed</source>
+        <translation>RMSE_V 未评估</translation>
+    </message>
+    <message>
+        <source>RMSE_H %1 m over %2</source>
+        <translation>RMSE_H %1 m，共 %2 个</translation>
+    </message>
+    <message>
+        <source>RMSE_H not assessed (no roof corner resolved)</source>
+        <translation>RMSE_H 未评估（未解析出屋角）</translation>
+    </message>
+    <message>
+        <source>RMSE_3D %1 m</source>
+        <translation>RMSE_3D %1 m</translation>
+    </message>
+    <message>
+        <source>Import Checkpoints…</source>
+        <translation>导入检查点…</translation>
+    </message>
+    <message>
+        <source>A CSV of surveyed checkpoints: id, E, N, h (UTM) or id, lat, lon, h (EPSG:4979), with a &apos;# crs:&apos; line</source>
+        <translation>实测检查点 CSV：id, E, N, h（UTM）或 id, lat, lon, h（EPSG:4979），并带有 &apos;# crs:&apos; 行</translation>
+    </message>
+    <message>
+        <source>Show in viewport</source>
+        <translation>在视图中显示</translation>
+    </message>
+    <message>
+        <source>No checkpoints in the project.</source>
+        <translation>项目中没有检查点。</translation>
+    </message>
+    <message>
+        <source>Id</source>
+        <translation>编号</translation>
+    </message>
+    <message>
+        <source>Kind</source>
+        <translation>类型</translation>
+    </message>
+    <message>
+        <source>Points</source>
+        <translation>点数</translation>
+    </message>
+    <message>
+        <source>dz (m)</source>
+        <translation>dz (m)</translation>
+    </message>
+    <message>
+        <source>dz before (m)</source>
+        <translation>之前 dz (m)</translation>
+    </message>
+    <message>
+        <source>dE (m)</source>
+        <translation>dE (m)</translation>
+    </message>
+    <message>
+        <source>dN (m)</source>
+        <translation>dN (m)</translation>
+    </message>
+    <message>
+        <source>σ_v (m)</source>
+        <translation>σ_v (m)</translation>
+    </message>
+    <message>
+        <source>dz = map surface − checkpoint height; blue: map below · white: on it · red: above (±%1 m)</source>
+        <translation>dz = 地图表面 − 检查点高程；蓝：地图偏低 · 白：一致 · 红：偏高（±%1 m）</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;%1&lt;/b&gt; could not be read: %2</source>
+        <translation>无法读取 &lt;b&gt;%1&lt;/b&gt;：%2</translation>
+    </message>
+    <message numerus="yes">
+        <source>%n checkpoint(s) from %1</source>
+        <translation>
+            <numerusform>来自 %1 的 %n 个检查点</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>before the last step: %1</source>
+        <translation>上一步之前：%1</translation>
+    </message>
+    <message>
+        <source>not covered</source>
+        <translation>未覆盖</translation>
+    </message>
+</context>
+<context>
     <name>umf::ui::ExportDialog</name>
     <message>
         <source>Export Map and Trajectories</source>
@@ -792,6 +893,38 @@
         <source>root frame: the rigid placement bent onto %1 accepted loops in %2 scene(s) (%3 s)</source>
         <translation>根坐标系：刚性放置已按 %2 个场景中的 %1 个已接受回环进行形变校正（%3 秒）</translation>
     </message>
+    <message>
+        <source>Import &amp;Checkpoints…</source>
+        <translation>导入检查点(&amp;C)…</translation>
+    </message>
+    <message>
+        <source>Checkpoints</source>
+        <translation>检查点</translation>
+    </message>
+    <message>
+        <source>Import Checkpoints</source>
+        <translation>导入检查点</translation>
+    </message>
+    <message>
+        <source>Checkpoints (*.csv);;All files (*)</source>
+        <translation>检查点 (*.csv);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>checkpoints: %1</source>
+        <translation>检查点：%1</translation>
+    </message>
+    <message numerus="yes">
+        <source>%n checkpoint(s) from %1</source>
+        <translation>
+            <numerusform>来自 %1 的 %n 个检查点</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>stage timings:
+%1</source>
+        <translation>阶段耗时：
+%1</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::OptimisationPanel</name>
@@ -964,6 +1097,10 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>ATE</source>
         <translation>ATE</translation>
+    </message>
+    <message>
+        <source>Checkpoints RMSE_V (m)</source>
+        <translation>检查点 RMSE_V (m)</translation>
     </message>
 </context>
 <context>
@@ -1139,6 +1276,14 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
             <numerusform>重新验证 %n 个回环</numerusform>
         </translation>
     </message>
+    <message>
+        <source>not evaluated: the map is not georeferenced yet (run the RTK alignment)</source>
+        <translation>未评估：地图尚未地理配准（请运行 RTK 对齐）</translation>
+    </message>
+    <message>
+        <source>Checking the map against the checkpoints</source>
+        <translation>正在用检查点检核地图</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::PreferencesDialog</name>
@@ -1210,6 +1355,14 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>Leave out the rejected RTK of session %1</source>
         <translation>不使用架次 %1 被拒绝的 RTK</translation>
+    </message>
+    <message>
+        <source>Remove the checkpoints</source>
+        <translation>移除检查点</translation>
+    </message>
+    <message>
+        <source>Use the checkpoints %1</source>
+        <translation>使用检查点 %1</translation>
     </message>
 </context>
 <context>

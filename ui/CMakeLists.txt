@@ -13,6 +13,7 @@ add_library(umf_ui STATIC
   loops_panel.h loops_panel.cpp
   optimisation_panel.h optimisation_panel.cpp
   overlap_panel.h overlap_panel.cpp
+  checkpoints_panel.h checkpoints_panel.cpp
   export_dialog.h export_dialog.cpp
   ${PROJECT_SOURCE_DIR}/resources/resources.qrc
 )

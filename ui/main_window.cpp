@@ -36,6 +36,7 @@
 #include "pipeline/workspace.h"
 #include "report/accuracy_report.h"
 #include "ui/about_dialog.h"
+#include "ui/checkpoints_panel.h"
 #include "ui/engine_controller.h"
 #include "ui/export_dialog.h"
 #include "ui/loops_panel.h"
@@ -124,6 +125,8 @@ void MainWindow::createActions() {
   file->addSeparator();
   file->addAction(tr("&Export Map and Trajectories…"), this, [this] { showExportDialog(); })
       ->setShortcut(QKeySequence(QStringLiteral("Ctrl+E")));
+  file->addAction(tr("Import &Checkpoints…"), this, &MainWindow::importCheckpointsDialog)
+      ->setObjectName(QStringLiteral("actionImportCheckpoints"));
   file->addAction(tr("Export Accuracy &Report…"), this, [this] { exportReportDialog(); })
       ->setObjectName(QStringLiteral("actionExportReport"));
   file->addSeparator();
@@ -243,9 +246,13 @@ void MainWindow::createDocks() {
   overlap_ = new OverlapPanel;
   auto* overlap_dock =
       addDock(overlap_, tr("Overlap QA"), QStringLiteral("overlapDock"), Qt::BottomDockWidgetArea);
+  checkpoints_ = new CheckpointsPanel;
+  auto* checkpoints_dock = addDock(checkpoints_, tr("Checkpoints"),
+                                   QStringLiteral("checkpointsDock"), Qt::BottomDockWidgetArea);
   tabifyDockWidget(log_dock, sessions_dock);
   tabifyDockWidget(sessions_dock, loops_dock);
   tabifyDockWidget(loops_dock, overlap_dock);
+  tabifyDockWidget(overlap_dock, checkpoints_dock);
   sessions_dock->raise();
   optimisation_ = new OptimisationPanel(document_, pipeline_);
   auto* optim_dock = addDock(optimisation_, tr("Optimisation"), QStringLiteral("optimisationDock"),
@@ -275,6 +282,10 @@ void MainWindow::createDocks() {
   connect(graph_panel_, &SceneGraphPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
   connect(loops_, &LoopsPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
   connect(overlap_, &OverlapPanel::drapeRequested, this, &MainWindow::drapeOverlap);
+  connect(checkpoints_, &CheckpointsPanel::importRequested, this,
+          &MainWindow::importCheckpointsDialog);
+  connect(checkpoints_, &CheckpointsPanel::markersToggled, this,
+          &MainWindow::refreshCheckpointMarkers);
   connect(sessions_, &SessionsPanel::visibilityToggled, document_,
           &ProjectDocument::setSessionVisible);
   connect(sessions_, &SessionsPanel::fixedToggled, document_, &ProjectDocument::setSessionFixed);
@@ -340,6 +351,7 @@ void MainWindow::connectDocument() {
             updateTitle();
             if (change == ProjectChange::Sessions) reopenFromDocument();
             if (change == ProjectChange::Display) refreshViewport();
+            if (change == ProjectChange::Checkpoints) loadCheckpoints();
             sessions_->setProjectFlags(document_->project());
           });
   connect(document_, &ProjectDocument::autosaved, this,
@@ -518,7 +530,9 @@ void MainWindow::showWorkspace(std::shared_ptr<pipeline::Workspace> workspace) {
   sessions_->setProjectFlags(document_->project());
   rtk_->setWorkspace(workspace);
   pipeline_->setWorkspace(workspace);
+  loadCheckpoints();
   graph_panel_->setSnapshot(nullptr);
+  checkpoints_->setSnapshot(nullptr);
   loops_->setSnapshot(nullptr);
   overlap_->setSnapshot(nullptr);
   optimisation_->setSnapshot(nullptr);
@@ -537,6 +551,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
   graph_panel_->setSnapshot(snapshot);
   loops_->setSnapshot(snapshot);
   overlap_->setSnapshot(snapshot);
+  checkpoints_->setSnapshot(snapshot);
   optimisation_->setSnapshot(snapshot);
   if (workspace_) sessions_->setRun(*snapshot, workspace_->poses_enu);
   for (const auto& w : snapshot->warnings)
@@ -616,6 +631,63 @@ void MainWindow::refreshViewport() {
     }
   }
   viewport_->setOverlayLines(lines);
+  refreshCheckpointMarkers();
+}
+
+void MainWindow::refreshCheckpointMarkers() {
+  std::vector<widgets::Marker> markers;
+  const std::optional<eval::CheckpointReport>* report = nullptr;
+  if (snapshot_)
+    report = showing_before_ && !snapshot_->cloud_before.empty() ? &snapshot_->checkpoints_before
+                                                                 : &snapshot_->checkpoints;
+  if (report && *report && checkpoints_->markersShown())
+    for (const auto& c : (*report)->residuals) {
+      widgets::Marker m;
+      m.position = c.enu.cast<float>();
+      m.color = c.covered ? CheckpointsPanel::dzColor(c.dz_m) : QColor(150, 150, 150);
+      m.label = c.covered ? QStringLiteral("%1 %2%3")
+                                .arg(QString::fromStdString(c.id))
+                                .arg(c.dz_m >= 0.0 ? "+" : "")
+                                .arg(c.dz_m, 0, 'f', 3)
+                          : QString::fromStdString(c.id);
+      markers.push_back(std::move(m));
+    }
+  viewport_->setMarkers(markers);
+}
+
+void MainWindow::importCheckpointsDialog() {
+  const QString base =
+      document_->path().isEmpty() ? QDir::homePath() : QFileInfo(document_->path()).absolutePath();
+  const QString path = QFileDialog::getOpenFileName(this, tr("Import Checkpoints"), base,
+                                                    tr("Checkpoints (*.csv);;All files (*)"));
+  if (!path.isEmpty()) importCheckpoints(path);
+}
+
+void MainWindow::importCheckpoints(const QString& path) {
+  document_->setCheckpointsPath(QFileInfo(path).absoluteFilePath());
+}
+
+void MainWindow::loadCheckpoints() {
+  const QString path = QString::fromStdString(document_->project().checkpoints_path);
+  if (path.isEmpty()) {
+    checkpoints_->setSource(QString(), 0, QString());
+    pipeline_->setCheckpoints(nullptr);
+    return;
+  }
+  auto points = io::readCheckpointsCsv(path.toStdString());
+  if (!points) {
+    const QString error = QString::fromStdString(points.error().describe());
+    logError(tr("checkpoints: %1").arg(error));
+    checkpoints_->setSource(path, 0, error);
+    pipeline_->setCheckpoints(nullptr);
+    return;
+  }
+  auto set = std::make_shared<CheckpointSet>();
+  set->points = std::move(*points);
+  set->file = path.toStdString();
+  checkpoints_->setSource(path, set->points.size(), QString());
+  logMessage(tr("%n checkpoint(s) from %1", nullptr, int(set->points.size())).arg(path));
+  pipeline_->setCheckpoints(std::move(set));
 }
 
 QString MainWindow::sigmaField() {
@@ -670,6 +742,7 @@ void MainWindow::showLoopSubmaps(int loop, bool after_icp) {
   }
   viewport_->setCloud(cloud);
   viewport_->setOverlayLines({});
+  viewport_->setMarkers({});
   viewport_->setColorMode(widgets::ColorMode::Session);
   status_text_->setText(after_icp ? tr("Loop submaps after ICP (View → Show the Map to return)")
                                   : tr("Loop submaps before ICP (View → Show the Map to return)"));

@@ -33,6 +33,7 @@ struct PickResult;
 namespace umf {
 namespace ui {
 
+class CheckpointsPanel;
 class EngineController;
 class ExportDialog;
 class LoopsPanel;
@@ -65,6 +66,7 @@ class MainWindow : public QMainWindow {
   LoopsPanel* loopsPanel() const { return loops_; }
   OptimisationPanel* optimisationPanel() const { return optimisation_; }
   OverlapPanel* overlapPanel() const { return overlap_; }
+  CheckpointsPanel* checkpointsPanel() const { return checkpoints_; }
   QUndoView* undoView() const { return undo_view_; }
   /// Where the demo project is simulated and kept.
   static QString demoFolder();
@@ -75,6 +77,9 @@ class MainWindow : public QMainWindow {
   /// Opens a project file on the worker thread (offering its autosave when one is newer).
   void openProject(const QString& path);
   void openProjectDialog();
+  /// Makes `path` (a checkpoint CSV) the project's checkpoints, as an undoable decision.
+  void importCheckpoints(const QString& path);
+  void importCheckpointsDialog();
   void newProject();
   bool saveProject();
   bool saveProjectAs(const QString& path = {});
@@ -121,6 +126,10 @@ class MainWindow : public QMainWindow {
   /// The snapshot's (or the "before" state's) map with hidden sessions left out, and overlays.
   void refreshViewport();
   void setPerScanScalars(const PointCloud& cloud);
+  /// Reads the project's checkpoint file and hands it to the pipeline (errors to the log).
+  void loadCheckpoints();
+  /// The checkpoints of the shown state as coloured viewport markers (when enabled).
+  void refreshCheckpointMarkers();
   void applyColorMode();
   /// Names of the per-point scalar fields of the RTK colour modes (the colour bar's title).
   static QString sigmaField();
@@ -149,6 +158,7 @@ class MainWindow : public QMainWindow {
   LoopsPanel* loops_ = nullptr;
   OptimisationPanel* optimisation_ = nullptr;
   OverlapPanel* overlap_ = nullptr;
+  CheckpointsPanel* checkpoints_ = nullptr;
   QUndoView* undo_view_ = nullptr;
   ExportDialog* export_dialog_ = nullptr;
   std::shared_ptr<const pipeline::Workspace> workspace_;

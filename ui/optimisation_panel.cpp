@@ -76,10 +76,10 @@ OptimisationPanel::OptimisationPanel(ProjectDocument* document, PipelineControll
 
   metrics_ = new QTableWidget;
   metrics_->setObjectName(QStringLiteral("metricsTable"));
-  metrics_->setColumnCount(7);
-  metrics_->setHorizontalHeaderLabels({tr("Step"), tr("Loops ✓ / ✗"), tr("Cost"),
-                                       tr("Plane thickness (mm)"), tr("ATE (m)"),
-                                       tr("ATE aligned (m)"), tr("Overlap |dz| 95 % (m)")});
+  metrics_->setColumnCount(8);
+  metrics_->setHorizontalHeaderLabels(
+      {tr("Step"), tr("Loops ✓ / ✗"), tr("Cost"), tr("Plane thickness (mm)"), tr("ATE (m)"),
+       tr("ATE aligned (m)"), tr("Overlap |dz| 95 % (m)"), tr("Checkpoints RMSE_V (m)")});
   metrics_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   metrics_->verticalHeader()->setVisible(false);
   metrics_->horizontalHeader()->setStretchLastSection(true);
@@ -240,7 +240,8 @@ void OptimisationPanel::refreshHistory() {
         number(m.thickness_m, 1, 1000.0),
         number(m.ate_m, 3),
         number(m.ate_aligned_m, 3),
-        number(m.overlap_p95_m, 3)};
+        number(m.overlap_p95_m, 3),
+        number(m.checkpoint_rmse_v_m, 3)};
     for (int c = 0; c < cells.size(); ++c) metrics_->setItem(r, c, new QTableWidgetItem(cells[c]));
     if (!std::isnan(m.thickness_m)) thickness.append(QPointF(r + 1, m.thickness_m * 1000.0));
     if (!std::isnan(m.ate_m)) ate.append(QPointF(r + 1, m.ate_m * 100.0));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <QCoreApplication>
 #include <QDir>
 
 #include "eval/ground_truth.h"
@@ -54,10 +55,35 @@ double worstOverlap(const std::vector<eval::PairOverlap>& pairs) {
   return worst;
 }
 
+// The map of the run's current poses against the surveyed checkpoints (on the worker).
+void checkAgainstCheckpoints(RunSnapshot& snap, const std::vector<io::Session>& sessions,
+                             const pipeline::RunResult& r, const CheckpointSet* set,
+                             ProgressSink& progress) {
+  snap.checkpoints.reset();
+  snap.checkpoint_error.clear();
+  if (!set || set->points.empty()) return;
+  if (!snap.georeferenced) {
+    snap.checkpoint_error = QCoreApplication::translate(
+        "umf::ui::PipelineController",
+        "not evaluated: the map is not georeferenced yet (run the RTK alignment)");
+    return;
+  }
+  auto report = eval::evaluateCheckpoints(sessions, r.poses, set->points, io::EnuFrame(r.origin),
+                                          {}, progress);
+  if (!report) {
+    snap.checkpoint_error = QString::fromStdString(report.error().describe());
+    return;
+  }
+  snap.checkpoints = std::move(*report);
+  if (snap.checkpoints->figures.count_v > 0)
+    snap.metrics.checkpoint_rmse_v_m = snap.checkpoints->figures.rmse_v_m;
+}
+
 // Everything the panels show, copied out of the run (on the worker, after a step).
 std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
                                           const std::vector<io::Session>& sessions,
                                           const std::vector<Trajectory>& truth,
+                                          const CheckpointSet* checkpoints,
                                           const RunSnapshot* previous, const QString& label,
                                           bool cancelled, ProgressSink& progress) {
   auto snap = std::make_shared<RunSnapshot>();
@@ -165,6 +191,16 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
     m.ate_m = error.ate_m, m.ate_aligned_m = error.ate_aligned_m;
   }
   m.overlap_p95_m = worstOverlap(snap->overlap);
+  if (reuse_preview) {
+    snap->checkpoints = previous->checkpoints;
+    snap->checkpoint_error = previous->checkpoint_error;
+    snap->checkpoints_before = previous->checkpoints_before;
+    m.checkpoint_rmse_v_m = previous->metrics.checkpoint_rmse_v_m;
+  } else {
+    progress.report(0.9, "checkpoints");
+    checkAgainstCheckpoints(*snap, sessions, r, checkpoints, progress);
+    if (previous) snap->checkpoints_before = previous->checkpoints;
+  }
   return snap;
 }
 
@@ -176,6 +212,7 @@ PipelineController::PipelineController(EngineController* engine, ProjectDocument
   connect(document_, &ProjectDocument::changed, this, &PipelineController::onDocumentChanged);
   connect(engine_, &EngineController::finished, this, [this] {
     if (recompute_pending_) recompute();
+    if (checkpoints_pending_ && !engine_->busy()) checkCurrentAgainstCheckpoints();
     if (!engine_->busy()) Q_EMIT idle();
   });
 }
@@ -234,16 +271,19 @@ bool PipelineController::startJob(const QString& title, const QString& label, St
   auto run = run_;
   auto ws = workspace_;
   auto truth = truth_;
+  auto checkpoints = checkpoints_;
   auto previous = snapshot_;
   auto result = std::make_shared<std::shared_ptr<RunSnapshot>>();
+  checkpoints_pending_ = false;  // this step checks them
   return engine_->start(
       title,
-      [run, ws, truth, previous, result, label, step](ProgressSink& progress) -> QString {
+      [run, ws, truth, checkpoints, previous, result, label,
+       step](ProgressSink& progress) -> QString {
         ProgressSink step_progress = progress.child(0.0, 0.8);
         auto ok = step(*run, step_progress);
         // Even a failed or cancelled step leaves a consistent state worth showing.
         ProgressSink snap_progress = progress.child(0.8, 1.0);
-        *result = makeSnapshot(*run, ws->sessions, truth, previous.get(), label,
+        *result = makeSnapshot(*run, ws->sessions, truth, checkpoints.get(), previous.get(), label,
                                progress.cancelled(), snap_progress);
         if (!ok) return QString::fromStdString(ok.error().describe());
         return QString();
@@ -305,7 +345,7 @@ bool PipelineController::reverifyLoops(const std::vector<size_t>& loops) {
 void PipelineController::onDocumentChanged(ProjectChange change, Stage stage,
                                            const QString& description) {
   if (!run_ || change == ProjectChange::Display || change == ProjectChange::Export ||
-      change == ProjectChange::Sessions)
+      change == ProjectChange::Sessions || change == ProjectChange::Checkpoints)
     return;  // sessions: the main window re-imports; display and export: nothing to redo
   const Stage first = change == ProjectChange::Loops ? Stage::SceneGraph : stage;
   if (!recompute_pending_ || static_cast<int>(first) < static_cast<int>(invalidated_))
@@ -403,10 +443,48 @@ bool PipelineController::exportDeliverables(const project::ExportSettings& setti
       });
 }
 
+void PipelineController::setCheckpoints(std::shared_ptr<const CheckpointSet> checkpoints) {
+  checkpoints_ = std::move(checkpoints);
+  checkpoints_pending_ = true;
+  if (!engine_->busy()) checkCurrentAgainstCheckpoints();
+}
+
+// The current state checked against the (new) checkpoints: a new snapshot, no history row.
+void PipelineController::checkCurrentAgainstCheckpoints() {
+  checkpoints_pending_ = false;
+  if (!run_ || !workspace_ || !snapshot_ || engine_->busy()) return;
+  auto run = run_;
+  auto ws = workspace_;
+  auto checkpoints = checkpoints_;
+  auto snap = std::make_shared<RunSnapshot>(*snapshot_);
+  engine_->start(
+      tr("Checking the map against the checkpoints"),
+      [run, ws, checkpoints, snap](ProgressSink& progress) -> QString {
+        snap->metrics.checkpoint_rmse_v_m = NAN;
+        checkAgainstCheckpoints(*snap, ws->sessions, run->result(), checkpoints.get(), progress);
+        return QString();
+      },
+      [this, snap](const QString& error) {
+        if (!error.isEmpty()) return Q_EMIT failed(error);
+        snapshot_ = snap;
+        if (!history_.empty())
+          history_.back().checkpoint_rmse_v_m = snap->metrics.checkpoint_rmse_v_m;
+        Q_EMIT historyChanged();
+        Q_EMIT snapshotChanged(snapshot_);
+      });
+}
+
 std::string PipelineController::reportJson() const {
   if (!run_ || !workspace_ || engine_->busy()) return {};
   const auto& r = run_->result();
-  return pipeline::reportJson(workspace_->sessions, r, r.has_origin ? "ENU" : "odometry", 0.0);
+  pipeline::ReportExtras extras;
+  extras.crs = r.has_origin ? "ENU" : "odometry";
+  if (snapshot_) {
+    extras.overlap = &snapshot_->overlap;
+    if (snapshot_->checkpoints) extras.checkpoints = &*snapshot_->checkpoints;
+  }
+  if (checkpoints_) extras.checkpoints_file = checkpoints_->file;
+  return pipeline::fullReportJson(workspace_->sessions, r, run_->options(), extras);
 }
 
 PointCloud PipelineController::loopSubmaps(size_t index, bool after_icp) const {

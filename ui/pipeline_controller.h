@@ -11,6 +11,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/point_cloud.h"
@@ -36,7 +37,8 @@ struct MetricRow {
   double thickness_m = NAN;  ///< mean plane thickness of the map (sharpness)
   double ate_m = NAN;        ///< against the simulator's truth, when the sessions have it
   double ate_aligned_m = NAN;
-  double overlap_p95_m = NAN;  ///< worst pair's 95 % |DSM difference|
+  double overlap_p95_m = NAN;        ///< worst pair's 95 % |DSM difference|
+  double checkpoint_rmse_v_m = NAN;  ///< against the surveyed checkpoints, when given
 };
 
 struct KeyframeView {
@@ -80,6 +82,16 @@ struct RunSnapshot {
   /// and the distance of the current pose from the RTK mean (m).
   std::vector<std::vector<float>> rtk_sigma_m, rtk_residual_m;
   bool georeferenced = false;  ///< every scene is in the project ENU frame
+  /// The map of this step and of the step before against the surveyed checkpoints (when the
+  /// project has them and the map is georeferenced); `checkpoint_error`: why not evaluated.
+  std::optional<eval::CheckpointReport> checkpoints, checkpoints_before;
+  QString checkpoint_error;
+};
+
+/// The project's surveyed checkpoints as read from their file.
+struct CheckpointSet {
+  std::vector<io::Checkpoint> points;
+  std::string file;
 };
 
 /// What the export writes and where; the summary lists the files.
@@ -125,6 +137,11 @@ class PipelineController : public QObject {
   bool exportDeliverables(const project::ExportSettings& settings, const QString& folder,
                           std::function<void(const ExportOutcome&)> done);
 
+  /// The surveyed checkpoints every later step is checked against (null or empty: none); the
+  /// current state is checked at once when idle, else when the running step ends.
+  void setCheckpoints(std::shared_ptr<const CheckpointSet> checkpoints);
+  std::shared_ptr<const CheckpointSet> checkpoints() const { return checkpoints_; }
+
   /// The run's report.json text as it stands (the accuracy report's input); empty while busy
   /// or before a run.
   std::string reportJson() const;
@@ -142,6 +159,7 @@ class PipelineController : public QObject {
   bool startJob(const QString& title, const QString& label, Step step);
   void onDocumentChanged(ProjectChange change, pipeline::Stage stage, const QString& description);
   void recompute();
+  void checkCurrentAgainstCheckpoints();
   pipeline::RunOptions currentOptions(QString* error) const;
 
   EngineController* engine_;
@@ -155,6 +173,8 @@ class PipelineController : public QObject {
   bool recompute_pending_ = false;
   pipeline::Stage invalidated_ = pipeline::Stage::Export;  ///< earliest stage to redo
   QString pending_label_;
+  std::shared_ptr<const CheckpointSet> checkpoints_;
+  bool checkpoints_pending_ = false;  ///< set while busy: check once the worker is free
 };
 
 }  // namespace ui

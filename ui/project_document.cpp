@@ -223,5 +223,14 @@ void ProjectDocument::setExportSettings(const project::ExportSettings& settings)
   applyEdit(after, ProjectChange::Export, pipeline::Stage::Export, tr("Change export settings"));
 }
 
+void ProjectDocument::setCheckpointsPath(const QString& path) {
+  project::Project after = project_;
+  after.checkpoints_path = path.toStdString();
+  if (after.checkpoints_path == project_.checkpoints_path) return;
+  applyEdit(after, ProjectChange::Checkpoints, pipeline::Stage::Export,
+            path.isEmpty() ? tr("Remove the checkpoints")
+                           : tr("Use the checkpoints %1").arg(QFileInfo(path).fileName()));
+}
+
 }  // namespace ui
 }  // namespace umf

@@ -19,13 +19,14 @@ namespace umf {
 namespace ui {
 
 enum class ProjectChange {
-  Loops,       ///< loop decisions: re-resolve the scene graph, RTK onwards recomputed
-  Parameters,  ///< stage parameters: that stage onwards recomputed
-  Sessions,    ///< sessions added or removed: re-import
-  Fixed,       ///< sessions held constant: coarse onwards recomputed
-  ForceRtk,    ///< a rejected session's RTK kept: RTK onwards recomputed
-  Display,     ///< visibility and colour only
-  Export,      ///< export settings only
+  Loops,        ///< loop decisions: re-resolve the scene graph, RTK onwards recomputed
+  Parameters,   ///< stage parameters: that stage onwards recomputed
+  Sessions,     ///< sessions added or removed: re-import
+  Fixed,        ///< sessions held constant: coarse onwards recomputed
+  ForceRtk,     ///< a rejected session's RTK kept: RTK onwards recomputed
+  Display,      ///< visibility and colour only
+  Export,       ///< export settings only
+  Checkpoints,  ///< the surveyed checkpoints file: re-read and re-evaluated, nothing recomputed
 };
 
 class ProjectDocument : public QObject {
@@ -60,6 +61,8 @@ class ProjectDocument : public QObject {
   void addSessions(const QStringList& folders);
   void removeSession(int id);
   void setExportSettings(const project::ExportSettings& settings);
+  /// The surveyed checkpoints file (absolute; empty: none).
+  void setCheckpointsPath(const QString& path);
 
   /// Applies a whole new project content as one command (used by the commands).
   void applyEdit(const project::Project& after, ProjectChange change, pipeline::Stage stage,

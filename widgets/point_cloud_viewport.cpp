@@ -1,6 +1,7 @@
 #include "point_cloud_viewport.h"
 
 #include <vtkActor.h>
+#include <vtkBillboardTextActor3D.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -100,6 +101,10 @@ struct PointCloudViewport::Impl {
   Ptr<vtkActor> full_actor, lod_actor, lines_actor;
   Ptr<vtkPolyDataMapper> lines_mapper;
   size_t overlay_lines = 0;
+  Ptr<vtkActor> markers_actor;
+  Ptr<vtkPolyDataMapper> markers_mapper;
+  std::vector<Ptr<vtkBillboardTextActor3D>> marker_labels;
+  size_t marker_count = 0;
   Ptr<vtkLookupTable> lut;
   Ptr<vtkScalarBarActor> scalar_bar;
   Ptr<vtkRenderStepsPass> basic_passes;
@@ -274,6 +279,15 @@ PointCloudViewport::PointCloudViewport(QWidget* parent) : QOpenGLWidget(parent),
   d.lines_actor->SetMapper(d.lines_mapper);
   d.lines_actor->GetProperty()->SetLighting(false);
   d.renderer->AddActor(d.lines_actor);
+  d.markers_mapper = Ptr<vtkPolyDataMapper>::New();
+  d.markers_mapper->SetColorModeToDirectScalars();
+  d.markers_mapper->SetScalarModeToUsePointData();
+  d.markers_mapper->SetInputData(Ptr<vtkPolyData>::New());
+  d.markers_actor = Ptr<vtkActor>::New();
+  d.markers_actor->SetMapper(d.markers_mapper);
+  d.markers_actor->GetProperty()->SetLighting(false);
+  d.markers_actor->GetProperty()->SetRenderPointsAsSpheres(true);
+  d.renderer->AddActor(d.markers_actor);
   d.lut = Ptr<vtkLookupTable>::New();
   d.lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
   d.lut->SetNumberOfTableValues(256);
@@ -368,6 +382,48 @@ void PointCloudViewport::setSessionColors(const std::map<uint16_t, QColor>& colo
 QColor PointCloudViewport::sessionColorOf(uint16_t session_id) const {
   const auto it = impl_->session_colors.find(session_id);
   return it != impl_->session_colors.end() ? it->second : sessionColor(session_id);
+}
+
+void PointCloudViewport::setMarkers(const std::vector<Marker>& markers, float size_px) {
+  auto& d = *impl_;
+  auto points = Ptr<vtkPoints>::New();
+  auto cells = Ptr<vtkCellArray>::New();
+  auto colors = Ptr<vtkUnsignedCharArray>::New();
+  colors->SetNumberOfComponents(3);
+  colors->SetName("colors");
+  for (const auto& label : d.marker_labels) d.renderer->RemoveActor(label);
+  d.marker_labels.clear();
+  for (const auto& m : markers) {
+    const vtkIdType id = points->InsertNextPoint(m.position.data());
+    cells->InsertNextCell(1, &id);
+    const unsigned char rgb[3] = {static_cast<unsigned char>(m.color.red()),
+                                  static_cast<unsigned char>(m.color.green()),
+                                  static_cast<unsigned char>(m.color.blue())};
+    colors->InsertNextTypedTuple(rgb);
+    if (m.label.isEmpty()) continue;
+    auto label = Ptr<vtkBillboardTextActor3D>::New();
+    label->SetInput(m.label.toUtf8().constData());
+    label->SetPosition(double(m.position.x()), double(m.position.y()), double(m.position.z()));
+    label->SetDisplayOffset(int(size_px), int(size_px / 2));
+    label->GetTextProperty()->SetFontSize(13);
+    label->GetTextProperty()->SetColor(1.0, 1.0, 1.0);
+    label->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
+    label->GetTextProperty()->SetBackgroundOpacity(0.6);
+    d.renderer->AddActor(label);
+    d.marker_labels.push_back(label);
+  }
+  auto data = Ptr<vtkPolyData>::New();
+  data->SetPoints(points);
+  data->SetVerts(cells);
+  data->GetPointData()->SetScalars(colors);
+  d.markers_mapper->SetInputData(data);
+  d.markers_actor->GetProperty()->SetPointSize(size_px);
+  d.marker_count = markers.size();
+  update();
+}
+
+size_t PointCloudViewport::markerCount() const {
+  return impl_->marker_count;
 }
 
 size_t PointCloudViewport::overlayLineCount() const {

@@ -38,6 +38,14 @@ struct Polyline {
   QColor color;
 };
 
+/// A marked position over the cloud (e.g. a surveyed checkpoint): a dot in its colour and a
+/// text label beside it, cloud frame.
+struct Marker {
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();
+  QColor color;
+  QString label;
+};
+
 class PointCloudViewport : public QOpenGLWidget {
   Q_OBJECT
  public:
@@ -59,6 +67,9 @@ class PointCloudViewport : public QOpenGLWidget {
   /// Replaces the overlay lines (empty: none); they keep their colours in every mode.
   void setOverlayLines(const std::vector<Polyline>& lines, float width_px = 2.0f);
   size_t overlayLineCount() const;
+  /// Replaces the markers (empty: none); drawn as round dots of `size_px` with their labels.
+  void setMarkers(const std::vector<Marker>& markers, float size_px = 14.0f);
+  size_t markerCount() const;
   size_t pointCount() const;
 
   void setColorMode(ColorMode mode, const QString& scalar_name = {});

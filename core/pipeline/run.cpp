@@ -849,9 +849,9 @@ nlohmann::json changedParameters(const RunOptions& options) {
 
 // The final map against the surveyed checkpoints: report.json's section, and a flag when there
 // are too few for an accuracy statement or the map misses some.
-Expected<nlohmann::json> checkMapAgainstCheckpoints(const std::vector<io::Session>& sessions,
-                                                    RunResult& r, const OutputOptions& output,
-                                                    ProgressSink& progress) {
+Expected<eval::CheckpointReport> checkMapAgainstCheckpoints(
+    const std::vector<io::Session>& sessions, RunResult& r, const OutputOptions& output,
+    ProgressSink& progress) {
   const auto t0 = Clock::now();
   std::erase_if(r.flags, [](const Flag& f) { return f.code.rfind("checkpoints_", 0) == 0; });
   eval::CheckpointConfig config;
@@ -865,7 +865,7 @@ Expected<nlohmann::json> checkMapAgainstCheckpoints(const std::vector<io::Sessio
   }
   recordTimings(r, {threadSummed("export/checkpoints", since(t0), double(output.checkpoints.size()),
                                  "checkpoints")});
-  return eval::checkpointJson(*report, output.checkpoints_file);
+  return report;
 }
 
 }  // namespace
@@ -936,19 +936,43 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
     recordTimings(r, {threadSummed("export/las", parts.las_s, points, "points")});
   if (output.write_map && output.map.write_ply)
     recordTimings(r, {threadSummed("export/ply", parts.ply_s, points, "points")});
-  nlohmann::json overlap = nlohmann::json::array();
+  std::vector<eval::PairOverlap> pairs;
   if (output.check_overlap && static_cast<int>(r.reached) >= static_cast<int>(Stage::SceneGraph)) {
     // The delivered map's own check: where sessions overlap, do their surfaces agree?
     const auto t1 = Clock::now();
     std::erase_if(r.flags, [](const Flag& f) { return f.stage == Stage::Export; });
     OverlapCheckConfig check;
     check.max_dz_p95_m = options.overlap_warning_m;
-    const auto pairs = runOverlapQa(sessions, r);
+    pairs = runOverlapQa(sessions, r);
     for (auto& f : overlapFlags(sessions, r, pairs, check, Stage::Export)) {
       r.warnings.push_back(f.message);
       r.flags.push_back(std::move(f));
     }
-    for (const auto& p : pairs)
+    r.timings_s["overlap_check"] = since(t1);
+    recordTimings(r,
+                  {threadSummed("export/overlap_check", since(t1), double(pairs.size()), "pairs")});
+  }
+  std::optional<eval::CheckpointReport> checkpoints;
+  if (!output.checkpoints.empty() && r.has_origin) {
+    auto report = checkMapAgainstCheckpoints(sessions, r, output, progress);
+    if (!report) return tl::unexpected(report.error());
+    checkpoints = std::move(*report);
+  }
+  ReportExtras extras;
+  extras.crs = crs;
+  extras.overlap = &pairs;
+  extras.checkpoints = checkpoints ? &*checkpoints : nullptr;
+  extras.checkpoints_file = output.checkpoints_file;
+  return writeFileAtomically(out_dir + "/report.json",
+                             fullReportJson(sessions, r, options, extras) + "\n");
+}
+
+std::string fullReportJson(const std::vector<io::Session>& sessions, const RunResult& r,
+                           const RunOptions& options, const ReportExtras& extras) {
+  auto text = nlohmann::json::parse(reportJson(sessions, r, extras.crs, peakRssMb()));
+  nlohmann::json overlap = nlohmann::json::array();
+  if (extras.overlap)
+    for (const auto& p : *extras.overlap)
       overlap.push_back({{"session_a", sessions[size_t(p.session_a)].info.name},
                          {"session_b", sessions[size_t(p.session_b)].info.name},
                          {"area_m2", p.overlap_area_m2},
@@ -956,23 +980,13 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
                          {"dz_abs_p95_m", p.dz_abs_p95_m},
                          {"separation_mean_m", p.separation_mean_m},
                          {"separation_p95_m", p.separation_p95_m}});
-    r.timings_s["overlap_check"] = since(t1);
-    recordTimings(r,
-                  {threadSummed("export/overlap_check", since(t1), double(pairs.size()), "pairs")});
-  }
-  nlohmann::json checkpoints;
-  if (!output.checkpoints.empty() && r.has_origin) {
-    auto report = checkMapAgainstCheckpoints(sessions, r, output, progress);
-    if (!report) return tl::unexpected(report.error());
-    checkpoints = std::move(*report);
-  }
-  auto text = nlohmann::json::parse(reportJson(sessions, r, crs, peakRssMb()));
-  text["overlap_qa"] = overlap;
-  if (!checkpoints.is_null()) text["checkpoints"] = std::move(checkpoints);
+  text["overlap_qa"] = std::move(overlap);
+  if (extras.checkpoints)
+    text["checkpoints"] = eval::checkpointJson(*extras.checkpoints, extras.checkpoints_file);
   text["parameters_changed"] = changedParameters(options);
   text["software"] = {{"version", projectVersion()}};
   for (const auto& [name, version] : coreLibraryVersions()) text["software"][name] = version;
-  return writeFileAtomically(out_dir + "/report.json", text.dump(2) + "\n");
+  return text.dump(2);
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "common/stage_timing.h"
 #include "eval/checkpoint_eval.h"
+#include "eval/overlap_qa.h"
 #include "export/map_export.h"
 #include "graph/scene_graph.h"
 #include "io/session.h"
@@ -203,6 +204,20 @@ struct OutputOptions {
 Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResult& result,
                                const RunOptions& options, const OutputOptions& output,
                                const std::string& out_dir, ProgressSink& progress = nullProgress());
+
+/// What report.json holds beyond reportJson: what the delivered map's checks found.
+struct ReportExtras {
+  std::string crs = "local ENU";
+  const std::vector<eval::PairOverlap>* overlap = nullptr;  ///< null: "overlap_qa" is empty
+  const eval::CheckpointReport* checkpoints = nullptr;      ///< null: no "checkpoints" section
+  std::string checkpoints_file;
+};
+
+/// report.json's whole text as writeRunOutputs writes it (the GUI's accuracy report uses it
+/// too): reportJson's keys, the overlap QA, the checkpoints, the parameters that differ from
+/// the defaults, the software versions.
+std::string fullReportJson(const std::vector<io::Session>& sessions, const RunResult& result,
+                           const RunOptions& options, const ReportExtras& extras);
 
 /// Session s's RTK status: none, ok, suspect, rtk_rejected (by its self-check or by the coarse
 /// stage), rtk_bias_corrected (a constant offset taken off by the coarse stage), rtk_forced

@@ -113,6 +113,28 @@ class TestViewport : public QObject {
     QCOMPARE(view_->colorRange().second, 200.0);
   }
 
+  void markersAreDrawnInTheirColoursOverTheCloud() {
+    view_->setCloud(twoPatches());
+    view_->setView(ViewDirection::Top);
+    view_->setColorMode(ColorMode::Height);
+    const Eigen::Vector3f on_low(-30.f, -10.f, 0.5f), on_high(30.f, 5.f, 10.5f);
+    view_->setMarkers({{on_low, QColor(255, 255, 0), QStringLiteral("GCP01 +0.012")},
+                       {on_high, QColor(0, 255, 0), QStringLiteral("RC01 -0.030")}},
+                      16.f);
+    QCOMPARE(view_->markerCount(), size_t(2));
+    const QImage image = render(QStringLiteral("viewport_markers"));
+    const QColor low = image.pixelColor(view_->project(on_low).toPoint());
+    const QColor high = image.pixelColor(view_->project(on_high).toPoint());
+    // Spheres are shaded: the centre pixel is near the colour, not exactly it.
+    QVERIFY2(low.red() > 180 && low.green() > 180 && low.blue() < 90, qPrintable(low.name()));
+    QVERIFY2(high.green() > 180 && high.red() < 90 && high.blue() < 90, qPrintable(high.name()));
+    view_->setMarkers({});
+    QCOMPARE(view_->markerCount(), size_t(0));
+    const QImage cleared = render(QStringLiteral("viewport_markers_cleared"));
+    const QColor under = cleared.pixelColor(view_->project(on_high).toPoint());
+    QVERIFY2(under.red() > 150 && under.green() < 90, qPrintable(under.name()));  // the red patch
+  }
+
   void pickReturnsThePointUnderTheCursor() {
     view_->setCloud(twoPatches());
     view_->setView(ViewDirection::Top);

@@ -25,6 +25,7 @@
 #include "support/copc_validator.h"
 #include "support/screenshot.h"
 #include "support/small_project.h"
+#include "ui/checkpoints_panel.h"
 #include "ui/engine_controller.h"
 #include "ui/export_dialog.h"
 #include "ui/loops_panel.h"
@@ -353,6 +354,32 @@ class TestWorkflow : public QObject {
     validateLas(out + QStringLiteral("/map.las"));
     test::grabAndSave(&w, QStringLiteral("workflow_main_window"));
 
+    // Checkpoints: imported as an undoable decision, the current map checked at once, the
+    // dock and the viewport markers show them, and the accuracy report carries their table.
+    QString checkpoint_csv =
+        QFileInfo(project_path_).dir().filePath(QStringLiteral("survey/checkpoints.csv"));
+    if (!QFile::exists(checkpoint_csv))
+      checkpoint_csv = QFileInfo(project_path_).dir().filePath(QStringLiteral("checkpoints.csv"));
+    QVERIFY2(QFile::exists(checkpoint_csv), qPrintable(checkpoint_csv));
+    const int undo_before_checkpoints = w.document()->undoStack()->count();
+    const bool had_checkpoints = !w.document()->project().checkpoints_path.empty();  // the demo
+    w.importCheckpoints(checkpoint_csv);
+    QCOMPARE(w.document()->undoStack()->count(),
+             undo_before_checkpoints + (had_checkpoints ? 0 : 1));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.pipeline()->snapshot()->checkpoints.has_value() && !w.engine()->busy(), kStageTimeoutMs);
+    const auto& checked = *w.pipeline()->snapshot()->checkpoints;
+    QVERIFY2(checked.figures.count_v >= 30, qPrintable(QString::number(checked.figures.count_v)));
+    QVERIFY2(checked.figures.rmse_v_m > 0.0 && checked.figures.rmse_v_m < 0.06,
+             qPrintable(QString::number(checked.figures.rmse_v_m)));
+    QCOMPARE(w.checkpointsPanel()->table()->rowCount(), int(checked.residuals.size()));
+    QCOMPARE(w.viewport()->markerCount(), checked.residuals.size());
+    QCOMPARE(w.pipeline()->history().back().checkpoint_rmse_v_m, checked.figures.rmse_v_m);
+    w.findChild<QDockWidget*>(QStringLiteral("checkpointsDock"))->raise();
+    QTest::qWait(200);
+    test::grabAndSave(w.checkpointsPanel(), QStringLiteral("workflow_checkpoints"));
+    test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_checkpoints"));
+
     // File → Export Accuracy Report: the same engine as the CLI's `report`, PDF and HTML.
     const QString report_pdf = dir_.filePath(QStringLiteral("accuracy-report.pdf"));
     const QString report_html = dir_.filePath(QStringLiteral("accuracy-report.html"));
@@ -364,6 +391,9 @@ class TestWorkflow : public QObject {
     const QString html = QString::fromUtf8(html_file.readAll());
     QVERIFY(html.contains(QStringLiteral("Positional accuracy report")));
     QVERIFY(html.contains(w.pipeline()->snapshot()->session_names[0]));
+    const QString rmse_v_cm = QString::number(100.0 * checked.figures.rmse_v_m, 'f', 1);
+    QVERIFY2(html.contains(QStringLiteral("vertical (RMSE<sub>V</sub>)")), "no checkpoint table");
+    QVERIFY2(html.contains(QStringLiteral("<td>%1</td>").arg(rmse_v_cm)), qPrintable(rmse_v_cm));
 
     // Re-verify the chosen loop by ICP: a fresh measurement, the same verdict on the same data.
     {
