@@ -1102,6 +1102,50 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
         <source>Checkpoints RMSE_V (m)</source>
         <translation>检查点 RMSE_V (m)</translation>
     </message>
+    <message>
+        <source>&lt;br&gt;&lt;i&gt;A step is running: its results appear when it ends; Cancel (status bar) keeps the results so far.&lt;/i&gt;</source>
+        <translation>&lt;br&gt;&lt;i&gt;正在运行一个步骤：结束后显示其结果；取消（状态栏）会保留已有结果。&lt;/i&gt;</translation>
+    </message>
+    <message numerus="yes">
+        <source>Project open: %n session(s). &lt;b&gt;Next:&lt;/b&gt; 1. Scene Graph.</source>
+        <translation>
+            <numerusform>项目已打开：%n 个架次。&lt;b&gt;下一步：&lt;/b&gt;1. 场景图。</numerusform>
+        </translation>
+    </message>
+    <message numerus="yes">
+        <source>&lt;br&gt;&lt;b&gt;%n session(s) flagged&lt;/b&gt;: read why in the Sessions dock before trusting the map.</source>
+        <translation>
+            <numerusform>&lt;br&gt;&lt;b&gt;%n 个架次被标记&lt;/b&gt;：请先在架次面板中查看原因，再信任该地图。</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>1. Scene Graph.</source>
+        <translation>1. 场景图。</translation>
+    </message>
+    <message>
+        <source>review the loops (Loop review), then 2. RTK Alignment.</source>
+        <translation>审查回环（回环审查），然后 2. RTK 对齐。</translation>
+    </message>
+    <message>
+        <source>check the clock offsets (RTK alignment), then 3. Coarse.</source>
+        <translation>检查时钟偏移（RTK 对齐），然后 3. 粗优化。</translation>
+    </message>
+    <message>
+        <source>4. Fine: One Step, or Fine: To Convergence.</source>
+        <translation>4. 精优化：单步，或 精优化：直至收敛。</translation>
+    </message>
+    <message>
+        <source>check Overlap QA and Checkpoints, then File → Export Map and Trajectories and File → Export Accuracy Report.</source>
+        <translation>检查重叠质检和检查点，然后 文件 → 导出地图和轨迹 以及 文件 → 导出精度报告。</translation>
+    </message>
+    <message>
+        <source>another fine step, or Fine: To Convergence.</source>
+        <translation>再做一步精优化，或 精优化：直至收敛。</translation>
+    </message>
+    <message>
+        <source>&lt;br&gt;&lt;b&gt;Next:&lt;/b&gt; %1</source>
+        <translation>&lt;br&gt;&lt;b&gt;下一步：&lt;/b&gt;%1</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::OverlapPanel</name>

@@ -15,6 +15,7 @@
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "pipeline/parameters.h"
 #include "ui/project_document.h"
@@ -39,6 +40,7 @@ OptimisationPanel::OptimisationPanel(ProjectDocument* document, PipelineControll
     : QWidget(parent), document_(document), controller_(controller) {
   setObjectName(QStringLiteral("optimisationPanel"));
   status_ = new QLabel(tr("Open a project, then run the stages in order."));
+  status_->setObjectName(QStringLiteral("stageHint"));
   status_->setWordWrap(true);
   auto* grid = new QGridLayout;
   auto add_button = [&](const QString& id, const QString& text, const QString& tip, int row,
@@ -198,16 +200,33 @@ void OptimisationPanel::refreshParameters() {
 }
 
 void OptimisationPanel::setBusy(bool busy) {
+  busy_ = busy;
   for (auto& [id, button] : buttons_) button->setEnabled(!busy && controller_->workspace());
   reset_stage_->setEnabled(!busy && controller_->workspace());
+  showHint();
 }
 
 void OptimisationPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
-  if (!snapshot) {
-    status_->setText(tr("Open a project, then run the stages in order."));
-    return;
-  }
-  const auto& s = *snapshot;
+  snapshot_ = std::move(snapshot);
+  showHint();
+}
+
+void OptimisationPanel::showHint() {
+  status_->setText(hintText());
+}
+
+// What has been reached, what each scene's optimisation did, and what to do next.
+QString OptimisationPanel::hintText() const {
+  if (!controller_->workspace()) return tr("Open a project, then run the stages in order.");
+  const QString running =
+      busy_ ? tr("<br><i>A step is running: its results appear when it ends; Cancel (status "
+                 "bar) keeps the results so far.</i>")
+            : QString();
+  if (!snapshot_)
+    return tr("Project open: %n session(s). <b>Next:</b> 1. Scene Graph.", nullptr,
+              int(controller_->workspace()->sessions.size())) +
+           running;
+  const auto& s = *snapshot_;
   QString text = tr("Reached: <b>%1</b>.").arg(PipelineController::stageTitle(s.reached));
   if (s.reached == Stage::Fine)
     text += s.fine_done ? tr(" The fine stage has converged.") : tr(" More fine steps possible.");
@@ -224,7 +243,35 @@ void OptimisationPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot)
                   .arg(scene.fine.back().planes)
                   .arg(QString::fromStdString(scene.fine.back().message).left(80));
   }
-  status_->setText(text);
+  const auto flagged = std::count_if(s.session_flags.begin(), s.session_flags.end(),
+                                     [](const auto& flags) { return !flags.empty(); });
+  if (flagged > 0)
+    text +=
+        tr("<br><b>%n session(s) flagged</b>: read why in the Sessions dock before "
+           "trusting the map.",
+           nullptr, int(flagged));
+  QString next;
+  switch (s.reached) {
+    case Stage::Import:
+      next = tr("1. Scene Graph.");
+      break;
+    case Stage::SceneGraph:
+      next = tr("review the loops (Loop review), then 2. RTK Alignment.");
+      break;
+    case Stage::Rtk:
+      next = tr("check the clock offsets (RTK alignment), then 3. Coarse.");
+      break;
+    case Stage::Coarse:
+      next = tr("4. Fine: One Step, or Fine: To Convergence.");
+      break;
+    case Stage::Fine:
+    case Stage::Export:
+      next = s.fine_done ? tr("check Overlap QA and Checkpoints, then File → Export Map and "
+                              "Trajectories and File → Export Accuracy Report.")
+                         : tr("another fine step, or Fine: To Convergence.");
+      break;
+  }
+  return text + tr("<br><b>Next:</b> %1").arg(next) + running;
 }
 
 void OptimisationPanel::refreshHistory() {

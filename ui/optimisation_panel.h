@@ -38,12 +38,17 @@ class OptimisationPanel : public QWidget {
   widgets::SeriesPlot* ateCurve() const { return ate_curve_; }
   QWidget* parameterEditor(const QString& group, const QString& name) const;
   void setBusy(bool busy);
+  /// The hint under the stage buttons: the state reached and the next action.
+  QString hintText() const;
 
  private:
   QWidget* makeParameterForm();
+  void showHint();
   ProjectDocument* document_;
   PipelineController* controller_;
   QLabel* status_ = nullptr;
+  std::shared_ptr<const RunSnapshot> snapshot_;
+  bool busy_ = false;
   std::map<QString, QPushButton*> buttons_;
   QComboBox* reset_stage_ = nullptr;
   QTableWidget* metrics_ = nullptr;

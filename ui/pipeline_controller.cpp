@@ -55,6 +55,81 @@ double worstOverlap(const std::vector<eval::PairOverlap>& pairs) {
   return worst;
 }
 
+// The figures of the run's current state that need no map preview (on the worker).
+MetricRow stepMetrics(const pipeline::StagedRun& run, const std::vector<Trajectory>& truth,
+                      const QString& label, bool with_thickness = true) {
+  const auto& r = run.result();
+  MetricRow m;
+  m.label = label;
+  m.stage = r.reached;
+  m.scenes = int(r.scenes.size());
+  for (const auto& l : r.scene_graph.loops) (l.accepted ? m.loops_accepted : m.loops_rejected)++;
+  for (const auto& scene : r.scenes) {
+    if (!scene.fine.empty())
+      m.cost = (std::isnan(m.cost) ? 0.0 : m.cost) + scene.fine.back().cost_after;
+    else if (scene.coarse.ok)
+      m.cost = (std::isnan(m.cost) ? 0.0 : m.cost) + scene.coarse.cost_after;
+  }
+  // Sharpness at a loose planarity test, so that a blurred map's thick planes still count.
+  if (with_thickness && atLeast(r.reached, Stage::SceneGraph))
+    m.thickness_m = run.mapThickness(0.2);
+  if (!truth.empty() && atLeast(r.reached, Stage::Rtk)) {
+    const auto error = eval::trajectoryError(r.poses, truth);
+    m.ate_m = error.ate_m, m.ate_aligned_m = error.ate_aligned_m;
+  }
+  return m;
+}
+
+size_t fineIterations(const pipeline::StagedRun& run) {
+  size_t n = 0;
+  for (const auto& scene : run.result().scenes) n = std::max(n, scene.fine.size());
+  return n;
+}
+
+// Runs the missing stages up to `target` one by one, the fine stage iteration by iteration.
+// Every state on the way gets a row in `log`, except the last: the job's snapshot gives its row
+// (with the map preview's figures) under `log.final_label`. A `cause` (the user's decision that
+// made the job) heads every label.
+Expected<void> runRecorded(pipeline::StagedRun& run, Stage target,
+                           const std::vector<Trajectory>& truth, ProgressSink& progress,
+                           StepLog& log, const QString& cause = {}) {
+  std::vector<Stage> stages;
+  for (Stage s : {Stage::SceneGraph, Stage::Rtk, Stage::Coarse})
+    if (static_cast<int>(s) <= static_cast<int>(target) && !atLeast(run.reached(), s))
+      stages.push_back(s);
+  const bool fine = target == Stage::Fine && !run.fineDone();
+  const size_t fine_budget = fine ? size_t(std::max(1, run.options().fine.max_iterations)) : 0;
+  const double units = double(stages.size() + fine_budget);
+  size_t unit = 0;
+  auto next_share = [&] {
+    const double a = std::min(1.0, double(unit) / units),
+                 b = std::min(1.0, double(unit + 1) / units);
+    ++unit;
+    return progress.child(a, b);
+  };
+  auto finish = [&](QString label, bool last) {
+    if (!cause.isEmpty()) label = QStringLiteral("%1: %2").arg(cause, label);
+    if (last)
+      log.final_label = label;
+    else
+      log.rows.push_back(stepMetrics(run, truth, label));
+  };
+  for (Stage s : stages) {
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "cancelled");
+    auto share = next_share();
+    if (auto ok = run.runUntil(s, share); !ok) return ok;
+    finish(PipelineController::stageTitle(s), s == target);
+  }
+  while (fine && !run.fineDone()) {
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "fine stage cancelled");
+    auto share = next_share();
+    auto more = run.stepFine(share);
+    if (!more) return tl::unexpected(more.error());
+    finish(PipelineController::tr("fine %1").arg(fineIterations(run)), !*more);
+  }
+  return {};
+}
+
 // The map of the run's current poses against the surveyed checkpoints (on the worker).
 void checkAgainstCheckpoints(RunSnapshot& snap, const std::vector<io::Session>& sessions,
                              const pipeline::RunResult& r, const CheckpointSet* set,
@@ -170,26 +245,9 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
     snap->before_label = previous->metrics.label;
   }
   progress.report(0.8, "metrics");
+  snap->metrics = stepMetrics(run, truth, label, !reuse_preview);
   auto& m = snap->metrics;
-  m.label = label;
-  m.stage = r.reached;
-  m.scenes = int(r.scenes.size());
-  for (const auto& l : r.scene_graph.loops) (l.accepted ? m.loops_accepted : m.loops_rejected)++;
-  for (const auto& scene : r.scenes) {
-    if (!scene.fine.empty())
-      m.cost = (std::isnan(m.cost) ? 0.0 : m.cost) + scene.fine.back().cost_after;
-    else if (scene.coarse.ok)
-      m.cost = (std::isnan(m.cost) ? 0.0 : m.cost) + scene.coarse.cost_after;
-  }
-  // Sharpness at a loose planarity test, so that a blurred map's thick planes still count.
-  if (reuse_preview)
-    m.thickness_m = previous->metrics.thickness_m;
-  else if (atLeast(r.reached, Stage::SceneGraph))
-    m.thickness_m = run.mapThickness(0.2);
-  if (!truth.empty() && atLeast(r.reached, Stage::Rtk)) {
-    const auto error = eval::trajectoryError(r.poses, truth);
-    m.ate_m = error.ate_m, m.ate_aligned_m = error.ate_aligned_m;
-  }
+  if (reuse_preview) m.thickness_m = previous->metrics.thickness_m;
   m.overlap_p95_m = worstOverlap(snap->overlap);
   if (reuse_preview) {
     snap->checkpoints = previous->checkpoints;
@@ -274,39 +332,41 @@ bool PipelineController::startJob(const QString& title, const QString& label, St
   auto checkpoints = checkpoints_;
   auto previous = snapshot_;
   auto result = std::make_shared<std::shared_ptr<RunSnapshot>>();
+  auto log = std::make_shared<StepLog>();
   checkpoints_pending_ = false;  // this step checks them
   return engine_->start(
       title,
-      [run, ws, truth, checkpoints, previous, result, label,
+      [run, ws, truth, checkpoints, previous, result, log, label,
        step](ProgressSink& progress) -> QString {
         ProgressSink step_progress = progress.child(0.0, 0.8);
-        auto ok = step(*run, step_progress);
+        auto ok = step(*run, step_progress, *log);
         // Even a failed or cancelled step leaves a consistent state worth showing.
         ProgressSink snap_progress = progress.child(0.8, 1.0);
-        *result = makeSnapshot(*run, ws->sessions, truth, checkpoints.get(), previous.get(), label,
+        const QString name = ok && !log->final_label.isEmpty() ? log->final_label : label;
+        *result = makeSnapshot(*run, ws->sessions, truth, checkpoints.get(), previous.get(), name,
                                progress.cancelled(), snap_progress);
         if (!ok) return QString::fromStdString(ok.error().describe());
         return QString();
       },
-      [this, result](const QString& error) {
+      [this, result, log](const QString& error) {
         if (!*result) return;
         snapshot_ = *result;
-        if (error.isEmpty()) {
-          history_.push_back(snapshot_->metrics);
-          Q_EMIT historyChanged();
-        } else {
-          Q_EMIT failed(error);
-        }
+        // The states passed on the way are real states even when the job then failed.
+        history_.insert(history_.end(), log->rows.begin(), log->rows.end());
+        if (error.isEmpty()) history_.push_back(snapshot_->metrics);
+        if (!log->rows.empty() || error.isEmpty()) Q_EMIT historyChanged();
+        if (!error.isEmpty()) Q_EMIT failed(error);
         Q_EMIT snapshotChanged(snapshot_);
       });
 }
 
 bool PipelineController::runStage(Stage stage) {
   if (static_cast<int>(stage) > static_cast<int>(target_)) target_ = stage;
-  return startJob(tr("Running the %1").arg(stageTitle(stage)), stageTitle(stage),
-                  [stage](pipeline::StagedRun& run, ProgressSink& progress) {
-                    return run.runUntil(stage, progress);
-                  });
+  return startJob(
+      tr("Running the %1").arg(stageTitle(stage)), stageTitle(stage),
+      [stage, truth = truth_](pipeline::StagedRun& run, ProgressSink& progress, StepLog& log) {
+        return runRecorded(run, stage, truth, progress, log);
+      });
 }
 
 bool PipelineController::stepFine() {
@@ -314,7 +374,15 @@ bool PipelineController::stepFine() {
   const int step =
       snapshot_ && !snapshot_->scenes.empty() ? int(snapshot_->scenes.front().fine.size()) + 1 : 1;
   return startJob(tr("Fine iteration %1").arg(step), tr("fine %1").arg(step),
-                  [](pipeline::StagedRun& run, ProgressSink& progress) -> Expected<void> {
+                  [truth = truth_](pipeline::StagedRun& run, ProgressSink& progress,
+                                   StepLog& log) -> Expected<void> {
+                    // The stages "One Step" runs first are states of their own.
+                    if (!atLeast(run.reached(), Stage::Coarse)) {
+                      if (auto ok = runRecorded(run, Stage::Coarse, truth, progress, log); !ok)
+                        return ok;
+                      log.rows.push_back(stepMetrics(run, truth, log.final_label));
+                      log.final_label.clear();
+                    }
                     auto more = run.stepFine(progress);
                     if (!more) return tl::unexpected(more.error());
                     return {};
@@ -325,7 +393,7 @@ bool PipelineController::resetTo(Stage stage) {
   target_ = stage;
   return startJob(tr("Reset to the %1").arg(stageTitle(stage)),
                   tr("reset to %1").arg(stageTitle(stage)),
-                  [stage](pipeline::StagedRun& run, ProgressSink&) -> Expected<void> {
+                  [stage](pipeline::StagedRun& run, ProgressSink&, StepLog&) -> Expected<void> {
                     run.resetTo(stage);
                     return {};
                   });
@@ -336,9 +404,11 @@ bool PipelineController::reverifyLoops(const std::vector<size_t>& loops) {
   const Stage target = target_;
   return startJob(tr("Re-verifying %n loop(s) by ICP", nullptr, int(loops.size())),
                   tr("re-verify %n loop(s)", nullptr, int(loops.size())),
-                  [loops, target](pipeline::StagedRun& run, ProgressSink& progress) {
+                  [loops, target, truth = truth_](pipeline::StagedRun& run, ProgressSink& progress,
+                                                  StepLog& log) {
                     if (auto ok = run.reverifyLoops(loops, progress); !ok) return ok;
-                    return run.runUntil(target, progress);
+                    return runRecorded(run, target, truth, progress, log,
+                                       tr("re-verify %n loop(s)", nullptr, int(loops.size())));
                   });
 }
 
@@ -369,10 +439,11 @@ void PipelineController::recompute() {
   }
   const Stage first = invalidated_;
   const Stage target = target_;
+  const QString cause = pending_label_.isEmpty() ? tr("recompute") : pending_label_;
   const bool started = startJob(
-      tr("Recomputing from the %1").arg(stageTitle(first)),
-      pending_label_.isEmpty() ? tr("recompute") : pending_label_,
-      [options, first, target](pipeline::StagedRun& run, ProgressSink& progress) {
+      tr("Recomputing from the %1").arg(stageTitle(first)), cause,
+      [options, first, target, cause, truth = truth_](pipeline::StagedRun& run,
+                                                      ProgressSink& progress, StepLog& log) {
         if (first == Stage::SceneGraph && atLeast(run.reached(), Stage::SceneGraph)) {
           run.setOptions(options, Stage::Rtk);  // the scene graph itself stays
           if (auto ok = run.setLoopDecisions(options.loop_overrides, options.manual_loops); !ok)
@@ -380,7 +451,7 @@ void PipelineController::recompute() {
         } else {
           run.setOptions(options, first);
         }
-        return run.runUntil(target, progress);
+        return runRecorded(run, target, truth, progress, log, cause);
       });
   if (started) recompute_pending_ = false, invalidated_ = Stage::Export;
 }

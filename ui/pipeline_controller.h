@@ -88,6 +88,13 @@ struct RunSnapshot {
   QString checkpoint_error;
 };
 
+/// What a job passed on its way to its final state: a metrics row per stage or fine iteration
+/// (the final state's row comes from its snapshot), and the final state's name.
+struct StepLog {
+  std::vector<MetricRow> rows;
+  QString final_label;  ///< empty: the job's own label
+};
+
 /// The project's surveyed checkpoints as read from their file.
 struct CheckpointSet {
   std::vector<io::Checkpoint> points;
@@ -155,7 +162,7 @@ class PipelineController : public QObject {
   void idle();
 
  private:
-  using Step = std::function<Expected<void>(pipeline::StagedRun&, ProgressSink&)>;
+  using Step = std::function<Expected<void>(pipeline::StagedRun&, ProgressSink&, StepLog&)>;
   bool startJob(const QString& title, const QString& label, Step step);
   void onDocumentChanged(ProjectChange change, pipeline::Stage stage, const QString& description);
   void recompute();

@@ -144,6 +144,9 @@ class TestWorkflow : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.workspace() != nullptr && !w.engine()->busy(), kStageTimeoutMs);
     QCOMPARE(w.sessionsPanel()->rowCount(), 4);
     QVERIFY(!w.isWindowModified());
+    // The hint names the state and the next action, not "open a project" with one open.
+    QVERIFY2(w.optimisationPanel()->hintText().contains(QStringLiteral("Next:</b> 1. Scene Graph")),
+             qPrintable(w.optimisationPanel()->hintText()));
 
     // 1. Scene graph, from the optimisation panel's button.
     const int ticks_before = ticks;
@@ -178,8 +181,10 @@ class TestWorkflow : public QObject {
     QVERIFY(distinctColours(submaps, QColor(25, 28, 34)) >= 2);
 
     // 2. RTK, 3. coarse, 4. one fine step, then to convergence.
+    QVERIFY(w.optimisationPanel()->hintText().contains(QStringLiteral("2. RTK Alignment")));
     QTest::mouseClick(button(w, "runRtk"), Qt::LeftButton);
     QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Rtk), kStageTimeoutMs);
+    QVERIFY(w.optimisationPanel()->hintText().contains(QStringLiteral("3. Coarse")));
     const double ate_rtk = w.pipeline()->snapshot()->metrics.ate_m;
     QTest::mouseClick(button(w, "runCoarse"), Qt::LeftButton);
     QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Coarse), kStageTimeoutMs);
@@ -198,6 +203,17 @@ class TestWorkflow : public QObject {
     QVERIFY(full.thickness_m > 0.0);
     QCOMPARE(w.optimisationPanel()->metricsTable()->rowCount(),
              int(w.pipeline()->history().size()));
+    // Every fine iteration of "To Convergence" is a row of its own: fine 1 … fine N.
+    {
+      const size_t iterations = w.pipeline()->snapshot()->scenes.front().fine.size();
+      QVERIFY(iterations >= 2);
+      QStringList labels;
+      for (const auto& row : w.pipeline()->history()) labels << row.label;
+      for (size_t k = 1; k <= iterations; ++k)
+        QVERIFY2(labels.contains(QStringLiteral("fine %1").arg(k)), qPrintable(labels.join(", ")));
+      QCOMPARE(labels.back(), QStringLiteral("fine %1").arg(iterations));
+      QVERIFY(w.optimisationPanel()->hintText().contains(QStringLiteral("Export Accuracy Report")));
+    }
     QVERIFY(w.optimisationPanel()->curve()->seriesCount() >= 2);
     w.findChild<QDockWidget*>(QStringLiteral("optimisationDock"))->raise();
     QTest::qWait(200);
