@@ -19,6 +19,8 @@
 #include <QMimeData>
 #include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -91,7 +93,27 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   restoreSettings();
   connect(viewport_, &widgets::PointCloudViewport::pointPicked, this, &MainWindow::onPointPicked);
   updateTitle();
-  resize(1280, 800);
+  if (!QSettings().contains(QStringLiteral("window/geometry")))
+    fitToScreen(screen() ? screen()->availableGeometry() : QRect(0, 0, 1280, 800));
+}
+
+void MainWindow::fitToScreen(const QRect& available) {
+  // Most of the screen, a margin for the window frame; never below the smallest laptop panel.
+  const QSize size(std::max(1024, int(available.width() * 0.96)),
+                   std::max(700, int(available.height() * 0.94)));
+  resize(size);
+  move(available.topLeft() + QPoint((available.width() - size.width()) / 2, 0));
+  // The viewport keeps the larger share; docks get room in proportion, within readable bounds.
+  const int right = std::clamp(int(size.width() * 0.36), 480, 760);
+  const int bottom = std::clamp(int(size.height() * 0.28), 190, 380);
+  auto proportion_docks = [this, right, bottom] {
+    if (auto* dock = findChild<QDockWidget*>(QStringLiteral("optimisationDock")))
+      resizeDocks({dock}, {right}, Qt::Horizontal);
+    if (auto* dock = findChild<QDockWidget*>(QStringLiteral("sessionsDock")))
+      resizeDocks({dock}, {bottom}, Qt::Vertical);
+  };
+  proportion_docks();
+  QTimer::singleShot(0, this, proportion_docks);  // again once the layout has run
 }
 
 MainWindow::~MainWindow() = default;
@@ -100,7 +122,18 @@ QDockWidget* MainWindow::addDock(QWidget* widget, const QString& title, const QS
                                  Qt::DockWidgetArea area) {
   auto* dock = new QDockWidget(title, this);
   dock->setObjectName(name);
-  dock->setWidget(widget);
+  // A panel taller or wider than its dock scrolls instead of forcing the window past the
+  // screen (the docks' minimum sizes add up: right group + bottom group + chrome).
+  if (qobject_cast<QAbstractScrollArea*>(widget) || qobject_cast<QLabel*>(widget)) {
+    dock->setWidget(widget);
+  } else {
+    auto* scroll = new QScrollArea;
+    scroll->setObjectName(name + QStringLiteral("Scroll"));
+    scroll->setWidget(widget);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    dock->setWidget(scroll);
+  }
   addDockWidget(area, dock);
   return dock;
 }
@@ -273,12 +306,6 @@ void MainWindow::createDocks() {
   tabifyDockWidget(graph_dock, rtk_dock);
   tabifyDockWidget(rtk_dock, undo_dock);
   optim_dock->raise();
-  // Sensible first-start proportions; restoreSettings() overrides them with the saved state.
-  QTimer::singleShot(0, this, [this, log_dock, info_dock] {
-    if (QSettings().contains(QStringLiteral("window/state"))) return;
-    resizeDocks({log_dock}, {230}, Qt::Vertical);
-    resizeDocks({info_dock}, {460}, Qt::Horizontal);
-  });
   connect(graph_panel_, &SceneGraphPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
   connect(loops_, &LoopsPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
   connect(overlap_, &OverlapPanel::drapeRequested, this, &MainWindow::drapeOverlap);

@@ -68,6 +68,9 @@ class MainWindow : public QMainWindow {
   OverlapPanel* overlapPanel() const { return overlap_; }
   CheckpointsPanel* checkpointsPanel() const { return checkpoints_; }
   QUndoView* undoView() const { return undo_view_; }
+  /// Sizes and places the window and its docks for a screen whose available area is
+  /// `available` (a first start without saved geometry uses the window's screen).
+  void fitToScreen(const QRect& available);
   /// Where the demo project is simulated and kept.
   static QString demoFolder();
 

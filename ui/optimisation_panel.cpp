@@ -88,21 +88,19 @@ OptimisationPanel::OptimisationPanel(ProjectDocument* document, PipelineControll
   curve_ = new widgets::SeriesPlot;
   curve_->setObjectName(QStringLiteral("metricsCurve"));
   curve_->setIntegerX(true);
-  curve_->setMinimumHeight(180);
   ate_curve_ = new widgets::SeriesPlot;
   ate_curve_->setObjectName(QStringLiteral("ateCurve"));
   ate_curve_->setIntegerX(true);
-  ate_curve_->setMinimumHeight(180);
 
   auto* tabs = new QTabWidget;
   auto* results = new QWidget;
   auto* results_layout = new QVBoxLayout(results);
   results_layout->setContentsMargins(0, 0, 0, 0);
   results_layout->addWidget(metrics_, 1);
-  auto* curves = new QHBoxLayout;
-  curves->addWidget(curve_, 1);
-  curves->addWidget(ate_curve_, 1);
-  results_layout->addLayout(curves, 1);
+  curves_ = new QBoxLayout(QBoxLayout::LeftToRight);
+  curves_->addWidget(curve_, 1);
+  curves_->addWidget(ate_curve_, 1);
+  results_layout->addLayout(curves_, 1);
   tabs->addTab(results, tr("Results"));
   tabs->addTab(makeParameterForm(), tr("Parameters"));
 
@@ -197,6 +195,14 @@ void OptimisationPanel::refreshParameters() {
     if (auto* spin = qobject_cast<QSpinBox*>(editor)) spin->setValue(int(value));
     if (auto* spin = qobject_cast<QDoubleSpinBox*>(editor)) spin->setValue(value);
   }
+}
+
+void OptimisationPanel::resizeEvent(QResizeEvent* event) {
+  // Side by side where both charts fit at their readable size, else one above the other.
+  const int side_by_side = curve_->minimumWidth() + ate_curve_->minimumWidth() + 24;
+  curves_->setDirection(width() >= side_by_side ? QBoxLayout::LeftToRight
+                                                : QBoxLayout::TopToBottom);
+  QWidget::resizeEvent(event);
 }
 
 void OptimisationPanel::setBusy(bool busy) {

@@ -11,6 +11,7 @@
 #include "ui/pipeline_controller.h"
 
 class QAbstractSpinBox;
+class QBoxLayout;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -41,6 +42,9 @@ class OptimisationPanel : public QWidget {
   /// The hint under the stage buttons: the state reached and the next action.
   QString hintText() const;
 
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
  private:
   QWidget* makeParameterForm();
   void showHint();
@@ -52,6 +56,7 @@ class OptimisationPanel : public QWidget {
   std::map<QString, QPushButton*> buttons_;
   QComboBox* reset_stage_ = nullptr;
   QTableWidget* metrics_ = nullptr;
+  QBoxLayout* curves_ = nullptr;
   widgets::SeriesPlot* curve_ = nullptr;      ///< plane thickness per step
   widgets::SeriesPlot* ate_curve_ = nullptr;  ///< ATE per step, when the truth is known
   std::map<QString, QWidget*> editors_;       ///< "group.name" -> spin box or check box

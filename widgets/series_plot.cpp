@@ -2,6 +2,7 @@
 
 #include <QAreaSeries>
 #include <QChart>
+#include <QFont>
 #include <QLegendMarker>
 #include <QLineSeries>
 #include <QScatterSeries>
@@ -15,8 +16,13 @@ namespace widgets {
 SeriesPlot::SeriesPlot(QWidget* parent) : QChartView(new QChart, parent) {
   setRenderHint(QPainter::Antialiasing);
   chart()->legend()->setAlignment(Qt::AlignBottom);
+  QFont legend_font = chart()->legend()->font();
+  legend_font.setPointSizeF(legend_font.pointSizeF() * 0.85);
+  chart()->legend()->setFont(legend_font);
   chart()->setMargins(QMargins(4, 4, 4, 4));
-  setMinimumSize(320, 220);
+  // Below this the axis titles, tick labels and legend entries get elided: a panel that has
+  // less room scrolls (the application's docks are scroll areas) rather than squeezing it.
+  setMinimumSize(380, 300);
 }
 
 void SeriesPlot::clear() {

@@ -6,3 +6,4 @@ umf_add_test(test_workflow SOURCES test_workflow.cpp LIBS umf_ui nlohmann_json::
 umf_add_test(test_sessions_panel SOURCES test_sessions_panel.cpp LIBS umf_ui LABELS gui)
 umf_add_test(test_loops_panel SOURCES test_loops_panel.cpp LIBS umf_ui LABELS gui)
 umf_add_test(test_checkpoints_panel SOURCES test_checkpoints_panel.cpp LIBS umf_ui LABELS gui)
+umf_add_test(test_layouts SOURCES test_layouts.cpp LIBS umf_ui LABELS "gui;slow" TIMEOUT 900)
