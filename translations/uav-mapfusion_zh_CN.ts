@@ -434,6 +434,14 @@
             <numerusform>清除 %n 个回环的决定</numerusform>
         </translation>
     </message>
+    <message>
+        <source>Pick Manual Loop in Viewport</source>
+        <translation>在视图中拾取手动回环</translation>
+    </message>
+    <message>
+        <source>Click two keyframes on the trajectories in the viewport; their submaps are shown before ICP, then the loop is added</source>
+        <translation>在视图中的轨迹上点击两个关键帧；先显示 ICP 之前的子地图，然后添加回环</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::MainWindow</name>
@@ -924,6 +932,40 @@
 %1</source>
         <translation>阶段耗时：
 %1</translation>
+    </message>
+    <message>
+        <source>Manual loops need the scene graph&apos;s keyframes: run 1. Scene Graph first</source>
+        <translation>手动回环需要场景图的关键帧：请先运行 1. 场景图</translation>
+    </message>
+    <message>
+        <source>Manual loop: click the first keyframe on a trajectory (View → Show the Map cancels)</source>
+        <translation>手动回环：在轨迹上点击第一个关键帧（视图 → 显示地图 可取消）</translation>
+    </message>
+    <message>
+        <source>Manual loop cancelled</source>
+        <translation>手动回环已取消</translation>
+    </message>
+    <message>
+        <source>Manual loop: no other keyframe there; click on a trajectory</source>
+        <translation>手动回环：此处没有其他关键帧；请点击轨迹</translation>
+    </message>
+    <message>
+        <source>Manual loop: first keyframe %1; click the second</source>
+        <translation>手动回环：第一个关键帧 %1；请点击第二个</translation>
+    </message>
+    <message>
+        <source>Manual loop %1 ↔ %2: the submaps before ICP</source>
+        <translation>手动回环 %1 ↔ %2：ICP 之前的子地图</translation>
+    </message>
+    <message>
+        <source>Add Manual Loop</source>
+        <translation>添加手动回环</translation>
+    </message>
+    <message>
+        <source>%1.
+Add this loop? ICP verifies it from this placement.</source>
+        <translation>%1。
+添加此回环？ICP 将从此位置开始验证。</translation>
     </message>
 </context>
 <context>

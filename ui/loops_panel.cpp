@@ -50,6 +50,11 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   reverify_->setObjectName(QStringLiteral("reverifyLoop"));
   reverify_->setToolTip(tr("Run ICP again on the selected loops with the current parameters"));
   manual_ = new QPushButton(tr("Add Manual Loop…"));
+  pick_ = new QPushButton(tr("Pick Manual Loop in Viewport"));
+  pick_->setObjectName(QStringLiteral("pickManualLoop"));
+  pick_->setToolTip(
+      tr("Click two keyframes on the trajectories in the viewport; their submaps "
+         "are shown before ICP, then the loop is added"));
   reject_->setObjectName(QStringLiteral("rejectLoop"));
   accept_->setObjectName(QStringLiteral("acceptLoop"));
   reject_->setToolTip(tr("Reject the selected loops: the optimiser will not use them"));
@@ -62,7 +67,7 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   filters->addWidget(status_);
   filters->addWidget(search_, 1);
   auto* buttons = new QHBoxLayout;
-  for (auto* b : {reject_, accept_, clear_, reverify_, manual_}) buttons->addWidget(b);
+  for (auto* b : {reject_, accept_, clear_, reverify_, pick_, manual_}) buttons->addWidget(b);
   buttons->addStretch();
   auto* keys = new QLabel(
       tr("Keys: A accept, R reject, U clear, J / K next / previous, Enter show the pair"));
@@ -83,6 +88,7 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   connect(clear_, &QPushButton::clicked, this, &LoopsPanel::clearSelected);
   connect(reverify_, &QPushButton::clicked, this, &LoopsPanel::reverifySelected);
   connect(manual_, &QPushButton::clicked, this, &LoopsPanel::openManualLoopDialog);
+  connect(pick_, &QPushButton::clicked, this, &LoopsPanel::pickManualLoopRequested);
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
     if (const int loop = loopAtRow(row); loop >= 0) Q_EMIT showLoopSubmaps(loop, true);
   });

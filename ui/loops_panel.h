@@ -44,6 +44,8 @@ class LoopsPanel : public QWidget {
 
  Q_SIGNALS:
   void showLoopSubmaps(int index, bool after_icp);
+  /// The user wants to pick a manual loop's two keyframes in the viewport.
+  void pickManualLoopRequested();
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -71,6 +73,7 @@ class LoopsPanel : public QWidget {
   QPushButton* clear_ = nullptr;
   QPushButton* reverify_ = nullptr;
   QPushButton* manual_ = nullptr;
+  QPushButton* pick_ = nullptr;
   std::vector<int> rows_;  ///< loop index per table row
   /// The current loop, by identity (session ids and times), across refills.
   std::optional<project::LoopDecision> focus_;

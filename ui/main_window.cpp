@@ -14,6 +14,7 @@
 #include <QFileInfo>
 #include <QFontDatabase>
 #include <QLabel>
+#include <QLineF>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -41,6 +42,7 @@
 #include "ui/checkpoints_panel.h"
 #include "ui/engine_controller.h"
 #include "ui/export_dialog.h"
+#include "ui/loop_text.h"
 #include "ui/loops_panel.h"
 #include "ui/optimisation_panel.h"
 #include "ui/overlap_panel.h"
@@ -92,6 +94,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connectDocument();
   restoreSettings();
   connect(viewport_, &widgets::PointCloudViewport::pointPicked, this, &MainWindow::onPointPicked);
+  connect(viewport_, &widgets::PointCloudViewport::clicked, this, &MainWindow::onViewportClicked);
   updateTitle();
   if (!QSettings().contains(QStringLiteral("window/geometry")))
     fitToScreen(screen() ? screen()->availableGeometry() : QRect(0, 0, 1280, 800));
@@ -246,7 +249,10 @@ void MainWindow::createActions() {
   connect(edl_action_, &QAction::toggled, viewport_,
           &widgets::PointCloudViewport::setEyeDomeLighting);
   toolbar->addAction(edl_action_);
-  view_menu_->addAction(tr("Show the &Map"), this, [this] { refreshViewport(); });
+  view_menu_->addAction(tr("Show the &Map"), this, [this] {
+    if (pick_step_ != 0) return cancelManualLoopPick();
+    refreshViewport();
+  });
   view_menu_->addSeparator();
   for (auto* dock : findChildren<QDockWidget*>()) view_menu_->addAction(dock->toggleViewAction());
 
@@ -308,6 +314,7 @@ void MainWindow::createDocks() {
   optim_dock->raise();
   connect(graph_panel_, &SceneGraphPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
   connect(loops_, &LoopsPanel::showLoopSubmaps, this, &MainWindow::showLoopSubmaps);
+  connect(loops_, &LoopsPanel::pickManualLoopRequested, this, &MainWindow::startManualLoopPick);
   connect(overlap_, &OverlapPanel::drapeRequested, this, &MainWindow::drapeOverlap);
   connect(checkpoints_, &CheckpointsPanel::importRequested, this,
           &MainWindow::importCheckpointsDialog);
@@ -773,6 +780,88 @@ void MainWindow::showLoopSubmaps(int loop, bool after_icp) {
   viewport_->setColorMode(widgets::ColorMode::Session);
   status_text_->setText(after_icp ? tr("Loop submaps after ICP (View → Show the Map to return)")
                                   : tr("Loop submaps before ICP (View → Show the Map to return)"));
+}
+
+void MainWindow::startManualLoopPick() {
+  if (!snapshot_ || snapshot_->keyframes.empty() || engine_->busy()) {
+    logMessage(tr("Manual loops need the scene graph's keyframes: run 1. Scene Graph first"));
+    return;
+  }
+  pick_step_ = 1, pick_a_ = pick_b_ = -1;
+  if (!overlays_action_->isChecked()) overlays_action_->setChecked(true);
+  refreshViewport();
+  status_text_->setText(
+      tr("Manual loop: click the first keyframe on a trajectory "
+         "(View → Show the Map cancels)"));
+}
+
+void MainWindow::cancelManualLoopPick() {
+  pick_step_ = 0, pick_a_ = pick_b_ = -1;
+  refreshViewport();
+  status_text_->setText(tr("Manual loop cancelled"));
+}
+
+int MainWindow::keyframeAt(const QPoint& pos, double tolerance_px) const {
+  if (!snapshot_) return -1;
+  std::set<int> hidden;
+  for (const auto& s : document_->project().sessions)
+    if (!s.visible) hidden.insert(s.id);
+  int best = -1;
+  double best_px = tolerance_px;
+  for (size_t k = 0; k < snapshot_->keyframes.size(); ++k) {
+    const auto& kf = snapshot_->keyframes[k];
+    if (hidden.count(snapshot_->session_ids[size_t(kf.session)])) continue;
+    const double px = QLineF(viewport_->project(kf.position), QPointF(pos)).length();
+    if (px <= best_px) best_px = px, best = int(k);
+  }
+  return best;
+}
+
+void MainWindow::onViewportClicked(const QPoint& pos) {
+  if (pick_step_ != 1 && pick_step_ != 2) return;
+  const int kf = keyframeAt(pos);
+  if (kf < 0 || kf == pick_a_) {
+    status_text_->setText(tr("Manual loop: no other keyframe there; click on a trajectory"));
+    return;
+  }
+  const auto& s = *snapshot_;
+  const auto name = [&](int k) {
+    const auto& v = s.keyframes[size_t(k)];
+    return sessionTime(s, v.session, v.t_s);
+  };
+  if (pick_step_ == 1) {
+    pick_a_ = kf, pick_step_ = 2;
+    viewport_->setMarkers({{s.keyframes[size_t(kf)].position, QColor(255, 255, 255), name(kf)}});
+    status_text_->setText(tr("Manual loop: first keyframe %1; click the second").arg(name(kf)));
+    return;
+  }
+  pick_b_ = kf, pick_step_ = 3;
+  const PointCloud pair = pipeline_->keyframePairSubmaps(size_t(pick_a_), size_t(pick_b_));
+  viewport_->setCloud(pair);
+  viewport_->setOverlayLines({});
+  viewport_->setMarkers({});
+  viewport_->setColorMode(widgets::ColorMode::Session);
+  viewport_->setView(widgets::ViewDirection::Iso);
+  const QString text =
+      tr("Manual loop %1 ↔ %2: the submaps before ICP").arg(name(pick_a_), name(kf));
+  status_text_->setText(text);
+  if (!dialogsAllowed()) return;  // tests confirm through confirmPickedLoop()
+  const auto answer = QMessageBox::question(
+      this, tr("Add Manual Loop"),
+      tr("%1.\nAdd this loop? ICP verifies it from this placement.").arg(text));
+  if (answer == QMessageBox::Yes)
+    confirmPickedLoop();
+  else
+    cancelManualLoopPick();
+}
+
+bool MainWindow::confirmPickedLoop() {
+  if (pick_step_ != 3 || pick_a_ < 0 || pick_b_ < 0) return false;
+  const auto a = size_t(pick_a_), b = size_t(pick_b_);
+  pick_step_ = 0;
+  loops_->addManualLoop(a, b);
+  refreshViewport();
+  return true;
 }
 
 void MainWindow::drapeOverlap(const eval::PairOverlap& pair) {

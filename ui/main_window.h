@@ -80,6 +80,18 @@ class MainWindow : public QMainWindow {
   /// Opens a project file on the worker thread (offering its autosave when one is newer).
   void openProject(const QString& path);
   void openProjectDialog();
+  /// Manual loop by picking: the next two clicks on trajectories in the viewport choose the
+  /// keyframes; their submaps are then shown before ICP until confirmed or cancelled.
+  void startManualLoopPick();
+  /// Adds the picked pair as a manual loop (false unless two keyframes are picked).
+  bool confirmPickedLoop();
+  void cancelManualLoopPick();
+  /// 0: not picking, 1: waiting for the first keyframe, 2: for the second, 3: confirm.
+  int manualLoopPickStep() const { return pick_step_; }
+  std::pair<int, int> pickedKeyframes() const { return {pick_a_, pick_b_}; }
+  /// The keyframe whose current position is drawn nearest `widget_pos` within `tolerance_px`
+  /// (visible sessions only), or -1.
+  int keyframeAt(const QPoint& widget_pos, double tolerance_px = 20.0) const;
   /// Makes `path` (a checkpoint CSV) the project's checkpoints, as an undoable decision.
   void importCheckpoints(const QString& path);
   void importCheckpointsDialog();
@@ -133,6 +145,7 @@ class MainWindow : public QMainWindow {
   void loadCheckpoints();
   /// The checkpoints of the shown state as coloured viewport markers (when enabled).
   void refreshCheckpointMarkers();
+  void onViewportClicked(const QPoint& widget_pos);
   void applyColorMode();
   /// Names of the per-point scalar fields of the RTK colour modes (the colour bar's title).
   static QString sigmaField();
@@ -167,6 +180,8 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const pipeline::Workspace> workspace_;
   std::shared_ptr<const RunSnapshot> snapshot_;
   bool showing_before_ = false;
+  int pick_step_ = 0;
+  int pick_a_ = -1, pick_b_ = -1;
 };
 
 }  // namespace ui

@@ -575,6 +575,21 @@ PointCloud PipelineController::loopSubmaps(size_t index, bool after_icp) const {
   return out;
 }
 
+PointCloud PipelineController::keyframePairSubmaps(size_t kf_a, size_t kf_b) const {
+  PointCloud out;
+  if (!run_ || engine_->busy()) return out;
+  const auto& set = run_->result().scene_graph.keyframes.keyframes;
+  if (kf_a >= set.size() || kf_b >= set.size()) return out;
+  const auto& a = set[kf_a];
+  const auto& b = set[kf_b];
+  const Eigen::Isometry3f T_a = (a.T_odom_body.inverse() * a.T_odom_submap).cast<float>();
+  const Eigen::Isometry3f T_b =
+      (currentRelativePose(kf_a, kf_b) * b.T_odom_body.inverse() * b.T_odom_submap).cast<float>();
+  for (const auto& p : a.cloud) out.points.push_back(T_a * p), out.session_id.push_back(1);
+  for (const auto& p : b.cloud) out.points.push_back(T_b * p), out.session_id.push_back(2);
+  return out;
+}
+
 Eigen::Isometry3d PipelineController::currentRelativePose(size_t kf_a, size_t kf_b) const {
   if (!run_ || engine_->busy()) return Eigen::Isometry3d::Identity();
   const auto& r = run_->result();

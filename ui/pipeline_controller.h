@@ -136,6 +136,9 @@ class PipelineController : public QObject {
   /// The two submaps of a loop in keyframe a's body frame, b placed by ICP or by the
   /// descriptor's guess; session ids 1 (a) and 2 (b). Only while idle (else empty).
   PointCloud loopSubmaps(size_t loop, bool after_icp) const;
+  /// Two keyframes' submaps in a's body frame, b placed at its current pose relative to a (what
+  /// ICP would start from for a manual loop); session ids 1 (a) and 2 (b). Empty while busy.
+  PointCloud keyframePairSubmaps(size_t keyframe_a, size_t keyframe_b) const;
   /// The current pose of b relative to a, the guess for a manual loop between them.
   Eigen::Isometry3d currentRelativePose(size_t keyframe_a, size_t keyframe_b) const;
 

@@ -690,6 +690,7 @@ void PointCloudViewport::mouseReleaseEvent(QMouseEvent* event) {
   impl_->drag_button = Qt::NoButton;
   setInteracting(false);
   if (was_click && event->button() == Qt::LeftButton) {
+    Q_EMIT clicked(event->position().toPoint());
     if (auto result = pick(event->position().toPoint())) Q_EMIT pointPicked(*result);
   }
 }

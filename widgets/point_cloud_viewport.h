@@ -104,6 +104,8 @@ class PointCloudViewport : public QOpenGLWidget {
 
  Q_SIGNALS:
   void pointPicked(const umf::widgets::PickResult& result);
+  /// A left click (no drag) at this widget position, whether or not a point is under it.
+  void clicked(const QPoint& widget_pos);
   void frameRendered(double milliseconds);
 
  protected:

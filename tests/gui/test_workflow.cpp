@@ -180,6 +180,62 @@ class TestWorkflow : public QObject {
         test::grabAndSave(w.viewport(), QStringLiteral("workflow_loop_submaps_after_icp"));
     QVERIFY(distinctColours(submaps, QColor(25, 28, 34)) >= 2);
 
+    // A manual loop by picking: two clicks on the trajectories choose the keyframes, their
+    // submaps are shown before ICP, and confirming adds the loop (undone again right after).
+    {
+      const auto snap_sg = w.pipeline()->snapshot();
+      w.startManualLoopPick();
+      QCOMPARE(w.manualLoopPickStep(), 1);
+      w.viewport()->setView(widgets::ViewDirection::Top);
+      QTest::qWait(200);
+      size_t first_b = 0;  // the first keyframe of another session
+      while (first_b < snap_sg->keyframes.size() && snap_sg->keyframes[first_b].session == 0)
+        ++first_b;
+      QVERIFY(first_b < snap_sg->keyframes.size());
+      const QPoint at_a = w.viewport()->project(snap_sg->keyframes[0].position).toPoint();
+      const QPoint at_b = w.viewport()->project(snap_sg->keyframes[first_b].position).toPoint();
+      // The keyframe under a click (another may be drawn within the 20 px tolerance).
+      auto under = [&](const QPoint& at, int k) {
+        return k >= 0 &&
+               QLineF(w.viewport()->project(snap_sg->keyframes[size_t(k)].position), at).length() <=
+                   20.0;
+      };
+      QTest::mouseClick(w.viewport(), Qt::LeftButton, {}, at_a);
+      QCOMPARE(w.manualLoopPickStep(), 2);
+      QCOMPARE(w.viewport()->markerCount(), size_t(1));
+      const int picked_a = w.pickedKeyframes().first;
+      QVERIFY(under(at_a, picked_a));
+      const int expected_b = w.keyframeAt(at_b);  // before the click re-fits the camera
+      QVERIFY(under(at_b, expected_b) && expected_b != picked_a);
+      QTest::mouseClick(w.viewport(), Qt::LeftButton, {}, at_b);
+      QCOMPARE(w.manualLoopPickStep(), 3);
+      const int picked_b = w.pickedKeyframes().second;
+      QCOMPARE(picked_b, expected_b);
+      // The pair's submaps, before ICP, in two session colours.
+      QVERIFY(w.viewport()->pointCount() > 1000);
+      QCOMPARE(w.viewport()->cloud().session_id.front(), uint16_t(1));
+      QCOMPARE(w.viewport()->cloud().session_id.back(), uint16_t(2));
+      QTest::qWait(200);
+      test::grabAndSave(w.viewport(), QStringLiteral("workflow_manual_loop_picked"));
+      const int undo_count = w.document()->undoStack()->count();
+      QVERIFY(w.confirmPickedLoop());
+      QCOMPARE(w.manualLoopPickStep(), 0);
+      QCOMPARE(w.document()->undoStack()->count(), undo_count + 1);
+      const auto& added = w.document()->project().loop_decisions.back();
+      QCOMPARE(added.verdict, project::LoopVerdict::AddManual);
+      const auto& kf_a = snap_sg->keyframes[size_t(picked_a)];
+      const auto& kf_b = snap_sg->keyframes[size_t(picked_b)];
+      QCOMPARE(added.session_a, snap_sg->session_ids[size_t(kf_a.session)]);
+      QCOMPARE(added.session_b, snap_sg->session_ids[size_t(kf_b.session)]);
+      QCOMPARE(added.time_a, kf_a.t_s);
+      QCOMPARE(added.time_b, kf_b.t_s);
+      QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy(), kStageTimeoutMs);
+      w.document()->undoStack()->undo();
+      QVERIFY(w.document()->project().loop_decisions.empty());
+      QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::SceneGraph), kStageTimeoutMs);
+      w.viewport()->setView(widgets::ViewDirection::Iso);
+    }
+
     // 2. RTK, 3. coarse, 4. one fine step, then to convergence.
     QVERIFY(w.optimisationPanel()->hintText().contains(QStringLiteral("2. RTK Alignment")));
     QTest::mouseClick(button(w, "runRtk"), Qt::LeftButton);
