@@ -87,19 +87,24 @@ class TestMainWindow : public QObject {
     window.resize(1500, 950);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
-    int ticks = 0;  // the GUI thread keeps serving while the demo is simulated and opened
-    QTimer timer;
-    connect(&timer, &QTimer::timeout, [&] { ++ticks; });
-    timer.start(50);
+    // The GUI thread keeps serving while the demo is simulated and opened on the worker: the
+    // longest pause between two ticks of a 50 ms timer stays under a second (measured 64 ms
+    // idle, 520 ms with two busy loops beside it on 2 cores). A pause, not a tick count: the
+    // count drops with every other test running beside this one, a blocked thread is one pause.
     QElapsedTimer elapsed;
+    qint64 last_tick = 0, longest_pause = 0;
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&] {
+      longest_pause = std::max(longest_pause, elapsed.elapsed() - last_tick);
+      last_tick = elapsed.elapsed();
+    });
     elapsed.start();
+    timer.start(50);
     window.loadDemo();
     QTRY_VERIFY_WITH_TIMEOUT(window.workspace() != nullptr, 240000);
-    // At least half the ticks an idle thread would have had (a demo simulated and aligned on
-    // an earlier run opens from its caches in well under a second, so no fixed count).
-    const qint64 expected = elapsed.elapsed() / 50;
-    QVERIFY2(ticks >= expected / 2,
-             qPrintable(QString("%1 ticks in %2 ms").arg(ticks).arg(elapsed.elapsed())));
+    QVERIFY2(longest_pause < 1000, qPrintable(QString("the GUI thread paused %1 ms in %2 ms")
+                                                  .arg(longest_pause)
+                                                  .arg(elapsed.elapsed())));
     const auto ws = window.workspace();
     QCOMPARE(ws->sessions.size(), size_t(4));
     QVERIFY(ws->errors.empty());
