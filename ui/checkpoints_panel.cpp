@@ -32,6 +32,17 @@ QColor CheckpointsPanel::dzColor(double dz_m) {
   return t < 0.0 ? QColor(fade, fade, 255) : QColor(255, fade, fade);
 }
 
+std::vector<widgets::Marker> checkpointMarkers(const eval::CheckpointReport& report) {
+  std::vector<widgets::Marker> markers;
+  for (const auto& c : report.residuals) {
+    const QString id = QString::fromStdString(c.id);
+    markers.push_back({c.enu.cast<float>(),
+                       c.covered ? CheckpointsPanel::dzColor(c.dz_m) : QColor(150, 150, 150),
+                       c.covered ? QStringLiteral("%1 %2").arg(id, signedMetres(c.dz_m)) : id});
+  }
+  return markers;
+}
+
 QString checkpointFiguresText(const eval::AccuracyFigures& f) {
   QStringList parts;
   if (f.count_v > 0)
@@ -147,8 +158,8 @@ void CheckpointsPanel::refill() {
     set(Dz, c.covered ? signedMetres(c.dz_m) : tr("not covered"));
     if (c.covered) {  // half strength, so that the text stays readable
       const QColor full = dzColor(c.dz_m);
-      table_->item(row, Dz)->setBackground(QColor((full.red() + 255) / 2, (full.green() + 255) / 2,
-                                                   (full.blue() + 255) / 2));
+      table_->item(row, Dz)->setBackground(
+          QColor((full.red() + 255) / 2, (full.green() + 255) / 2, (full.blue() + 255) / 2));
     }
     const bool had_before =
         before && i < before->size() && (*before)[i].id == c.id && (*before)[i].covered;

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "ui/pipeline_controller.h"
+#include "widgets/point_cloud_viewport.h"
 
 class QCheckBox;
 class QLabel;
@@ -48,6 +49,10 @@ class CheckpointsPanel : public QWidget {
   QPushButton* import_ = nullptr;
   QCheckBox* markers_ = nullptr;
 };
+
+/// The report's checkpoints as viewport markers: coloured by dz (grey: not covered), labelled
+/// with id and dz.
+std::vector<widgets::Marker> checkpointMarkers(const eval::CheckpointReport& report);
 
 /// "RMSE_V 0.023 m over 37 (mean +0.009 m) · RMSE_H … · RMSE_3D …": the figures in one line.
 QString checkpointFiguresText(const eval::AccuracyFigures& figures);

@@ -674,18 +674,7 @@ void MainWindow::refreshCheckpointMarkers() {
   if (snapshot_)
     report = showing_before_ && !snapshot_->cloud_before.empty() ? &snapshot_->checkpoints_before
                                                                  : &snapshot_->checkpoints;
-  if (report && *report && checkpoints_->markersShown())
-    for (const auto& c : (*report)->residuals) {
-      widgets::Marker m;
-      m.position = c.enu.cast<float>();
-      m.color = c.covered ? CheckpointsPanel::dzColor(c.dz_m) : QColor(150, 150, 150);
-      m.label = c.covered ? QStringLiteral("%1 %2%3")
-                                .arg(QString::fromStdString(c.id))
-                                .arg(c.dz_m >= 0.0 ? "+" : "")
-                                .arg(c.dz_m, 0, 'f', 3)
-                          : QString::fromStdString(c.id);
-      markers.push_back(std::move(m));
-    }
+  if (report && *report && checkpoints_->markersShown()) markers = checkpointMarkers(**report);
   viewport_->setMarkers(markers);
 }
 

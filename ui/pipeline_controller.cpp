@@ -558,36 +558,33 @@ std::string PipelineController::reportJson() const {
   return pipeline::fullReportJson(workspace_->sessions, r, run_->options(), extras);
 }
 
-PointCloud PipelineController::loopSubmaps(size_t index, bool after_icp) const {
+namespace {
+// Two keyframes' submaps in a's body frame, b placed by `T_a_b`; session ids 1 (a) and 2 (b).
+PointCloud submapPair(const graph::Keyframe& a, const graph::Keyframe& b,
+                      const Eigen::Isometry3d& T_a_b) {
   PointCloud out;
-  if (!run_ || engine_->busy()) return out;
-  const auto& sg = run_->result().scene_graph;
-  if (index >= sg.loops.size()) return out;
-  const auto& loop = sg.loops[index];
-  const auto& a = sg.keyframes.keyframes[loop.kf_a];
-  const auto& b = sg.keyframes.keyframes[loop.kf_b];
   const Eigen::Isometry3f T_a = (a.T_odom_body.inverse() * a.T_odom_submap).cast<float>();
-  const Eigen::Isometry3f T_b =
-      ((after_icp ? loop.T_a_b : loop.T_a_b_guess) * b.T_odom_body.inverse() * b.T_odom_submap)
-          .cast<float>();
+  const Eigen::Isometry3f T_b = (T_a_b * b.T_odom_body.inverse() * b.T_odom_submap).cast<float>();
   for (const auto& p : a.cloud) out.points.push_back(T_a * p), out.session_id.push_back(1);
   for (const auto& p : b.cloud) out.points.push_back(T_b * p), out.session_id.push_back(2);
   return out;
 }
+}  // namespace
+
+PointCloud PipelineController::loopSubmaps(size_t index, bool after_icp) const {
+  if (!run_ || engine_->busy()) return {};
+  const auto& sg = run_->result().scene_graph;
+  if (index >= sg.loops.size()) return {};
+  const auto& loop = sg.loops[index];
+  return submapPair(sg.keyframes.keyframes[loop.kf_a], sg.keyframes.keyframes[loop.kf_b],
+                    after_icp ? loop.T_a_b : loop.T_a_b_guess);
+}
 
 PointCloud PipelineController::keyframePairSubmaps(size_t kf_a, size_t kf_b) const {
-  PointCloud out;
-  if (!run_ || engine_->busy()) return out;
+  if (!run_ || engine_->busy()) return {};
   const auto& set = run_->result().scene_graph.keyframes.keyframes;
-  if (kf_a >= set.size() || kf_b >= set.size()) return out;
-  const auto& a = set[kf_a];
-  const auto& b = set[kf_b];
-  const Eigen::Isometry3f T_a = (a.T_odom_body.inverse() * a.T_odom_submap).cast<float>();
-  const Eigen::Isometry3f T_b =
-      (currentRelativePose(kf_a, kf_b) * b.T_odom_body.inverse() * b.T_odom_submap).cast<float>();
-  for (const auto& p : a.cloud) out.points.push_back(T_a * p), out.session_id.push_back(1);
-  for (const auto& p : b.cloud) out.points.push_back(T_b * p), out.session_id.push_back(2);
-  return out;
+  if (kf_a >= set.size() || kf_b >= set.size()) return {};
+  return submapPair(set[kf_a], set[kf_b], currentRelativePose(kf_a, kf_b));
 }
 
 Eigen::Isometry3d PipelineController::currentRelativePose(size_t kf_a, size_t kf_b) const {

@@ -271,23 +271,23 @@ PointCloudViewport::PointCloudViewport(QWidget* parent) : QOpenGLWidget(parent),
   d.lod_actor->SetMapper(d.lod_mapper);
   d.renderer->AddActor(d.full_actor);
   d.renderer->AddActor(d.lod_actor);
-  d.lines_mapper = Ptr<vtkPolyDataMapper>::New();
-  d.lines_mapper->SetColorModeToDirectScalars();
-  d.lines_mapper->SetScalarModeToUseCellData();
-  d.lines_mapper->SetInputData(Ptr<vtkPolyData>::New());
-  d.lines_actor = Ptr<vtkActor>::New();
-  d.lines_actor->SetMapper(d.lines_mapper);
-  d.lines_actor->GetProperty()->SetLighting(false);
-  d.renderer->AddActor(d.lines_actor);
-  d.markers_mapper = Ptr<vtkPolyDataMapper>::New();
-  d.markers_mapper->SetColorModeToDirectScalars();
-  d.markers_mapper->SetScalarModeToUsePointData();
-  d.markers_mapper->SetInputData(Ptr<vtkPolyData>::New());
-  d.markers_actor = Ptr<vtkActor>::New();
-  d.markers_actor->SetMapper(d.markers_mapper);
-  d.markers_actor->GetProperty()->SetLighting(false);
+  // Overlays keep their own colours (direct RGB scalars) in every colour mode, unlit.
+  auto add_overlay = [&](Ptr<vtkPolyDataMapper>& mapper, Ptr<vtkActor>& actor, bool per_cell) {
+    mapper = Ptr<vtkPolyDataMapper>::New();
+    mapper->SetColorModeToDirectScalars();
+    if (per_cell)
+      mapper->SetScalarModeToUseCellData();
+    else
+      mapper->SetScalarModeToUsePointData();
+    mapper->SetInputData(Ptr<vtkPolyData>::New());
+    actor = Ptr<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetLighting(false);
+    d.renderer->AddActor(actor);
+  };
+  add_overlay(d.lines_mapper, d.lines_actor, true);
+  add_overlay(d.markers_mapper, d.markers_actor, false);
   d.markers_actor->GetProperty()->SetRenderPointsAsSpheres(true);
-  d.renderer->AddActor(d.markers_actor);
   d.lut = Ptr<vtkLookupTable>::New();
   d.lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
   d.lut->SetNumberOfTableValues(256);
