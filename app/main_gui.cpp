@@ -1,27 +1,21 @@
 // uav-mapfusion: the desktop application.
 #include <QApplication>
 #include <QCommandLineParser>
-#include <QLibraryInfo>
-#include <QLocale>
 #include <QSettings>
 #include <QTimer>
-#include <QTranslator>
 #include <cstdio>
 #include <exception>
 
 #include "common/versions.h"
+#include "ui/language.h"
 #include "ui/main_window.h"
 #include "widgets/point_cloud_viewport.h"
 
 namespace {
 
-void installTranslator(QApplication& app) {
-  const QString chosen = QSettings().value(QStringLiteral("ui/language")).toString();
-  const QLocale locale = chosen.isEmpty() ? QLocale::system() : QLocale(chosen);
-  auto* translator = new QTranslator(&app);
-  if (translator->load(locale, QStringLiteral("uav-mapfusion"), QStringLiteral("_"),
-                       QStringLiteral(":/i18n")))
-    app.installTranslator(translator);
+// The language chosen in Settings → Preferences (the system's when none was chosen).
+void installTranslator() {
+  umf::ui::setApplicationLanguage(QSettings().value(QStringLiteral("ui/language")).toString());
 }
 
 }  // namespace
@@ -53,7 +47,7 @@ int runApplication(int argc, char** argv) {
   QApplication::setOrganizationName(QStringLiteral("UAV-MapFusion"));
   QApplication::setApplicationName(QStringLiteral("uav-mapfusion"));
   QApplication::setApplicationVersion(QString::fromStdString(umf::projectVersion()));
-  installTranslator(app);
+  installTranslator();
 
   QCommandLineParser parser;
   parser.setApplicationDescription(

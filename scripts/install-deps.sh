@@ -20,6 +20,8 @@ packages=(
   xvfb xauth libgl1-mesa-dri mesa-utils libbenchmark-dev dpkg-dev file
   # The accuracy report's PDF text and pages are checked with pdftotext / pdftoppm
   poppler-utils
+  # A CJK font, so that the zh_CN screenshots (and a Chinese desktop) show glyphs, not boxes
+  fonts-wqy-microhei
 )
 
 missing=()

@@ -967,6 +967,14 @@ Add this loop? ICP verifies it from this placement.</source>
         <translation>%1。
 添加此回环？ICP 将从此位置开始验证。</translation>
     </message>
+    <message>
+        <source>&amp;Undo %1</source>
+        <translation>撤销 %1(&amp;U)</translation>
+    </message>
+    <message>
+        <source>&amp;Redo %1</source>
+        <translation>重做 %1(&amp;R)</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::OptimisationPanel</name>
@@ -1384,10 +1392,6 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>Language:</source>
         <translation>语言：</translation>
-    </message>
-    <message>
-        <source>A language change takes effect at the next start.</source>
-        <translation>语言更改将在下次启动时生效。</translation>
     </message>
 </context>
 <context>

@@ -4,6 +4,7 @@ add_library(umf_ui STATIC
   engine_controller.h engine_controller.cpp
   about_dialog.h about_dialog.cpp
   preferences_dialog.h preferences_dialog.cpp
+  language.h language.cpp
   sessions_panel.h sessions_panel.cpp
   rtk_panel.h rtk_panel.cpp
   project_document.h project_document.cpp

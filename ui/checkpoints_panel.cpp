@@ -1,6 +1,7 @@
 #include "ui/checkpoints_panel.h"
 
 #include <QCheckBox>
+#include <QEvent>
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -62,15 +63,17 @@ QString checkpointFiguresText(const eval::AccuracyFigures& f) {
 
 CheckpointsPanel::CheckpointsPanel(QWidget* parent) : QWidget(parent) {
   setObjectName(QStringLiteral("checkpointsPanel"));
-  import_ = new QPushButton(tr("Import Checkpoints…"));
+  import_ = new QPushButton;
   import_->setObjectName(QStringLiteral("importCheckpoints"));
-  import_->setToolTip(
-      tr("A CSV of surveyed checkpoints: id, E, N, h (UTM) or id, lat, lon, h "
-         "(EPSG:4979), with a '# crs:' line"));
-  markers_ = new QCheckBox(tr("Show in viewport"));
+  texts_.set(import_, "text", QT_TR_NOOP("Import Checkpoints…"));
+  texts_.set(import_, "toolTip",
+             QT_TR_NOOP("A CSV of surveyed checkpoints: id, E, N, h (UTM) or id, lat, lon, h "
+                        "(EPSG:4979), with a '# crs:' line"));
+  markers_ = new QCheckBox;
+  texts_.set(markers_, "text", QT_TR_NOOP("Show in viewport"));
   markers_->setObjectName(QStringLiteral("checkpointMarkers"));
   markers_->setChecked(true);
-  source_ = new QLabel(tr("No checkpoints in the project."));
+  source_ = new QLabel;
   source_->setObjectName(QStringLiteral("checkpointSource"));
   source_->setWordWrap(true);
   summary_ = new QLabel;
@@ -79,16 +82,20 @@ CheckpointsPanel::CheckpointsPanel(QWidget* parent) : QWidget(parent) {
   summary_->setTextFormat(Qt::RichText);
   table_ = new QTableWidget(0, ColumnCount);
   table_->setObjectName(QStringLiteral("checkpointTable"));
-  table_->setHorizontalHeaderLabels({tr("Id"), tr("Kind"), tr("Points"), tr("dz (m)"),
-                                     tr("dz before (m)"), tr("dE (m)"), tr("dN (m)"),
-                                     tr("σ_v (m)")});
+  texts_.add(table_, [this] {
+    table_->setHorizontalHeaderLabels({tr("Id"), tr("Kind"), tr("Points"), tr("dz (m)"),
+                                       tr("dz before (m)"), tr("dE (m)"), tr("dN (m)"),
+                                       tr("σ_v (m)")});
+  });
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->verticalHeader()->setVisible(false);
-  auto* legend =
-      new QLabel(tr("dz = map surface − checkpoint height; blue: map below · white: on it · "
-                    "red: above (±%1 m)")
-                     .arg(kRangeM, 0, 'f', 2));
+  auto* legend = new QLabel;
+  texts_.add(legend, [legend] {
+    legend->setText(tr("dz = map surface − checkpoint height; blue: map below · white: on it · "
+                       "red: above (±%1 m)")
+                        .arg(kRangeM, 0, 'f', 2));
+  });
   legend->setWordWrap(true);
   legend->setEnabled(false);
   auto* top = new QHBoxLayout;
@@ -103,6 +110,16 @@ CheckpointsPanel::CheckpointsPanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(legend);
   connect(import_, &QPushButton::clicked, this, &CheckpointsPanel::importRequested);
   connect(markers_, &QCheckBox::toggled, this, &CheckpointsPanel::markersToggled);
+  showSource();
+}
+
+void CheckpointsPanel::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) {
+    texts_.retranslate();
+    showSource();
+    refill();
+  }
+  QWidget::changeEvent(event);
 }
 
 bool CheckpointsPanel::markersShown() const {
@@ -110,13 +127,21 @@ bool CheckpointsPanel::markersShown() const {
 }
 
 void CheckpointsPanel::setSource(const QString& path, size_t count, const QString& error) {
+  source_path_ = path, source_count_ = count, source_error_ = error;
+  showSource();
+}
+
+void CheckpointsPanel::showSource() {
+  const QString& path = source_path_;
+  const QString& error = source_error_;
+  const int count = int(source_count_);
   if (path.isEmpty())
     source_->setText(tr("No checkpoints in the project."));
   else if (!error.isEmpty())
     source_->setText(tr("<b>%1</b> could not be read: %2").arg(QFileInfo(path).fileName(), error));
   else
     source_->setText(
-        tr("%n checkpoint(s) from %1", nullptr, int(count)).arg(QFileInfo(path).fileName()));
+        tr("%n checkpoint(s) from %1", nullptr, count).arg(QFileInfo(path).fileName()));
   source_->setToolTip(path);
 }
 

@@ -10,6 +10,7 @@
 
 #include "ui/pipeline_controller.h"
 #include "widgets/point_cloud_viewport.h"
+#include "widgets/retranslator.h"
 
 class QCheckBox;
 class QLabel;
@@ -40,14 +41,21 @@ class CheckpointsPanel : public QWidget {
   void importRequested();
   void markersToggled(bool shown);
 
+ protected:
+  void changeEvent(QEvent* event) override;
+
  private:
   void refill();
+  void showSource();
   std::shared_ptr<const RunSnapshot> snapshot_;
+  QString source_path_, source_error_;
+  size_t source_count_ = 0;
   QLabel* source_ = nullptr;
   QLabel* summary_ = nullptr;
   QTableWidget* table_ = nullptr;
   QPushButton* import_ = nullptr;
   QCheckBox* markers_ = nullptr;
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 /// The report's checkpoints as viewport markers: coloured by dz (grey: not covered), labelled

@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
+#include <QEvent>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -23,19 +24,28 @@ ExportDialog::ExportDialog(ProjectDocument* document, PipelineController* contro
                            EngineController* engine, QWidget* parent)
     : QDialog(parent), document_(document), controller_(controller) {
   setObjectName(QStringLiteral("exportDialog"));
-  setWindowTitle(tr("Export Map and Trajectories"));
+  texts_.set(this, "windowTitle", QT_TR_NOOP("Export Map and Trajectories"));
   const auto& current = document_->project().export_settings;
-  las_ = new QCheckBox(tr("LAS 1.4 (point format 7: intensity, RGB, GPS time, session id)"));
-  ply_ = new QCheckBox(tr("PLY (binary, same attributes)"));
+  auto check_box = [this](const char* text) {
+    auto* box = new QCheckBox;
+    texts_.set(box, "text", text);
+    return box;
+  };
+  las_ = check_box(QT_TR_NOOP("LAS 1.4 (point format 7: intensity, RGB, GPS time, session id)"));
+  ply_ = check_box(QT_TR_NOOP("PLY (binary, same attributes)"));
   las_->setChecked(current.las), ply_->setChecked(current.ply);
   crs_ = new QComboBox;
-  crs_->addItem(tr("UTM (zone chosen from the project origin)"), QStringLiteral("utm"));
-  crs_->addItem(tr("Local ENU (the project origin)"), QStringLiteral("enu"));
+  crs_->addItem(QString(), QStringLiteral("utm"));
+  crs_->addItem(QString(), QStringLiteral("enu"));
+  texts_.add(crs_, [this] {
+    crs_->setItemText(0, tr("UTM (zone chosen from the project origin)"));
+    crs_->setItemText(1, tr("Local ENU (the project origin)"));
+  });
   crs_->setCurrentIndex(current.crs == "enu" ? 1 : 0);
-  crs_->setToolTip(tr("Sessions without RTK are always written in local ENU"));
-  per_session_ = new QCheckBox(tr("One file per session"));
+  texts_.set(crs_, "toolTip", QT_TR_NOOP("Sessions without RTK are always written in local ENU"));
+  per_session_ = check_box(QT_TR_NOOP("One file per session"));
   per_session_->setChecked(current.per_session);
-  trajectories_ = new QCheckBox(tr("Trajectories (TUM and CSV with latitude / longitude)"));
+  trajectories_ = check_box(QT_TR_NOOP("Trajectories (TUM and CSV with latitude / longitude)"));
   trajectories_->setChecked(current.trajectories);
   folder_ = new QLineEdit;
   folder_->setObjectName(QStringLiteral("exportFolder"));
@@ -56,17 +66,23 @@ ExportDialog::ExportDialog(ProjectDocument* document, PipelineController* contro
   result_->setWordWrap(true);
   result_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close);
-  export_ = buttons->addButton(tr("Export"), QDialogButtonBox::ActionRole);
+  export_ = buttons->addButton(QString(), QDialogButtonBox::ActionRole);
+  texts_.set(export_, "text", QT_TR_NOOP("Export"));
   export_->setObjectName(QStringLiteral("startExport"));
   connect(export_, &QPushButton::clicked, this, &ExportDialog::startExport);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
   auto* form = new QFormLayout(this);
-  form->addRow(tr("Formats"), las_);
+  auto row_label = [this](const char* text) {
+    auto* label = new QLabel;
+    texts_.set(label, "text", text);
+    return label;
+  };
+  form->addRow(row_label(QT_TR_NOOP("Formats")), las_);
   form->addRow(QString(), ply_);
-  form->addRow(tr("Coordinates"), crs_);
-  form->addRow(tr("Files"), per_session_);
+  form->addRow(row_label(QT_TR_NOOP("Coordinates")), crs_);
+  form->addRow(row_label(QT_TR_NOOP("Files")), per_session_);
   form->addRow(QString(), trajectories_);
-  form->addRow(tr("Folder"), folder_row);
+  form->addRow(row_label(QT_TR_NOOP("Folder")), folder_row);
   form->addRow(progress_);
   form->addRow(result_);
   form->addRow(buttons);
@@ -82,6 +98,11 @@ ExportDialog::ExportDialog(ProjectDocument* document, PipelineController* contro
             else if (!error.isEmpty())
               result_->setText(tr("Export failed: %1").arg(error));
           });
+}
+
+void ExportDialog::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) texts_.retranslate();
+  QDialog::changeEvent(event);
 }
 
 project::ExportSettings ExportDialog::settings() const {

@@ -6,6 +6,7 @@
 #include <QDialog>
 
 #include "project/project.h"
+#include "widgets/retranslator.h"
 
 class QCheckBox;
 class QComboBox;
@@ -37,6 +38,9 @@ class ExportDialog : public QDialog {
  Q_SIGNALS:
   void exported(const QStringList& files);
 
+ protected:
+  void changeEvent(QEvent* event) override;
+
  private:
   void onFinished(const ExportOutcome& outcome);
   ProjectDocument* document_;
@@ -50,6 +54,7 @@ class ExportDialog : public QDialog {
   QProgressBar* progress_ = nullptr;
   QLabel* result_ = nullptr;
   QPushButton* export_ = nullptr;
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 }  // namespace ui

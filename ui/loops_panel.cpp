@@ -3,6 +3,7 @@
 #include <QComboBox>
 #include <QDialog>
 #include <QDialogButtonBox>
+#include <QEvent>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -29,48 +30,59 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
   setObjectName(QStringLiteral("loopsPanel"));
   status_ = new QComboBox;
   status_->setObjectName(QStringLiteral("loopFilter"));
-  status_->addItems({tr("All loops"), tr("Accepted"), tr("Rejected"), tr("Inter-session"),
-                     tr("Intra-session"), tr("Manual"), tr("Decided by the user")});
+  status_->addItems(QStringList(7, QString()));
+  texts_.add(status_, [this] {
+    const QStringList names = {tr("All loops"),          tr("Accepted"),      tr("Rejected"),
+                               tr("Inter-session"),      tr("Intra-session"), tr("Manual"),
+                               tr("Decided by the user")};
+    for (int i = 0; i < names.size(); ++i) status_->setItemText(i, names[i]);
+  });
   search_ = new QLineEdit;
-  search_->setPlaceholderText(tr("Filter by session or reason…"));
+  texts_.set(search_, "placeholderText", QT_TR_NOOP("Filter by session or reason…"));
   search_->setClearButtonEnabled(true);
   table_ = new QTableWidget;
   table_->setObjectName(QStringLiteral("loopTable"));
   table_->setColumnCount(int(loopColumns().size()));
-  table_->setHorizontalHeaderLabels(loopColumns());
+  texts_.add(table_, [this] { table_->setHorizontalHeaderLabels(loopColumns()); });
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->setVisible(false);
   table_->horizontalHeader()->setStretchLastSection(true);
   table_->setSortingEnabled(false);
-  reject_ = new QPushButton(tr("Reject"));
-  accept_ = new QPushButton(tr("Accept"));
-  clear_ = new QPushButton(tr("Clear Decision"));
-  reverify_ = new QPushButton(tr("Re-verify (ICP)"));
+  auto button = [this](const char* text, const char* tip) {
+    auto* b = new QPushButton;
+    texts_.set(b, "text", text);
+    texts_.set(b, "toolTip", tip);
+    return b;
+  };
+  reject_ = button(QT_TR_NOOP("Reject"),
+                   QT_TR_NOOP("Reject the selected loops: the optimiser will not use them"));
+  accept_ = button(QT_TR_NOOP("Accept"),
+                   QT_TR_NOOP("Accept the selected loops even where RANSAC disagrees"));
+  clear_ = button(QT_TR_NOOP("Clear Decision"),
+                  QT_TR_NOOP("Forget your decision: ICP's and RANSAC's verdicts apply again"));
+  reverify_ = button(QT_TR_NOOP("Re-verify (ICP)"),
+                     QT_TR_NOOP("Run ICP again on the selected loops with the current parameters"));
   reverify_->setObjectName(QStringLiteral("reverifyLoop"));
-  reverify_->setToolTip(tr("Run ICP again on the selected loops with the current parameters"));
-  manual_ = new QPushButton(tr("Add Manual Loop…"));
-  pick_ = new QPushButton(tr("Pick Manual Loop in Viewport"));
+  manual_ = button(QT_TR_NOOP("Add Manual Loop…"),
+                   QT_TR_NOOP("Add a loop between two keyframes, verified by ICP from their "
+                              "current relative pose"));
+  pick_ = button(QT_TR_NOOP("Pick Manual Loop in Viewport"),
+                 QT_TR_NOOP("Click two keyframes on the trajectories in the viewport; their "
+                            "submaps are shown before ICP, then the loop is added"));
   pick_->setObjectName(QStringLiteral("pickManualLoop"));
-  pick_->setToolTip(
-      tr("Click two keyframes on the trajectories in the viewport; their submaps "
-         "are shown before ICP, then the loop is added"));
   reject_->setObjectName(QStringLiteral("rejectLoop"));
   accept_->setObjectName(QStringLiteral("acceptLoop"));
-  reject_->setToolTip(tr("Reject the selected loops: the optimiser will not use them"));
-  accept_->setToolTip(tr("Accept the selected loops even where RANSAC disagrees"));
-  clear_->setToolTip(tr("Forget your decision: ICP's and RANSAC's verdicts apply again"));
-  manual_->setToolTip(
-      tr("Add a loop between two keyframes, verified by ICP from their current "
-         "relative pose"));
   auto* filters = new QHBoxLayout;
   filters->addWidget(status_);
   filters->addWidget(search_, 1);
   auto* buttons = new QHBoxLayout;
   for (auto* b : {reject_, accept_, clear_, reverify_, pick_, manual_}) buttons->addWidget(b);
   buttons->addStretch();
-  auto* keys = new QLabel(
-      tr("Keys: A accept, R reject, U clear, J / K next / previous, Enter show the pair"));
+  auto* keys = new QLabel;
+  texts_.set(keys, "text",
+             QT_TR_NOOP("Keys: A accept, R reject, U clear, J / K next / previous, Enter show "
+                        "the pair"));
   keys->setObjectName(QStringLiteral("loopKeys"));
   keys->setWordWrap(true);
   keys->setEnabled(false);  // drawn as a quiet hint
@@ -97,6 +109,14 @@ LoopsPanel::LoopsPanel(ProjectDocument* document, PipelineController* controller
     if (const int loop = loopAtRow(row); loop >= 0)
       focus_ = loopDecision(*snapshot_, size_t(loop), project::LoopVerdict::Accept);
   });
+}
+
+void LoopsPanel::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) {
+    texts_.retranslate();
+    refill();  // status and reason texts; the current loop is kept by its identity
+  }
+  QWidget::changeEvent(event);
 }
 
 int LoopsPanel::currentLoop() const {

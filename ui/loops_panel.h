@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "ui/pipeline_controller.h"
+#include "widgets/retranslator.h"
 
 class QComboBox;
 class QLineEdit;
@@ -50,6 +51,9 @@ class LoopsPanel : public QWidget {
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
 
+ protected:
+  void changeEvent(QEvent* event) override;
+
  private:
   void refill();
   bool reviewKey(int key);
@@ -78,6 +82,7 @@ class LoopsPanel : public QWidget {
   /// The current loop, by identity (session ids and times), across refills.
   std::optional<project::LoopDecision> focus_;
   bool refilling_ = false;
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 }  // namespace ui

@@ -10,6 +10,7 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontDatabase>
@@ -54,6 +55,7 @@
 #include "ui/sessions_panel.h"
 #include "widgets/html_pdf.h"
 #include "widgets/point_cloud_viewport.h"
+#include "widgets/retranslator.h"
 
 // Resources compiled into a static library must be registered by hand, at global scope.
 static void initUiResources() {
@@ -79,6 +81,7 @@ QString untitledPath() {
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   initUiResources();
+  texts_ = std::make_unique<widgets::Retranslator>(&staticMetaObject);
   setObjectName(QStringLiteral("MainWindow"));
   setWindowIcon(QIcon(QStringLiteral(":/icons/uav-mapfusion.svg")));
   setAcceptDrops(true);
@@ -121,9 +124,10 @@ void MainWindow::fitToScreen(const QRect& available) {
 
 MainWindow::~MainWindow() = default;
 
-QDockWidget* MainWindow::addDock(QWidget* widget, const QString& title, const QString& name,
+QDockWidget* MainWindow::addDock(QWidget* widget, const char* title, const QString& name,
                                  Qt::DockWidgetArea area) {
-  auto* dock = new QDockWidget(title, this);
+  auto* dock = new QDockWidget(this);
+  texts_->set(dock, "windowTitle", title);
   dock->setObjectName(name);
   // A panel taller or wider than its dock scrolls instead of forcing the window past the
   // screen (the docks' minimum sizes add up: right group + bottom group + chrome).
@@ -141,125 +145,178 @@ QDockWidget* MainWindow::addDock(QWidget* widget, const QString& title, const QS
   return dock;
 }
 
+template <class Slot>
+QAction* MainWindow::menuAction(QMenu* menu, const char* source, Slot slot) {
+  QAction* action = menu->addAction(QString(), this, slot);
+  texts_->set(action, "text", source);
+  return action;
+}
+
+QMenu* MainWindow::menu(const char* source) {
+  QMenu* created = menuBar()->addMenu(QString());
+  texts_->set(created, "title", source);
+  return created;
+}
+
 void MainWindow::createActions() {
-  auto* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&New Project"), this, &MainWindow::newProject)
+  auto* file = menu(QT_TR_NOOP("&File"));
+  menuAction(file, QT_TR_NOOP("&New Project"), &MainWindow::newProject)
       ->setShortcut(QKeySequence::New);
-  file->addAction(tr("&Open Project…"), this, &MainWindow::openProjectDialog)
+  menuAction(file, QT_TR_NOOP("&Open Project…"), &MainWindow::openProjectDialog)
       ->setShortcut(QKeySequence::Open);
-  auto* demo = file->addAction(tr("Load &Demo Project"), this, &MainWindow::loadDemo);
-  demo->setObjectName(QStringLiteral("actionLoadDemo"));
-  recent_menu_ = file->addMenu(tr("Open &Recent"));
+  menuAction(file, QT_TR_NOOP("Load &Demo Project"), &MainWindow::loadDemo)
+      ->setObjectName(QStringLiteral("actionLoadDemo"));
+  recent_menu_ = file->addMenu(QString());
+  texts_->set(recent_menu_, "title", QT_TR_NOOP("Open &Recent"));
   connect(recent_menu_, &QMenu::triggered, this,
           [this](QAction* a) { openProject(a->data().toString()); });
-  file->addAction(tr("&Save"), this, &MainWindow::saveProject)->setShortcut(QKeySequence::Save);
-  file->addAction(tr("Save &As…"), this, [this] { saveProjectAs(); })
-      ->setShortcut(QKeySequence::SaveAs);
+  menuAction(file, QT_TR_NOOP("&Save"), &MainWindow::saveProject)->setShortcut(QKeySequence::Save);
+  menuAction(file, QT_TR_NOOP("Save &As…"), [this] {
+    saveProjectAs();
+  })->setShortcut(QKeySequence::SaveAs);
   file->addSeparator();
-  file->addAction(tr("Add Session &Folders…"), this, &MainWindow::addSessionsDialog);
-  file->addAction(tr("Remove Selected Session"), this, &MainWindow::removeSelectedSession);
+  menuAction(file, QT_TR_NOOP("Add Session &Folders…"), &MainWindow::addSessionsDialog);
+  menuAction(file, QT_TR_NOOP("Remove Selected Session"), &MainWindow::removeSelectedSession);
   file->addSeparator();
-  file->addAction(tr("&Export Map and Trajectories…"), this, [this] { showExportDialog(); })
-      ->setShortcut(QKeySequence(QStringLiteral("Ctrl+E")));
-  file->addAction(tr("Import &Checkpoints…"), this, &MainWindow::importCheckpointsDialog)
+  menuAction(file, QT_TR_NOOP("&Export Map and Trajectories…"), [this] {
+    showExportDialog();
+  })->setShortcut(QKeySequence(QStringLiteral("Ctrl+E")));
+  menuAction(file, QT_TR_NOOP("Import &Checkpoints…"), &MainWindow::importCheckpointsDialog)
       ->setObjectName(QStringLiteral("actionImportCheckpoints"));
-  file->addAction(tr("Export Accuracy &Report…"), this, [this] { exportReportDialog(); })
-      ->setObjectName(QStringLiteral("actionExportReport"));
+  menuAction(file, QT_TR_NOOP("Export Accuracy &Report…"), [this] {
+    exportReportDialog();
+  })->setObjectName(QStringLiteral("actionExportReport"));
   file->addSeparator();
-  file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
+  menuAction(file, QT_TR_NOOP("&Quit"), &QWidget::close)->setShortcut(QKeySequence::Quit);
 
-  auto* edit = menuBar()->addMenu(tr("&Edit"));
-  QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
-  undo->setShortcut(QKeySequence::Undo);
-  undo->setObjectName(QStringLiteral("actionUndo"));
-  QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
-  redo->setShortcut(QKeySequence::Redo);
-  edit->addAction(undo);
-  edit->addAction(redo);
+  auto* edit = menu(QT_TR_NOOP("&Edit"));
+  createUndoActions(edit);
 
-  auto* run = menuBar()->addMenu(tr("&Pipeline"));
-  run->addAction(tr("Run &Scene Graph"), this,
-                 [this] { pipeline_->runStage(pipeline::Stage::SceneGraph); });
-  run->addAction(tr("Run &RTK Alignment"), this,
-                 [this] { pipeline_->runStage(pipeline::Stage::Rtk); });
-  run->addAction(tr("Run &Coarse Optimisation"), this,
-                 [this] { pipeline_->runStage(pipeline::Stage::Coarse); });
-  run->addAction(tr("&Fine: One Step"), this, [this] { pipeline_->stepFine(); });
-  run->addAction(tr("Fine: To Con&vergence"), this,
-                 [this] { pipeline_->runStage(pipeline::Stage::Fine); })
-      ->setShortcut(QKeySequence(QStringLiteral("F5")));
+  auto* run = menu(QT_TR_NOOP("&Pipeline"));
+  menuAction(run, QT_TR_NOOP("Run &Scene Graph"),
+             [this] { pipeline_->runStage(pipeline::Stage::SceneGraph); });
+  menuAction(run, QT_TR_NOOP("Run &RTK Alignment"),
+             [this] { pipeline_->runStage(pipeline::Stage::Rtk); });
+  menuAction(run, QT_TR_NOOP("Run &Coarse Optimisation"),
+             [this] { pipeline_->runStage(pipeline::Stage::Coarse); });
+  menuAction(run, QT_TR_NOOP("&Fine: One Step"), [this] { pipeline_->stepFine(); });
+  menuAction(run, QT_TR_NOOP("Fine: To Con&vergence"), [this] {
+    pipeline_->runStage(pipeline::Stage::Fine);
+  })->setShortcut(QKeySequence(QStringLiteral("F5")));
   run->addSeparator();
-  run->addAction(tr("Cancel the Running Step"), engine_, &EngineController::cancel)
-      ->setShortcut(QKeySequence(QStringLiteral("Esc")));
+  QAction* cancel = run->addAction(QString(), engine_, &EngineController::cancel);
+  texts_->set(cancel, "text", QT_TR_NOOP("Cancel the Running Step"));
+  cancel->setShortcut(QKeySequence(QStringLiteral("Esc")));
 
-  view_menu_ = menuBar()->addMenu(tr("&View"));
-  auto* toolbar = addToolBar(tr("View"));
+  view_menu_ = menu(QT_TR_NOOP("&View"));
+  auto* toolbar = addToolBar(QString());
+  texts_->set(toolbar, "windowTitle", QT_TR_NOOP("View"));
   toolbar->setObjectName(QStringLiteral("viewToolbar"));
-  auto add_view = [&](const QString& text, const QString& shortcut, auto slot) {
-    QAction* action = view_menu_->addAction(text, this, slot);
+  auto add_view = [&](const char* source, const QString& shortcut, auto slot) {
+    QAction* action = menuAction(view_menu_, source, slot);
     action->setShortcut(QKeySequence(shortcut));
     toolbar->addAction(action);
     return action;
   };
-  add_view(tr("Fit &All"), QStringLiteral("F"), [this] { viewport_->fitAll(); });
-  add_view(tr("&Top"), QStringLiteral("7"),
+  add_view(QT_TR_NOOP("Fit &All"), QStringLiteral("F"), [this] { viewport_->fitAll(); });
+  add_view(QT_TR_NOOP("&Top"), QStringLiteral("7"),
            [this] { viewport_->setView(widgets::ViewDirection::Top); });
-  add_view(tr("F&ront"), QStringLiteral("1"),
+  add_view(QT_TR_NOOP("F&ront"), QStringLiteral("1"),
            [this] { viewport_->setView(widgets::ViewDirection::Front); });
-  add_view(tr("&Side"), QStringLiteral("3"),
+  add_view(QT_TR_NOOP("&Side"), QStringLiteral("3"),
            [this] { viewport_->setView(widgets::ViewDirection::Side); });
-  add_view(tr("&Iso"), QStringLiteral("5"),
+  add_view(QT_TR_NOOP("&Iso"), QStringLiteral("5"),
            [this] { viewport_->setView(widgets::ViewDirection::Iso); });
   view_menu_->addSeparator();
   toolbar->addSeparator();
-  color_combo_ = new QComboBox;
-  color_combo_->setObjectName(QStringLiteral("colorMode"));
-  color_combo_->addItem(tr("Height"), int(widgets::ColorMode::Height));
-  color_combo_->addItem(tr("RGB"), int(widgets::ColorMode::Rgb));
-  color_combo_->addItem(tr("Intensity"), int(widgets::ColorMode::Intensity));
-  color_combo_->addItem(tr("Session"), int(widgets::ColorMode::Session));
-  color_combo_->addItem(tr("RTK uncertainty σ"), int(widgets::ColorMode::Scalar));
-  color_combo_->setItemData(4, sigmaField(), Qt::UserRole + 1);
-  color_combo_->addItem(tr("RTK residual"), int(widgets::ColorMode::Scalar));
-  color_combo_->setItemData(5, residualField(), Qt::UserRole + 1);
-  color_combo_->setToolTip(tr("Colour the points by this attribute"));
-  connect(color_combo_, &QComboBox::currentIndexChanged, this, [this](int) { applyColorMode(); });
-  toolbar->addWidget(new QLabel(tr(" Colour: ")));
-  toolbar->addWidget(color_combo_);
-  before_action_ = view_menu_->addAction(tr("Show &Before the Last Step"));
+  createColourCombo(toolbar);
+  before_action_ = view_menu_->addAction(QString());
+  texts_->set(before_action_, "text", QT_TR_NOOP("Show &Before the Last Step"));
+  texts_->set(before_action_, "toolTip",
+              QT_TR_NOOP("Toggle between the map before and after the last step"));
   before_action_->setObjectName(QStringLiteral("actionBefore"));
   before_action_->setCheckable(true);
   before_action_->setShortcut(QKeySequence(QStringLiteral("B")));
-  before_action_->setToolTip(tr("Toggle between the map before and after the last step"));
   connect(before_action_, &QAction::toggled, this, &MainWindow::showBefore);
   toolbar->addAction(before_action_);
-  overlays_action_ = view_menu_->addAction(tr("Trajectories and &Loops"));
+  overlays_action_ = view_menu_->addAction(QString());
+  texts_->set(overlays_action_, "text", QT_TR_NOOP("Trajectories and &Loops"));
   overlays_action_->setCheckable(true);
   overlays_action_->setChecked(true);
   connect(overlays_action_, &QAction::toggled, this, [this] { refreshViewport(); });
   toolbar->addAction(overlays_action_);
-  auto* bigger = view_menu_->addAction(
-      tr("Larger Points"), this, [this] { viewport_->setPointSize(viewport_->pointSize() + 1); });
-  bigger->setShortcut(QKeySequence(QStringLiteral("+")));
-  auto* smaller = view_menu_->addAction(
-      tr("Smaller Points"), this, [this] { viewport_->setPointSize(viewport_->pointSize() - 1); });
-  smaller->setShortcut(QKeySequence(QStringLiteral("-")));
-  edl_action_ = view_menu_->addAction(tr("&Eye-Dome Lighting"));
+  menuAction(view_menu_, QT_TR_NOOP("Larger Points"), [this] {
+    viewport_->setPointSize(viewport_->pointSize() + 1);
+  })->setShortcut(QKeySequence(QStringLiteral("+")));
+  menuAction(view_menu_, QT_TR_NOOP("Smaller Points"), [this] {
+    viewport_->setPointSize(viewport_->pointSize() - 1);
+  })->setShortcut(QKeySequence(QStringLiteral("-")));
+  edl_action_ = view_menu_->addAction(QString());
+  texts_->set(edl_action_, "text", QT_TR_NOOP("&Eye-Dome Lighting"));
   edl_action_->setCheckable(true);
   connect(edl_action_, &QAction::toggled, viewport_,
           &widgets::PointCloudViewport::setEyeDomeLighting);
   toolbar->addAction(edl_action_);
-  view_menu_->addAction(tr("Show the &Map"), this, [this] {
+  menuAction(view_menu_, QT_TR_NOOP("Show the &Map"), [this] {
     if (pick_step_ != 0) return cancelManualLoopPick();
     refreshViewport();
   });
   view_menu_->addSeparator();
   for (auto* dock : findChildren<QDockWidget*>()) view_menu_->addAction(dock->toggleViewAction());
 
-  auto* settings = menuBar()->addMenu(tr("&Settings"));
-  settings->addAction(tr("&Preferences…"), this, &MainWindow::showPreferences);
-  auto* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(tr("&About UAV-MapFusion"), this, &MainWindow::showAbout);
+  auto* settings = menu(QT_TR_NOOP("&Settings"));
+  menuAction(settings, QT_TR_NOOP("&Preferences…"), &MainWindow::showPreferences)
+      ->setObjectName(QStringLiteral("actionPreferences"));
+  auto* help = menu(QT_TR_NOOP("&Help"));
+  menuAction(help, QT_TR_NOOP("&About UAV-MapFusion"), &MainWindow::showAbout);
+}
+
+// Undo and Redo name the decision they undo or redo ("Undo Reject loop 12"), in the language
+// of the moment (QUndoStack's own actions keep the prefix they were made with).
+void MainWindow::createUndoActions(QMenu* edit) {
+  QUndoStack* stack = document_->undoStack();
+  QAction* undo = edit->addAction(QString(), stack, &QUndoStack::undo);
+  undo->setShortcut(QKeySequence::Undo);
+  undo->setObjectName(QStringLiteral("actionUndo"));
+  QAction* redo = edit->addAction(QString(), stack, &QUndoStack::redo);
+  redo->setShortcut(QKeySequence::Redo);
+  redo->setObjectName(QStringLiteral("actionRedo"));
+  auto update = [undo, redo, stack] {
+    undo->setEnabled(stack->canUndo());
+    redo->setEnabled(stack->canRedo());
+    undo->setText(stack->undoText().isEmpty() ? tr("&Undo")
+                                              : tr("&Undo %1").arg(stack->undoText()));
+    redo->setText(stack->redoText().isEmpty() ? tr("&Redo")
+                                              : tr("&Redo %1").arg(stack->redoText()));
+  };
+  for (auto signal : {&QUndoStack::canUndoChanged, &QUndoStack::canRedoChanged})
+    connect(stack, signal, this, update);
+  for (auto signal : {&QUndoStack::undoTextChanged, &QUndoStack::redoTextChanged})
+    connect(stack, signal, this, update);
+  texts_->add(undo, update);
+}
+
+void MainWindow::createColourCombo(QToolBar* toolbar) {
+  color_combo_ = new QComboBox;
+  color_combo_->setObjectName(QStringLiteral("colorMode"));
+  for (int mode : {int(widgets::ColorMode::Height), int(widgets::ColorMode::Rgb),
+                   int(widgets::ColorMode::Intensity), int(widgets::ColorMode::Session),
+                   int(widgets::ColorMode::Scalar), int(widgets::ColorMode::Scalar)})
+    color_combo_->addItem(QString(), mode);
+  texts_->add(color_combo_, [this] {
+    color_combo_->setItemData(4, sigmaField(), Qt::UserRole + 1);  // the colour bar's title
+    color_combo_->setItemData(5, residualField(), Qt::UserRole + 1);
+    const QStringList names = {
+        tr("Height"),      tr("RGB"), tr("Intensity"), tr("Session"), tr("RTK uncertainty σ"),
+        tr("RTK residual")};
+    for (int i = 0; i < names.size(); ++i) color_combo_->setItemText(i, names[i]);
+  });
+  texts_->set(color_combo_, "toolTip", QT_TR_NOOP("Colour the points by this attribute"));
+  connect(color_combo_, &QComboBox::currentIndexChanged, this, [this](int) { applyColorMode(); });
+  auto* label = new QLabel;
+  texts_->set(label, "text", QT_TR_NOOP(" Colour: "));
+  toolbar->addWidget(label);
+  toolbar->addWidget(color_combo_);
 }
 
 void MainWindow::createDocks() {
@@ -268,25 +325,30 @@ void MainWindow::createDocks() {
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(10000);
   log_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));  // the timing tables
-  auto* log_dock = addDock(log_, tr("Log"), QStringLiteral("logDock"), Qt::BottomDockWidgetArea);
-  point_info_ = new QLabel(tr("Click a point to inspect it."));
+  auto* log_dock =
+      addDock(log_, QT_TR_NOOP("Log"), QStringLiteral("logDock"), Qt::BottomDockWidgetArea);
+  point_info_ = new QLabel;
+  texts_->add(point_info_, [this] {
+    if (!point_info_->property("picked").toBool())
+      point_info_->setText(tr("Click a point to inspect it."));
+  });
   point_info_->setObjectName(QStringLiteral("pointInfo"));
   point_info_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
   point_info_->setMargin(6);
   point_info_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  auto* info_dock =
-      addDock(point_info_, tr("Point"), QStringLiteral("pointDock"), Qt::RightDockWidgetArea);
+  auto* info_dock = addDock(point_info_, QT_TR_NOOP("Point"), QStringLiteral("pointDock"),
+                            Qt::RightDockWidgetArea);
   sessions_ = new SessionsPanel;
-  auto* sessions_dock =
-      addDock(sessions_, tr("Sessions"), QStringLiteral("sessionsDock"), Qt::BottomDockWidgetArea);
+  auto* sessions_dock = addDock(sessions_, QT_TR_NOOP("Sessions"), QStringLiteral("sessionsDock"),
+                                Qt::BottomDockWidgetArea);
   loops_ = new LoopsPanel(document_, pipeline_);
-  auto* loops_dock =
-      addDock(loops_, tr("Loop review"), QStringLiteral("loopsDock"), Qt::BottomDockWidgetArea);
+  auto* loops_dock = addDock(loops_, QT_TR_NOOP("Loop review"), QStringLiteral("loopsDock"),
+                             Qt::BottomDockWidgetArea);
   overlap_ = new OverlapPanel;
-  auto* overlap_dock =
-      addDock(overlap_, tr("Overlap QA"), QStringLiteral("overlapDock"), Qt::BottomDockWidgetArea);
+  auto* overlap_dock = addDock(overlap_, QT_TR_NOOP("Overlap QA"), QStringLiteral("overlapDock"),
+                               Qt::BottomDockWidgetArea);
   checkpoints_ = new CheckpointsPanel;
-  auto* checkpoints_dock = addDock(checkpoints_, tr("Checkpoints"),
+  auto* checkpoints_dock = addDock(checkpoints_, QT_TR_NOOP("Checkpoints"),
                                    QStringLiteral("checkpointsDock"), Qt::BottomDockWidgetArea);
   tabifyDockWidget(log_dock, sessions_dock);
   tabifyDockWidget(sessions_dock, loops_dock);
@@ -294,19 +356,19 @@ void MainWindow::createDocks() {
   tabifyDockWidget(overlap_dock, checkpoints_dock);
   sessions_dock->raise();
   optimisation_ = new OptimisationPanel(document_, pipeline_);
-  auto* optim_dock = addDock(optimisation_, tr("Optimisation"), QStringLiteral("optimisationDock"),
-                             Qt::RightDockWidgetArea);
+  auto* optim_dock = addDock(optimisation_, QT_TR_NOOP("Optimisation"),
+                             QStringLiteral("optimisationDock"), Qt::RightDockWidgetArea);
   graph_panel_ = new SceneGraphPanel;
-  auto* graph_dock = addDock(graph_panel_, tr("Scene graph"), QStringLiteral("sceneGraphDock"),
-                             Qt::RightDockWidgetArea);
+  auto* graph_dock = addDock(graph_panel_, QT_TR_NOOP("Scene graph"),
+                             QStringLiteral("sceneGraphDock"), Qt::RightDockWidgetArea);
   rtk_ = new RtkPanel;
-  auto* rtk_dock =
-      addDock(rtk_, tr("RTK alignment"), QStringLiteral("rtkDock"), Qt::RightDockWidgetArea);
+  auto* rtk_dock = addDock(rtk_, QT_TR_NOOP("RTK alignment"), QStringLiteral("rtkDock"),
+                           Qt::RightDockWidgetArea);
   undo_view_ = new QUndoView(document_->undoStack());
   undo_view_->setObjectName(QStringLiteral("undoView"));
-  undo_view_->setEmptyLabel(tr("<opened project>"));
-  auto* undo_dock =
-      addDock(undo_view_, tr("History"), QStringLiteral("historyDock"), Qt::RightDockWidgetArea);
+  texts_->add(undo_view_, [this] { undo_view_->setEmptyLabel(tr("<opened project>")); });
+  auto* undo_dock = addDock(undo_view_, QT_TR_NOOP("History"), QStringLiteral("historyDock"),
+                            Qt::RightDockWidgetArea);
   tabifyDockWidget(info_dock, optim_dock);
   tabifyDockWidget(optim_dock, graph_dock);
   tabifyDockWidget(graph_dock, rtk_dock);
@@ -333,7 +395,8 @@ void MainWindow::createDocks() {
 }
 
 void MainWindow::createStatusBar() {
-  status_text_ = new QLabel(tr("Ready"));
+  status_text_ = new QLabel;
+  texts_->set(status_text_, "text", QT_TR_NOOP("Ready"));
   progress_ = new QProgressBar;
   progress_->setObjectName(QStringLiteral("progress"));
   progress_->setRange(0, 1000);
@@ -341,8 +404,8 @@ void MainWindow::createStatusBar() {
   progress_->setVisible(false);
   cancel_ = new QToolButton;
   cancel_->setObjectName(QStringLiteral("cancel"));
-  cancel_->setText(tr("Cancel"));
-  cancel_->setToolTip(tr("Cancel the running step; results so far are kept"));
+  texts_->set(cancel_, "text", QT_TR_NOOP("Cancel"));
+  texts_->set(cancel_, "toolTip", QT_TR_NOOP("Cancel the running step; results so far are kept"));
   cancel_->setVisible(false);
   statusBar()->addWidget(status_text_, 1);
   statusBar()->addPermanentWidget(progress_);
@@ -984,6 +1047,19 @@ void MainWindow::onPointPicked(const widgets::PickResult& r) {
   for (const auto& [name, value] : r.scalars)
     text += QStringLiteral("<br>%1 %2").arg(name).arg(value);
   point_info_->setText(text);
+  point_info_->setProperty("picked", true);
+}
+
+void MainWindow::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) retranslate();
+  QMainWindow::changeEvent(event);
+}
+
+void MainWindow::retranslate() {
+  texts_->retranslate();
+  updateTitle();
+  if (snapshot_) refreshViewport();  // the per-point fields are named in the language
+  applyColorMode();
 }
 
 void MainWindow::showAbout() {

@@ -14,6 +14,7 @@ class QLabel;
 class QMenu;
 class QPlainTextEdit;
 class QProgressBar;
+class QToolBar;
 class QToolButton;
 class QUndoView;
 
@@ -26,6 +27,7 @@ struct Workspace;
 }
 namespace widgets {
 class PointCloudViewport;
+class Retranslator;
 struct PickResult;
 }  // namespace widgets
 }  // namespace umf
@@ -119,12 +121,22 @@ class MainWindow : public QMainWindow {
   void showPreferences();
 
  protected:
+  void changeEvent(QEvent* event) override;
   void closeEvent(QCloseEvent* event) override;
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
 
  private:
+  /// A menu-bar menu / a menu entry whose text follows the language (QT_TR_NOOP sources).
+  QMenu* menu(const char* source);
+  template <class Slot>
+  QAction* menuAction(QMenu* menu, const char* source, Slot slot);
   void createActions();
+  void createUndoActions(QMenu* edit);
+  void createColourCombo(QToolBar* toolbar);
+  /// Every text again in the language just installed (menus, docks, panels follow by their
+  /// own LanguageChange events).
+  void retranslate();
   void exportReportDialog();
   void createDocks();
   void createStatusBar();
@@ -150,9 +162,10 @@ class MainWindow : public QMainWindow {
   /// Names of the per-point scalar fields of the RTK colour modes (the colour bar's title).
   static QString sigmaField();
   static QString residualField();
-  QDockWidget* addDock(QWidget* widget, const QString& title, const QString& name,
+  QDockWidget* addDock(QWidget* widget, const char* title, const QString& name,
                        Qt::DockWidgetArea area);
 
+  std::unique_ptr<widgets::Retranslator> texts_;
   widgets::PointCloudViewport* viewport_ = nullptr;
   EngineController* engine_ = nullptr;
   ProjectDocument* document_ = nullptr;

@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QEvent>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -39,49 +40,59 @@ OptimisationPanel::OptimisationPanel(ProjectDocument* document, PipelineControll
                                      QWidget* parent)
     : QWidget(parent), document_(document), controller_(controller) {
   setObjectName(QStringLiteral("optimisationPanel"));
-  status_ = new QLabel(tr("Open a project, then run the stages in order."));
+  status_ = new QLabel;
   status_->setObjectName(QStringLiteral("stageHint"));
   status_->setWordWrap(true);
   auto* grid = new QGridLayout;
-  auto add_button = [&](const QString& id, const QString& text, const QString& tip, int row,
-                        int col, auto slot) {
-    auto* b = new QPushButton(text);
+  auto add_button = [&](const QString& id, const char* text, const char* tip, int row, int col,
+                        auto slot) {
+    auto* b = new QPushButton;
     b->setObjectName(id);
-    b->setToolTip(tip);
+    texts_.set(b, "text", text);
+    texts_.set(b, "toolTip", tip);
     connect(b, &QPushButton::clicked, this, slot);
     grid->addWidget(b, row, col);
     buttons_[id] = b;
   };
-  add_button(QStringLiteral("runSceneGraph"), tr("1. Scene Graph"),
-             tr("Keyframes, BTC place recognition, ICP-verified loops, session graph"), 0, 0,
-             [this] { controller_->runStage(Stage::SceneGraph); });
-  add_button(QStringLiteral("runRtk"), tr("2. RTK Alignment"),
-             tr("Clock offset by DTW, local GP with uncertainty, RTK-to-scene transform"), 0, 1,
-             [this] { controller_->runStage(Stage::Rtk); });
-  add_button(QStringLiteral("runCoarse"), tr("3. Coarse"),
-             tr("Pose graph: odometry, loops and RTK, each weighted by its uncertainty"), 0, 2,
-             [this] { controller_->runStage(Stage::Coarse); });
-  add_button(QStringLiteral("stepFine"), tr("4. Fine: One Step"),
-             tr("One plane re-association iteration (with a tighter planarity test)"), 1, 0,
+  add_button(QStringLiteral("runSceneGraph"), QT_TR_NOOP("1. Scene Graph"),
+             QT_TR_NOOP("Keyframes, BTC place recognition, ICP-verified loops, session graph"), 0,
+             0, [this] { controller_->runStage(Stage::SceneGraph); });
+  add_button(QStringLiteral("runRtk"), QT_TR_NOOP("2. RTK Alignment"),
+             QT_TR_NOOP("Clock offset by DTW, local GP with uncertainty, RTK-to-scene transform"),
+             0, 1, [this] { controller_->runStage(Stage::Rtk); });
+  add_button(QStringLiteral("runCoarse"), QT_TR_NOOP("3. Coarse"),
+             QT_TR_NOOP("Pose graph: odometry, loops and RTK, each weighted by its uncertainty"), 0,
+             2, [this] { controller_->runStage(Stage::Coarse); });
+  add_button(QStringLiteral("stepFine"), QT_TR_NOOP("4. Fine: One Step"),
+             QT_TR_NOOP("One plane re-association iteration (with a tighter planarity test)"), 1, 0,
              [this] { controller_->stepFine(); });
-  add_button(QStringLiteral("runFine"), tr("Fine: To Convergence"),
-             tr("Iterate the fine stage until the map stops getting sharper"), 1, 1,
+  add_button(QStringLiteral("runFine"), QT_TR_NOOP("Fine: To Convergence"),
+             QT_TR_NOOP("Iterate the fine stage until the map stops getting sharper"), 1, 1,
              [this] { controller_->runStage(Stage::Fine); });
   reset_stage_ = new QComboBox;
   reset_stage_->setObjectName(QStringLiteral("resetStage"));
   for (Stage s : {Stage::Import, Stage::SceneGraph, Stage::Rtk, Stage::Coarse})
-    reset_stage_->addItem(tr("Reset to %1").arg(PipelineController::stageTitle(s)), int(s));
-  reset_stage_->setToolTip(tr("Discard every result after the chosen stage"));
-  add_button(QStringLiteral("reset"), tr("Reset"), tr("Discard the results after that stage"), 1, 2,
+    reset_stage_->addItem(QString(), int(s));
+  texts_.add(reset_stage_, [this] {
+    for (int i = 0; i < reset_stage_->count(); ++i)
+      reset_stage_->setItemText(
+          i, tr("Reset to %1")
+                 .arg(PipelineController::stageTitle(Stage(reset_stage_->itemData(i).toInt()))));
+  });
+  texts_.set(reset_stage_, "toolTip", QT_TR_NOOP("Discard every result after the chosen stage"));
+  add_button(QStringLiteral("reset"), QT_TR_NOOP("Reset"),
+             QT_TR_NOOP("Discard the results after that stage"), 1, 2,
              [this] { controller_->resetTo(Stage(reset_stage_->currentData().toInt())); });
   grid->addWidget(reset_stage_, 2, 2);
 
   metrics_ = new QTableWidget;
   metrics_->setObjectName(QStringLiteral("metricsTable"));
   metrics_->setColumnCount(8);
-  metrics_->setHorizontalHeaderLabels(
-      {tr("Step"), tr("Loops ✓ / ✗"), tr("Cost"), tr("Plane thickness (mm)"), tr("ATE (m)"),
-       tr("ATE aligned (m)"), tr("Overlap |dz| 95 % (m)"), tr("Checkpoints RMSE_V (m)")});
+  texts_.add(metrics_, [this] {
+    metrics_->setHorizontalHeaderLabels(
+        {tr("Step"), tr("Loops ✓ / ✗"), tr("Cost"), tr("Plane thickness (mm)"), tr("ATE (m)"),
+         tr("ATE aligned (m)"), tr("Overlap |dz| 95 % (m)"), tr("Checkpoints RMSE_V (m)")});
+  });
   metrics_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   metrics_->verticalHeader()->setVisible(false);
   metrics_->horizontalHeader()->setStretchLastSection(true);
@@ -101,8 +112,12 @@ OptimisationPanel::OptimisationPanel(ProjectDocument* document, PipelineControll
   curves_->addWidget(curve_, 1);
   curves_->addWidget(ate_curve_, 1);
   results_layout->addLayout(curves_, 1);
-  tabs->addTab(results, tr("Results"));
-  tabs->addTab(makeParameterForm(), tr("Parameters"));
+  tabs->addTab(results, QString());
+  tabs->addTab(makeParameterForm(), QString());
+  texts_.add(tabs, [tabs] {
+    tabs->setTabText(0, tr("Results"));
+    tabs->setTabText(1, tr("Parameters"));
+  });
 
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
@@ -114,20 +129,30 @@ OptimisationPanel::OptimisationPanel(ProjectDocument* document, PipelineControll
             if (change == ProjectChange::Parameters) refreshParameters();
           });
   setBusy(false);
+  refreshHistory();
+}
+
+void OptimisationPanel::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) {
+    texts_.retranslate();
+    showHint();
+    refreshHistory();  // chart titles
+  }
+  QWidget::changeEvent(event);
 }
 
 QWidget* OptimisationPanel::makeParameterForm() {
   auto* inner = new QWidget;
   auto* outer = new QVBoxLayout(inner);
   std::map<std::string, QFormLayout*> groups;
-  const std::map<std::string, QString> titles = {{"scene_graph", tr("Scene graph")},
-                                                 {"rtk", tr("RTK alignment")},
-                                                 {"coarse", tr("Coarse")},
-                                                 {"fine", tr("Fine")}};
+  const std::map<std::string, const char*> titles = {{"scene_graph", QT_TR_NOOP("Scene graph")},
+                                                     {"rtk", QT_TR_NOOP("RTK alignment")},
+                                                     {"coarse", QT_TR_NOOP("Coarse")},
+                                                     {"fine", QT_TR_NOOP("Fine")}};
   for (const auto& spec : pipeline::parameterSpecs()) {
     if (!groups.count(spec.group)) {
-      auto* box = new QGroupBox(titles.count(spec.group) ? titles.at(spec.group)
-                                                         : QString::fromStdString(spec.group));
+      auto* box = new QGroupBox(QString::fromStdString(spec.group));
+      if (titles.count(spec.group)) texts_.set(box, "title", titles.at(spec.group));
       groups[spec.group] = new QFormLayout(box);
       outer->addWidget(box);
     }
@@ -161,12 +186,14 @@ QWidget* OptimisationPanel::makeParameterForm() {
       editor = spin;
     }
     editor->setObjectName(QStringLiteral("param_") + group + QStringLiteral("_") + name);
-    editor->setToolTip(tip + tr("\nRange %1 … %2; changing it redoes the %3 onwards.")
-                                 .arg(spec.min)
-                                 .arg(spec.max)
-                                 .arg(PipelineController::stageTitle(spec.stage)));
     auto* label = new QLabel(QString::fromStdString(spec.label));
-    label->setToolTip(editor->toolTip());
+    texts_.add(editor, [editor, label, tip, min = spec.min, max = spec.max, stage = spec.stage] {
+      editor->setToolTip(tip + tr("\nRange %1 … %2; changing it redoes the %3 onwards.")
+                                   .arg(min)
+                                   .arg(max)
+                                   .arg(PipelineController::stageTitle(stage)));
+      label->setToolTip(editor->toolTip());
+    });
     groups[spec.group]->addRow(label, editor);
     editors_[key(spec)] = editor;
   }

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "ui/pipeline_controller.h"
+#include "widgets/retranslator.h"
 
 class QAbstractSpinBox;
 class QBoxLayout;
@@ -44,6 +45,7 @@ class OptimisationPanel : public QWidget {
 
  protected:
   void resizeEvent(QResizeEvent* event) override;
+  void changeEvent(QEvent* event) override;
 
  private:
   QWidget* makeParameterForm();
@@ -60,6 +62,7 @@ class OptimisationPanel : public QWidget {
   widgets::SeriesPlot* curve_ = nullptr;      ///< plane thickness per step
   widgets::SeriesPlot* ate_curve_ = nullptr;  ///< ATE per step, when the truth is known
   std::map<QString, QWidget*> editors_;       ///< "group.name" -> spin box or check box
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 }  // namespace ui

@@ -1,6 +1,7 @@
 #include "ui/overlap_panel.h"
 
 #include <QComboBox>
+#include <QEvent>
 #include <QFile>
 #include <QFileDialog>
 #include <QHBoxLayout>
@@ -21,14 +22,20 @@ OverlapPanel::OverlapPanel(QWidget* parent) : QWidget(parent) {
   setObjectName(QStringLiteral("overlapPanel"));
   when_ = new QComboBox;
   when_->setObjectName(QStringLiteral("overlapWhen"));
-  when_->addItems({tr("After the last step"), tr("Before the last step"),
-                   tr("Before optimisation (RTK georeference)")});
+  when_->addItems({QString(), QString(), QString()});
+  texts_.add(when_, [this] {
+    const QStringList names = {tr("After the last step"), tr("Before the last step"),
+                               tr("Before optimisation (RTK georeference)")};
+    for (int i = 0; i < names.size(); ++i) when_->setItemText(i, names[i]);
+  });
   pairs_ = new QTableWidget;
   pairs_->setObjectName(QStringLiteral("overlapPairs"));
   pairs_->setColumnCount(8);
-  pairs_->setHorizontalHeaderLabels({tr("Sessions"), tr("Overlap (m²)"), tr("Plane pairs"),
-                                     tr("Separation mean (m)"), tr("Separation 95 % (m)"),
-                                     tr("dz mean (m)"), tr("|dz| 95 % (m)"), tr("Flagged")});
+  texts_.add(pairs_, [this] {
+    pairs_->setHorizontalHeaderLabels({tr("Sessions"), tr("Overlap (m²)"), tr("Plane pairs"),
+                                       tr("Separation mean (m)"), tr("Separation 95 % (m)"),
+                                       tr("dz mean (m)"), tr("|dz| 95 % (m)"), tr("Flagged")});
+  });
   pairs_->setSelectionBehavior(QAbstractItemView::SelectRows);
   pairs_->setSelectionMode(QAbstractItemView::SingleSelection);
   pairs_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -36,20 +43,29 @@ OverlapPanel::OverlapPanel(QWidget* parent) : QWidget(parent) {
   flagged_ = new QTableWidget;
   flagged_->setObjectName(QStringLiteral("overlapFlagged"));
   flagged_->setColumnCount(4);
-  flagged_->setHorizontalHeaderLabels(
-      {tr("Area (m²)"), tr("Centre E, N (m)"), tr("Mean dz (m)"), tr("Max |dz| (m)")});
+  texts_.add(flagged_, [this] {
+    flagged_->setHorizontalHeaderLabels(
+        {tr("Area (m²)"), tr("Centre E, N (m)"), tr("Mean dz (m)"), tr("Max |dz| (m)")});
+  });
   flagged_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   flagged_->verticalHeader()->setVisible(false);
   raster_ = new QLabel;
   raster_->setObjectName(QStringLiteral("overlapRaster"));
   raster_->setMinimumSize(240, 240);
   raster_->setAlignment(Qt::AlignCenter);
-  raster_->setText(tr("Select a session pair"));
-  legend_ =
-      new QLabel(tr("blue: first session lower · white: equal · red: higher (±%1 m)").arg(kRangeM));
-  drape_ = new QPushButton(tr("Drape in Viewport"));
-  drape_->setToolTip(tr("Colour the map by this pair's height difference"));
-  csv_ = new QPushButton(tr("Export CSV…"));
+  texts_.add(raster_, [this] {
+    if (raster_->pixmap().isNull()) raster_->setText(tr("Select a session pair"));
+  });
+  legend_ = new QLabel;
+  texts_.add(legend_, [this] {
+    legend_->setText(
+        tr("blue: first session lower · white: equal · red: higher (±%1 m)").arg(kRangeM));
+  });
+  drape_ = new QPushButton;
+  texts_.set(drape_, "text", QT_TR_NOOP("Drape in Viewport"));
+  texts_.set(drape_, "toolTip", QT_TR_NOOP("Colour the map by this pair's height difference"));
+  csv_ = new QPushButton;
+  texts_.set(csv_, "text", QT_TR_NOOP("Export CSV…"));
   auto* top = new QHBoxLayout;
   top->addWidget(when_);
   top->addStretch();
@@ -83,6 +99,11 @@ OverlapPanel::OverlapPanel(QWidget* parent) : QWidget(parent) {
     if (!path.isEmpty() && !exportCsv(path, &error))
       QMessageBox::warning(this, tr("Export Overlap QA"), error);
   });
+}
+
+void OverlapPanel::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) texts_.retranslate();
+  QWidget::changeEvent(event);
 }
 
 const std::vector<eval::PairOverlap>* OverlapPanel::shown() const {

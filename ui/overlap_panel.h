@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "ui/pipeline_controller.h"
+#include "widgets/retranslator.h"
 
 class QComboBox;
 class QLabel;
@@ -38,6 +39,9 @@ class OverlapPanel : public QWidget {
   /// Drape this pair's difference raster over the map.
   void drapeRequested(const umf::eval::PairOverlap& pair);
 
+ protected:
+  void changeEvent(QEvent* event) override;
+
  private:
   const std::vector<eval::PairOverlap>* shown() const;
   void refill();
@@ -50,6 +54,7 @@ class OverlapPanel : public QWidget {
   QLabel* legend_ = nullptr;
   QPushButton* drape_ = nullptr;
   QPushButton* csv_ = nullptr;
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 }  // namespace ui

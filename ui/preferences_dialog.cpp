@@ -6,6 +6,8 @@
 #include <QLabel>
 #include <QSettings>
 
+#include "ui/language.h"
+
 namespace umf {
 namespace ui {
 
@@ -13,13 +15,13 @@ PreferencesDialog::PreferencesDialog(QWidget* parent) : QDialog(parent) {
   setWindowTitle(tr("Preferences"));
   auto* layout = new QFormLayout(this);
   language_ = new QComboBox;
+  language_->setObjectName(QStringLiteral("language"));
   language_->addItem(tr("System language"), QString());
   language_->addItem(QStringLiteral("English"), QStringLiteral("en"));
   language_->addItem(QStringLiteral("简体中文"), QStringLiteral("zh_CN"));
   const QString current = QSettings().value(QStringLiteral("ui/language")).toString();
   language_->setCurrentIndex(std::max(0, language_->findData(current)));
   layout->addRow(tr("Language:"), language_);
-  layout->addRow(new QLabel(tr("A language change takes effect at the next start.")));
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
   connect(buttons, &QDialogButtonBox::accepted, this, &PreferencesDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
@@ -27,7 +29,10 @@ PreferencesDialog::PreferencesDialog(QWidget* parent) : QDialog(parent) {
 }
 
 void PreferencesDialog::accept() {
-  QSettings().setValue(QStringLiteral("ui/language"), language_->currentData().toString());
+  const QString code = language_->currentData().toString();
+  QSettings().setValue(QStringLiteral("ui/language"), code);
+  // Open windows retranslate at once (their LanguageChange events), no restart needed.
+  if (code != applicationLanguage()) setApplicationLanguage(code);
   QDialog::accept();
 }
 

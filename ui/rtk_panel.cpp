@@ -1,6 +1,7 @@
 #include "ui/rtk_panel.h"
 
 #include <QComboBox>
+#include <QEvent>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QVBoxLayout>
@@ -18,10 +19,18 @@ RtkPanel::RtkPanel(QWidget* parent) : QWidget(parent) {
   session_ = new QComboBox;
   session_->setObjectName(QStringLiteral("rtkSession"));
   axis_ = new QComboBox;
-  axis_->addItems({tr("East"), tr("North"), tr("Up")});
-  row->addWidget(new QLabel(tr("Session:")));
+  axis_->addItems({QString(), QString(), QString()});
+  texts_.add(axis_, [this] {
+    const QStringList names = {tr("East"), tr("North"), tr("Up")};
+    for (int i = 0; i < names.size(); ++i) axis_->setItemText(i, names[i]);
+  });
+  auto* session_label = new QLabel;
+  texts_.set(session_label, "text", QT_TR_NOOP("Session:"));
+  auto* axis_label = new QLabel;
+  texts_.set(axis_label, "text", QT_TR_NOOP("Axis:"));
+  row->addWidget(session_label);
   row->addWidget(session_, 1);
-  row->addWidget(new QLabel(tr("Axis:")));
+  row->addWidget(axis_label);
   row->addWidget(axis_);
   layout->addLayout(row);
   summary_ = new QLabel;
@@ -37,6 +46,14 @@ RtkPanel::RtkPanel(QWidget* parent) : QWidget(parent) {
   connect(session_, &QComboBox::currentIndexChanged, this, &RtkPanel::showSession);
   connect(axis_, &QComboBox::currentIndexChanged, this,
           [this] { showSession(session_->currentIndex()); });
+}
+
+void RtkPanel::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) {
+    texts_.retranslate();
+    showSession(session_->currentIndex());  // summary and plot titles
+  }
+  QWidget::changeEvent(event);
 }
 
 void RtkPanel::setWorkspace(std::shared_ptr<const pipeline::Workspace> workspace) {

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "pipeline/workspace.h"
+#include "widgets/retranslator.h"
 
 class QComboBox;
 class QLabel;
@@ -25,6 +26,9 @@ class RtkPanel : public QWidget {
   widgets::SeriesPlot* alignmentPlot() const { return alignment_; }
   widgets::SeriesPlot* gpPlot() const { return gp_; }
 
+ protected:
+  void changeEvent(QEvent* event) override;
+
  private:
   std::shared_ptr<const pipeline::Workspace> workspace_;
   QComboBox* session_ = nullptr;
@@ -32,6 +36,7 @@ class RtkPanel : public QWidget {
   QLabel* summary_ = nullptr;
   widgets::SeriesPlot* alignment_ = nullptr;
   widgets::SeriesPlot* gp_ = nullptr;
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 }  // namespace ui

@@ -1,5 +1,6 @@
 #include "ui/scene_graph_panel.h"
 
+#include <QEvent>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -20,23 +21,27 @@ SceneGraphPanel::SceneGraphPanel(QWidget* parent) : QWidget(parent) {
   setObjectName(QStringLiteral("sceneGraphPanel"));
   graph_ = new widgets::GraphView;
   graph_->setObjectName(QStringLiteral("sceneGraphView"));
-  graph_->setToolTip(tr("Sessions and their inter-session loops; click an edge to list them"));
+  texts_.set(graph_, "toolTip",
+             QT_TR_NOOP("Sessions and their inter-session loops; click an edge to list them"));
   loops_ = new QTableWidget;
   loops_->setObjectName(QStringLiteral("edgeLoops"));
   loops_->setColumnCount(int(loopColumns().size()));
-  loops_->setHorizontalHeaderLabels(loopColumns());
+  texts_.add(loops_, [this] { loops_->setHorizontalHeaderLabels(loopColumns()); });
   loops_->setSelectionBehavior(QAbstractItemView::SelectRows);
   loops_->setSelectionMode(QAbstractItemView::SingleSelection);
   loops_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   loops_->verticalHeader()->setVisible(false);
   loops_->horizontalHeader()->setStretchLastSection(true);
-  scores_ = new QLabel(tr("Click an edge of the graph, then a loop."));
+  scores_ = new QLabel;
   scores_->setWordWrap(true);
   scores_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  before_ = new QPushButton(tr("Submaps before ICP"));
-  after_ = new QPushButton(tr("Submaps after ICP"));
-  before_->setToolTip(tr("Show the two submaps placed by the descriptor's transform"));
-  after_->setToolTip(tr("Show the two submaps placed by ICP"));
+  before_ = new QPushButton;
+  after_ = new QPushButton;
+  texts_.set(before_, "text", QT_TR_NOOP("Submaps before ICP"));
+  texts_.set(after_, "text", QT_TR_NOOP("Submaps after ICP"));
+  texts_.set(before_, "toolTip",
+             QT_TR_NOOP("Show the two submaps placed by the descriptor's transform"));
+  texts_.set(after_, "toolTip", QT_TR_NOOP("Show the two submaps placed by ICP"));
   before_->setEnabled(false), after_->setEnabled(false);
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(before_);
@@ -62,6 +67,15 @@ SceneGraphPanel::SceneGraphPanel(QWidget* parent) : QWidget(parent) {
   };
   connect(before_, &QPushButton::clicked, this, [emit_show] { emit_show(false); });
   connect(after_, &QPushButton::clicked, this, [emit_show] { emit_show(true); });
+  setSnapshot(nullptr);
+}
+
+void SceneGraphPanel::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) {
+    texts_.retranslate();
+    setSnapshot(snapshot_);  // edge labels, the listing and its scores
+  }
+  QWidget::changeEvent(event);
 }
 
 void SceneGraphPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
@@ -96,6 +110,7 @@ void SceneGraphPanel::setSnapshot(std::shared_ptr<const RunSnapshot> snapshot) {
   loops_->setRowCount(0);
   listed_.clear();
   before_->setEnabled(false), after_->setEnabled(false);
+  scores_->setText(tr("Click an edge of the graph, then a loop."));
 }
 
 void SceneGraphPanel::showEdge(int a, int b) {

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "ui/pipeline_controller.h"
+#include "widgets/retranslator.h"
 
 class QLabel;
 class QPushButton;
@@ -32,6 +33,9 @@ class SceneGraphPanel : public QWidget {
   /// Show loop `index`'s submaps, placed by ICP (true) or by the descriptor's guess.
   void showLoopSubmaps(int index, bool after_icp);
 
+ protected:
+  void changeEvent(QEvent* event) override;
+
  private:
   void onLoopChosen();
   std::shared_ptr<const RunSnapshot> snapshot_;
@@ -41,6 +45,7 @@ class SceneGraphPanel : public QWidget {
   QPushButton* before_ = nullptr;
   QPushButton* after_ = nullptr;
   std::vector<int> listed_;  ///< loop indices of the table rows
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 }  // namespace ui

@@ -1,5 +1,6 @@
 #include "ui/sessions_panel.h"
 
+#include <QEvent>
 #include <QHeaderView>
 
 #include "ui/pipeline_controller.h"
@@ -11,21 +12,7 @@ namespace ui {
 SessionsPanel::SessionsPanel(QWidget* parent) : QTableWidget(parent) {
   setObjectName(QStringLiteral("sessionsTable"));
   setColumnCount(ColumnCount);
-  setHorizontalHeaderLabels({tr("Show"), tr("Fixed"), tr("Session"), tr("Id"), tr("Scans"),
-                             tr("Duration (s)"), tr("Length (m)"), tr("RTK fixed / float / single"),
-                             tr("Clock offset (s)"), tr("RTK residual (m)"), tr("RTK status"),
-                             tr("Scene"), tr("Drift (m)"), tr("Warnings")});
-  horizontalHeaderItem(Visible)->setToolTip(tr("Show the session in the viewport"));
-  horizontalHeaderItem(Fixed)->setToolTip(
-      tr("Hold the session constant in the optimisation (e.g. a surveyed reference flight)"));
-  horizontalHeaderItem(RtkStatus)->setToolTip(
-      tr("ok, suspect, rtk_rejected (left out of the georeference and the optimisation), "
-         "rtk_bias_corrected (a constant offset taken off) or rtk_forced; check a rejected "
-         "session to keep its RTK anyway"));
-  horizontalHeaderItem(Drift)->setToolTip(
-      tr("How far the optimisation moved the session's last pose from its RTK-georeferenced "
-         "odometry"));
-  horizontalHeaderItem(Name)->setToolTip(tr("Double-click a name to choose the session's colour"));
+  texts_.add(this, [this] { retranslateHeader(); });
   horizontalHeader()->setStretchLastSection(true);
   setEditTriggers(QAbstractItemView::NoEditTriggers);
   setSelectionBehavior(QAbstractItemView::SelectRows);
@@ -41,6 +28,32 @@ SessionsPanel::SessionsPanel(QWidget* parent) : QTableWidget(parent) {
     if (item->column() == RtkStatus && (item->flags() & Qt::ItemIsUserCheckable))
       Q_EMIT forceRtkToggled(ids_[size_t(item->row())], on);
   });
+}
+
+void SessionsPanel::retranslateHeader() {
+  setHorizontalHeaderLabels({tr("Show"), tr("Fixed"), tr("Session"), tr("Id"), tr("Scans"),
+                             tr("Duration (s)"), tr("Length (m)"), tr("RTK fixed / float / single"),
+                             tr("Clock offset (s)"), tr("RTK residual (m)"), tr("RTK status"),
+                             tr("Scene"), tr("Drift (m)"), tr("Warnings")});
+  horizontalHeaderItem(Visible)->setToolTip(tr("Show the session in the viewport"));
+  horizontalHeaderItem(Fixed)->setToolTip(
+      tr("Hold the session constant in the optimisation (e.g. a surveyed reference flight)"));
+  horizontalHeaderItem(RtkStatus)->setToolTip(
+      tr("ok, suspect, rtk_rejected (left out of the georeference and the optimisation), "
+         "rtk_bias_corrected (a constant offset taken off) or rtk_forced; check a rejected "
+         "session to keep its RTK anyway"));
+  horizontalHeaderItem(Drift)->setToolTip(
+      tr("How far the optimisation moved the session's last pose from its RTK-georeferenced "
+         "odometry"));
+  horizontalHeaderItem(Name)->setToolTip(tr("Double-click a name to choose the session's colour"));
+  for (int r = 0; r < rowCount(); ++r)
+    if (auto* cell = item(r, Rtk); cell && cell->data(Qt::UserRole).toBool())
+      cell->setText(tr("no RTK"));
+}
+
+void SessionsPanel::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) texts_.retranslate();
+  QTableWidget::changeEvent(event);
 }
 
 int SessionsPanel::sessionId(int row) const {
@@ -82,6 +95,7 @@ void SessionsPanel::setSessions(const std::vector<pipeline::SessionSummary>& ses
     };
     for (const auto& [c, text] : cells) setItem(r, c, new QTableWidgetItem(text));
     item(r, Name)->setForeground(widgets::sessionColor(uint16_t(s.id)));
+    item(r, Rtk)->setData(Qt::UserRole, s.rtk_samples == 0);  // "no RTK": retranslated
   }
   resizeColumnsToContents();
   filling_ = false;

@@ -8,6 +8,7 @@
 
 #include "pipeline/workspace.h"
 #include "project/project.h"
+#include "widgets/retranslator.h"
 
 namespace umf {
 namespace ui {
@@ -50,10 +51,15 @@ class SessionsPanel : public QTableWidget {
   /// The user double-clicked a session's name: choose its colour.
   void colorRequested(int session_id);
 
+ protected:
+  void changeEvent(QEvent* event) override;
+
  private:
+  void retranslateHeader();
   void showFlags(int row, const std::vector<std::string>& messages);
   std::vector<int> ids_;
   bool filling_ = false;
+  widgets::Retranslator texts_{&staticMetaObject};
 };
 
 }  // namespace ui

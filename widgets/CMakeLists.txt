@@ -9,6 +9,7 @@ add_library(umf_widgets STATIC
   point_cloud_viewport.h point_cloud_viewport.cpp
   series_plot.h series_plot.cpp
   graph_view.h graph_view.cpp
+  retranslator.h retranslator.cpp
 )
 set_target_properties(umf_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(umf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
