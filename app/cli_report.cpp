@@ -80,7 +80,15 @@ int reportCommand(const Options& options) {
   ro.generated = nowText();
   ro.class_rmse_v_m = options.numberOr("class-v", 0.0);
   ro.class_rmse_h_m = options.numberOr("class-h", 0.0);
-  auto html = report::accuracyReportHtml(text.str(), ro);
+  // The figures' data, written by `run` beside report.json (absent: the figures are left out).
+  std::string figures;
+  const auto figures_path = input.parent_path() / "figures.json";
+  if (std::ifstream figures_in{figures_path, std::ios::binary}) {
+    std::stringstream figures_text;
+    figures_text << figures_in.rdbuf();
+    figures = figures_text.str();
+  }
+  auto html = report::accuracyReportHtml(text.str(), ro, figures);
   if (!html) {
     std::fprintf(stderr, "report: %s: %s\n", input.string().c_str(), html.error().message.c_str());
     return 1;

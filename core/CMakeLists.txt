@@ -63,10 +63,12 @@ add_library(umf_core STATIC
   eval/checkpoint_eval.cpp
   eval/checkpoint_json.cpp
   report/accuracy_report.cpp
+  report/svg_figures.cpp
   eval/overlap_qa.cpp
   optim/coarse.cpp
   optim/fine.cpp
   pipeline/run.cpp
+  pipeline/figures_json.cpp
   pipeline/parameters.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

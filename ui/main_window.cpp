@@ -968,7 +968,7 @@ bool MainWindow::exportReport(const QString& path) {
   report::ReportOptions options;
   options.project = document_->project().name;
   options.generated = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
-  const auto html = report::accuracyReportHtml(json, options);
+  const auto html = report::accuracyReportHtml(json, options, pipeline_->reportFiguresJson());
   QString error;
   bool ok = false;
   if (!html) {

@@ -1,5 +1,7 @@
 #include "ui/pipeline_controller.h"
 
+#include "pipeline/figures_json.h"
+
 #include <algorithm>
 
 #include <QCoreApplication>
@@ -556,6 +558,13 @@ std::string PipelineController::reportJson() const {
   }
   if (checkpoints_) extras.checkpoints_file = checkpoints_->file;
   return pipeline::fullReportJson(workspace_->sessions, r, run_->options(), extras);
+}
+
+std::string PipelineController::reportFiguresJson() const {
+  if (!run_ || !workspace_ || engine_->busy()) return {};
+  static const std::vector<eval::PairOverlap> none;
+  return pipeline::reportFiguresJson(workspace_->sessions, run_->result(),
+                                     snapshot_ ? snapshot_->overlap : none);
 }
 
 namespace {

@@ -155,6 +155,8 @@ class PipelineController : public QObject {
   /// The run's report.json text as it stands (the accuracy report's input); empty while busy
   /// or before a run.
   std::string reportJson() const;
+  /// figures.json's text for the same state (the report's RTK and overlap figures).
+  std::string reportFiguresJson() const;
 
   static QString stageTitle(pipeline::Stage stage);
 

@@ -1,7 +1,7 @@
 # umf_pdf: HTML printed to PDF (Qt Gui only), shared by the GUI and the CLI's `report`.
 add_library(umf_pdf STATIC html_pdf.h html_pdf.cpp)
 target_include_directories(umf_pdf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(umf_pdf PUBLIC Qt6::Gui)
+target_link_libraries(umf_pdf PUBLIC Qt6::Gui Qt6::Svg)
 umf_project_target(umf_pdf)
 
 # umf_widgets: reusable Qt6 widgets (VTK viewport, plots, graph view). Knows nothing of ui/.

@@ -1,6 +1,7 @@
 #pragma once
 // HTML (Qt's rich-text subset: headings, paragraphs, tables, lists) printed to a multi-page A4
-// PDF with QTextDocument and QPdfWriter, pages numbered at their foot. Needs a QGuiApplication.
+// PDF with QTextDocument and QPdfWriter, pages numbered at their foot; inline SVG figures are
+// rendered to images. Needs a QGuiApplication.
 #include <QString>
 
 namespace umf::widgets {

@@ -1,5 +1,7 @@
 #include "pipeline/run.h"
 
+#include "pipeline/figures_json.h"
+
 #include "pipeline/step_json.h"
 
 #include "pipeline/overlap_check.h"
@@ -963,8 +965,12 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
   extras.overlap = &pairs;
   extras.checkpoints = checkpoints ? &*checkpoints : nullptr;
   extras.checkpoints_file = output.checkpoints_file;
-  return writeFileAtomically(out_dir + "/report.json",
-                             fullReportJson(sessions, r, options, extras) + "\n");
+  if (auto written = writeFileAtomically(out_dir + "/report.json",
+                                         fullReportJson(sessions, r, options, extras) + "\n");
+      !written)
+    return written;
+  return writeFileAtomically(out_dir + "/figures.json",
+                             reportFiguresJson(sessions, r, pairs) + "\n");
 }
 
 std::string fullReportJson(const std::vector<io::Session>& sessions, const RunResult& r,

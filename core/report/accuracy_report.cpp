@@ -1,11 +1,13 @@
 #include "report/accuracy_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "common/versions.h"
+#include "report/svg_figures.h"
 
 namespace umf::report {
 namespace {
@@ -151,7 +153,123 @@ std::string checkpointSection(const json& r, const ReportOptions& o) {
   return out;
 }
 
-std::string sessionsSection(const json& r) {
+constexpr const char* kNoFigures =
+    "<p><i>No figures.json beside report.json: the RTK and overlap figures are left out.</i></p>\n";
+
+std::string figure(const std::string& svg, const std::string& caption) {
+  return "<div class=\"figure\">\n" + svg + "<p class=\"caption\">" + caption + "</p>\n</div>\n";
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  const size_t k = std::min(values.size() - 1, size_t(q * double(values.size() - 1) + 0.5));
+  std::nth_element(values.begin(), values.begin() + long(k), values.end());
+  return values[k];
+}
+
+// One session's MOGP-RTK figure: the predicted 1σ per axis at the scan times, the map's
+// distance from the RTK mean (dots, by fix type), RTK dropouts shaded.
+std::string rtkFigure(const json& series) {
+  Chart chart;
+  const std::string name = textAt(series, "session");
+  chart.title = name + ": MOGP-RTK uncertainty and the map's distance from the RTK mean";
+  chart.x_label = "time since the first scan (s)";
+  chart.y_label = "cm";
+  ChartSeries e{"σ East", "#1f77b4", {}, false, 1.5}, n{"σ North", "#2ca02c", {}, false, 1.5},
+      u{"σ Up", "#ff7f0e", {}, false, 1.5}, fixed{"|map − RTK|, fixed", "#333333", {}, true, 1.6},
+      other{"|map − RTK|, float / single", "#c0398f", {}, true, 1.8};
+  std::vector<double> sigmas, residuals;
+  double gap_start = NAN, last_t = NAN;
+  for (const auto& sample : arrayAt(series, "samples")) {
+    if (!sample.is_array() || sample.size() < 7) continue;
+    bool numeric = true;
+    for (const auto& v : sample) numeric &= v.is_number();
+    if (!numeric) continue;
+    const double t = sample[0].get<double>();
+    e.points.push_back({t, 100.0 * sample[1].get<double>()});
+    n.points.push_back({t, 100.0 * sample[2].get<double>()});
+    u.points.push_back({t, 100.0 * sample[3].get<double>()});
+    const double residual = 100.0 * sample[4].get<double>();
+    (sample[5].get<int>() == 4 ? fixed : other).points.push_back({t, residual});
+    const bool gap = sample[6].get<int>() != 0;
+    if (!gap) {  // the scale follows the covered flight; a dropout's growth runs off the top
+      for (int axis = 1; axis <= 3; ++axis)
+        sigmas.push_back(100.0 * sample[size_t(axis)].get<double>());
+      residuals.push_back(residual);
+    }
+    if (gap && std::isnan(gap_start)) gap_start = t;
+    if (!gap && !std::isnan(gap_start)) chart.spans.push_back({gap_start, t}), gap_start = NAN;
+    last_t = t;
+  }
+  if (!std::isnan(gap_start)) chart.spans.push_back({gap_start, last_t});
+  if (e.points.empty()) return {};
+  chart.series = {e, n, u, fixed, other};
+  std::erase_if(chart.series, [](const ChartSeries& s) { return s.points.empty(); });
+  chart.span_name = "RTK dropout";
+  // Outliers are clipped, so that the σ lines keep a readable scale.
+  chart.y_max = 1.2 * std::max({quantile(sigmas, 0.97), quantile(residuals, 0.97), 0.5});
+  return figure(svgChart(chart),
+                "Figure: " + escape(name) +
+                    ". Lines: the local multi-output GP's 1&sigma; per axis at each scan time "
+                    "(measurement and clock-offset variance included); dots: the final map's "
+                    "distance from the GP mean; grey: RTK dropouts, where the σ grows beyond the "
+                    "axis (clipped).");
+}
+
+// Sessions as nodes (coloured by scene, the root ringed), inter-session loops as edges.
+std::string sceneGraphFigure(const json& r) {
+  std::vector<GraphNode> nodes;
+  std::map<int, int> root_of_scene;
+  for (const auto& scene : arrayAt(r, "scenes"))
+    root_of_scene[int(numberAt(scene, "id", -1))] = int(numberAt(scene, "root", -1));
+  for (const auto& s : arrayAt(r, "sessions")) {
+    GraphNode node;
+    node.id = int(numberAt(s, "id", -1));
+    node.label = textAt(s, "name");
+    node.group = int(numberAt(s, "scene", 0));
+    node.root = root_of_scene.count(node.group) && root_of_scene[node.group] == node.id;
+    nodes.push_back(node);
+  }
+  std::map<std::pair<int, int>, GraphEdge> edges;
+  for (const auto& l : arrayAt(r, "loops")) {
+    const int a = int(numberAt(l, "session_a", -1)), b = int(numberAt(l, "session_b", -1));
+    if (a == b || a < 0 || b < 0) continue;
+    GraphEdge& edge = edges[{std::min(a, b), std::max(a, b)}];
+    edge.a = std::min(a, b), edge.b = std::max(a, b);
+    (l.value("accepted", false) ? edge.accepted : edge.rejected) += 1;
+  }
+  std::vector<GraphEdge> list;
+  for (const auto& [key, edge] : edges) list.push_back(edge);
+  if (nodes.empty()) return {};
+  return figure(svgSessionGraph(nodes, list),
+                "Figure: the scene graph. Sessions (colour: scene, ringed: its root, whose frame "
+                "the others are brought into) and their inter-session loops, accepted &#10003; / "
+                "rejected &#10007; (dashed: none accepted).");
+}
+
+// One overlapping pair's DSM difference, its colour scale set by the pair's own spread.
+std::string overlapFigure(const json& raster) {
+  RasterFigure f;
+  f.width = int(numberAt(raster, "width", 0)), f.height = int(numberAt(raster, "height", 0));
+  f.cell_m = numberAt(raster, "cell_m", 1.0);
+  const auto& dz = arrayAt(raster, "dz_mm");
+  if (f.width <= 0 || f.height <= 0 || dz.size() != size_t(f.width) * size_t(f.height)) return {};
+  std::vector<double> magnitudes;
+  for (const auto& v : dz) {
+    f.values.push_back(v.is_number() ? float(v.get<double>() / 1000.0) : NAN);
+    if (v.is_number()) magnitudes.push_back(std::abs(v.get<double>() / 1000.0));
+  }
+  if (magnitudes.empty()) return {};
+  const double spread = 2.0 * quantile(magnitudes, 0.95);
+  f.range = std::clamp(niceStep(spread, 1), 0.02, 0.5);
+  const std::string a = textAt(raster, "session_a"), b = textAt(raster, "session_b");
+  f.title = a + " − " + b;
+  return figure(svgRaster(f), "Figure: height difference " + escape(a) + " − " + escape(b) +
+                                  " where both cover the ground (blue: " + escape(a) +
+                                  " lower, red: higher; dark: one session only).");
+}
+
+std::string sessionsSection(const json& r, const json* figures) {
   std::string rows;
   for (const auto& s : arrayAt(r, "sessions"))
     rows += row({escape(textAt(s, "name")), number(numberAt(s, "id"), "%.0f"),
@@ -159,10 +277,13 @@ std::string sessionsSection(const json& r) {
                  number(numberAt(s, "time_offset_s"), "%.4f"),
                  number(1e3 * numberAt(s, "time_offset_sigma_s"), "%.1f"),
                  cm(numberAt(s, "rtk_to_scene_rmse_m"))});
-  return "<h2>Sessions and RTK</h2>\n" +
-         table({"session", "id", "scans", "RTK status", "clock offset (s)", "offset σ (ms)",
-                "RTK-to-scene RMSE (cm)"},
-               rows);
+  std::string out = "<h2>Sessions and RTK</h2>\n" +
+                    table({"session", "id", "scans", "RTK status", "clock offset (s)",
+                           "offset σ (ms)", "RTK-to-scene RMSE (cm)"},
+                          rows);
+  if (!figures) return out + kNoFigures;
+  for (const auto& series : arrayAt(*figures, "rtk")) out += rtkFigure(series);
+  return out;
 }
 
 std::string sceneGraphSection(const json& r) {
@@ -193,10 +314,11 @@ std::string sceneGraphSection(const json& r) {
     scene_rows += row({number(numberAt(s, "id"), "%.0f"), number(numberAt(s, "root"), "%.0f"),
                        members, escape(textAt(s, "frame"))});
   }
-  return out + table({"scene", "root session id", "session ids", "frame"}, scene_rows);
+  return out + table({"scene", "root session id", "session ids", "frame"}, scene_rows) +
+         sceneGraphFigure(r);
 }
 
-std::string overlapSection(const json& r) {
+std::string overlapSection(const json& r, const json* figures) {
   std::string rows;
   for (const auto& p : arrayAt(r, "overlap_qa"))
     rows += row({escape(textAt(p, "session_a")) + " / " + escape(textAt(p, "session_b")),
@@ -204,9 +326,13 @@ std::string overlapSection(const json& r) {
                  cm(numberAt(p, "dz_abs_p95_m")), cm(numberAt(p, "separation_mean_m")),
                  cm(numberAt(p, "separation_p95_m"))});
   if (rows.empty()) return "<h2>Strip overlap</h2>\n<p>No overlapping session pairs.</p>\n";
-  return "<h2>Strip overlap</h2>\n" + table({"pair", "area (m²)", "mean dz (cm)", "|dz| 95 % (cm)",
-                                             "plane separation (cm)", "separation 95 % (cm)"},
-                                            rows);
+  std::string out =
+      "<h2>Strip overlap</h2>\n" + table({"pair", "area (m²)", "mean dz (cm)", "|dz| 95 % (cm)",
+                                          "plane separation (cm)", "separation 95 % (cm)"},
+                                         rows);
+  if (!figures) return out + kNoFigures;
+  for (const auto& raster : arrayAt(*figures, "overlap_rasters")) out += overlapFigure(raster);
+  return out;
 }
 
 std::string processingSection(const json& r) {
@@ -234,7 +360,8 @@ std::string processingSection(const json& r) {
 }  // namespace
 
 Expected<std::string> accuracyReportHtml(const std::string& report_json,
-                                         const ReportOptions& options) {
+                                         const ReportOptions& options,
+                                         const std::string& figures_json) {
   json r;
   try {
     r = json::parse(report_json);
@@ -243,6 +370,17 @@ Expected<std::string> accuracyReportHtml(const std::string& report_json,
   }
   if (!r.is_object() || !r.contains("sessions"))
     return fail(ErrorCode::BadValue, "report.json has no sessions: not a run's report");
+  json figures;
+  if (!figures_json.empty()) {
+    try {
+      figures = json::parse(figures_json);
+    } catch (const json::exception& e) {
+      return fail(ErrorCode::BadHeader, std::string("figures.json is not JSON: ") + e.what());
+    }
+    if (!figures.is_object())
+      return fail(ErrorCode::BadValue, "figures.json is not an object of figure data");
+  }
+  const json* figure_data = figures.is_object() ? &figures : nullptr;
   try {
     const auto& origin = arrayAt(r, "enu_origin");
     std::string where = "–";
@@ -254,15 +392,16 @@ Expected<std::string> accuracyReportHtml(const std::string& report_json,
     std::string html =
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + escape(options.title) +
         "</title>\n<style>body{font-family:sans-serif;font-size:10pt} table{border-collapse:"
-        "collapse;margin-bottom:8pt} th{background:#e8e8e8} td,th{padding:2pt 5pt}</style>"
+        "collapse;margin-bottom:8pt} th{background:#e8e8e8} td,th{padding:2pt 5pt} "
+        ".caption{font-size:9pt;color:#444} .figure{margin:6pt 0 10pt 0}</style>"
         "</head><body>\n<h1>" +
         escape(options.title) + "</h1>\n<p>Project: " + escape(options.project) +
         "<br>Generated: " + escape(options.generated) +
         "<br>Coordinate reference system: " + escape(textAt(r, "crs", "–")) +
         "<br>Project ENU origin (WGS 84): " + where +
         "<br>Stage reached: " + escape(textAt(r, "stage_reached", "–")) + "</p>\n";
-    html += warningsSection(r) + checkpointSection(r, options) + sessionsSection(r) +
-            sceneGraphSection(r) + overlapSection(r) + processingSection(r);
+    html += warningsSection(r) + checkpointSection(r, options) + sessionsSection(r, figure_data) +
+            sceneGraphSection(r) + overlapSection(r, figure_data) + processingSection(r);
     return html + "</body></html>\n";
   } catch (const json::exception& e) {
     return fail(ErrorCode::BadValue, std::string("report.json: ") + e.what());

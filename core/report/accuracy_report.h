@@ -18,9 +18,11 @@ struct ReportOptions {
   std::string generated;  ///< when (ISO date / time), as the caller's clock says
 };
 
-/// The report for `report_json` (the text of a run's report.json); an error says what in it
-/// is missing or malformed.
+/// The report for `report_json` (the text of a run's report.json) with the figures drawn from
+/// `figures_json` (figures.json's text; empty: the figures are left out, the scene graph's is
+/// drawn from report.json alone). Figures are inline SVG. An error says what is malformed.
 Expected<std::string> accuracyReportHtml(const std::string& report_json,
-                                         const ReportOptions& options);
+                                         const ReportOptions& options,
+                                         const std::string& figures_json = {});
 
 }  // namespace umf::report

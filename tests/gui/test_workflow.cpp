@@ -466,6 +466,13 @@ class TestWorkflow : public QObject {
     const QString rmse_v_cm = QString::number(100.0 * checked.figures.rmse_v_m, 'f', 1);
     QVERIFY2(html.contains(QStringLiteral("vertical (RMSE<sub>V</sub>)")), "no checkpoint table");
     QVERIFY2(html.contains(QStringLiteral("<td>%1</td>").arg(rmse_v_cm)), qPrintable(rmse_v_cm));
+    // Its figures: the MOGP-RTK chart of every session, the scene graph, the overlap rasters.
+    const auto& names = w.pipeline()->snapshot()->session_names;
+    for (const auto& name : names)
+      QVERIFY2(html.contains(name + QStringLiteral(": MOGP-RTK uncertainty")), qPrintable(name));
+    QVERIFY(html.contains(QStringLiteral("Figure: the scene graph")));
+    QCOMPARE(int(html.count(QStringLiteral("Figure: height difference"))),
+             int(w.pipeline()->snapshot()->overlap.size()));
 
     // Re-verify the chosen loop by ICP: a fresh measurement, the same verdict on the same data.
     {

@@ -184,6 +184,37 @@ class TestRun : public QObject {
     QCOMPARE(j["loops"][0]["T_a_b"].size(), size_t(16));
     QVERIFY(j["timings_s"].contains("coarse") && j["timings_s"].contains("fine"));
     checkStageTimings(j["stage_timings"], *r, sessions_);
+    checkFigures(out + "/figures.json", j);
+  }
+
+  // figures.json: per session the MOGP series (thinned, σ per axis and the map's distance from
+  // the RTK mean, which the coarse stage keeps within centimetres), per overlapping pair its
+  // thinned height-difference raster, as many as report.json's overlap table lists.
+  static void checkFigures(const std::string& path, const nlohmann::json& report) {
+    std::ifstream in(path);
+    QVERIFY2(in.good(), path.c_str());
+    const auto f = nlohmann::json::parse(in);
+    QCOMPARE(f["rtk"].size(), report["sessions"].size());
+    for (const auto& series : f["rtk"]) {
+      const auto& samples = series["samples"];
+      QVERIFY(samples.size() > 100 && samples.size() <= 400);
+      std::vector<double> residual;
+      for (const auto& row : samples) {
+        QCOMPARE(row.size(), size_t(7));
+        for (int axis = 1; axis <= 3; ++axis) QVERIFY(row[size_t(axis)].get<double>() > 0.0);
+        residual.push_back(row[4].get<double>());
+      }
+      std::nth_element(residual.begin(), residual.begin() + long(residual.size() / 2),
+                       residual.end());
+      QVERIFY2(residual[residual.size() / 2] < 0.15, series["session"].dump().c_str());
+      QVERIFY(samples.front()[0].get<double>() < samples.back()[0].get<double>());
+    }
+    QCOMPARE(f["overlap_rasters"].size(), report["overlap_qa"].size());
+    for (const auto& raster : f["overlap_rasters"]) {
+      const int w = raster["width"], h = raster["height"];
+      QVERIFY(w > 0 && h > 0 && std::max(w, h) <= 120);
+      QCOMPARE(raster["dz_mm"].size(), size_t(w) * size_t(h));
+    }
   }
 
   void withoutTimeAlignmentTheTrajectoryIsWorse() {

@@ -4,7 +4,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "pipeline/figures_json.h"
 #include "report/accuracy_report.h"
+#include "report/svg_figures.h"
 
 using namespace umf;
 
@@ -34,7 +36,14 @@ nlohmann::json sampleReport(size_t checkpoints) {
        {{{"code", "clock_offset_uncertain"}, {"message", "flight-01: clock offset uncertain"}}}},
       {"loops", {{{"accepted", true}}, {{"accepted", false}, {"reason", "ICP: fitness 0.37"}}}},
       {"scenes", {{{"id", 0}, {"root", 1}, {"sessions", {1}}, {"frame", "enu"}}}},
-      {"overlap_qa", nlohmann::json::array()},
+      {"overlap_qa",
+       {{{"session_a", "flight-01"},
+         {"session_b", "flight-02"},
+         {"area_m2", 1200.0},
+         {"dz_mean_m", 0.004},
+         {"dz_abs_p95_m", 0.031},
+         {"separation_mean_m", 0.009},
+         {"separation_p95_m", 0.021}}}},
       {"stage_timings", {{{"name", "scene_graph"}, {"wall_s", 12.5}, {"cpu_s", 20.0}}}},
       {"parameters_changed",
        {{{"group", "fine"}, {"name", "max_iterations"}, {"value", 3}, {"default", 5}}}},
@@ -52,6 +61,29 @@ nlohmann::json sampleReport(size_t checkpoints) {
         {"rmse_h_m", 0.0477},
         {"rmse_3d_m", 0.0552},
         {"checkpoints", points}}}};
+}
+// figures.json for sampleReport: one session's MOGP series with a dropout, one 4 × 3 raster.
+nlohmann::json sampleFigures() {
+  nlohmann::json samples = nlohmann::json::array();
+  for (int i = 0; i < 50; ++i) {
+    const bool gap = i >= 20 && i < 25;
+    samples.push_back(
+        {0.2 * i, gap ? 0.8 : 0.02, 0.03, 0.05, 0.01 + 0.001 * i, i % 10 ? 4 : 5, gap ? 1 : 0});
+  }
+  return {{"rtk", {{{"session", "flight-01"}, {"id", 1}, {"samples", samples}}}},
+          {"overlap_rasters",
+           {{{"session_a", "flight-01"},
+             {"session_b", "flight-02"},
+             {"x0_m", 0.0},
+             {"y0_m", 0.0},
+             {"cell_m", 2.0},
+             {"width", 4},
+             {"height", 3},
+             {"dz_mm", {10, 10, 10, -40, nullptr, 0, 0, 0, 25, 25, -25, nullptr}}}}}};
+}
+
+int count(const QString& text, const char* what) {
+  return int(text.count(QString::fromLatin1(what)));
 }
 }  // namespace
 
@@ -88,6 +120,64 @@ class TestAccuracyReport : public QObject {
     QVERIFY(QString::fromStdString(*html).contains("not tested against ground control"));
   }
 
+  void theFiguresAreDrawnFromFiguresJson() {
+    const auto html =
+        report::accuracyReportHtml(sampleReport(35).dump(), {}, sampleFigures().dump());
+    QVERIFY(html);
+    const QString text = QString::fromStdString(*html);
+    // The MOGP chart, the scene graph and the raster: three inline SVG figures with captions.
+    QCOMPARE(count(text, "<svg "), 3);
+    QCOMPARE(count(text, "</svg>"), 3);
+    QCOMPARE(count(text, "class=\"caption\""), 3);
+    QVERIFY(text.contains("flight-01: MOGP-RTK uncertainty"));
+    QVERIFY(text.contains("flight-01 − flight-02"));
+    QVERIFY(text.contains("RTK dropout"));
+    QVERIFY(!text.contains("No figures.json"));
+    // Without figures.json the scene graph is still drawn (from report.json alone).
+    const auto bare = report::accuracyReportHtml(sampleReport(35).dump(), {});
+    QVERIFY(bare);
+    QCOMPARE(count(QString::fromStdString(*bare), "<svg "), 1);
+    QVERIFY(QString::fromStdString(*bare).contains("No figures.json"));
+    QVERIFY(!report::accuracyReportHtml(sampleReport(35).dump(), {}, "{broken"));
+    QVERIFY(!report::accuracyReportHtml(sampleReport(35).dump(), {}, "[1, 2]"));
+  }
+
+  void theRasterMergesEqualCellsAndScalesToItsRange() {
+    report::RasterFigure f;
+    f.width = 4, f.height = 1, f.cell_m = 1.0, f.range = 0.1;
+    f.values = {0.05f, 0.05f, NAN, -0.2f};
+    const QString svg = QString::fromStdString(report::svgRaster(f));
+    // Background, the two equal cells as one rectangle, the clamped −0.2 as full blue, 20
+    // colour-bar steps, the scale bar; NaN has none.
+    QCOMPARE(count(svg, "<rect "), 1 + 1 + 1 + 1 + 20 + 1);
+    QVERIFY(svg.contains("fill=\"#0000ff\""));
+    QVERIFY(svg.contains("+0.1 m"));
+    QVERIFY(report::svgRaster({}).empty());
+  }
+
+  void chartAxesUseRoundSteps() {
+    QCOMPARE(report::niceStep(10.0, 5), 2.0);
+    QCOMPARE(report::niceStep(0.37, 5), 0.1);
+    QCOMPARE(report::niceStep(73.0, 8), 10.0);
+    report::Chart chart;
+    chart.y_max = 5.0;
+    chart.series = {{"dots", "#000000", {{0.0, 1.0}, {1.0, 4.0}, {2.0, 9.0}}, true, 2.0}};
+    const QString svg = QString::fromStdString(report::svgChart(chart));
+    QCOMPARE(count(svg, "<circle "), 2 + 1);  // 9 is above the axis: left out; + legend dot
+  }
+
+  void rastersAreThinnedByBlockMeans() {
+    eval::DifferenceRaster r;
+    r.width = 3, r.height = 2, r.cell_m = 0.5;
+    r.dz = {1.0f, 3.0f, 5.0f, NAN, 2.0f, NAN};
+    const auto t = pipeline::thinRaster(r, 2);
+    QCOMPARE(t.width, 2);
+    QCOMPARE(t.height, 1);
+    QCOMPARE(t.cell_m, 1.0);
+    QCOMPARE(t.dz[0], 2.0f);  // (1 + 3 + 2) / 3: NaN cells left out
+    QCOMPARE(t.dz[1], 5.0f);
+  }
+
   void notAReportIsAnError() {
     QVERIFY(!report::accuracyReportHtml("{\"a\": 1}", {}));
     QVERIFY(!report::accuracyReportHtml("not json", {}));
@@ -102,6 +192,7 @@ class TestAccuracyReport : public QObject {
     if (pdftotext.isEmpty()) QSKIP("pdftotext (Debian poppler-utils) is not installed");
     const std::string json_path = dir_.filePath("report.json").toStdString();
     std::ofstream(json_path) << sampleReport(35).dump(2);
+    std::ofstream(dir_.filePath("figures.json").toStdString()) << sampleFigures().dump();
     const QString pdf = dir_.filePath("report.pdf");
     QProcess cli;
     cli.start(QStringLiteral(UMF_BINARY_DIR "/app/uav-mapfusion-cli"),
@@ -118,8 +209,17 @@ class TestAccuracyReport : public QObject {
     for (const auto& [ligature, letters] : ligatures)
       pages.replace(QString::fromUtf8(ligature), QString::fromLatin1(letters));
     for (const char* expected : {"Positional accuracy report", "2.8", "4.8", "5.5", "meets 5.0 cm",
-                                 "GCP35", "clock_offset_uncertain"})
+                                 "GCP35", "clock_offset_uncertain", "Figure: the scene graph"})
       QVERIFY2(pages.contains(expected), expected);
+    // The three figures are images in the PDF (pdfimages lists one row per image).
+    const QString pdfimages = QStandardPaths::findExecutable("pdfimages");
+    if (pdfimages.isEmpty()) return;
+    QProcess images;
+    images.start(pdfimages, {"-list", pdf});
+    QVERIFY(images.waitForFinished(60000));
+    const QStringList rows =
+        QString::fromUtf8(images.readAllStandardOutput()).split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(rows.size() - 2, 3);  // two header lines
   }
 };
 
