@@ -269,18 +269,54 @@ std::string overlapFigure(const json& raster) {
                                   " lower, red: higher; dark: one session only).");
 }
 
+// "1 200: 96 / 3 / 1": the RTK epochs logged and their shares by solution type.
+std::string fixSharesText(const json& session) {
+  const auto it = session.find("rtk_fixes");
+  if (it == session.end() || !it->is_object() || numberAt(*it, "epochs", 0) <= 0) return "none";
+  return number(numberAt(*it, "epochs"), "%.0f") + ": " +
+         number(100 * numberAt(*it, "fixed_share"), "%.0f") + " / " +
+         number(100 * numberAt(*it, "float_share"), "%.0f") + " / " +
+         number(100 * numberAt(*it, "single_share"), "%.0f");
+}
+
+// The map's own sharpness, without any reference: the mean thickness of the fine stage's
+// planes after the coarse solve and after every fine iteration, per scene.
+std::string sharpnessSection(const json& r) {
+  std::string rows;
+  for (const auto& scene : arrayAt(r, "scenes")) {
+    const std::string id = number(numberAt(scene, "id"), "%.0f");
+    int step = 0;
+    for (const auto& f : arrayAt(scene, "fine"))
+      rows += row({id, "fine " + std::to_string(++step), number(numberAt(f, "planes"), "%.0f"),
+                   number(numberAt(f, "plane_points"), "%.0f"),
+                   number(1000.0 * numberAt(f, "mean_thickness_m"), "%.1f"),
+                   number(numberAt(f, "cost_after"), "%.1f")});
+  }
+  const std::string head = "<h2>Map sharpness</h2>\n";
+  if (rows.empty())
+    return head + "<p>The fine stage did not run: no plane-thickness figures.</p>\n";
+  return head +
+         "<p>Without a reference map, the map's local sharpness is the thickness of its planar "
+         "surfaces: the spread of the points normal to each local plane of the voxel plane "
+         "map (&radic;&lambda;<sub>3</sub>, weighted by points), all sessions together; it "
+         "falls as the fine stage aligns the scans.</p>\n" +
+         table({"scene", "step", "planes", "plane points", "mean thickness (mm)", "cost"}, rows);
+}
+
 std::string sessionsSection(const json& r, const json* figures) {
   std::string rows;
   for (const auto& s : arrayAt(r, "sessions"))
-    rows += row({escape(textAt(s, "name")), number(numberAt(s, "id"), "%.0f"),
-                 number(numberAt(s, "scans"), "%.0f"), escape(textAt(s, "rtk_status", "none")),
-                 number(numberAt(s, "time_offset_s"), "%.4f"),
-                 number(1e3 * numberAt(s, "time_offset_sigma_s"), "%.1f"),
-                 cm(numberAt(s, "rtk_to_scene_rmse_m"))});
-  std::string out = "<h2>Sessions and RTK</h2>\n" +
-                    table({"session", "id", "scans", "RTK status", "clock offset (s)",
-                           "offset σ (ms)", "RTK-to-scene RMSE (cm)"},
-                          rows);
+    rows +=
+        row({escape(textAt(s, "name")), number(numberAt(s, "id"), "%.0f"),
+             number(numberAt(s, "scans"), "%.0f"), fixSharesText(s),
+             escape(textAt(s, "rtk_status", "none")), number(numberAt(s, "time_offset_s"), "%.4f"),
+             number(1e3 * numberAt(s, "time_offset_sigma_s"), "%.1f"),
+             cm(numberAt(s, "rtk_to_scene_rmse_m"))});
+  std::string out =
+      "<h2>Sessions and RTK</h2>\n" +
+      table({"session", "id", "scans", "RTK epochs: fixed / float / single (%)", "RTK status",
+             "clock offset (s)", "offset σ (ms)", "RTK-to-scene RMSE (cm)"},
+            rows);
   if (!figures) return out + kNoFigures;
   for (const auto& series : arrayAt(*figures, "rtk")) out += rtkFigure(series);
   return out;
@@ -401,7 +437,8 @@ Expected<std::string> accuracyReportHtml(const std::string& report_json,
         "<br>Project ENU origin (WGS 84): " + where +
         "<br>Stage reached: " + escape(textAt(r, "stage_reached", "–")) + "</p>\n";
     html += warningsSection(r) + checkpointSection(r, options) + sessionsSection(r, figure_data) +
-            sceneGraphSection(r) + overlapSection(r, figure_data) + processingSection(r);
+            sceneGraphSection(r) + overlapSection(r, figure_data) + sharpnessSection(r) +
+            processingSection(r);
     return html + "</body></html>\n";
   } catch (const json::exception& e) {
     return fail(ErrorCode::BadValue, std::string("report.json: ") + e.what());

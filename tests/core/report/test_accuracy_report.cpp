@@ -31,11 +31,25 @@ nlohmann::json sampleReport(size_t checkpoints) {
          {"rtk_status", "ok"},
          {"time_offset_s", 18.3409},
          {"time_offset_sigma_s", 0.0021},
-         {"rtk_to_scene_rmse_m", 0.0467}}}},
+         {"rtk_to_scene_rmse_m", 0.0467},
+         {"rtk_fixes",
+          {{"epochs", 1200},
+           {"fixed_share", 0.96},
+           {"float_share", 0.03},
+           {"single_share", 0.01}}}}}},
       {"flags",
        {{{"code", "clock_offset_uncertain"}, {"message", "flight-01: clock offset uncertain"}}}},
       {"loops", {{{"accepted", true}}, {{"accepted", false}, {"reason", "ICP: fitness 0.37"}}}},
-      {"scenes", {{{"id", 0}, {"root", 1}, {"sessions", {1}}, {"frame", "enu"}}}},
+      {"scenes",
+       {{{"id", 0},
+         {"root", 1},
+         {"sessions", {1}},
+         {"frame", "enu"},
+         {"fine",
+          {{{"planes", 227},
+            {"plane_points", 119939},
+            {"mean_thickness_m", 0.0361},
+            {"cost_after", 1523.3}}}}}}},
       {"overlap_qa",
        {{{"session_a", "flight-01"},
          {"session_b", "flight-02"},
@@ -101,7 +115,8 @@ class TestAccuracyReport : public QObject {
     for (const char* expected :
          {"2.8</td>", "4.8</td>", "5.5</td>", "2.3</td>", "1.2</td>", "meets 5.0 cm",
           "does not meet</b> 4.0 cm", "clock_offset_uncertain", "fine.max_iterations", "EPSG:32650",
-          "18.3409", "1 loops accepted, 1 rejected"})
+          "18.3409", "1 loops accepted, 1 rejected", "1200: 96 / 3 / 1", "Map sharpness",
+          "<td>36.1</td>"})
       QVERIFY2(text.contains(expected), expected);
     QVERIFY(!text.contains("at least 30"));
   }
