@@ -1129,6 +1129,7 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
                           {"accepted", l.accepted},
                           {"reason", l.reason},
                           {"manual", l.manual},
+                          {"user_accepted", l.forced && !l.manual},
                           {"votes", l.votes},
                           {"consistent_pairs", l.consistent_pairs},
                           {"plane_overlap", l.plane_overlap},

@@ -324,12 +324,14 @@ std::string sessionsSection(const json& r, const json* figures) {
 
 std::string sceneGraphSection(const json& r) {
   std::string out = "<h2>Scene graph</h2>\n";
-  size_t accepted = 0, rejected = 0, manual = 0;
+  size_t accepted = 0, rejected = 0, manual = 0, user_accepted = 0, user_rejected = 0;
   std::map<std::string, size_t> reasons;
   for (const auto& l : arrayAt(r, "loops")) {
     const bool ok = l.value("accepted", false);
     (ok ? accepted : rejected) += 1;
     manual += l.value("manual", false) ? 1 : 0;
+    user_accepted += l.value("user_accepted", false) ? 1 : 0;
+    user_rejected += textAt(l, "reason") == "rejected by the user" ? 1 : 0;
     if (!ok) {
       std::string reason = textAt(l, "reason", "rejected");
       reason = reason.substr(0, reason.find(':'));  // the check, without its figures
@@ -337,7 +339,9 @@ std::string sceneGraphSection(const json& r) {
     }
   }
   out += "<p>" + std::to_string(accepted) + " loops accepted, " + std::to_string(rejected) +
-         " rejected, " + std::to_string(manual) + " added by the user.</p>\n";
+         " rejected. The user's decisions: " + std::to_string(manual) + " loops added, " +
+         std::to_string(user_accepted) + " accepted (RANSAC cannot overrule them), " +
+         std::to_string(user_rejected) + " rejected.</p>\n";
   std::string reason_rows;
   for (const auto& [reason, count] : reasons)
     reason_rows += row({escape(reason), std::to_string(count)});

@@ -39,7 +39,11 @@ nlohmann::json sampleReport(size_t checkpoints) {
            {"single_share", 0.01}}}}}},
       {"flags",
        {{{"code", "clock_offset_uncertain"}, {"message", "flight-01: clock offset uncertain"}}}},
-      {"loops", {{{"accepted", true}}, {{"accepted", false}, {"reason", "ICP: fitness 0.37"}}}},
+      {"loops",
+       {{{"accepted", true}},
+        {{"accepted", false}, {"reason", "ICP: fitness 0.37"}},
+        {{"accepted", true}, {"user_accepted", true}},
+        {{"accepted", false}, {"reason", "rejected by the user"}}}},
       {"scenes",
        {{{"id", 0},
          {"root", 1},
@@ -115,8 +119,9 @@ class TestAccuracyReport : public QObject {
     for (const char* expected :
          {"2.8</td>", "4.8</td>", "5.5</td>", "2.3</td>", "1.2</td>", "meets 5.0 cm",
           "does not meet</b> 4.0 cm", "clock_offset_uncertain", "fine.max_iterations", "EPSG:32650",
-          "18.3409", "1 loops accepted, 1 rejected", "1200: 96 / 3 / 1", "Map sharpness",
-          "<td>36.1</td>"})
+          "18.3409", "2 loops accepted, 2 rejected",
+          "0 loops added, 1 accepted (RANSAC cannot overrule them), 1 rejected", "1200: 96 / 3 / 1",
+          "Map sharpness", "<td>36.1</td>"})
       QVERIFY2(text.contains(expected), expected);
     QVERIFY(!text.contains("at least 30"));
   }
