@@ -15,6 +15,7 @@
 #include "eval/map_assembly.h"
 #include "eval/map_eval.h"
 #include "eval/trajectory_eval.h"
+#include "pipeline/overlap_check.h"
 #include "sim/random_survey.h"
 #include "sim/survey.h"
 
@@ -108,6 +109,11 @@ json evaluateSurvey(const sim::RandomSurvey& draw, const fs::path& dir, bool qui
   auto run = pipeline::runPipeline(*sessions, {}, progress);
   if (!quiet) std::fprintf(stderr, "\n");
   if (!run) return row["error"] = run.error().describe(), row;
+  // The delivered run's own overlap check, as `run` makes it at export: a pair whose surfaces
+  // disagree, or that overlaps widely with no loop between them, is a flag the user sees.
+  const auto overlap = pipeline::runOverlapQa(*sessions, *run);
+  for (auto& f : pipeline::overlapFlags(*sessions, *run, overlap, {}, pipeline::Stage::Export))
+    run->flags.push_back(std::move(f));
   row["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const io::EnuFrame project(run->origin);
   auto truth = readTruth(*sessions, project);
