@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "support/gui_test.h"
 #include "support/small_project.h"
 #include "ui/engine_controller.h"
 #include "ui/main_window.h"
@@ -52,10 +53,7 @@ class TestCancel : public QObject {
 
  private Q_SLOTS:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-Test"));
-    QCoreApplication::setApplicationName(QStringLiteral("test_cancel"));
-    qputenv("UMF_NO_DIALOGS", "1");
+    test::isolateGuiTest(QStringLiteral("test_cancel"));
     QVERIFY(dir_.isValid());
     std::string error;
     project_path_ = test::makeSmallProject(dir_.path(), error);

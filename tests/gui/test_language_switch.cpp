@@ -13,6 +13,7 @@
 #include <QtTest>
 #include <map>
 
+#include "support/gui_test.h"
 #include "support/screenshot.h"
 #include "ui/export_dialog.h"
 #include "ui/language.h"
@@ -85,11 +86,7 @@ class TestLanguageSwitch : public QObject {
 
  private Q_SLOTS:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-tests"));
-    QCoreApplication::setApplicationName(QStringLiteral("test_language_switch"));
-    QSettings().clear();
-    qputenv("UMF_NO_DIALOGS", "1");
+    test::isolateGuiTest(QStringLiteral("test_language_switch"));
     QVERIFY(ui::availableLanguages().contains(QStringLiteral("zh_CN")));
   }
 
@@ -159,10 +156,5 @@ class TestLanguageSwitch : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  umf::widgets::setDefaultSurfaceFormatForVtk();
-  QApplication app(argc, argv);
-  TestLanguageSwitch test;
-  return QTest::qExec(&test, argc, argv);
-}
+UMF_GUI_TEST_MAIN(TestLanguageSwitch)
 #include "test_language_switch.moc"

@@ -16,6 +16,7 @@
 #include <QToolButton>
 #include <QtTest>
 
+#include "support/gui_test.h"
 #include "support/screenshot.h"
 #include "support/small_project.h"
 #include "ui/engine_controller.h"
@@ -119,11 +120,7 @@ class TestLayouts : public QObject {
 
  private Q_SLOTS:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-Test"));
-    QCoreApplication::setApplicationName(QStringLiteral("test_layouts"));
-    QSettings().clear();
-    qputenv("UMF_NO_DIALOGS", "1");
+    test::isolateGuiTest(QStringLiteral("test_layouts"));
     QVERIFY(dir_.isValid());
     std::string error;
     project_path_ = test::makeSmallProject(dir_.path(), error);

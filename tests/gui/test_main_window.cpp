@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "pipeline/workspace.h"
+#include "support/gui_test.h"
 #include "support/screenshot.h"
 #include "ui/about_dialog.h"
 #include "ui/engine_controller.h"
@@ -22,13 +23,7 @@ using namespace umf::ui;
 class TestMainWindow : public QObject {
   Q_OBJECT
  private Q_SLOTS:
-  void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-Test"));
-    QCoreApplication::setApplicationName(QStringLiteral("test_main_window"));
-    QSettings().clear();
-    qputenv("UMF_NO_DIALOGS", "1");
-  }
+  void initTestCase() { test::isolateGuiTest(QStringLiteral("test_main_window")); }
 
   void aboutListsEveryLibraryVersion() {
     const QString text = AboutDialog::versionLines().join('\n');
@@ -172,10 +167,5 @@ class TestMainWindow : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  umf::widgets::setDefaultSurfaceFormatForVtk();
-  QApplication app(argc, argv);
-  TestMainWindow test;
-  return QTest::qExec(&test, argc, argv);
-}
+UMF_GUI_TEST_MAIN(TestMainWindow)
 #include "test_main_window.moc"

@@ -1,6 +1,7 @@
 #include <QtTest>
 
 #include "sim/scene_sampler.h"
+#include "support/gui_test.h"
 #include "support/screenshot.h"
 #include "widgets/point_cloud_viewport.h"
 
@@ -199,10 +200,5 @@ class TestViewport : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  umf::widgets::setDefaultSurfaceFormatForVtk();
-  QApplication app(argc, argv);
-  TestViewport test;
-  return QTest::qExec(&test, argc, argv);
-}
+UMF_GUI_TEST_MAIN(TestViewport)
 #include "test_viewport.moc"

@@ -23,6 +23,7 @@
 #include "export/las.h"
 #include "project/project.h"
 #include "support/copc_validator.h"
+#include "support/gui_test.h"
 #include "support/screenshot.h"
 #include "support/small_project.h"
 #include "ui/checkpoints_panel.h"
@@ -113,11 +114,7 @@ class TestWorkflow : public QObject {
 
  private Q_SLOTS:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QCoreApplication::setOrganizationName(QStringLiteral("UAV-MapFusion-Test"));
-    QCoreApplication::setApplicationName(QStringLiteral("test_workflow"));
-    QSettings().clear();
-    qputenv("UMF_NO_DIALOGS", "1");
+    test::isolateGuiTest(QStringLiteral("test_workflow"));
     QVERIFY(dir_.isValid());
     // UMF_WORKFLOW_PROJECT runs the same walk on another project (e.g. the demo project).
     if (qEnvironmentVariableIsSet("UMF_WORKFLOW_PROJECT")) {
@@ -560,10 +557,5 @@ class TestWorkflow : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  umf::widgets::setDefaultSurfaceFormatForVtk();
-  QApplication app(argc, argv);
-  TestWorkflow test;
-  return QTest::qExec(&test, argc, argv);
-}
+UMF_GUI_TEST_MAIN(TestWorkflow)
 #include "test_workflow.moc"
