@@ -358,6 +358,31 @@ std::string sceneGraphSection(const json& r) {
          sceneGraphFigure(r);
 }
 
+// The rasters of the pairs that agree least (by 95 % of |dz| in the overlap table), at most
+// kMaxRasters: a survey of many flights has hundreds of overlapping pairs.
+constexpr size_t kMaxRasters = 12;
+
+std::string overlapFigures(const json& r, const json& figures) {
+  std::map<std::pair<std::string, std::string>, double> dz_p95;
+  for (const auto& p : arrayAt(r, "overlap_qa"))
+    dz_p95[{textAt(p, "session_a"), textAt(p, "session_b")}] = numberAt(p, "dz_abs_p95_m", 0.0);
+  std::vector<std::pair<double, const json*>> ranked;
+  for (const auto& raster : arrayAt(figures, "overlap_rasters")) {
+    const auto it = dz_p95.find({textAt(raster, "session_a"), textAt(raster, "session_b")});
+    ranked.push_back({it == dz_p95.end() ? 0.0 : it->second, &raster});
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string out;
+  for (size_t i = 0; i < ranked.size() && i < kMaxRasters; ++i)
+    out += overlapFigure(*ranked[i].second);
+  if (ranked.size() > kMaxRasters)
+    out += "<p><i>The " + std::to_string(kMaxRasters) + " pairs that agree least are drawn; the " +
+           std::to_string(ranked.size() - kMaxRasters) +
+           " others' rasters are in figures.json and the GUI's Overlap QA.</i></p>\n";
+  return out;
+}
+
 std::string overlapSection(const json& r, const json* figures) {
   std::string rows;
   for (const auto& p : arrayAt(r, "overlap_qa"))
@@ -371,8 +396,7 @@ std::string overlapSection(const json& r, const json* figures) {
                                           "plane separation (cm)", "separation 95 % (cm)"},
                                          rows);
   if (!figures) return out + kNoFigures;
-  for (const auto& raster : arrayAt(*figures, "overlap_rasters")) out += overlapFigure(raster);
-  return out;
+  return out + overlapFigures(r, *figures);
 }
 
 std::string processingSection(const json& r) {

@@ -162,6 +162,31 @@ class TestAccuracyReport : public QObject {
     QVERIFY(!report::accuracyReportHtml(sampleReport(35).dump(), {}, "[1, 2]"));
   }
 
+  void manyPairsDrawOnlyTheWorstAgreeingRasters() {
+    auto r = sampleReport(35);
+    auto f = sampleFigures();
+    const auto raster = f["overlap_rasters"][0];
+    r["overlap_qa"] = nlohmann::json::array();
+    f["overlap_rasters"] = nlohmann::json::array();
+    for (int k = 0; k < 15; ++k) {
+      const std::string b = "flight-" + std::to_string(10 + k);
+      r["overlap_qa"].push_back({{"session_a", "flight-01"},
+                                 {"session_b", b},
+                                 {"area_m2", 1000.0},
+                                 {"dz_abs_p95_m", 0.01 * k}});
+      auto copy = raster;
+      copy["session_b"] = b;
+      f["overlap_rasters"].push_back(copy);
+    }
+    const auto html = report::accuracyReportHtml(r.dump(), {}, f.dump());
+    QVERIFY(html);
+    const QString text = QString::fromStdString(*html);
+    QCOMPARE(count(text, "Figure: height difference"), 12);
+    QVERIFY(text.contains("flight-01 − flight-24"));   // the worst (k = 14) is drawn
+    QVERIFY(!text.contains("flight-01 − flight-10"));  // the best three are not
+    QVERIFY(text.contains("the 3 others' rasters are in figures.json"));
+  }
+
   void theRasterMergesEqualCellsAndScalesToItsRange() {
     report::RasterFigure f;
     f.width = 4, f.height = 1, f.cell_m = 1.0, f.range = 0.1;
