@@ -40,6 +40,8 @@ if(UMF_BUILD_GUI)
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonColor
                CommonTransforms RenderingCore RenderingOpenGL2 RenderingAnnotation
                RenderingFreeType RenderingLOD InteractionStyle)
+  # The viewport finds a font file for non-Latin colour-bar titles (VTK's fonts are Latin only).
+  find_package(Fontconfig REQUIRED)
 endif()
 
 if(UMF_BUILD_BENCHMARKS)

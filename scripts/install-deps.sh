@@ -12,8 +12,8 @@ packages=(
   libeigen3-dev libpcl-dev libceres-dev libgeographiclib-dev nlohmann-json3-dev
   libexpected-dev libtbb-dev liblz4-dev libbz2-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  # VTK 9 (only its non-Qt modules are linked)
-  libvtk9-dev
+  # VTK 9 (only its non-Qt modules are linked); fontconfig finds fonts for its non-Latin text
+  libvtk9-dev libfontconfig-dev
   # Fuzz targets (libFuzzer via clang: scripts/fuzz.sh)
   clang libclang-rt-14-dev
   # Tests, benchmarks, packaging

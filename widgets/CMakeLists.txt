@@ -16,6 +16,6 @@ target_include_directories(umf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(umf_widgets PUBLIC QT_NO_KEYWORDS)
 target_link_libraries(umf_widgets
   PUBLIC umf_core umf_pdf Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
-  PRIVATE ${VTK_LIBRARIES})
+  PRIVATE ${VTK_LIBRARIES} Fontconfig::Fontconfig)
 umf_project_target(umf_widgets)
 vtk_module_autoinit(TARGETS umf_widgets MODULES ${VTK_LIBRARIES})

@@ -27,6 +27,10 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkVersion.h>
 
+#include <fontconfig/fontconfig.h>
+#include <algorithm>
+#include <map>
+
 #include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QOpenGLContext>
@@ -41,6 +45,45 @@
 namespace umf {
 namespace widgets {
 namespace {
+
+// VTK's built-in fonts cover Latin only: a title in Greek or Chinese (a translated field name)
+// needs a font file that has its glyphs. Fontconfig's best sans-serif match covering every
+// character of `text`, "" for ASCII or when no installed font covers it. Cached per text.
+std::string fontFileFor(const QString& text) {
+  if (std::all_of(text.begin(), text.end(), [](QChar c) { return c.unicode() < 128; })) return {};
+  static std::map<QString, std::string> cache;  // the GUI thread's only
+  if (const auto it = cache.find(text); it != cache.end()) return it->second;
+  std::string file;
+  FcCharSet* wanted = FcCharSetCreate();
+  for (const uint code : text.toUcs4()) FcCharSetAddChar(wanted, code);
+  FcPattern* pattern = FcNameParse(reinterpret_cast<const FcChar8*>("sans-serif"));
+  FcPatternAddCharSet(pattern, FC_CHARSET, wanted);
+  FcConfigSubstitute(nullptr, pattern, FcMatchPattern);
+  FcDefaultSubstitute(pattern);
+  FcResult result = FcResultNoMatch;
+  if (FcPattern* match = FcFontMatch(nullptr, pattern, &result)) {
+    FcChar8* path = nullptr;
+    FcCharSet* has = nullptr;
+    if (FcPatternGetString(match, FC_FILE, 0, &path) == FcResultMatch &&
+        FcPatternGetCharSet(match, FC_CHARSET, 0, &has) == FcResultMatch &&
+        FcCharSetIsSubset(wanted, has))
+      file = reinterpret_cast<const char*>(path);
+    FcPatternDestroy(match);
+  }
+  FcPatternDestroy(pattern);
+  FcCharSetDestroy(wanted);
+  return cache[text] = file;
+}
+
+void useFontFor(vtkTextProperty* property, const QString& text) {
+  const std::string file = fontFileFor(text);
+  if (file.empty()) {
+    property->SetFontFamily(VTK_ARIAL);
+  } else {
+    property->SetFontFamily(VTK_FONT_FILE);
+    property->SetFontFile(file.c_str());
+  }
+}
 
 template <class T>
 using Ptr = vtkSmartPointer<T>;
@@ -235,7 +278,9 @@ void PointCloudViewport::Impl::applyColors() {
   const char* title = mode == ColorMode::Height      ? "Height (m)"
                       : mode == ColorMode::Intensity ? "Intensity"
                                                      : "";
-  scalar_bar->SetTitle(mode == ColorMode::Scalar ? scalar_name.toUtf8().constData() : title);
+  const QString shown = mode == ColorMode::Scalar ? scalar_name : QString::fromLatin1(title);
+  useFontFor(scalar_bar->GetTitleTextProperty(), shown);
+  scalar_bar->SetTitle(shown.toUtf8().constData());
   full_data->Modified();
   lod_data->Modified();
 }

@@ -114,6 +114,26 @@ class TestViewport : public QObject {
     QCOMPARE(view_->colorRange().second, 200.0);
   }
 
+  // A translated field name (Chinese, Greek) is drawn with a font that has its glyphs: two
+  // titles of the same length that differ only in their Chinese characters render differently
+  // (with VTK's Latin-only font both would be the same row of empty boxes).
+  void colourBarTitlesInOtherScriptsHaveTheirGlyphs() {
+    view_->setCloud(twoPatches());
+    std::vector<float> values(view_->pointCount(), 0.5f);
+    auto title_area = [&](const QString& title, const QString& png) {
+      view_->setColorMode(ColorMode::Scalar, title);
+      const QImage image = render(png);
+      return image.copy(int(image.width() * 0.82), 0, image.width() / 6, int(image.height() * 0.2));
+    };
+    const QString a = QStringLiteral("RTK 残差 (m)"), b = QStringLiteral("RTK 差残 (m)");
+    QVERIFY(view_->setScalarField(a, values));
+    QVERIFY(view_->setScalarField(b, values));
+    const QImage first = title_area(a, QStringLiteral("viewport_title_zh_a"));
+    const QImage second = title_area(b, QStringLiteral("viewport_title_zh_b"));
+    QVERIFY(!first.isNull());
+    QVERIFY2(first != second, "both Chinese titles rendered alike: no glyphs");
+  }
+
   void markersAreDrawnInTheirColoursOverTheCloud() {
     view_->setCloud(twoPatches());
     view_->setView(ViewDirection::Top);
