@@ -234,6 +234,30 @@
         <source>not covered</source>
         <translation>未覆盖</translation>
     </message>
+    <message>
+        <source>The accuracy class tested: the largest RMSE_V the map may have (ASPRS Edition 2); — : none</source>
+        <translation>检验的精度等级：地图允许的最大 RMSE_V（ASPRS 第 2 版）；—：不检验</translation>
+    </message>
+    <message>
+        <source>The accuracy class tested: the largest RMSE_H the map may have; — : none</source>
+        <translation>检验的精度等级：地图允许的最大 RMSE_H；—：不检验</translation>
+    </message>
+    <message>
+        <source>Class RMSE_V ≤</source>
+        <translation>等级 RMSE_V ≤</translation>
+    </message>
+    <message>
+        <source>RMSE_H ≤</source>
+        <translation>RMSE_H ≤</translation>
+    </message>
+    <message>
+        <source>%1 meets the %2 cm class</source>
+        <translation>%1 满足 %2 cm 等级</translation>
+    </message>
+    <message>
+        <source>%1 does not meet the %2 cm class</source>
+        <translation>%1 不满足 %2 cm 等级</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::ExportDialog</name>

@@ -1,6 +1,7 @@
 #include "ui/checkpoints_panel.h"
 
 #include <QCheckBox>
+#include <QDoubleSpinBox>
 #include <QEvent>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -98,10 +99,39 @@ CheckpointsPanel::CheckpointsPanel(QWidget* parent) : QWidget(parent) {
   });
   legend->setWordWrap(true);
   legend->setEnabled(false);
+  auto class_box = [this](const char* tip) {
+    auto* box = new QDoubleSpinBox;
+    box->setRange(0.0, 100.0);  // cm; 0: no class chosen
+    box->setDecimals(1);
+    box->setSingleStep(0.5);
+    box->setSuffix(QStringLiteral(" cm"));
+    box->setSpecialValueText(QStringLiteral("—"));
+    texts_.set(box, "toolTip", tip);
+    connect(box, &QDoubleSpinBox::editingFinished, this, [this] {
+      Q_EMIT accuracyClassChanged(class_v_->value() / 100.0, class_h_->value() / 100.0);
+    });
+    return box;
+  };
+  class_v_ =
+      class_box(QT_TR_NOOP("The accuracy class tested: the largest RMSE_V the map may "
+                           "have (ASPRS Edition 2); — : none"));
+  class_v_->setObjectName(QStringLiteral("accuracyClassV"));
+  class_h_ =
+      class_box(QT_TR_NOOP("The accuracy class tested: the largest RMSE_H the map may "
+                           "have; — : none"));
+  class_h_->setObjectName(QStringLiteral("accuracyClassH"));
+  auto* class_label = new QLabel;
+  texts_.set(class_label, "text", QT_TR_NOOP("Class RMSE_V ≤"));
+  auto* class_h_label = new QLabel;
+  texts_.set(class_h_label, "text", QT_TR_NOOP("RMSE_H ≤"));
   auto* top = new QHBoxLayout;
   top->addWidget(import_);
   top->addWidget(markers_);
   top->addWidget(source_, 1);
+  top->addWidget(class_label);
+  top->addWidget(class_v_);
+  top->addWidget(class_h_label);
+  top->addWidget(class_h_);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addLayout(top);
@@ -120,6 +150,29 @@ void CheckpointsPanel::changeEvent(QEvent* event) {
     refill();
   }
   QWidget::changeEvent(event);
+}
+
+void CheckpointsPanel::setAccuracyClass(double rmse_v_m, double rmse_h_m) {
+  const QSignalBlocker block_v(class_v_), block_h(class_h_);
+  class_v_->setValue(100.0 * rmse_v_m);
+  class_h_->setValue(100.0 * rmse_h_m);
+  refill();
+}
+
+// "meets the 5.0 cm class" per component with a class chosen and a figure to test.
+QString CheckpointsPanel::verdictText() const {
+  if (!snapshot_ || !snapshot_->checkpoints) return {};
+  const auto& f = snapshot_->checkpoints->figures;
+  QStringList parts;
+  auto test = [&](const QString& name, double rmse, size_t count, double class_cm) {
+    if (class_cm <= 0.0 || count == 0) return;
+    const QString limit = QString::number(class_cm, 'f', 1);
+    parts << (100.0 * rmse <= class_cm ? tr("%1 meets the %2 cm class").arg(name, limit)
+                                       : tr("%1 does not meet the %2 cm class").arg(name, limit));
+  };
+  test(QStringLiteral("RMSE_V"), f.rmse_v_m, f.count_v, class_v_->value());
+  test(QStringLiteral("RMSE_H"), f.rmse_h_m, f.count_h, class_h_->value());
+  return parts.join(QStringLiteral(" · "));
 }
 
 bool CheckpointsPanel::markersShown() const {
@@ -160,6 +213,8 @@ void CheckpointsPanel::refill() {
   }
   const auto& report = *snapshot_->checkpoints;
   QString text = QStringLiteral("<b>%1</b>").arg(checkpointFiguresText(report.figures));
+  if (const QString verdict = verdictText(); !verdict.isEmpty())
+    text += QStringLiteral(" — ") + verdict;
   if (snapshot_->checkpoints_before)
     text += QStringLiteral("<br>") +
             tr("before the last step: %1")

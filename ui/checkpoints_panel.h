@@ -13,6 +13,7 @@
 #include "widgets/retranslator.h"
 
 class QCheckBox;
+class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 class QTableWidget;
@@ -32,6 +33,8 @@ class CheckpointsPanel : public QWidget {
   QTableWidget* table() const { return table_; }
   QLabel* summary() const { return summary_; }
   bool markersShown() const;
+  /// The accuracy class the figures are tested against (m; 0: none), as the project holds it.
+  void setAccuracyClass(double rmse_v_m, double rmse_h_m);
 
   /// The colour of a dz: blue (map below the checkpoint) – white – red (above), ±kRangeM.
   static QColor dzColor(double dz_m);
@@ -40,6 +43,8 @@ class CheckpointsPanel : public QWidget {
  Q_SIGNALS:
   void importRequested();
   void markersToggled(bool shown);
+  /// The user chose an accuracy class (m; 0: none).
+  void accuracyClassChanged(double rmse_v_m, double rmse_h_m);
 
  protected:
   void changeEvent(QEvent* event) override;
@@ -47,6 +52,7 @@ class CheckpointsPanel : public QWidget {
  private:
   void refill();
   void showSource();
+  QString verdictText() const;
   std::shared_ptr<const RunSnapshot> snapshot_;
   QString source_path_, source_error_;
   size_t source_count_ = 0;
@@ -55,6 +61,8 @@ class CheckpointsPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   QPushButton* import_ = nullptr;
   QCheckBox* markers_ = nullptr;
+  QDoubleSpinBox* class_v_ = nullptr;
+  QDoubleSpinBox* class_h_ = nullptr;
   widgets::Retranslator texts_{&staticMetaObject};
 };
 

@@ -106,7 +106,7 @@ void ExportDialog::changeEvent(QEvent* event) {
 }
 
 project::ExportSettings ExportDialog::settings() const {
-  project::ExportSettings s;
+  project::ExportSettings s = document_->project().export_settings;  // keeps the report's class
   s.las = las_->isChecked(), s.ply = ply_->isChecked();
   s.crs = crs_->currentData().toString().toStdString();
   s.per_session = per_session_->isChecked();

@@ -382,6 +382,13 @@ void MainWindow::createDocks() {
           &MainWindow::importCheckpointsDialog);
   connect(checkpoints_, &CheckpointsPanel::markersToggled, this,
           &MainWindow::refreshCheckpointMarkers);
+  connect(checkpoints_, &CheckpointsPanel::accuracyClassChanged, this,
+          [this](double rmse_v_m, double rmse_h_m) {
+            auto settings = document_->project().export_settings;
+            if (settings.class_rmse_v_m == rmse_v_m && settings.class_rmse_h_m == rmse_h_m) return;
+            settings.class_rmse_v_m = rmse_v_m, settings.class_rmse_h_m = rmse_h_m;
+            document_->setExportSettings(settings);
+          });
   connect(sessions_, &SessionsPanel::visibilityToggled, document_,
           &ProjectDocument::setSessionVisible);
   connect(sessions_, &SessionsPanel::fixedToggled, document_, &ProjectDocument::setSessionFixed);
@@ -450,6 +457,8 @@ void MainWindow::connectDocument() {
             if (change == ProjectChange::Display) refreshViewport();
             if (change == ProjectChange::Checkpoints) loadCheckpoints();
             sessions_->setProjectFlags(document_->project());
+            const auto& exports = document_->project().export_settings;
+            checkpoints_->setAccuracyClass(exports.class_rmse_v_m, exports.class_rmse_h_m);
           });
   connect(document_, &ProjectDocument::autosaved, this,
           [this](const QString& path) { logMessage(tr("autosaved to %1").arg(path)); });
@@ -625,6 +634,8 @@ void MainWindow::showWorkspace(std::shared_ptr<pipeline::Workspace> workspace) {
     for (const auto& w : s.warnings) logMessage(tr("warning: %1").arg(QString::fromStdString(w)));
   sessions_->setSessions(workspace->summaries);
   sessions_->setProjectFlags(document_->project());
+  const auto& exports = document_->project().export_settings;
+  checkpoints_->setAccuracyClass(exports.class_rmse_v_m, exports.class_rmse_h_m);
   rtk_->setWorkspace(workspace);
   pipeline_->setWorkspace(workspace);
   loadCheckpoints();
@@ -968,6 +979,8 @@ bool MainWindow::exportReport(const QString& path) {
   report::ReportOptions options;
   options.project = document_->project().name;
   options.generated = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
+  options.class_rmse_v_m = document_->project().export_settings.class_rmse_v_m;
+  options.class_rmse_h_m = document_->project().export_settings.class_rmse_h_m;
   const auto html = report::accuracyReportHtml(json, options, pipeline_->reportFiguresJson());
   QString error;
   bool ok = false;

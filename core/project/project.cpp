@@ -108,7 +108,9 @@ json toJson(const Project& p, const fs::path& base) {
                  {"ply", x.ply},
                  {"crs", x.crs},
                  {"per_session", x.per_session},
-                 {"trajectories", x.trajectories}};
+                 {"trajectories", x.trajectories},
+                 {"class_rmse_v_m", x.class_rmse_v_m},
+                 {"class_rmse_h_m", x.class_rmse_h_m}};
   if (p.enu_origin)
     j["enu_origin"] = {p.enu_origin->lat_deg, p.enu_origin->lon_deg, p.enu_origin->alt_m};
   j["height"] = {{"reference", p.height_reference}, {"geoid_separation_m", p.geoid_separation_m}};
@@ -242,6 +244,8 @@ Expected<Project> fromJson(json j, const fs::path& base, const std::string& path
     x.text("crs", p.export_settings.crs);
     x.boolean("per_session", p.export_settings.per_session);
     x.boolean("trajectories", p.export_settings.trajectories);
+    x.number("class_rmse_v_m", 0.0, 100.0, p.export_settings.class_rmse_v_m);
+    x.number("class_rmse_h_m", 0.0, 100.0, p.export_settings.class_rmse_h_m);
     if (p.export_settings.crs != "utm" && p.export_settings.crs != "enu")
       x.failAt("crs", "must be \"utm\" or \"enu\", not \"" + p.export_settings.crs + "\"");
     if (!x.ok()) return tl::unexpected(x.error());

@@ -44,6 +44,8 @@ struct ExportSettings {
   std::string crs = "utm";  ///< "utm" or "enu"
   bool per_session = false;
   bool trajectories = true;
+  /// The accuracy class the report tests the checkpoint RMSE against (m); 0: none chosen.
+  double class_rmse_v_m = 0.0, class_rmse_h_m = 0.0;
 };
 
 /// A stage result on disk, valid while the hash of its inputs is unchanged.

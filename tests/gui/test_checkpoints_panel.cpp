@@ -1,9 +1,12 @@
 // The Checkpoints dock: per checkpoint the map's dz after the last step and before it, the
 // horizontal offset of resolved roof corners, the dz cell coloured blue (map below) to red
 // (map above); above the table the ASPRS Edition 2 figures of both states and the warnings.
+#include <QDoubleSpinBox>
 #include <QLabel>
+#include <QSignalSpy>
 #include <QTableWidget>
 #include <QtTest>
+#include <cmath>
 
 #include "support/screenshot.h"
 #include "ui/checkpoints_panel.h"
@@ -73,6 +76,30 @@ class TestCheckpointsPanel : public QObject {
              qPrintable(text));
     QVERIFY(text.contains(QStringLiteral("ASPRS wants 30")));
     test::grabAndSave(&panel, QStringLiteral("checkpoints_panel"));
+  }
+
+  // The accuracy class the user tests against: the verdict per component, and an edit emits it.
+  void theAccuracyClassGivesAVerdict() {
+    ui::CheckpointsPanel panel;
+    auto snap = std::make_shared<ui::RunSnapshot>();
+    snap->checkpoints = report(0.0);
+    panel.setSnapshot(snap);
+    const double rmse_v_cm = 100.0 * snap->checkpoints->figures.rmse_v_m;
+    QVERIFY(!panel.summary()->text().contains(QStringLiteral("class")));
+    panel.setAccuracyClass(std::ceil(rmse_v_cm) / 100.0, 0.0);
+    QVERIFY2(
+        panel.summary()->text().contains(
+            QStringLiteral("RMSE_V meets the %1 cm class").arg(std::ceil(rmse_v_cm), 0, 'f', 1)),
+        qPrintable(panel.summary()->text()));
+    panel.setAccuracyClass(std::floor(rmse_v_cm) / 100.0 - 0.005, 0.0);
+    QVERIFY(panel.summary()->text().contains(QStringLiteral("RMSE_V does not meet")));
+    QSignalSpy chosen(&panel, &ui::CheckpointsPanel::accuracyClassChanged);
+    auto* box = panel.findChild<QDoubleSpinBox*>(QStringLiteral("accuracyClassV"));
+    QVERIFY(box);
+    box->setValue(7.5);
+    Q_EMIT box->editingFinished();
+    QCOMPARE(chosen.count(), 1);
+    QCOMPARE(chosen.first().at(0).toDouble(), 0.075);
   }
 
   void aMissingEvaluationSaysWhy() {

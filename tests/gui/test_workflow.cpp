@@ -6,6 +6,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QProcess>
 #include <QPushButton>
@@ -449,6 +450,12 @@ class TestWorkflow : public QObject {
     test::grabAndSave(w.checkpointsPanel(), QStringLiteral("workflow_checkpoints"));
     test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_checkpoints"));
 
+    // The accuracy class chosen in the Checkpoints dock is a project decision the report tests.
+    auto* class_v = w.findChild<QDoubleSpinBox*>(QStringLiteral("accuracyClassV"));
+    QVERIFY(class_v);
+    class_v->setValue(5.0);
+    Q_EMIT class_v->editingFinished();
+    QCOMPARE(w.document()->project().export_settings.class_rmse_v_m, 0.05);
     // File → Export Accuracy Report: the same engine as the CLI's `report`, PDF and HTML.
     const QString report_pdf = dir_.filePath(QStringLiteral("accuracy-report.pdf"));
     const QString report_html = dir_.filePath(QStringLiteral("accuracy-report.html"));
@@ -463,6 +470,9 @@ class TestWorkflow : public QObject {
     const QString rmse_v_cm = QString::number(100.0 * checked.figures.rmse_v_m, 'f', 1);
     QVERIFY2(html.contains(QStringLiteral("vertical (RMSE<sub>V</sub>)")), "no checkpoint table");
     QVERIFY2(html.contains(QStringLiteral("<td>%1</td>").arg(rmse_v_cm)), qPrintable(rmse_v_cm));
+    QVERIFY(html.contains(checked.figures.rmse_v_m <= 0.05
+                              ? QStringLiteral("<td>meets 5.0 cm</td>")
+                              : QStringLiteral("does not meet</b> 5.0 cm")));
     // Its figures: the MOGP-RTK chart of every session, the scene graph, the overlap rasters.
     const auto& names = w.pipeline()->snapshot()->session_names;
     for (const auto& name : names)

@@ -28,6 +28,7 @@ Project sample(const fs::path& root) {
   p.enu_origin = io::Geodetic{22.5, 113.9, 40.0};
   p.caches["scene_graph"] = {hashText("inputs"), "cache/scene_graph.json"};
   p.checkpoints_path = (root / "data" / "checkpoints.csv").string();
+  p.export_settings.class_rmse_v_m = 0.05, p.export_settings.class_rmse_h_m = 0.1;
   return p;
 }
 }  // namespace
@@ -63,6 +64,19 @@ class TestProject : public QObject {
     QCOMPARE(back->enu_origin->lat_deg, 22.5);
     QCOMPARE(back->caches["scene_graph"].input_hash, hashText("inputs"));
     QCOMPARE(back->checkpoints_path, p.checkpoints_path);
+    QCOMPARE(back->export_settings.class_rmse_v_m, 0.05);
+    QCOMPARE(back->export_settings.class_rmse_h_m, 0.1);
+  }
+
+  void aNegativeAccuracyClassIsRefused() {
+    const auto path = (root() / "class.umf.json").string();
+    Project p = sample(root());
+    p.export_settings.class_rmse_v_m = -0.05;
+    QVERIFY(saveProject(p, path));
+    auto back = loadProject(path);
+    QVERIFY(!back);
+    QVERIFY2(QString::fromStdString(back.error().describe()).contains("class_rmse_v_m"),
+             back.error().describe().c_str());
   }
 
   void pathsAreRelativeSoAMovedProjectStillOpens() {
