@@ -221,6 +221,21 @@ Expected<RtkReadResult> readRtkCsv(const std::string& path,
   return result;
 }
 
+FixShares fixShares(const std::vector<RtkSample>& samples) {
+  FixShares shares;
+  shares.epochs = samples.size();
+  for (const auto& x : samples) {
+    shares.fixed += x.fix == FixType::RtkFixed;
+    shares.floating += x.fix == FixType::RtkFloat;
+    shares.single += x.fix == FixType::Single || x.fix == FixType::Dgnss;
+  }
+  if (!samples.empty()) {
+    const double n = double(samples.size());
+    shares.fixed /= n, shares.floating /= n, shares.single /= n;
+  }
+  return shares;
+}
+
 Expected<void> writeRtkCsv(const std::string& path, const std::vector<RtkSample>& samples) {
   auto atomic = AtomicFile::create(path);
   if (!atomic) return tl::unexpected(atomic.error());

@@ -68,6 +68,13 @@ Expected<RtkReadResult> readNmea(const std::string& path, const RtkSigmaTable& t
 
 Expected<void> writeRtkCsv(const std::string& path, const std::vector<RtkSample>& samples);
 
+/// A receiver log's solutions by type, as shares of every logged epoch (DGNSS counts as single).
+struct FixShares {
+  size_t epochs = 0;
+  double fixed = 0.0, floating = 0.0, single = 0.0;
+};
+FixShares fixShares(const std::vector<RtkSample>& samples);
+
 /// True when the NMEA sentence's `*hh` checksum matches (XOR of the bytes between $ and *).
 bool nmeaChecksumOk(const std::string& sentence);
 

@@ -997,19 +997,11 @@ std::string fullReportJson(const std::vector<io::Session>& sessions, const RunRe
 
 namespace {
 
-// The receiver's solutions by type, as shares of every logged epoch.
-nlohmann::json fixShares(const std::vector<io::RtkSample>& rtk) {
-  size_t fixed = 0, floating = 0, single = 0;
-  for (const auto& x : rtk) {
-    fixed += x.fix == io::FixType::RtkFixed;
-    floating += x.fix == io::FixType::RtkFloat;
-    single += x.fix == io::FixType::Single || x.fix == io::FixType::Dgnss;
-  }
-  const double n = std::max<double>(1.0, double(rtk.size()));
-  return {{"epochs", rtk.size()},
-          {"fixed_share", double(fixed) / n},
-          {"float_share", double(floating) / n},
-          {"single_share", double(single) / n}};
+nlohmann::json fixSharesJson(const io::FixShares& f) {
+  return {{"epochs", f.epochs},
+          {"fixed_share", f.fixed},
+          {"float_share", f.floating},
+          {"single_share", f.single}};
 }
 
 nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
@@ -1083,7 +1075,7 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
         {"keyframes", s < sg.keyframes.by_session.size() ? sg.keyframes.by_session[s].size() : 0},
         {"rtk_samples_used", a.ok ? a.samples_used : 0},
         {"rtk_to_scene_rmse_m", a.ok ? a.residual_rmse_m : 0.0},
-        {"rtk_fixes", fixShares(sessions[s].rtk)}};
+        {"rtk_fixes", fixSharesJson(io::fixShares(sessions[s].rtk))}};
     if (a.ok) {
       e["time_offset_s"] = a.offset_s;
       e["time_offset_dtw_s"] = a.offset_dtw_s;

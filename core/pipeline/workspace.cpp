@@ -18,15 +18,8 @@ SessionSummary summarise(const io::Session& s, const rtk::SessionRtkResult& r) {
   m.name = s.info.name, m.folder = s.folder, m.id = s.info.id;
   m.scans = s.scanCount(), m.rtk_samples = s.rtk.size();
   m.duration_s = s.durationS(), m.length_m = pathLength(s.poses);
-  for (const auto& x : s.rtk) {
-    m.fixed_share += x.fix == io::FixType::RtkFixed;
-    m.float_share += x.fix == io::FixType::RtkFloat;
-    m.single_share += x.fix == io::FixType::Single || x.fix == io::FixType::Dgnss;
-  }
-  if (!s.rtk.empty()) {
-    m.fixed_share /= double(s.rtk.size()), m.float_share /= double(s.rtk.size());
-    m.single_share /= double(s.rtk.size());
-  }
+  const auto shares = io::fixShares(s.rtk);
+  m.fixed_share = shares.fixed, m.float_share = shares.floating, m.single_share = shares.single;
   m.rtk_aligned = r.ok;
   m.time_offset_s = r.offset_s, m.time_offset_dtw_s = r.offset_dtw_s,
   m.rtk_rmse_m = r.residual_rmse_m;

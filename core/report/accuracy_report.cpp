@@ -14,29 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string number(double value, const char* format) {
   if (!std::isfinite(value)) return "–";
   char text[64];
@@ -87,8 +64,8 @@ std::string warningsSection(const json& r) {
         "<li><b>no checkpoints</b>: the map was not tested against ground control; the "
         "figures below are the pipeline's own self-checks only.</li>\n";
   for (const auto& f : flags)
-    out +=
-        "<li><b>" + escape(textAt(f, "code")) + "</b>: " + escape(textAt(f, "message")) + "</li>\n";
+    out += "<li><b>" + xmlEscaped(textAt(f, "code")) + "</b>: " + xmlEscaped(textAt(f, "message")) +
+           "</li>\n";
   return out + "</ul>\n";
 }
 
@@ -111,7 +88,7 @@ std::string checkpointSection(const json& r, const ReportOptions& o) {
       "Edition 2 (2023): accuracy is stated as RMSE; the checkpoints' own survey accuracy is "
       "included, RMSE = &radic;(RMSE<sub>data</sub>&sup2; + RMSE<sub>checkpoints</sub>&sup2;). "
       "Checkpoint file: " +
-      escape(textAt(c, "file", "–")) + ".</p>\n";
+      xmlEscaped(textAt(c, "file", "–")) + ".</p>\n";
   if (nv < 30)
     out += "<p><b>Only " + std::to_string(nv) +
            " checkpoints have a map surface: Edition 2 requires at least 30 for an accuracy "
@@ -143,7 +120,7 @@ std::string checkpointSection(const json& r, const ReportOptions& o) {
     const auto& dxy = arrayAt(p, "dxy_m");
     const bool horizontal = dxy.size() == 2 && dxy[0].is_number() && dxy[1].is_number();
     points +=
-        row({escape(textAt(p, "id")), escape(textAt(p, "kind")),
+        row({xmlEscaped(textAt(p, "id")), xmlEscaped(textAt(p, "kind")),
              covered ? cm(numberAt(p, "dz_m")) : "not covered",
              horizontal ? cm(dxy[0].get<double>()) : "–",
              horizontal ? cm(dxy[1].get<double>()) : "–", number(numberAt(p, "points"), "%.0f")});
@@ -209,7 +186,7 @@ std::string rtkFigure(const json& series) {
   // Outliers are clipped, so that the σ lines keep a readable scale.
   chart.y_max = 1.2 * std::max({quantile(sigmas, 0.97), quantile(residuals, 0.97), 0.5});
   return figure(svgChart(chart),
-                "Figure: " + escape(name) +
+                "Figure: " + xmlEscaped(name) +
                     ". Lines: the local multi-output GP's 1&sigma; per axis at each scan time "
                     "(measurement and clock-offset variance included); dots: the final map's "
                     "distance from the GP mean; grey: RTK dropouts, where the σ grows beyond the "
@@ -264,8 +241,8 @@ std::string overlapFigure(const json& raster) {
   f.range = std::clamp(niceStep(spread, 1), 0.02, 0.5);
   const std::string a = textAt(raster, "session_a"), b = textAt(raster, "session_b");
   f.title = a + " − " + b;
-  return figure(svgRaster(f), "Figure: height difference " + escape(a) + " − " + escape(b) +
-                                  " where both cover the ground (blue: " + escape(a) +
+  return figure(svgRaster(f), "Figure: height difference " + xmlEscaped(a) + " − " + xmlEscaped(b) +
+                                  " where both cover the ground (blue: " + xmlEscaped(a) +
                                   " lower, red: higher; dark: one session only).");
 }
 
@@ -306,12 +283,12 @@ std::string sharpnessSection(const json& r) {
 std::string sessionsSection(const json& r, const json* figures) {
   std::string rows;
   for (const auto& s : arrayAt(r, "sessions"))
-    rows +=
-        row({escape(textAt(s, "name")), number(numberAt(s, "id"), "%.0f"),
-             number(numberAt(s, "scans"), "%.0f"), fixSharesText(s),
-             escape(textAt(s, "rtk_status", "none")), number(numberAt(s, "time_offset_s"), "%.4f"),
-             number(1e3 * numberAt(s, "time_offset_sigma_s"), "%.1f"),
-             cm(numberAt(s, "rtk_to_scene_rmse_m"))});
+    rows += row({xmlEscaped(textAt(s, "name")), number(numberAt(s, "id"), "%.0f"),
+                 number(numberAt(s, "scans"), "%.0f"), fixSharesText(s),
+                 xmlEscaped(textAt(s, "rtk_status", "none")),
+                 number(numberAt(s, "time_offset_s"), "%.4f"),
+                 number(1e3 * numberAt(s, "time_offset_sigma_s"), "%.1f"),
+                 cm(numberAt(s, "rtk_to_scene_rmse_m"))});
   std::string out =
       "<h2>Sessions and RTK</h2>\n" +
       table({"session", "id", "scans", "RTK epochs: fixed / float / single (%)", "RTK status",
@@ -344,7 +321,7 @@ std::string sceneGraphSection(const json& r) {
          std::to_string(user_rejected) + " rejected.</p>\n";
   std::string reason_rows;
   for (const auto& [reason, count] : reasons)
-    reason_rows += row({escape(reason), std::to_string(count)});
+    reason_rows += row({xmlEscaped(reason), std::to_string(count)});
   if (!reasons.empty()) out += table({"rejected by", "loops"}, reason_rows);
   std::string scene_rows;
   for (const auto& s : arrayAt(r, "scenes")) {
@@ -352,7 +329,7 @@ std::string sceneGraphSection(const json& r) {
     for (const auto& m : arrayAt(s, "sessions"))
       if (m.is_number()) members += (members.empty() ? "" : ", ") + std::to_string(m.get<int>());
     scene_rows += row({number(numberAt(s, "id"), "%.0f"), number(numberAt(s, "root"), "%.0f"),
-                       members, escape(textAt(s, "frame"))});
+                       members, xmlEscaped(textAt(s, "frame"))});
   }
   return out + table({"scene", "root session id", "session ids", "frame"}, scene_rows) +
          sceneGraphFigure(r);
@@ -386,7 +363,7 @@ std::string overlapFigures(const json& r, const json& figures) {
 std::string overlapSection(const json& r, const json* figures) {
   std::string rows;
   for (const auto& p : arrayAt(r, "overlap_qa"))
-    rows += row({escape(textAt(p, "session_a")) + " / " + escape(textAt(p, "session_b")),
+    rows += row({xmlEscaped(textAt(p, "session_a")) + " / " + xmlEscaped(textAt(p, "session_b")),
                  number(numberAt(p, "area_m2"), "%.0f"), cm(numberAt(p, "dz_mean_m")),
                  cm(numberAt(p, "dz_abs_p95_m")), cm(numberAt(p, "separation_mean_m")),
                  cm(numberAt(p, "separation_p95_m"))});
@@ -405,20 +382,20 @@ std::string processingSection(const json& r) {
   for (const auto& t : arrayAt(r, "stage_timings")) {
     const std::string name = textAt(t, "name");
     if (name.find('/') != std::string::npos) continue;  // sub-stages are in report.json
-    rows += row({escape(name), number(numberAt(t, "wall_s"), "%.1f"),
+    rows += row({xmlEscaped(name), number(numberAt(t, "wall_s"), "%.1f"),
                  number(numberAt(t, "cpu_s"), "%.1f")});
   }
   out += table({"stage", "wall (s)", "CPU (s)"}, rows);
   std::string changed;
   for (const auto& p : arrayAt(r, "parameters_changed"))
-    changed += row({escape(textAt(p, "group")) + "." + escape(textAt(p, "name")),
+    changed += row({xmlEscaped(textAt(p, "group")) + "." + xmlEscaped(textAt(p, "name")),
                     number(numberAt(p, "value"), "%g"), number(numberAt(p, "default"), "%g")});
   out += changed.empty() ? "<p>Every parameter at its default.</p>\n"
                          : table({"parameter", "value", "default"}, changed);
   std::string libraries = "UAV-MapFusion " + projectVersion();
   for (const auto& [name, version] : coreLibraryVersions())
     libraries += ", " + name + " " + version;
-  return out + "<p>Software: " + escape(libraries) + ".</p>\n";
+  return out + "<p>Software: " + xmlEscaped(libraries) + ".</p>\n";
 }
 
 }  // namespace
@@ -454,16 +431,16 @@ Expected<std::string> accuracyReportHtml(const std::string& report_json,
               number(origin[1].get<double>(), "%.8f") + "°, " +
               number(origin[2].get<double>(), "%.3f") + " m";
     std::string html =
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + escape(options.title) +
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + xmlEscaped(options.title) +
         "</title>\n<style>body{font-family:sans-serif;font-size:10pt} table{border-collapse:"
         "collapse;margin-bottom:8pt} th{background:#e8e8e8} td,th{padding:2pt 5pt} "
         ".caption{font-size:9pt;color:#444} .figure{margin:6pt 0 10pt 0}</style>"
         "</head><body>\n<h1>" +
-        escape(options.title) + "</h1>\n<p>Project: " + escape(options.project) +
-        "<br>Generated: " + escape(options.generated) +
-        "<br>Coordinate reference system: " + escape(textAt(r, "crs", "–")) +
+        xmlEscaped(options.title) + "</h1>\n<p>Project: " + xmlEscaped(options.project) +
+        "<br>Generated: " + xmlEscaped(options.generated) +
+        "<br>Coordinate reference system: " + xmlEscaped(textAt(r, "crs", "–")) +
         "<br>Project ENU origin (WGS 84): " + where +
-        "<br>Stage reached: " + escape(textAt(r, "stage_reached", "–")) + "</p>\n";
+        "<br>Stage reached: " + xmlEscaped(textAt(r, "stage_reached", "–")) + "</p>\n";
     html += warningsSection(r) + checkpointSection(r, options) + sessionsSection(r, figure_data) +
             sceneGraphSection(r) + overlapSection(r, figure_data) + sharpnessSection(r) +
             processingSection(r);

@@ -8,23 +8,6 @@
 namespace umf::report {
 namespace {
 
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '&')
-      out += "&amp;";
-    else if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
-}
-
 std::string num(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f", v);
@@ -43,7 +26,7 @@ std::string text(double x, double y, const std::string& content, const char* anc
                  int size = 11, const char* extra = "") {
   return "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-family=\"sans-serif\" font-size=\"" +
          std::to_string(size) + "\" text-anchor=\"" + anchor + "\" fill=\"#222222\"" + extra + ">" +
-         escaped(content) + "</text>\n";
+         xmlEscaped(content) + "</text>\n";
 }
 
 std::string open(int width, int height) {
@@ -71,6 +54,23 @@ const char* kSceneColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
                                "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
 }  // namespace
+
+std::string xmlEscaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
+  }
+  return out;
+}
 
 double niceStep(double range, int ticks) {
   if (!(range > 0.0) || !std::isfinite(range)) return 1.0;

@@ -57,6 +57,9 @@ struct GraphEdge {
 std::string svgSessionGraph(const std::vector<GraphNode>& nodes,
                             const std::vector<GraphEdge>& edges, int size_px = 360);
 
+/// `text` with &, <, > and " as XML entities (for SVG and HTML alike).
+std::string xmlEscaped(const std::string& text);
+
 /// A round axis step for `range` with about `ticks` ticks (1, 2 or 5 × 10^k).
 double niceStep(double range, int ticks);
 
