@@ -47,8 +47,22 @@ ProgressSink terminalProgress(bool quiet, const std::string& prefix) {
   });
 }
 
+namespace {
+
+// The session folders of a survey folder, sorted by name.
+std::vector<std::string> sessionFoldersIn(const std::filesystem::path& dir) {
+  std::vector<std::string> folders;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.is_directory()) folders.push_back(entry.path().string());
+  std::sort(folders.begin(), folders.end());
+  return folders;
+}
+
+}  // namespace
+
 tl::expected<std::vector<std::string>, std::string> presetSessions(const std::string& name,
                                                                    uint32_t seed, bool quiet) {
+  if (std::filesystem::is_directory(name)) return sessionFoldersIn(name);
   auto preset = sim::preset(name);
   if (!preset) return tl::unexpected(preset.error().describe());
   const char* xdg = std::getenv("XDG_CACHE_HOME");
@@ -66,11 +80,7 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
     if (!result) return tl::unexpected(result.error().describe());
     std::ofstream(marker) << "simulated\n";
   }
-  std::vector<std::string> folders;
-  for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.is_directory()) folders.push_back(entry.path().string());
-  std::sort(folders.begin(), folders.end());
-  return folders;
+  return sessionFoldersIn(dir);
 }
 
 tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,

@@ -46,6 +46,7 @@ void runIcp(const KeyframeSet& set, const place::IcpTarget& target, Loop& loop,
   const Keyframe& b = set.keyframes[loop.kf_b];
   const auto icp = place::icpPointToPlane(b.cloud, target, T_sa_sb_guess, c.icp);
   loop.icp_fitness = icp.fitness, loop.icp_rmse_m = icp.rmse_m;
+  loop.icp_roughness_m = icp.target_roughness_m;
   loop.T_a_b = bodyTransform(a, b, icp.T_target_source);
   loop.T_a_b_guess = bodyTransform(a, b, T_sa_sb_guess);
   // T_a_b = (T_bodyA_submapA) · T_sa_sb · (T_submapB_bodyB).

@@ -28,6 +28,7 @@ struct Loop {
   // Scores of every stage.
   int votes = 0, consistent_pairs = 0;
   double plane_overlap = 0.0, icp_fitness = 0.0, icp_rmse_m = 0.0;
+  double icp_roughness_m = 0.0;  ///< the target submap's own roughness (IcpTarget::roughness)
   double odometry_disagreement_m = 0.0;  ///< intra loops: |loop − odometry| translation
   double tilt_deg = 0.0;  ///< angle between the two odometry frames' vertical the loop implies
   double ransac_residual_m = 0.0;     ///< inter loops: distance to the pair's transform

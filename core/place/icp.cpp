@@ -15,6 +15,7 @@ struct IcpTarget::Impl {
   // query, and its spinning worker threads took as much CPU as the searches themselves.
   PointTree tree;
   std::vector<Eigen::Vector3f> normals;  // NaN where the neighbourhood is not planar
+  double roughness_m = 0.0;
 };
 
 IcpTarget::IcpTarget(const std::vector<Eigen::Vector3f>& points, const IcpConfig& c)
@@ -36,6 +37,8 @@ IcpTarget::IcpTarget(const std::vector<Eigen::Vector3f>& points, const IcpConfig
     Eigen::Vector3f normal = Eigen::Vector3f::Constant(NAN);
   };
   VoxelTable<VoxelNormal> voxels;
+  long planar_points = 0;
+  double planar_spread = 0.0;  // Σ n·λ0: squared distances of the points to their voxel plane
   std::vector<VoxelKey> key_of(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     key_of[i] = voxelKey(voxelIndex(points[i], voxel));
@@ -51,7 +54,10 @@ IcpTarget::IcpTarget(const std::vector<Eigen::Vector3f>& points, const IcpConfig
     const double total = eig.eigenvalues().sum();
     if (total <= 0.0 || eig.eigenvalues()(0) / total > c.normal_max_curvature) continue;
     v.normal = eig.eigenvectors().col(0).cast<float>();
+    planar_points += m.n;
+    planar_spread += m.n * std::max(0.0, eig.eigenvalues()(0));
   }
+  impl_->roughness_m = planar_points ? std::sqrt(planar_spread / double(planar_points)) : 0.0;
   for (size_t i = 0; i < points.size(); ++i) impl_->normals[i] = voxels.find(key_of[i])->normal;
 }
 
@@ -60,6 +66,9 @@ IcpTarget::IcpTarget(IcpTarget&&) noexcept = default;
 IcpTarget& IcpTarget::operator=(IcpTarget&&) noexcept = default;
 size_t IcpTarget::size() const {
   return impl_->points.size();
+}
+double IcpTarget::roughness() const {
+  return impl_->roughness_m;
 }
 
 bool IcpTarget::nearest(const Eigen::Vector3f& p, float max_distance_m, Eigen::Vector3f& point,
@@ -140,6 +149,7 @@ IcpResult icpPointToPlane(const std::vector<Eigen::Vector3f>& source_all, const 
                           const Eigen::Isometry3d& guess, const IcpConfig& c) {
   IcpResult out;
   out.T_target_source = guess;
+  out.target_roughness_m = target.roughness();
   if (source_all.empty() || target.size() < 5) return out;
   std::vector<Eigen::Vector3f> source;
   const size_t step = std::max<size_t>(1, source_all.size() / size_t(c.max_source_points));

@@ -25,7 +25,7 @@ struct IcpConfig {
   /// Point-to-plane RMSE of the inliers. Measured on the simulator (small, riverside): true
   /// loops 0.03–0.094 m, ICP-converged false ones 0.22–0.30 m.
   double max_rmse_m = 0.15;
-  double sigma_floor_m = 0.05;         ///< lower bound of the residual σ in the information
+  double sigma_floor_m = 0.05;  ///< lower bound of the residual σ in the information
   double convergence_m = 1e-4;
 };
 
@@ -33,6 +33,8 @@ struct IcpResult {
   bool accepted = false;
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
   double fitness = 0.0, rmse_m = 0.0;
+  /// The target's own roughness (IcpTarget::roughness), m.
+  double target_roughness_m = 0.0;
   int iterations = 0;
   size_t inliers = 0;
   /// Information of a right perturbation of T_target_source, twist [translation; rotation].
@@ -47,6 +49,10 @@ class IcpTarget {
   IcpTarget(IcpTarget&&) noexcept;
   IcpTarget& operator=(IcpTarget&&) noexcept;
   size_t size() const;
+  /// RMS distance of the target's points to the plane of their own normal voxel, over the
+  /// voxels planar enough to give a normal, m: the point-to-plane RMSE that a perfect
+  /// alignment of a second scan of the same surface cannot go below.
+  double roughness() const;
   /// Nearest target point with a usable normal; false when none within `max_distance_m`.
   bool nearest(const Eigen::Vector3f& p, float max_distance_m, Eigen::Vector3f& point,
                Eigen::Vector3f& normal) const;
