@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.h"
+#include "common/rigid_align.h"
 #include "eval/ground_truth.h"
 #include "eval/map_assembly.h"
 #include "eval/map_eval.h"
@@ -13,7 +14,6 @@
 #include "io/pcd.h"
 #include "pipeline/run.h"
 #include "pipeline/step_json.h"
-#include "rtk/rigid_align.h"
 #include "sim/presets.h"
 
 namespace umf::cli {
@@ -29,7 +29,7 @@ std::vector<Trajectory> alignedToTruth(const std::vector<Trajectory>& poses, con
     for (size_t i = 0; i < poses[s].size(); i += 5)
       src.push_back(poses[s][i].T_world_body.translation()),
           dst.push_back(truth.poses[s][i].T_world_body.translation());
-  const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+  const auto fit = rigidAlign(src, dst, AlignMode::Full);
   auto out = poses;
   for (auto& t : out)
     for (auto& p : t) p.T_world_body = fit.T_dst_src * p.T_world_body;

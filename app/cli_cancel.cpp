@@ -15,6 +15,7 @@
 #include "cli_support.h"
 #include "graph/scene_graph.h"
 #include "pipeline/run.h"
+#include "pipeline/run_outputs.h"
 
 namespace umf::cli {
 namespace {

@@ -16,6 +16,7 @@
 #include "eval/map_eval.h"
 #include "eval/trajectory_eval.h"
 #include "pipeline/overlap_check.h"
+#include "pipeline/report_json.h"
 #include "sim/random_survey.h"
 #include "sim/survey.h"
 

@@ -6,7 +6,9 @@
 
 #include "cli_support.h"
 #include "pipeline/parameters.h"
+#include "pipeline/report_json.h"
 #include "pipeline/run.h"
+#include "pipeline/run_outputs.h"
 #include "project/project.h"
 
 namespace umf::cli {

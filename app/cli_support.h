@@ -6,8 +6,9 @@
 
 #include "cli_options.h"
 #include "common/memory.h"
+#include "common/progress.h"
+#include "export/map_export.h"
 #include "io/session.h"
-#include "pipeline/progress.h"
 #include "pipeline/run.h"
 
 namespace umf::cli {

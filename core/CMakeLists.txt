@@ -9,7 +9,7 @@ add_library(umf_core STATIC
   common/stage_timing.cpp
   common/pose.cpp
   common/versions.cpp
-  pipeline/progress.cpp
+  common/progress.cpp
   pipeline/workspace.cpp
   pipeline/rtk_cache.cpp
   pipeline/rtk_json.cpp
@@ -42,7 +42,7 @@ add_library(umf_core STATIC
   rtk/motion_window.cpp
   rtk/dtw.cpp
   rtk/local_gp.cpp
-  rtk/rigid_align.cpp
+  common/rigid_align.cpp
   rtk/time_alignment.cpp
   rtk/clock_search.cpp
   place/voxel_grid.cpp
@@ -68,6 +68,9 @@ add_library(umf_core STATIC
   optim/coarse.cpp
   optim/fine.cpp
   pipeline/run.cpp
+  pipeline/scene_problem.cpp
+  pipeline/run_outputs.cpp
+  pipeline/report_json.cpp
   pipeline/figures_json.cpp
   pipeline/parameters.cpp
 )

@@ -30,14 +30,33 @@ endfunction()
 add_test(NAME layout_rules
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake)
 set_tests_properties(layout_rules PROPERTIES LABELS "core;packaging")
-# The check must also fail: a tree that breaks each rule once.
+# The check must also fail: a tree that breaks each rule once, one test per rule's message.
 set(bad_tree ${CMAKE_CURRENT_BINARY_DIR}/layout_violations)
 file(WRITE ${bad_tree}/core/bad.cpp "#include <QString>\n")
 file(WRITE ${bad_tree}/widgets/bad.cpp "#include \"ui/main_window.h\"\n")
-add_test(NAME layout_rules_catch_violations
+file(WRITE ${bad_tree}/core/graph/upward.cpp "#include \"pipeline/run.h\"\n")
+file(WRITE ${bad_tree}/core/place/sibling.h "#include \"rtk/dtw.h\"\n")
+file(WRITE ${bad_tree}/core/rtk/own_folder.cpp "#include \"rtk/dtw.h\"\n")
+file(WRITE ${bad_tree}/core/pipeline/downward.cpp "#include \"graph/loops.h\"\n")
+file(WRITE ${bad_tree}/core/unplaced/new.cpp "#include \"common/error.h\"\n")
+set(layout_rule_messages
+    qt_free "core/ must stay Qt-free.*bad.cpp"
+    rooms "widgets/ must not include app, ui: [^\n]*widgets/bad.cpp"
+    upward "core/graph/ \\(layer 4\\) must not include core/pipeline/ \\(layer 6\\)"
+    sibling "core/place/ \\(layer 2\\) must not include core/rtk/ \\(layer 2\\)"
+    new_folder "core/unplaced/ has no layer")
+while(layout_rule_messages)
+  list(POP_FRONT layout_rule_messages rule pattern)
+  add_test(NAME layout_rules_catch_${rule}
+           COMMAND ${CMAKE_COMMAND} -DROOT=${bad_tree} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake)
+  set_tests_properties(layout_rules_catch_${rule} PROPERTIES LABELS "core;packaging"
+                       PASS_REGULAR_EXPRESSION "${pattern}")
+endwhile()
+# …and a lower layer used from a higher one is no violation.
+add_test(NAME layout_rules_allow_downward_includes
          COMMAND ${CMAKE_COMMAND} -DROOT=${bad_tree} -P ${PROJECT_SOURCE_DIR}/cmake/check_layout.cmake)
-set_tests_properties(layout_rules_catch_violations PROPERTIES LABELS "core;packaging"
-                     PASS_REGULAR_EXPRESSION "core/ must stay Qt-free.*bad.cpp")
+set_tests_properties(layout_rules_allow_downward_includes PROPERTIES LABELS "core;packaging"
+                     FAIL_REGULAR_EXPRESSION "downward.cpp|own_folder.cpp" PASS_REGULAR_EXPRESSION "Layout rules broken")
 
 add_subdirectory(core)
 if(UMF_BUILD_GUI)

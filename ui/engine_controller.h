@@ -8,7 +8,7 @@
 #include <functional>
 #include <memory>
 
-#include "pipeline/progress.h"
+#include "common/progress.h"
 
 namespace umf {
 namespace ui {

@@ -13,6 +13,7 @@
 #include "export/trajectory_export.h"
 #include "pipeline/overlap_check.h"
 #include "pipeline/parameters.h"
+#include "pipeline/report_json.h"
 #include "ui/engine_controller.h"
 
 namespace umf {
@@ -22,7 +23,7 @@ namespace {
 using pipeline::Stage;
 
 bool atLeast(Stage reached, Stage stage) {
-  return static_cast<int>(reached) >= static_cast<int>(stage);
+  return reached >= stage;
 }
 
 // The truth of every session (simulator output) in the project ENU frame; empty when any
@@ -97,8 +98,7 @@ Expected<void> runRecorded(pipeline::StagedRun& run, Stage target,
                            StepLog& log, const QString& cause = {}) {
   std::vector<Stage> stages;
   for (Stage s : {Stage::SceneGraph, Stage::Rtk, Stage::Coarse})
-    if (static_cast<int>(s) <= static_cast<int>(target) && !atLeast(run.reached(), s))
-      stages.push_back(s);
+    if (s <= target && !atLeast(run.reached(), s)) stages.push_back(s);
   const bool fine = target == Stage::Fine && !run.fineDone();
   const size_t fine_budget = fine ? size_t(std::max(1, run.options().fine.max_iterations)) : 0;
   const double units = double(stages.size() + fine_budget);
@@ -363,7 +363,7 @@ bool PipelineController::startJob(const QString& title, const QString& label, St
 }
 
 bool PipelineController::runStage(Stage stage) {
-  if (static_cast<int>(stage) > static_cast<int>(target_)) target_ = stage;
+  if (stage > target_) target_ = stage;
   return startJob(
       tr("Running the %1").arg(stageTitle(stage)), stageTitle(stage),
       [stage, truth = truth_](pipeline::StagedRun& run, ProgressSink& progress, StepLog& log) {
@@ -420,8 +420,7 @@ void PipelineController::onDocumentChanged(ProjectChange change, Stage stage,
       change == ProjectChange::Sessions || change == ProjectChange::Checkpoints)
     return;  // sessions: the main window re-imports; display and export: nothing to redo
   const Stage first = change == ProjectChange::Loops ? Stage::SceneGraph : stage;
-  if (!recompute_pending_ || static_cast<int>(first) < static_cast<int>(invalidated_))
-    invalidated_ = first;
+  if (!recompute_pending_ || first < invalidated_) invalidated_ = first;
   // Several decisions before the worker is free are recomputed together, under the last name.
   pending_label_ = description;
   recompute_pending_ = true;

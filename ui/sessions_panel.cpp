@@ -124,8 +124,8 @@ void SessionsPanel::setRun(const RunSnapshot& snapshot, const std::vector<Trajec
         s < g.scene_of_session.size() ? QString::number(g.scene_of_session[s]) : tr("—");
     item(r, Scene)->setText(scene);
     QString drift = tr("—");
-    if (static_cast<int>(snapshot.reached) >= static_cast<int>(pipeline::Stage::Coarse) &&
-        s < odometry.size() && !odometry[s].empty() && s < snapshot.poses.size())
+    if (snapshot.reached >= pipeline::Stage::Coarse && s < odometry.size() &&
+        !odometry[s].empty() && s < snapshot.poses.size())
       drift = QString::number((snapshot.poses[s].back().T_world_body.translation() -
                                odometry[s].back().T_world_body.translation())
                                   .norm(),

@@ -10,10 +10,10 @@
 
 #include "common/error.h"
 #include "common/pose.h"
+#include "common/progress.h"
 #include "io/checkpoints.h"
 #include "io/geo.h"
 #include "io/session.h"
-#include "pipeline/progress.h"
 
 namespace umf::eval {
 

@@ -5,8 +5,8 @@
 #include <set>
 #include <unordered_set>
 
+#include "common/rigid_align.h"
 #include "place/voxel_grid.h"
-#include "rtk/rigid_align.h"
 
 namespace umf::eval {
 namespace {
@@ -24,7 +24,7 @@ Eigen::Isometry3d rootToTruth(const std::vector<Trajectory>& estimate,
   for (size_t i = 0; i < estimate[root].size(); ++i)
     src.push_back(estimate[root][i].T_world_body.translation()),
         dst.push_back(truth[root][i].T_world_body.translation());
-  return rtk::rigidAlign(src, dst, rtk::AlignMode::Full).T_dst_src;
+  return rigidAlign(src, dst, AlignMode::Full).T_dst_src;
 }
 
 // Occupied voxels of a keyframe's submap placed with its true pose.

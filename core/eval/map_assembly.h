@@ -7,8 +7,8 @@
 
 #include "common/error.h"
 #include "common/pose.h"
+#include "common/progress.h"
 #include "io/session.h"
-#include "pipeline/progress.h"
 
 namespace umf::eval {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "rtk/rigid_align.h"
+#include "common/rigid_align.h"
 
 namespace umf::eval {
 
@@ -36,7 +36,7 @@ TrajectoryError trajectoryError(const std::vector<Trajectory>& estimate,
   out.poses = src.size();
   if (src.empty()) return out;
   out.ate_m = std::sqrt(sum / double(src.size()));
-  const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+  const auto fit = rigidAlign(src, dst, AlignMode::Full);
   out.ate_aligned_m = fit.ok ? fit.rmse_m : out.ate_m;
   out.rpe_percent = rpe_n ? rpe_sum / double(rpe_n) : 0.0;
   return out;
@@ -48,7 +48,7 @@ Eigen::Isometry3d enuToEnu(const io::EnuFrame& from, const io::EnuFrame& to) {
        {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1000, 0, 0), Eigen::Vector3d(0, 1000, 0),
         Eigen::Vector3d(0, 0, 100), Eigen::Vector3d(-700, 500, 30)})
     src.push_back(p), dst.push_back(to.toEnu(from.toGeodetic(p)));
-  return rtk::rigidAlign(src, dst, rtk::AlignMode::Full).T_dst_src;
+  return rigidAlign(src, dst, AlignMode::Full).T_dst_src;
 }
 
 }  // namespace umf::eval

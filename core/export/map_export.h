@@ -7,11 +7,11 @@
 
 #include "common/error.h"
 #include "common/pose.h"
+#include "common/progress.h"
 #include "export/crs_converter.h"
 #include "io/geo.h"
 #include "io/session.h"
 #include "io/time_base.h"
-#include "pipeline/progress.h"
 
 namespace umf::exporter {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/progress.h"
 #include "io/session.h"
-#include "pipeline/progress.h"
 #include "place/btc.h"
 
 namespace umf::graph {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "common/progress.h"
 #include "common/stage_timing.h"
 #include "graph/keyframes.h"
-#include "pipeline/progress.h"
 #include "place/btc.h"
 #include "place/icp.h"
 

@@ -7,8 +7,8 @@
 #include <mutex>
 #include <set>
 
+#include "common/rigid_align.h"
 #include "optim/pose_graph.h"
-#include "rtk/rigid_align.h"
 #include "rtk/time_alignment.h"
 
 namespace umf::graph {
@@ -67,7 +67,7 @@ RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeS
           odometry.push_back(poses[i].T_world_body.translation()),
               rtk.push_back(a.predictions[i].mean);
       if (odometry.size() < 20) return std::nullopt;
-      const auto f = rtk::rigidAlign(odometry, rtk, rtk::AlignMode::Auto);
+      const auto f = rigidAlign(odometry, rtk, AlignMode::Auto);
       if (!f.ok) return std::nullopt;
       return f.T_dst_src;
     };

@@ -7,12 +7,12 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/progress.h"
 #include "graph/keyframes.h"
 #include "graph/loops.h"
 #include "graph/root_frame.h"
 #include "graph/session_graph.h"
 #include "io/session.h"
-#include "pipeline/progress.h"
 #include "rtk/time_alignment.h"
 
 namespace umf::graph {

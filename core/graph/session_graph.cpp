@@ -5,7 +5,7 @@
 #include <deque>
 #include <map>
 
-#include "rtk/rigid_align.h"
+#include "common/rigid_align.h"
 
 namespace umf::graph {
 namespace {
@@ -91,7 +91,7 @@ std::optional<Eigen::Isometry3d> fitPairTransform(const KeyframeSet& set,
                     (kb.T_odom_body.inverse() * (kb.T_odom_body.translation() + offset)));
     }
   }
-  const auto fit = rtk::rigidAlign(src, dst, rtk::AlignMode::Full);
+  const auto fit = rigidAlign(src, dst, AlignMode::Full);
   if (!fit.ok) return std::nullopt;
   return fit.T_dst_src;
 }

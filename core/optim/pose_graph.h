@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "common/pose.h"
-#include "pipeline/progress.h"
+#include "common/progress.h"
 #include "place/icp.h"
 
 namespace umf::optim {

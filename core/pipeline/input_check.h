@@ -12,9 +12,9 @@ namespace umf::pipeline {
 
 struct InputCheck {
   std::string path;
-  std::string kind;  ///< "session", "pcd", "tum", "rtk-csv", "checkpoints", "nmea", "rosbag",
-                     ///< "las", "project"
-  std::string summary;                ///< what was read, e.g. "3 poses, 3 scans, 12 RTK fixes"
+  std::string kind;     ///< "session", "pcd", "tum", "rtk-csv", "checkpoints", "nmea", "rosbag",
+                        ///< "las", "project"
+  std::string summary;  ///< what was read, e.g. "3 poses, 3 scans, 12 RTK fixes"
   std::vector<std::string> warnings;  ///< what was dropped or assumed
   bool ok = false;
   Error error;  ///< when !ok

@@ -9,15 +9,13 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/progress.h"
 #include "common/stage_timing.h"
 #include "eval/checkpoint_eval.h"
-#include "eval/overlap_qa.h"
-#include "export/map_export.h"
 #include "graph/scene_graph.h"
 #include "io/session.h"
 #include "optim/fine.h"
 #include "optim/pose_graph.h"
-#include "pipeline/progress.h"
 #include "rtk/time_alignment.h"
 
 namespace umf::pipeline {
@@ -122,6 +120,10 @@ struct RunResult {
   std::vector<const Flag*> flagsOf(int s) const;
 };
 
+/// Adds `entries` to the result's stage timings, each replacing an earlier entry of the same
+/// name (a re-run step).
+void recordTimings(RunResult& result, const StageTimings& entries);
+
 /// The pipeline one stage at a time, for the GUI and the CLI alike: each stage runs on the
 /// results of the ones before it, `resetTo` discards everything downstream of a stage, and a
 /// changed loop decision re-resolves the scene graph (RANSAC + BFS, no new ICP) and
@@ -188,44 +190,5 @@ class StagedRun {
 /// Runs the stages up to `options.until` (Export is done by writeRunOutputs).
 Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const RunOptions& options,
                                 ProgressSink& progress = nullProgress());
-
-struct OutputOptions {
-  bool write_map = true;
-  /// Overlap QA of the final poses: pairs that disagree, or overlap without a loop, flagged.
-  bool check_overlap = true;
-  exporter::MapExportOptions map;
-  /// Surveyed checkpoints the final map is tested against (report.json "checkpoints");
-  /// `checkpoints_file` names them in the report.
-  std::vector<io::Checkpoint> checkpoints;
-  std::string checkpoints_file;
-};
-
-/// Writes poses/<session>.txt, the map(s) and report.json into `out_dir`.
-Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResult& result,
-                               const RunOptions& options, const OutputOptions& output,
-                               const std::string& out_dir, ProgressSink& progress = nullProgress());
-
-/// What report.json holds beyond reportJson: what the delivered map's checks found.
-struct ReportExtras {
-  std::string crs = "local ENU";
-  const std::vector<eval::PairOverlap>* overlap = nullptr;  ///< null: "overlap_qa" is empty
-  const eval::CheckpointReport* checkpoints = nullptr;      ///< null: no "checkpoints" section
-  std::string checkpoints_file;
-};
-
-/// report.json's whole text as writeRunOutputs writes it (the GUI's accuracy report uses it
-/// too): reportJson's keys, the overlap QA, the checkpoints, the parameters that differ from
-/// the defaults, the software versions.
-std::string fullReportJson(const std::vector<io::Session>& sessions, const RunResult& result,
-                           const RunOptions& options, const ReportExtras& extras);
-
-/// Session s's RTK status: none, ok, suspect, rtk_rejected (by its self-check or by the coarse
-/// stage), rtk_bias_corrected (a constant offset taken off by the coarse stage), rtk_forced
-/// (rejected, kept by the user).
-std::string rtkStatus(const RunResult& result, int s);
-
-/// The report (the keys docs/session-format lists, and more) as JSON text.
-std::string reportJson(const std::vector<io::Session>& sessions, const RunResult& result,
-                       const std::string& crs, double peak_rss_mb);
 
 }  // namespace umf::pipeline

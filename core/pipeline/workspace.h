@@ -11,8 +11,8 @@
 #include "common/error.h"
 #include "common/point_cloud.h"
 #include "common/pose.h"
+#include "common/progress.h"
 #include "io/session.h"
-#include "pipeline/progress.h"
 #include "project/project.h"
 #include "rtk/time_alignment.h"
 

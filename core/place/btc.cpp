@@ -10,10 +10,10 @@
 #include <set>
 #include <unordered_map>
 
+#include "common/rigid_align.h"
 #include "place/side_tree.h"
 #include "place/voxel_grid.h"
 #include "place/voxel_table.h"
-#include "rtk/rigid_align.h"
 
 namespace umf::place {
 namespace {
@@ -448,7 +448,7 @@ BtcMatch BtcDatabase::verify(const BtcDescriptor& q, const BtcCandidate& cand) c
       dst.push_back(db.keypoints[size_t(dt.vertex[k])].position.cast<double>());
     }
   };
-  const auto mode = c.gravity_aligned ? rtk::AlignMode::YawOnly : rtk::AlignMode::Full;
+  const auto mode = c.gravity_aligned ? AlignMode::YawOnly : AlignMode::Full;
   const double tol2 = c.vertex_tolerance_m * c.vertex_tolerance_m;
   auto consistentPairs = [&](const Eigen::Isometry3d& T) {
     std::vector<size_t> agree;
@@ -469,7 +469,7 @@ BtcMatch BtcDatabase::verify(const BtcDescriptor& q, const BtcCandidate& cand) c
     const size_t p = s * cand.pairs.size() / tries;
     std::vector<Eigen::Vector3d> src, dst;
     vertices(cand.pairs[p], src, dst);
-    const auto fit = rtk::rigidAlign(src, dst, mode);
+    const auto fit = rigidAlign(src, dst, mode);
     if (!fit.ok) continue;
     auto agree = consistentPairs(fit.T_dst_src);
     if (agree.size() > best_agree.size())
@@ -479,7 +479,7 @@ BtcMatch BtcDatabase::verify(const BtcDescriptor& q, const BtcCandidate& cand) c
   if (best.consistent_pairs < c.min_consistent_pairs) return best;
   std::vector<Eigen::Vector3d> src, dst;
   for (size_t p : best_agree) vertices(cand.pairs[p], src, dst);
-  const auto refined = rtk::rigidAlign(src, dst, mode);
+  const auto refined = rigidAlign(src, dst, mode);
   if (refined.ok) best.T_db_query = refined.T_dst_src;
 
   // Plane overlap: the share of query plane voxels that land on a database plane.

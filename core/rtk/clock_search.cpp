@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "rtk/rigid_align.h"
+#include "common/rigid_align.h"
 
 namespace umf::rtk {
 namespace {

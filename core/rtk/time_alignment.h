@@ -12,14 +12,14 @@
 #include <vector>
 
 #include "common/pose.h"
+#include "common/progress.h"
+#include "common/rigid_align.h"
 #include "io/geo.h"
 #include "io/rtk.h"
-#include "pipeline/progress.h"
 #include "rtk/clock_search.h"
 #include "rtk/dtw.h"
 #include "rtk/local_gp.h"
 #include "rtk/motion_window.h"
-#include "rtk/rigid_align.h"
 
 namespace umf::rtk {
 

@@ -3,7 +3,7 @@
 // GUI's built-in demo cloud. Rays start on a regular grid at a fixed altitude and look down
 // with a small random tilt, so walls and trunks get returns too.
 #include "common/point_cloud.h"
-#include "pipeline/progress.h"
+#include "common/progress.h"
 #include "sim/scene.h"
 
 namespace umf::sim {

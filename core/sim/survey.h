@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 #include "common/pose.h"
-#include "pipeline/progress.h"
+#include "common/progress.h"
 #include "sim/presets.h"
 
 namespace umf::sim {

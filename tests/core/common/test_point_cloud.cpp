@@ -2,7 +2,7 @@
 
 #include "common/point_cloud.h"
 #include "common/pose.h"
-#include "pipeline/progress.h"
+#include "common/progress.h"
 
 using namespace umf;
 

@@ -9,6 +9,7 @@
 #include "eval/ground_truth.h"
 #include "eval/trajectory_eval.h"
 #include "io/session.h"
+#include "pipeline/report_json.h"
 #include "pipeline/run.h"
 #include "sim/presets.h"
 #include "sim/survey.h"

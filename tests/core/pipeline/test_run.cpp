@@ -11,6 +11,7 @@
 #include "eval/trajectory_eval.h"
 #include "io/session.h"
 #include "pipeline/run.h"
+#include "pipeline/run_outputs.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
 

@@ -3,9 +3,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/rigid_align.h"
 #include "io/session.h"
 #include "io/tum.h"
-#include "rtk/rigid_align.h"
 #include "rtk/time_alignment.h"
 #include "sim/survey.h"
 
@@ -35,7 +35,7 @@ class TestTimeAlignment : public QObject {
       src.emplace_back(i, std::sin(i * 0.3) * 5, 0.1 * i);
       dst.push_back(T * src.back());
     }
-    auto fit = rtk::rigidAlign(src, dst);
+    auto fit = rigidAlign(src, dst);
     QVERIFY(!fit.yaw_only);
     QVERIFY(fit.T_dst_src.isApprox(T, 1e-9));
     QVERIFY(fit.rmse_m < 1e-9);
@@ -45,7 +45,7 @@ class TestTimeAlignment : public QObject {
     yaw.translation() = Eigen::Vector3d(3, 2, 1);
     src.clear(), dst.clear();
     for (int i = 0; i < 30; ++i) src.emplace_back(i, 0.5 * i, 0), dst.push_back(yaw * src.back());
-    fit = rtk::rigidAlign(src, dst);
+    fit = rigidAlign(src, dst);
     QVERIFY(fit.yaw_only);
     QVERIFY(fit.T_dst_src.isApprox(yaw, 1e-9));
   }

@@ -1,10 +1,10 @@
-#include "rtk/rigid_align.h"
+#include "common/rigid_align.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
-namespace umf::rtk {
+namespace umf {
 
 RigidAlignment rigidAlign(const std::vector<Eigen::Vector3d>& src,
                           const std::vector<Eigen::Vector3d>& dst, AlignMode mode) {
@@ -88,4 +88,4 @@ double similarityResidual(const std::vector<Eigen::Vector3d>& src,
   return std::sqrt(sum / double(residuals.size()));
 }
 
-}  // namespace umf::rtk
+}  // namespace umf

@@ -1,4 +1,4 @@
-#include "pipeline/progress.h"
+#include "common/progress.h"
 
 #include <algorithm>
 #include <cmath>

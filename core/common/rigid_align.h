@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-namespace umf::rtk {
+namespace umf {
 
 enum class AlignMode { Full, YawOnly, Auto };
 
@@ -31,4 +31,4 @@ double similarityResidual(const std::vector<Eigen::Vector3d>& src,
 std::vector<double> similarityResiduals(const std::vector<Eigen::Vector3d>& src,
                                         const std::vector<Eigen::Vector3d>& dst);
 
-}  // namespace umf::rtk
+}  // namespace umf
