@@ -13,7 +13,7 @@ endif()
 
 option(UMF_WARNINGS_AS_ERRORS "Treat compiler warnings in project code as errors" OFF)
 option(UMF_BUILD_GUI "Build the Qt6 widgets, application layer and GUI executable" ON)
-option(UMF_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(UMF_BUILD_BENCHMARKS "Build the Google Benchmark targets (the ci preset turns them on)" OFF)
 option(UMF_BUILD_TESTS "Build the Qt Test suites" ON)
 option(UMF_BUILD_FUZZERS "Build only the libFuzzer targets of the readers (clang)" OFF)
 

@@ -12,8 +12,8 @@
 #include "eval/map_eval.h"
 #include "eval/trajectory_eval.h"
 #include "io/pcd.h"
+#include "pipeline/report_parts.h"
 #include "pipeline/run.h"
-#include "pipeline/step_json.h"
 #include "sim/presets.h"
 
 namespace umf::cli {
@@ -23,7 +23,8 @@ using Clock = std::chrono::steady_clock;
 
 // Poses in an odometry frame (LiDAR-only) are brought to ENU by the best rigid fit to the
 // truth: the most favourable georeference such a result could get.
-std::vector<Trajectory> alignedToTruth(const std::vector<Trajectory>& poses, const Truth& truth) {
+std::vector<Trajectory> alignedToTruth(const std::vector<Trajectory>& poses,
+                                       const eval::SurveyTruth& truth) {
   std::vector<Eigen::Vector3d> src, dst;
   for (size_t s = 0; s < poses.size(); ++s)
     for (size_t i = 0; i < poses[s].size(); i += 5)
@@ -37,7 +38,8 @@ std::vector<Trajectory> alignedToTruth(const std::vector<Trajectory>& poses, con
 }
 
 nlohmann::json column(const std::string& name, const std::vector<Trajectory>& poses,
-                      const Truth& truth, const eval::ScanCache& cache, double seconds) {
+                      const eval::SurveyTruth& truth, const eval::ScanCache& cache,
+                      double seconds) {
   const auto map = eval::assembleMap(cache, poses, Eigen::Isometry3d::Identity(), 0.2);
   const auto m = eval::evaluateMap(map, truth.reference);
   const auto e = eval::trajectoryError(poses, truth.poses);
@@ -108,8 +110,8 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   if (!with_st) return out["error"] = with_st.error().describe(), out;
   const double full_s = since(t0);
   const io::EnuFrame project(with_st->origin);
-  auto truth = readTruth(*sessions, project);
-  if (!truth) return out["error"] = truth.error(), out;
+  auto truth = eval::readSurveyTruth(*sessions, project);
+  if (!truth) return out["error"] = truth.error().describe(), out;
   auto cache = eval::loadScanCache(*sessions, 2);
   if (!cache) return out["error"] = cache.error().describe(), out;
   const double sg_s = with_st->timings_s["scene_graph"];
@@ -254,9 +256,9 @@ int evalCommand(const Options& options) {
     return 1;
   }
   const io::EnuFrame project(*origin);
-  auto truth = readTruth(*sessions, project, false);
+  auto truth = eval::readSurveyTruth(*sessions, project, false);
   if (!truth) {
-    std::fprintf(stderr, "eval: %s\n", truth.error().c_str());
+    std::fprintf(stderr, "eval: %s\n", truth.error().describe().c_str());
     return 1;
   }
   auto run_poses = readRunPoses(*sessions, *dir);

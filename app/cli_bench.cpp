@@ -15,6 +15,7 @@
 #include "eval/loop_eval.h"
 #include "graph/scene_graph.h"
 #include "io/geo.h"
+#include "pipeline/report_parts.h"
 #include "place/btc.h"
 #include "rtk/time_alignment.h"
 #include "sim/presets.h"
@@ -143,28 +144,14 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   nlohmann::json loops = nlohmann::json::array();
   for (size_t i = 0; i < r->loops.size(); ++i) {
     const auto& l = r->loops[i];
-    loops.push_back({{"kf_a", l.kf_a},
-                     {"kf_b", l.kf_b},
-                     {"kind", l.kind == graph::LoopKind::Intra ? "intra" : "inter"},
-                     {"translation_error_m", lt.translation_error_m[i]},
-                     {"rotation_error_deg", lt.rotation_error_deg[i]},
-                     {"votes", l.votes},
-                     {"plane_overlap", l.plane_overlap},
-                     {"icp_fitness", l.icp_fitness},
-                     {"icp_rmse_m", l.icp_rmse_m},
-                     {"icp_roughness_m", l.icp_roughness_m},
-                     {"ransac_residual_m", l.ransac_residual_m},
-                     {"local_disagreement_m", l.local_disagreement_m},
-                     {"odometry_disagreement_m", l.odometry_disagreement_m},
-                     {"chi2_icp", lt.error_twist[i].dot(l.information * lt.error_twist[i])},
-                     {"rtk_disagreement_m", l.rtk_disagreement_m},
-                     {"tilt_deg", l.tilt_deg},
-                     {"rtk_proposed", l.rtk_proposed},
-                     {"reason", l.reason},
-                     {"sigma_t_icp_m", translationSigma(l.information)},
-                     {"true", bool(lt.loop_true[i])},
-                     {"verified", l.verified},
-                     {"accepted", l.accepted}});
+    auto loop = pipeline::loopScoresJson(l);
+    loop["kf_a"] = l.kf_a, loop["kf_b"] = l.kf_b;
+    loop["true"] = bool(lt.loop_true[i]);
+    loop["translation_error_m"] = lt.translation_error_m[i];
+    loop["rotation_error_deg"] = lt.rotation_error_deg[i];
+    loop["chi2_icp"] = lt.error_twist[i].dot(l.information * lt.error_twist[i]);
+    loop["sigma_t_icp_m"] = translationSigma(l.information);
+    loops.push_back(std::move(loop));
   }
   row["loops"] = loops;
   row["retrieval_growth"] = retrievalGrowth(r->keyframes);

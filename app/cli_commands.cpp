@@ -9,7 +9,9 @@
 
 #include "cli_options.h"
 #include "cli_support.h"
+#include "eval/gp_coverage.h"
 #include "eval/ground_truth.h"
+#include "eval/trajectory_eval.h"
 #include "export/map_export.h"
 #include "export/trajectory_export.h"
 #include "io/session.h"
@@ -183,32 +185,22 @@ int exportMapCommand(const Options& options) {
   }
   const bool truth = options.valueOr("poses", "truth") == "truth";
   std::optional<io::Geodetic> origin;
-  std::vector<exporter::SessionMapInput> inputs;
+  std::vector<Trajectory> poses;
+  std::vector<double> offsets;
   for (const auto& s : *sessions) {
-    exporter::SessionMapInput in;
-    in.session = &s;
-    if (truth) {
-      auto poses = io::readTum(s.folder + "/ground_truth/poses.txt");
-      if (!poses) {
-        std::fprintf(stderr, "export: %s\n", poses.error().describe().c_str());
-        return 1;
-      }
-      in.poses_enu = std::move(*poses);
-      std::ifstream truth_file(s.folder + "/ground_truth/truth.json");
-      try {
-        const auto j = nlohmann::json::parse(truth_file);
-        origin = io::Geodetic{j.at("enu_origin")[0], j.at("enu_origin")[1], j.at("enu_origin")[2]};
-        in.time_offset_s = j.at("rtk_time_offset_s");
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "export: %s/ground_truth/truth.json: %s\n", s.folder.c_str(),
-                     e.what());
-        return 1;
-      }
-    } else {
-      in.poses_enu = s.poses;
+    if (!truth) {
+      poses.push_back(s.poses), offsets.push_back(0.0);
+      continue;
     }
-    inputs.push_back(std::move(in));
+    auto gt = eval::readGroundTruth(s.folder);
+    if (!gt) {
+      std::fprintf(stderr, "export: %s\n", gt.error().describe().c_str());
+      return 1;
+    }
+    origin = gt->enu_origin;  // the sessions' truths share one frame
+    poses.push_back(std::move(gt->poses)), offsets.push_back(gt->rtk_time_offset_s);
   }
+  const auto inputs = exporter::mapInputs(*sessions, poses, offsets);
   if (!origin) origin = io::defaultProjectOrigin(*sessions);
   if (!origin) {
     std::fprintf(stderr, "export: no RTK and no enu_origin: cannot georeference\n");
@@ -253,11 +245,10 @@ int exportMapCommand(const Options& options) {
   return 0;
 }
 
-nlohmann::json coverageByKind(const std::map<std::string, int>& inside,
-                              const std::map<std::string, int>& axes) {
+nlohmann::json coverageByKind(const eval::GpCoverage& cover) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& [kind, n] : axes)
-    out[kind] = {{"coverage", double(inside.at(kind)) / n}, {"scans", n / 3}};
+  for (const auto& [kind, n] : cover.by_kind)
+    out[kind] = {{"coverage", double(n.inside) / double(n.axes)}, {"scans", n.axes / 3}};
   return out;
 }
 
@@ -294,33 +285,13 @@ int rtkAlignCommand(const Options& options) {
     const auto gt = eval::readGroundTruth(s.folder);
     const bool truth_present = gt.has_value();
     const eval::GroundTruth truth = gt ? *gt : eval::GroundTruth{};
-    double coverage = NAN, var_gap = 0, var_ok = 0;
-    std::map<std::string, int> inside_by_kind, axes_by_kind;  // fixed / float_or_single / dropout
-    int n_gap = 0, n_ok = 0;
+    eval::GpCoverage cover{NAN, {}, 0, 0, NAN, NAN};
     if (truth_present && truth.poses.size() == r.predictions.size()) {
       // Truth positions expressed in the project ENU frame, compared with the GP's 2σ band.
-      const io::EnuFrame truth_frame(truth.enu_origin);
-      int inside = 0;
-      for (size_t i = 0; i < r.predictions.size(); ++i) {
-        const auto& p = r.predictions[i];
-        const Eigen::Vector3d t =
-            frame.toEnu(truth_frame.toGeodetic(truth.poses[i].T_world_body.translation()));
-        const Eigen::Vector3d z = (t - p.mean).cwiseQuotient(p.variance.cwiseSqrt());
-        const std::string kind = p.in_gap                         ? "dropout"
-                                 : p.fix == io::FixType::RtkFixed ? "fixed"
-                                                                  : "float_or_single";
-        for (int a = 0; a < 3; ++a) {
-          const bool in_band = std::abs(z[a]) <= 2.0;
-          inside += in_band;
-          inside_by_kind[kind] += in_band, axes_by_kind[kind] += 1;
-        }
-        const double v = p.variance.head<2>().mean();
-        if (p.in_gap)
-          var_gap += v, ++n_gap;
-        else
-          var_ok += v, ++n_ok;
-      }
-      coverage = double(inside) / double(3 * r.predictions.size());
+      Trajectory truth_enu = truth.poses;
+      const Eigen::Isometry3d T = eval::enuToEnu(io::EnuFrame(truth.enu_origin), frame);
+      for (auto& p : truth_enu) p.T_world_body = T * p.T_world_body;
+      cover = eval::gpCoverage(r.predictions, truth_enu);
     }
     std::printf(
         "%-10s %9zu %12.4f %12.4f %12.4f %9.1f %9.1f %8.3f %8.3f %9.3f %9.4f %8.5f "
@@ -329,8 +300,8 @@ int rtkAlignCommand(const Options& options) {
         truth_present ? truth.rtk_time_offset_s : NAN,
         truth_present ? 1000 * std::abs(r.offset_dtw_s - truth.rtk_time_offset_s) : NAN,
         truth_present ? 1000 * std::abs(r.offset_refined_s - truth.rtk_time_offset_s) : NAN,
-        r.residual_rmse_m, r.residual_fixed_rmse_m, coverage, n_gap ? var_gap / n_gap : NAN,
-        n_ok ? var_ok / n_ok : NAN, r.offset_s,
+        r.residual_rmse_m, r.residual_fixed_rmse_m, cover.coverage_2sigma,
+        cover.mean_h_variance_gap_m2, cover.mean_h_variance_outside_m2, r.offset_s,
         truth_present ? 1000 * std::abs(r.offset_s - truth.rtk_time_offset_s) : NAN,
         1000 * r.offset_sigma_s, r.clock.window_offsets_s.size(), r.check.ratio,
         r.clock.chosen.c_str(), r.rejected ? " REJECTED" : (r.check.suspect ? " suspect" : ""));
@@ -350,8 +321,8 @@ int rtkAlignCommand(const Options& options) {
                       {"rtk_to_scene_rmse_m", r.residual_rmse_m},
                       {"rtk_to_scene_fixed_rmse_m", r.residual_fixed_rmse_m},
                       {"yaw_only", r.yaw_only},
-                      {"coverage_2sigma", coverage},
-                      {"coverage_2sigma_by_kind", coverageByKind(inside_by_kind, axes_by_kind)},
+                      {"coverage_2sigma", cover.coverage_2sigma},
+                      {"coverage_2sigma_by_kind", coverageByKind(cover)},
                       {"seconds", seconds}});
   }
   if (options.has("json")) std::printf("%s\n", report.dump(2).c_str());

@@ -117,8 +117,8 @@ json evaluateSurvey(const sim::RandomSurvey& draw, const fs::path& dir, bool qui
     run->flags.push_back(std::move(f));
   row["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const io::EnuFrame project(run->origin);
-  auto truth = readTruth(*sessions, project);
-  if (!truth) return row["error"] = truth.error(), row;
+  auto truth = eval::readSurveyTruth(*sessions, project);
+  if (!truth) return row["error"] = truth.error().describe(), row;
   const auto naive = rtkOnly(*sessions, project);
   row["sessions"] = json::array();
   bool any_flag = !run->flags.empty();
@@ -296,8 +296,9 @@ int faultsCommand(const Options& options) {
     if (c.clock_s > 0) run_options.injected_clock_error_s[faulty] = c.clock_s;
     auto run = pipeline::runPipeline(corrupted, run_options);
     if (!run) return std::fprintf(stderr, "robustness: %s\n", run.error().describe().c_str()), 1;
-    auto truth = readTruth(*sessions, io::EnuFrame(run->origin));
-    if (!truth) return std::fprintf(stderr, "robustness: %s\n", truth.error().c_str()), 1;
+    auto truth = eval::readSurveyTruth(*sessions, io::EnuFrame(run->origin));
+    if (!truth)
+      return std::fprintf(stderr, "robustness: %s\n", truth.error().describe().c_str()), 1;
     std::vector<double> ates;
     for (size_t s = 0; s < sessions->size(); ++s)
       ates.push_back(ate(run->coarse_poses[s], truth->poses[s]));

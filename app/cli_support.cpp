@@ -83,27 +83,6 @@ tl::expected<std::vector<std::string>, std::string> presetSessions(const std::st
   return sessionFoldersIn(dir);
 }
 
-tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
-                                           const io::EnuFrame& project, bool need_map) {
-  Truth t;
-  for (const auto& s : sessions) {
-    auto gt = eval::readGroundTruth(s.folder);
-    if (!gt) return tl::unexpected(gt.error().describe());
-    const Eigen::Isometry3d T = eval::enuToEnu(io::EnuFrame(gt->enu_origin), project);
-    for (auto& p : gt->poses) p.T_world_body = T * p.T_world_body;
-    t.poses.push_back(std::move(gt->poses));
-    if (t.reference.empty() && !gt->map_path.empty()) {
-      auto map = io::readPcd(gt->map_path);
-      if (!map) return tl::unexpected(map.error().describe());
-      const Eigen::Isometry3f Tf = T.cast<float>();
-      for (const auto& p : map->points) t.reference.push_back(Tf * p);
-    }
-  }
-  if (t.reference.empty() && need_map)
-    return tl::unexpected(std::string("no ground_truth/map.pcd"));
-  return t;
-}
-
 tl::expected<std::vector<Trajectory>, std::string> readRunPoses(
     const std::vector<io::Session>& sessions, const std::string& dir) {
   std::vector<Trajectory> poses;

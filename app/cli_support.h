@@ -38,14 +38,6 @@ tl::expected<void, std::string> applyFormatsOption(const Options& cli, const std
                                                    exporter::MapExportOptions& map);
 
 /// The simulator's truth of the sessions, in the project ENU frame.
-struct Truth {
-  std::vector<Trajectory> poses;           ///< per session, in the project ENU frame
-  std::vector<Eigen::Vector3f> reference;  ///< reference map, project ENU frame
-};
-/// Fails when a session has no ground_truth/, or none has a reference map and `need_map`.
-tl::expected<Truth, std::string> readTruth(const std::vector<io::Session>& sessions,
-                                           const io::EnuFrame& project, bool need_map = true);
-
 /// A run's optimised poses, `<dir>/<safe session name>.txt` (TUM) as the run wrote them, one
 /// trajectory per session in order; an error names the file.
 tl::expected<std::vector<Trajectory>, std::string> readRunPoses(

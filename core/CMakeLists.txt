@@ -56,6 +56,7 @@ add_library(umf_core STATIC
   graph/root_frame.cpp
   graph/scene_graph.cpp
   eval/ground_truth.cpp
+  eval/gp_coverage.cpp
   eval/loop_eval.cpp
   eval/map_eval.cpp
   eval/trajectory_eval.cpp

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds the release preset and opens the GUI on the built-in demo
-# project. Without a display it starts one (Xvfb) and saves a screenshot instead.
+# Installs what is missing, builds the two executables of the release preset (not the tests)
+# and opens the GUI on the built-in demo project. Without a display it starts one (Xvfb) and
+# saves a screenshot instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release
-cmake --build --preset release
+cmake --build --preset release --target uav-mapfusion uav-mapfusion-cli
 gui=build/release/app/uav-mapfusion
 if [ -n "${DISPLAY:-}" ]; then
   exec "$gui" --demo "$@"

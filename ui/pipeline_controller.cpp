@@ -474,14 +474,7 @@ bool PipelineController::exportDeliverables(const project::ExportSettings& setti
         mo.per_session = settings.per_session;
         mo.crs = settings.crs == "enu" || !snap->georeferenced ? exporter::CrsChoice::LocalEnu
                                                                : exporter::CrsChoice::Utm;
-        std::vector<exporter::SessionMapInput> inputs;
-        for (size_t s = 0; s < ws->sessions.size(); ++s) {
-          exporter::SessionMapInput in;
-          in.session = &ws->sessions[s];
-          in.poses_enu = snap->poses[s];
-          in.time_offset_s = s < snap->time_offsets_s.size() ? snap->time_offsets_s[s] : 0.0;
-          inputs.push_back(std::move(in));
-        }
+        const auto inputs = exporter::mapInputs(ws->sessions, snap->poses, snap->time_offsets_s);
         const io::EnuFrame frame(origin);
         const std::string stem = (folder + QStringLiteral("/map")).toStdString();
         if (settings.las || settings.ply) {

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "eval/trajectory_eval.h"
+#include "io/pcd.h"
 #include "io/tum.h"
 
 namespace umf::eval {
@@ -26,6 +28,28 @@ Expected<GroundTruth> readGroundTruth(const std::string& folder) {
   t.poses = std::move(*poses);
   const std::string map = folder + "/ground_truth/map.pcd";
   if (std::filesystem::exists(map)) t.map_path = map;
+  return t;
+}
+
+Expected<SurveyTruth> readSurveyTruth(const std::vector<io::Session>& sessions,
+                                      const io::EnuFrame& project, bool need_map) {
+  SurveyTruth t;
+  for (const auto& s : sessions) {
+    auto gt = readGroundTruth(s.folder);
+    if (!gt) return tl::unexpected(gt.error());
+    const Eigen::Isometry3d T = enuToEnu(io::EnuFrame(gt->enu_origin), project);
+    for (auto& p : gt->poses) p.T_world_body = T * p.T_world_body;
+    t.poses.push_back(std::move(gt->poses));
+    if (t.reference.empty() && !gt->map_path.empty()) {
+      auto map = io::readPcd(gt->map_path);
+      if (!map) return tl::unexpected(map.error());
+      const Eigen::Isometry3f Tf = T.cast<float>();
+      for (const auto& p : map->points) t.reference.push_back(Tf * p);
+    }
+  }
+  if (t.reference.empty() && need_map)
+    return fail(ErrorCode::FileNotFound, "no session has a reference map",
+                sessions.empty() ? "" : sessions.front().folder + "/ground_truth/map.pcd");
   return t;
 }
 

@@ -1,10 +1,13 @@
 #pragma once
 // A session's ground_truth/ folder (simulator output; evaluation only, never the pipeline).
+#include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "common/pose.h"
 #include "io/geo.h"
+#include "io/session.h"
 
 namespace umf::eval {
 
@@ -17,5 +20,15 @@ struct GroundTruth {
 
 /// Reads `<session folder>/ground_truth/`; an error names the file when it is missing or bad.
 Expected<GroundTruth> readGroundTruth(const std::string& session_folder);
+
+/// Every session's truth in one project ENU frame: what the evaluation commands compare with.
+struct SurveyTruth {
+  std::vector<Trajectory> poses;           ///< per session, in the project ENU frame
+  std::vector<Eigen::Vector3f> reference;  ///< the first session's reference map, same frame
+};
+
+/// Fails when a session has no ground_truth/, or none has a reference map and `need_map`.
+Expected<SurveyTruth> readSurveyTruth(const std::vector<io::Session>& sessions,
+                                      const io::EnuFrame& project, bool need_map = true);
 
 }  // namespace umf::eval

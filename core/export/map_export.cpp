@@ -86,6 +86,24 @@ double lasTimeOf(const io::TimeBase& base, double t_odometry, double time_offset
   return g.of_week ? g.seconds_of_week : NAN;
 }
 
+std::vector<SessionMapInput> mapInputs(const std::vector<io::Session>& sessions,
+                                       const std::vector<Trajectory>& poses_enu,
+                                       const std::vector<double>& time_offsets_s,
+                                       const std::vector<int>& which) {
+  std::vector<int> indices = which;
+  if (indices.empty())
+    for (size_t s = 0; s < sessions.size(); ++s) indices.push_back(int(s));
+  std::vector<SessionMapInput> inputs;
+  for (int s : indices) {
+    SessionMapInput in;
+    in.session = &sessions[size_t(s)];
+    in.poses_enu = poses_enu[size_t(s)];
+    in.time_offset_s = size_t(s) < time_offsets_s.size() ? time_offsets_s[size_t(s)] : 0.0;
+    inputs.push_back(std::move(in));
+  }
+  return inputs;
+}
+
 Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
                                     const io::EnuFrame& frame, const MapExportOptions& options,
                                     const std::string& out_stem, ProgressSink& progress) {

@@ -35,6 +35,13 @@ struct SessionMapInput {
   double time_offset_s = 0.0;  ///< t_rtk + offset = t_odometry; GPS time = t_odom − offset
 };
 
+/// The inputs of sessions `which` (indices; empty: all): each with its poses (project ENU, one
+/// per scan) and its RTK clock offset (0 where `time_offsets_s` has none).
+std::vector<SessionMapInput> mapInputs(const std::vector<io::Session>& sessions,
+                                       const std::vector<Trajectory>& poses_enu,
+                                       const std::vector<double>& time_offsets_s,
+                                       const std::vector<int>& which = {});
+
 struct MapExportResult {
   std::vector<std::string> files;
   uint64_t points = 0;

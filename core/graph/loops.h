@@ -52,17 +52,15 @@ struct LoopConfig {
   place::IcpConfig icp;
   /// Where few surfaces are planar (forest), only the ground gives the ICP usable normals and
   /// true loops reach a fitness of 0.2–0.3. Such a loop is still verified when its RMSE
-  /// passes and the descriptor's plane voxels agree strongly: measured on six presets, true
-  /// forest loops in that band have plane overlaps 0.42–0.95 (most above 0.6), every false
-  /// loop in it 0.41–0.54.
+  /// passes and the descriptor's plane voxels agree strongly (share of plane voxels; false
+  /// loops in that fitness band stay below 0.6: docs/benchmarks.md, "Why the defaults").
   double sparse_min_fitness = 0.2;
   double sparse_min_plane_overlap = 0.6;
   double intra_tolerance_m = 3.0;      ///< odometry-consistency of intra loops: base …
   double intra_tolerance_rate = 0.02;  ///< … plus this share of the path between the keyframes
   /// Odometry aided by an IMU keeps every session's frame level, so a true loop turns one
   /// frame into the other about the vertical only. Loops tilting the frames more than this
-  /// are rejected; 180 = off. Measured (bench-loops, seed 5): true loops tilt at most 0.2° on
-  /// small, farmland and airfield, false ones up to 0.74°.
+  /// are rejected, degrees; 180 = off.
   double max_tilt_deg = 1.0;
 };
 

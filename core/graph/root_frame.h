@@ -1,12 +1,11 @@
 #pragma once
 // The non-rigid part of the root-frame initialisation. The BFS places each session's odometry
 // frame rigidly, and a rigid transform cannot undo the odometry's drift: where two sessions
-// meet they stay 0.6–4.2 m apart (bench-loops, seed 5, eight scene presets), the drift inside
-// the overlap. A loop-only pose graph per scene (odometry between consecutive keyframes and
-// the accepted loops, intra and inter, with the coarse stage's information matrices but no
-// robust loss and no RTK) then bends the sessions onto each other where they meet: 0.06–0.63
-// m on the same presets. The root session's first keyframe is held, so the root frame stays
-// the root session's odometry frame.
+// meet they stay metres apart, the drift inside the overlap. A loop-only pose graph per scene
+// (odometry between consecutive keyframes and the accepted loops, intra and inter, with the
+// coarse stage's information matrices but no robust loss and no RTK) then bends the sessions
+// onto each other where they meet, to decimetres (docs/benchmarks.md, "Why the defaults"). The root
+// session's first keyframe is held, so the root frame stays the root session's odometry frame.
 #include <Eigen/Geometry>
 #include <vector>
 

@@ -21,13 +21,13 @@ struct SessionGraphConfig {
   double ransac_rotation_deg = 5.0;
   /// Loops within this much path of each other (both sessions together) are neighbours …
   double local_window_m = 100.0;
-  /// … and must agree within this (plus the rate above over their gap); measured on
-  /// riverside, true loops' errors are 0.16 m median, 0.62 m at the 95th percentile.
+  /// … and must agree within this (plus the rate above over their gap), m: about twice the
+  /// 95th percentile of true loops' errors.
   double local_tolerance_m = 1.2;
   int min_pair_loops = 2;  ///< consistent loops a session pair needs to become an edge
   /// Intra-session loops must agree with the intra loops next to them; with this on, one
-  /// that has none is dropped too. Factory's repeated bays give ICP minima a bay off that
-  /// pass the odometry check (bench-loops factory: 10 such loops kept, 0 with both checks).
+  /// that has none is dropped too: repeated structures (a factory's bays) give ICP minima one
+  /// bay off that pass the odometry check.
   bool intra_need_neighbour = true;
   /// Inter loops must agree with the sessions' RTK-only placement (RtkPrior): where both
   /// keyframes have a local placement, the loop's translation within rtk_gate_local_m of
@@ -39,8 +39,8 @@ struct SessionGraphConfig {
   bool rtk_gate = true;
   /// The local placement is good to a few decimetres where RTK is fixed (airfield: a proposed
   /// loop's disagreement equals its true error to 0.3 m), so a loop farther off is the ICP's
-  /// error (on flat ground ICP slides 3–4 m from a right guess). 1.5 m: a loop within it is
-  /// within 2 m of the truth (bench-loops' definition of a true loop).
+  /// error (on flat ground ICP slides metres from a right guess). 1.5 m keeps a loop within
+  /// bench-loops' definition of a true one (2 m of the truth).
   double rtk_gate_local_m = 1.5;
   double rtk_gate_m = 30.0;
   double rtk_gate_rate = 0.02;

@@ -32,25 +32,22 @@ struct FineConfig {
   /// The frame factor r_k = RMSE_k / σ_k carries the information of one measurement per
   /// frame in the paper, which next to the RTK factors (millimetres per keyframe) moves
   /// nothing. Each plane cluster a frame touches constrains it on its own, so here its weight
-  /// counts the clusters: r_k · sqrt(m_k). Measured on `small` (ablation, seed 5): +Fine AWD
-  /// 0.1458 (= coarse) with one measurement per frame, 0.1453 with this.
+  /// counts the clusters: r_k · sqrt(m_k) (evidence: docs/benchmarks.md, "Why the defaults").
   bool per_cluster = true;
   int max_iterations = 5;
   double convergence = 2e-3;  ///< relative change of the mean plane thickness
   int solver_iterations = 15;
-  /// A step that thickens the map by more than this share is dropped. With 1 % a step that
-  /// thickened rural-town's map a little was kept and +Fine AWD came out 0.1476 against the
-  /// coarse 0.1468 (ablation, seed 5); with 0 it is 0.1467.
+  /// A step that thickens the map (mean plane thickness) by more than this share is dropped:
+  /// a thicker map is a worse one, however small the step.
   double thicker_tolerance = 0.0;
   /// A step that thickens the map is retried at half its length this many times (each
   /// keyframe moved part of the way from its start to the solver's pose) before it is
-  /// dropped: next to dense RTK the solver's step can overshoot the plane optimum a little
-  /// (factory, ablation seed 5: the first step kept at half its length).
+  /// dropped: next to dense RTK the solver's step can overshoot the plane optimum a little.
   int backtrack_steps = 2;
   /// The RTK factors' fixed-solution correlation window in this stage (the coarse graph's is
   /// rtk_fixed_correlation_s): longer lets the planes, not RTK, set the sessions' relative
-  /// alignment while RTK still holds the georeference. Measured (ablation, seed 5, +Fine AWD
-  /// with 0.2 s / 5 s): farmland 0.0840 / 0.0866, airfield 0.0849 / 0.0886, so 0.2 s stays.
+  /// alignment while RTK still holds the georeference; 5 s made the fine map worse, so it
+  /// stays at one receiver epoch (docs/benchmarks.md, "Why the defaults").
   double rtk_fixed_correlation_s = 0.2;
   CoarseConfig graph;  ///< odometry, loop and RTK weights (the coarse graph's factors stay)
 };

@@ -71,15 +71,15 @@ struct OdometryNoise {
   double sigma_r0_rad = 3e-4, sigma_r_per_m = 1e-4;
   /// Roll and pitch between two keyframes. An IMU-aided front end (FAST-LIO / FAST-LIVO2)
   /// observes gravity, so its tilt error stays bounded instead of growing with distance;
-  /// without this, RTK position noise leaks into the keyframes' tilt (0.1–0.2° measured on
-  /// `small`), which at 100 m range moves points by decimetres. A front end without an IMU
+  /// without this, RTK position noise leaks into the keyframes' tilt (tenths of a degree),
+  /// which at 100 m range moves points by decimetres. A front end without an IMU
   /// should set it to the yaw model: `gravity_aligned = false`.
   bool gravity_aligned = true;
   double sigma_tilt_rad = 2e-4;
   /// The same front end's absolute roll / pitch error against gravity (FAST-LIO class:
   /// 0.05–0.1°). With it each keyframe keeps the odometry's up axis: RTK positions cannot see
   /// a tilt of the body, and a vertical velocity bias of the odometry would otherwise be
-  /// explained as one (0.2° measured on `small` without it).
+  /// explained as one.
   double sigma_gravity_rad = 1e-3;
 };
 

@@ -6,8 +6,8 @@
 #include "common/versions.h"
 #include "eval/checkpoint_json.h"
 #include "pipeline/parameters.h"
+#include "pipeline/report_parts.h"
 #include "pipeline/rtk_json.h"
-#include "pipeline/step_json.h"
 
 namespace umf::pipeline {
 namespace {
@@ -89,6 +89,26 @@ std::string rtkStatus(const RunResult& r, int s) {
   return a.check.suspect ? "suspect" : "ok";
 }
 
+nlohmann::json loopScoresJson(const graph::Loop& l) {
+  return {{"kind", l.kind == graph::LoopKind::Inter ? "inter" : "intra"},
+          {"accepted", l.accepted},
+          {"verified", l.verified},
+          {"reason", l.reason},
+          {"manual", l.manual},
+          {"rtk_proposed", l.rtk_proposed},
+          {"votes", l.votes},
+          {"consistent_pairs", l.consistent_pairs},
+          {"plane_overlap", l.plane_overlap},
+          {"icp_fitness", l.icp_fitness},
+          {"icp_rmse_m", l.icp_rmse_m},
+          {"icp_roughness_m", l.icp_roughness_m},
+          {"odometry_disagreement_m", l.odometry_disagreement_m},
+          {"ransac_residual_m", l.ransac_residual_m},
+          {"local_disagreement_m", l.local_disagreement_m},
+          {"rtk_disagreement_m", l.rtk_disagreement_m},
+          {"tilt_deg", l.tilt_deg}};
+}
+
 nlohmann::json stepJson(const optim::StepResult& s) {
   nlohmann::json f = nlohmann::json::array();
   for (const auto& t : s.factors)
@@ -167,27 +187,12 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
   }
   j["loops"] = nlohmann::json::array();
   for (const auto& l : sg.loops) {
-    j["loops"].push_back({{"session_a", sessions[size_t(l.session_a)].info.id},
-                          {"time_a", l.time_a},
-                          {"session_b", sessions[size_t(l.session_b)].info.id},
-                          {"time_b", l.time_b},
-                          {"kind", l.kind == graph::LoopKind::Inter ? "inter" : "intra"},
-                          {"accepted", l.accepted},
-                          {"reason", l.reason},
-                          {"manual", l.manual},
-                          {"user_accepted", l.forced && !l.manual},
-                          {"votes", l.votes},
-                          {"consistent_pairs", l.consistent_pairs},
-                          {"plane_overlap", l.plane_overlap},
-                          {"icp_fitness", l.icp_fitness},
-                          {"icp_rmse_m", l.icp_rmse_m},
-                          {"icp_roughness_m", l.icp_roughness_m},
-                          {"odometry_disagreement_m", l.odometry_disagreement_m},
-                          {"ransac_residual_m", l.ransac_residual_m},
-                          {"local_disagreement_m", l.local_disagreement_m},
-                          {"rtk_disagreement_m", l.rtk_disagreement_m},
-                          {"tilt_deg", l.tilt_deg},
-                          {"T_a_b", matrixJson(l.T_a_b.matrix())}});
+    auto loop = loopScoresJson(l);
+    loop["session_a"] = sessions[size_t(l.session_a)].info.id, loop["time_a"] = l.time_a;
+    loop["session_b"] = sessions[size_t(l.session_b)].info.id, loop["time_b"] = l.time_b;
+    loop["user_accepted"] = l.forced && !l.manual;
+    loop["T_a_b"] = matrixJson(l.T_a_b.matrix());
+    j["loops"].push_back(std::move(loop));
   }
   j["loop_statistics"] = {{"keyframes", sg.keyframes.keyframes.size()},
                           {"candidates", sg.stats.candidates},

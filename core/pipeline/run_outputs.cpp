@@ -69,15 +69,10 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
     } else {
       for (const auto& scene : r.scenes) groups.push_back(scene.sessions);
     }
+    std::vector<double> offsets;  // the RTK clock offsets give the LAS its GPS time
+    for (const auto& a : r.rtk) offsets.push_back(a.ok ? a.offset_s : 0.0);
     for (size_t g = 0; g < groups.size(); ++g) {
-      std::vector<exporter::SessionMapInput> inputs;
-      for (int s : groups[g]) {
-        exporter::SessionMapInput in;
-        in.session = &sessions[size_t(s)];
-        in.poses_enu = r.poses[size_t(s)];
-        in.time_offset_s = r.rtk[size_t(s)].ok ? r.rtk[size_t(s)].offset_s : 0.0;
-        inputs.push_back(std::move(in));
-      }
+      const auto inputs = exporter::mapInputs(sessions, r.poses, offsets, groups[g]);
       exporter::MapExportOptions mo = output.map;
       const bool geo = !r.scenes.empty() ? r.scenes[g].georeferenced && r.has_origin : r.has_origin;
       if (!geo) mo.crs = exporter::CrsChoice::LocalEnu;

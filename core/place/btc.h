@@ -61,13 +61,11 @@ struct BtcConfig {
   // vertices' mean occupied heights (side_tree.h). Each query triangle takes the nearest
   // `neighbours_per_triangle` entries within the ball, then the side and similarity gates:
   // bounded work per triangle, so a query grows with log(database), not with bucket sizes.
-  // The height part makes the nearest entries likely to pass the similarity gate (only
-  // ~0.3 % of the entries within the side tolerance do on the `small` preset).
+  // The height part makes the nearest entries likely to pass the similarity gate (few of the
+  // entries within the side tolerance alone do).
   double side_tolerance_m = 0.75;  ///< norm of the sorted-sides difference
-  /// Nearest database triangles voted per query triangle. Fewer is faster on dense surveys
-  /// (32: a third of the retrieval time on the `survey` preset, as many loops on `small` and
-  /// `valley`) but loses loops on sparse ones (random-2026-0: 9 descriptor-verified loops at
-  /// 32, 15 at 64, 21 at 128): 128 until the retrieval stops voting for near-duplicates.
+  /// Nearest database triangles voted per query triangle. Fewer is faster on dense surveys but
+  /// loses loops on sparse ones (docs/benchmarks.md, "Why the defaults").
   int neighbours_per_triangle = 128;
   int query_triangles = 0;              ///< query triangles searched, spread evenly; 0: all
   double height_key_weight = 1.0;       ///< weight of the vertices' mean heights in the key

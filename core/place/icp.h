@@ -22,8 +22,8 @@ struct IcpConfig {
   double normal_max_curvature = 0.05;  ///< λ0 / (λ0 + λ1 + λ2) of a usable target normal
   int max_source_points = 2000;        ///< the source is thinned evenly to this many points
   double min_fitness = 0.3;            ///< share of source points with a correspondence
-  /// Point-to-plane RMSE of the inliers. Measured on the simulator (small, riverside): true
-  /// loops 0.03–0.094 m, ICP-converged false ones 0.22–0.30 m.
+  /// Point-to-plane RMSE of the inliers, m: between true loops' and ICP-converged false ones'
+  /// (docs/benchmarks.md, "Why the defaults").
   double max_rmse_m = 0.15;
   double sigma_floor_m = 0.05;  ///< lower bound of the residual σ in the information
   double convergence_m = 1e-4;

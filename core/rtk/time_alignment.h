@@ -38,8 +38,8 @@ struct TimeAlignmentConfig {
   double hover_lead_s = 3.0;     ///< samples before the motion start in the refinement / SVD
   /// The estimated offset's own uncertainty, carried into every prediction as σ_Δt² v vᵀ
   /// (diagonal part; v the GP mean's velocity): at 10 m/s a 2 ms clock error moves the RTK
-  /// position 2 cm along the track, as much as a fixed solution's own noise. Measured RMS of
-  /// the offset errors on the ten presets (seed 5, `rtk-align`): refined 1.6 ms, DTW 8.6 ms.
+  /// position 2 cm along the track, as much as a fixed solution's own noise. The defaults are
+  /// near the measured RMS of each estimator's errors (docs/benchmarks.md, "Why the defaults").
   double refined_offset_sigma_s = 0.002;
   double dtw_offset_sigma_s = 0.010;
   AlignMode align_mode = AlignMode::Auto;

@@ -1,4 +1,5 @@
-# Google Benchmark targets: built by default, never run by the test command.
+# Google Benchmark targets: built by the ci preset (-DUMF_BUILD_BENCHMARKS=ON), never run by
+# the test command.
 add_executable(bench_rtk bench_rtk.cpp)
 target_link_libraries(bench_rtk PRIVATE umf_core benchmark::benchmark)
 umf_project_target(bench_rtk)
