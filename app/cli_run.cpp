@@ -113,8 +113,16 @@ int runPipelineCommand(const Options& options) {
     std::fprintf(stderr, "run: %s\n", set.error().c_str());
     return 2;
   }
-  if (options.has("no-rtk")) ro.use_rtk = false;
-  if (options.has("no-time-alignment")) ro.time_alignment = false;
+  // --no-rtk and --no-time-alignment are aliases of the registry's rtk.use_rtk and
+  // rtk.time_alignment, so they reach report.json's changed parameters like any --set.
+  std::string aliases;
+  if (options.has("no-rtk")) aliases += "rtk.use_rtk=false,";
+  if (options.has("no-time-alignment")) aliases += "rtk.time_alignment=false,";
+  if (!aliases.empty()) aliases.pop_back();
+  if (auto set = applySetList(aliases, ro); !aliases.empty() && !set) {
+    std::fprintf(stderr, "run: %s\n", set.error().c_str());
+    return 2;
+  }
   ro.nominal_clock_offset_s = options.numberOr("clock-offset", 0);
   auto progress = terminalProgress(quiet);
   auto result = pipeline::runPipeline(inputs->sessions, ro, progress);

@@ -64,6 +64,23 @@ if(UMF_BUILD_GUI)
   add_test(NAME gui_has_no_qt5
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/check_no_qt5.sh $<TARGET_FILE:uav-mapfusion>)
   set_tests_properties(gui_has_no_qt5 PROPERTIES LABELS "gui;packaging")
+  # The committed catalogue matches the sources' tr() strings (lupdate into a copy), and the
+  # check fails when a source gains a string the catalogue lacks.
+  set(catalogue_check ${CMAKE_CURRENT_SOURCE_DIR}/packaging/check_catalogue_current.sh)
+  add_test(NAME translations_catalogue_current
+           COMMAND bash ${catalogue_check} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:Qt6::lupdate>)
+  set(untranslated_source ${CMAKE_CURRENT_BINARY_DIR}/untranslated_string.cpp)
+  file(WRITE ${untranslated_source}
+       "#include <QCoreApplication>\nconst char* untranslated() {\n  return QT_TRANSLATE_NOOP("
+       "\"umf::ui::MainWindow\", \"A string nobody translated\");\n}\n")
+  add_test(NAME translations_catalogue_check_catches_new_string
+           COMMAND bash ${catalogue_check} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:Qt6::lupdate>
+                   ${untranslated_source})
+  set_tests_properties(translations_catalogue_current
+                       translations_catalogue_check_catches_new_string
+                       PROPERTIES LABELS "gui;packaging")
+  set_tests_properties(translations_catalogue_check_catches_new_string PROPERTIES
+                       PASS_REGULAR_EXPRESSION "umf::ui::MainWindow [|] A string nobody translated")
 endif()
 if(UMF_BUILD_BENCHMARKS)
   add_subdirectory(bench)

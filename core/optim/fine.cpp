@@ -220,7 +220,8 @@ double planeMapThickness(const Problem& problem, const std::vector<Eigen::Isomet
 }
 
 StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>& start,
-                         double planarity, const FineConfig& c, ProgressSink& progress) {
+                         double planarity, const FineConfig& c, const CoarseConfig& graph,
+                         ProgressSink& progress) {
   using namespace detail;
   const auto t0 = std::chrono::steady_clock::now();
   StepResult out;
@@ -237,8 +238,8 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
   ceres::Problem problem;
   std::vector<PoseBlock> poses;
   TypedBlocks blocks;
-  addPosesOdometryRtk(problem, in, start, c.graph, poses, blocks);
-  addLoops(problem, in, c.graph, poses, blocks);
+  addPosesOdometryRtk(problem, in, start, graph, poses, blocks);
+  addLoops(problem, in, graph, poses, blocks);
   for (size_t f = 0; f < frames.size(); ++f) {
     // Associations of this frame: points within `association_m` of their leaf's cluster.
     struct Assoc {
@@ -308,8 +309,11 @@ std::vector<Eigen::Isometry3d> interpolatePoses(const std::vector<Eigen::Isometr
 }
 
 FineStepper::FineStepper(const Problem& problem, std::vector<Eigen::Isometry3d> start,
-                         FineConfig config)
-    : problem_(&problem), config_(std::move(config)), poses_(std::move(start)) {
+                         FineConfig config, CoarseConfig graph)
+    : problem_(&problem),
+      config_(std::move(config)),
+      graph_(std::move(graph)),
+      poses_(std::move(start)) {
   planarity_ = config_.planarity_start_m;
   thickness_ = planeMapThickness(*problem_, poses_, planarity_, config_);
   done_ = config_.max_iterations <= 0 || poses_.empty();
@@ -322,7 +326,7 @@ StepResult FineStepper::step(ProgressSink& progress) {
     none.message = "the fine stage has converged";
     return none;
   }
-  auto result = fineIteration(*problem_, poses_, planarity_, config_, progress);
+  auto result = fineIteration(*problem_, poses_, planarity_, config_, graph_, progress);
   if (result.cancelled) return result;
   ++iteration_;
   if (!result.ok) {
@@ -364,9 +368,10 @@ StepResult FineStepper::step(ProgressSink& progress) {
 }
 
 std::vector<StepResult> optimizeFine(const Problem& in, const std::vector<Eigen::Isometry3d>& start,
-                                     const FineConfig& c, ProgressSink& progress) {
+                                     const FineConfig& c, const CoarseConfig& graph,
+                                     ProgressSink& progress) {
   std::vector<StepResult> steps;
-  FineStepper stepper(in, start, c);
+  FineStepper stepper(in, start, c, graph);
   while (!stepper.done()) {
     const int it = stepper.iteration();
     ProgressSink step_progress =

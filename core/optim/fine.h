@@ -49,12 +49,12 @@ struct FineConfig {
   /// alignment while RTK still holds the georeference; 5 s made the fine map worse, so it
   /// stays at one receiver epoch (docs/benchmarks.md, "Why the defaults").
   double rtk_fixed_correlation_s = 0.2;
-  CoarseConfig graph;  ///< odometry, loop and RTK weights (the coarse graph's factors stay)
 };
 
 /// One iteration at the given planarity threshold, from `poses`.
+/// `graph`: the odometry, loop and RTK factors' weights (the coarse graph's factors stay).
 StepResult fineIteration(const Problem& problem, const std::vector<Eigen::Isometry3d>& poses,
-                         double planarity_m, const FineConfig& config,
+                         double planarity_m, const FineConfig& config, const CoarseConfig& graph,
                          ProgressSink& progress = nullProgress());
 
 /// The fine stage one iteration at a time (for the GUI's step button): each step rebuilds the
@@ -64,7 +64,8 @@ StepResult fineIteration(const Problem& problem, const std::vector<Eigen::Isomet
 /// dropped (its result carries the previous poses), which ends the stage.
 class FineStepper {
  public:
-  FineStepper(const Problem& problem, std::vector<Eigen::Isometry3d> start, FineConfig config);
+  FineStepper(const Problem& problem, std::vector<Eigen::Isometry3d> start, FineConfig config,
+              CoarseConfig graph);
   /// Converged, the iteration budget spent, a step dropped or failed.
   bool done() const { return done_; }
   int iteration() const { return iteration_; }
@@ -76,6 +77,7 @@ class FineStepper {
  private:
   const Problem* problem_;
   FineConfig config_;
+  CoarseConfig graph_;
   std::vector<Eigen::Isometry3d> poses_;
   double planarity_ = 0.0, thickness_ = 0.0;
   int iteration_ = 0;
@@ -86,7 +88,7 @@ class FineStepper {
 /// is dropped and ends the stage (scenes with few planes then keep the coarse result).
 std::vector<StepResult> optimizeFine(const Problem& problem,
                                      const std::vector<Eigen::Isometry3d>& start,
-                                     const FineConfig& config,
+                                     const FineConfig& config, const CoarseConfig& graph,
                                      ProgressSink& progress = nullProgress());
 
 /// Each keyframe `fraction` of the way from `from` to `to` (slerp, linear translation).

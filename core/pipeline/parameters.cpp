@@ -6,6 +6,16 @@
 namespace umf::pipeline {
 namespace {
 
+// A default value as a help text shows it: "30", "0.25", "2 %" (shares).
+std::string shown(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+std::string percent(double share) {
+  return shown(100.0 * share) + " %";
+}
+
 ParameterSpec number(std::string group, std::string name, std::string label, std::string unit,
                      std::string help, Stage stage, double min, double max,
                      std::function<double&(RunOptions&)> field) {
@@ -35,6 +45,7 @@ ParameterSpec whole(std::string group, std::string name, std::string label, std:
 
 std::vector<ParameterSpec> makeSpecs() {
   using S = Stage;
+  const RunOptions d;  // the defaults the help texts quote
   std::vector<ParameterSpec> specs = {
       number("scene_graph", "keyframe_distance_m", "Keyframe distance", "m",
              "A new keyframe after this much travel", S::SceneGraph, 1, 100,
@@ -50,12 +61,16 @@ std::vector<ParameterSpec> makeSpecs() {
              "Point-to-plane RMSE a verified loop may have", S::SceneGraph, 0.01, 2,
              [](RunOptions& o) -> double& { return o.scene_graph.loops.icp.max_rmse_m; }),
       flag("scene_graph", "rtk_gate", "RTK gate on inter loops",
-           "Inter-session loops must agree with the sessions' RTK-only placement (within "
-           "30 m plus 2 % of the path)",
+           "Inter-session loops must agree with the sessions' RTK-only placement (within " +
+               shown(d.scene_graph.graph.rtk_gate_m) + " m plus " +
+               percent(d.scene_graph.graph.rtk_gate_rate) + " of the path)",
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.graph.rtk_gate; }),
       flag("scene_graph", "rtk_proposals", "RTK-proposed loops",
-           "Where the descriptor links two sessions by fewer than 4 loops, keyframes their RTK "
-           "places within 12 m are proposed as loops and verified by ICP",
+           "Where the descriptor links two sessions by fewer than " +
+               shown(d.scene_graph.proposals.below_loops) +
+               " loops, keyframes their RTK places within " +
+               shown(d.scene_graph.proposals.radius_m) +
+               " m are proposed as loops and verified by ICP",
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.proposals.enabled; }),
       flag("scene_graph", "refine_root_frame", "Bend sessions onto each other",
            "After the rigid placement in the root frame, a pose graph of the odometry and the "
@@ -68,7 +83,8 @@ std::vector<ParameterSpec> makeSpecs() {
              S::SceneGraph, 0.1, 180,
              [](RunOptions& o) -> double& { return o.scene_graph.loops.max_tilt_deg; }),
       number("scene_graph", "ransac_tolerance_m", "RANSAC tolerance", "m",
-             "Two loops agree on a session pair's transform within this (plus 1 % of the path)",
+             "Two loops agree on a session pair's transform within this (plus " +
+                 percent(d.scene_graph.graph.ransac_tolerance_rate) + " of the path)",
              S::SceneGraph, 0.1, 50,
              [](RunOptions& o) -> double& { return o.scene_graph.graph.ransac_tolerance_m; }),
       number("rtk", "speed_threshold_mps", "Motion threshold", "m/s",
@@ -161,7 +177,9 @@ std::vector<ParameterSpec> makeSpecs() {
             "Consistent loops a session pair needs to be joined", S::SceneGraph, 1, 20,
             [](RunOptions& o) -> int& { return o.scene_graph.graph.min_pair_loops; }),
       whole("scene_graph", "keypoint_min_bins", "Keypoint height bins",
-            "Occupied 0.25 m height bins a BTC keypoint cell needs", S::SceneGraph, 1, 60,
+            "Occupied " + shown(d.scene_graph.btc.height_bin_m) +
+                " m height bins a BTC keypoint cell needs",
+            S::SceneGraph, 1, 60,
             [](RunOptions& o) -> int& { return o.scene_graph.btc.summary_min; }),
       whole("scene_graph", "retrieval_neighbours", "Retrieval neighbours per triangle",
             "Nearest database triangles each query triangle votes for", S::SceneGraph, 1, 1024,

@@ -132,7 +132,7 @@ void StagedRun::resetTo(Stage stage) {
   if (fine_) {  // back to the coarse result: fresh steppers
     for (size_t k = 0; k < r.scenes.size(); ++k)
       fine_->steppers[k] = std::make_unique<optim::FineStepper>(
-          fine_->problems[k], r.scenes[k].coarse.keyframe_poses, fineConfig(k));
+          fine_->problems[k], r.scenes[k].coarse.keyframe_poses, options_.fine, fineGraphConfig(k));
   }
   r.reached = stage;
 }
@@ -452,11 +452,10 @@ optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
   return cc;
 }
 
-optim::FineConfig StagedRun::fineConfig(size_t scene) const {
-  optim::FineConfig fc = options_.fine;
-  fc.graph = coarseConfig(scene);
-  fc.graph.rtk_fixed_correlation_s = fc.rtk_fixed_correlation_s;
-  return fc;
+optim::CoarseConfig StagedRun::fineGraphConfig(size_t scene) const {
+  optim::CoarseConfig graph = coarseConfig(scene);
+  graph.rtk_fixed_correlation_s = options_.fine.rtk_fixed_correlation_s;
+  return graph;
 }
 
 Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
@@ -529,7 +528,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
   }
   for (size_t k = 0; k < r.scenes.size(); ++k)
     state->steppers.push_back(std::make_unique<optim::FineStepper>(
-        state->problems[k], r.scenes[k].coarse.keyframe_poses, fineConfig(k)));
+        state->problems[k], r.scenes[k].coarse.keyframe_poses, options_.fine, fineGraphConfig(k)));
   fine_ = std::move(state);
   r.poses = r.coarse_poses;
   r.timings_s["coarse"] = since(t0);

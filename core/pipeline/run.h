@@ -180,7 +180,9 @@ class StagedRun {
                        ProgressSink& progress);
   optim::CoarseConfig coarseConfig(size_t scene) const;
   bool reusableOwnRtk(size_t session, const rtk::TimeAlignmentConfig& config) const;
-  optim::FineConfig fineConfig(size_t scene) const;
+  /// The fine stage's odometry, loop and RTK factors: the coarse graph's, with the fine
+  /// stage's own RTK correlation window.
+  optim::CoarseConfig fineGraphConfig(size_t scene) const;
   const std::vector<io::Session>* sessions_;
   RunOptions options_;
   RunResult result_;

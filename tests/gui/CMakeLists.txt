@@ -6,5 +6,6 @@ umf_add_test(test_cancel SOURCES test_cancel.cpp LIBS umf_ui LABELS "gui;slow" T
 umf_add_test(test_workflow SOURCES test_workflow.cpp LIBS umf_ui nlohmann_json::nlohmann_json LABELS "gui;slow" TIMEOUT 1200)
 umf_add_test(test_sessions_panel SOURCES test_sessions_panel.cpp LIBS umf_ui LABELS gui)
 umf_add_test(test_loops_panel SOURCES test_loops_panel.cpp LIBS umf_ui LABELS gui)
+umf_add_test(test_project_document SOURCES test_project_document.cpp LIBS umf_ui LABELS gui)
 umf_add_test(test_checkpoints_panel SOURCES test_checkpoints_panel.cpp LIBS umf_ui LABELS gui)
 umf_add_test(test_layouts SOURCES test_layouts.cpp LIBS umf_ui LABELS "gui;slow" TIMEOUT 900)

@@ -93,7 +93,8 @@ class TestFine : public QObject {
     optim::FineConfig config;
     config.map_points_per_frame = 8000;
     const double before = mutualOffset(scene, scene.problem.keyframe_poses);
-    optim::FineStepper stepper(scene.problem, scene.problem.keyframe_poses, config);
+    optim::FineStepper stepper(scene.problem, scene.problem.keyframe_poses, config,
+                               optim::CoarseConfig{});
     double thickness = optim::planeMapThickness(scene.problem, scene.problem.keyframe_poses,
                                                 config.planarity_start_m, config);
     const double start_thickness = thickness;
@@ -130,7 +131,8 @@ class TestFine : public QObject {
     size_t planes = 0;
     optim::planeMapThickness(scene.problem, scene.problem.keyframe_poses, config.planarity_end_m,
                              config, &planes);
-    const auto steps = optim::optimizeFine(scene.problem, scene.problem.keyframe_poses, config);
+    const auto steps = optim::optimizeFine(scene.problem, scene.problem.keyframe_poses, config,
+                                           optim::CoarseConfig{});
     QVERIFY(!steps.empty());
     const auto& poses = steps.back().keyframe_poses;
     double worst = 0.0;
