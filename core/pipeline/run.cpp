@@ -1,3 +1,6 @@
+// StagedRun, one member function per stage and per user decision (~610 lines). The solvers'
+// problems and checks live in scene_problem.cpp, the outputs in run_outputs.cpp and
+// report.json in report_json.cpp; what is left here is the class whose state they change.
 #include "pipeline/run.h"
 
 #include <algorithm>

@@ -1,3 +1,6 @@
+// The BTC descriptor and its database together (~520 lines): the database's keys, votes and
+// geometric verification are built from the same triangle key and binary summaries that the
+// extraction writes, so both halves change together when the descriptor does.
 #include "place/btc.h"
 
 #include <Eigen/Eigenvalues>

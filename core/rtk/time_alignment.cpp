@@ -1,3 +1,8 @@
+// One file for one estimator (~740 lines, over the ~450 the project aims at): every candidate
+// clock offset (start-up DTW, the correlation peaks, the excitation windows, the pooled
+// refinement) is computed on the same AlignmentContext (samples, timelines, the GP fitted
+// once) and scored by the same whole-session fit, then checked by the same self-check.
+// Splitting it would move that context into a header with this file as its only user.
 #include "rtk/time_alignment.h"
 
 #include <algorithm>

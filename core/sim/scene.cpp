@@ -1,3 +1,6 @@
+// The simulated world (~500 lines): terrain, water, roads, buildings, trees, cars and poles,
+// and the ray caster that hits them. Each object kind's placement and its ray test sit side
+// by side because they change together when a kind is added.
 #include "sim/scene.h"
 
 #include <Eigen/Geometry>
