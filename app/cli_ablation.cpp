@@ -54,10 +54,6 @@ nlohmann::json column(const std::string& name, const std::vector<Trajectory>& po
           {"peak_rss_mb", peakRssMb()}};
 }
 
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // What each scene's fine stage did, step by step (why a step was dropped, the thickness).
 nlohmann::json fineSteps(const pipeline::RunResult& run) {
   nlohmann::json scenes = nlohmann::json::array();
@@ -108,7 +104,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   pipeline::RunOptions full = base;
   auto with_st = pipeline::runPipeline(*sessions, full, progress);
   if (!with_st) return out["error"] = with_st.error().describe(), out;
-  const double full_s = since(t0);
+  const double full_s = secondsSince(t0);
   const io::EnuFrame project(with_st->origin);
   auto truth = eval::readSurveyTruth(*sessions, project);
   if (!truth) return out["error"] = truth.error().describe(), out;
@@ -124,7 +120,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   no_st.precomputed_scene_graph = &with_st->scene_graph;
   t0 = Clock::now();
   auto without_st = pipeline::runPipeline(*sessions, no_st, progress);
-  const double no_st_s = since(t0) + sg_s;
+  const double no_st_s = secondsSince(t0) + sg_s;
   // Raw: the sessions merged by their rigid session-pair transforms alone, as the paper's
   // baseline has them (the same scene graph without the loop-only root-frame refinement).
   pipeline::RunOptions rigid = no_st;
@@ -140,7 +136,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   lidar.precomputed_scene_graph = &lidar_graph;
   t0 = Clock::now();
   auto lidar_only = pipeline::runPipeline(*sessions, lidar, progress);
-  const double lidar_s = since(t0) + sg_s;
+  const double lidar_s = secondsSince(t0) + sg_s;
   if (!quiet) std::fprintf(stderr, "\n");
   if (!without_st || !lidar_only || !rigid_root) return out["error"] = "a baseline run failed", out;
   // RTK-only: each session alone, its odometry fitted to its own RTK (start-up window).
@@ -153,7 +149,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
       for (auto& p : t) p.T_world_body = a.T_root_enu.inverse() * p.T_world_body;
     rtk_only.push_back(std::move(t));
   }
-  const double rtk_s = since(t0);
+  const double rtk_s = secondsSince(t0);
   const double raw_s = sg_s + with_st->timings_s["rtk"];
   auto& cols = out["columns"];
   // Raw: the rigid scene-graph placement, georeferenced by the SVD on raw timestamps; then
@@ -180,10 +176,11 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
       out["variant_errors"][v.name] = run.error().describe();
       continue;
     }
-    cols.push_back(column("fine[" + v.name + "]", run->poses, *truth, *cache, since(t0) + sg_s));
-    cols.back()["fine_steps"] = fineSteps(*run);
     cols.push_back(
-        column("coarse[" + v.name + "]", run->coarse_poses, *truth, *cache, since(t0) + sg_s));
+        column("fine[" + v.name + "]", run->poses, *truth, *cache, secondsSince(t0) + sg_s));
+    cols.back()["fine_steps"] = fineSteps(*run);
+    cols.push_back(column("coarse[" + v.name + "]", run->coarse_poses, *truth, *cache,
+                          secondsSince(t0) + sg_s));
   }
   return out;
 }

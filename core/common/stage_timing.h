@@ -27,6 +27,11 @@ using StageTimings = std::vector<StageTiming>;
 /// CPU seconds this process has used, all threads together.
 double processCpuSeconds();
 
+/// Wall seconds since `t0`.
+inline double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 /// Starts when constructed; `stop` gives the interval since then as a StageTiming.
 class StageClock {
  public:

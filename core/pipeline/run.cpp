@@ -15,10 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 void eraseTimingsAfter(RunResult& r, Stage stage) {
   std::erase_if(r.stage_timings, [&](const StageTiming& t) { return stageOfTiming(t) > stage; });
 }
@@ -191,7 +187,7 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     addManualLoops();
     reresolve();
   }
-  r.timings_s["scene_graph"] = since(t0);
+  r.timings_s["scene_graph"] = secondsSince(t0);
   eraseTimingsAfter(r, Stage::Import);
   recordTimings(r, {clock.stop("scene_graph", double(r.scene_graph.keyframes.keyframes.size()),
                                "keyframes")});
@@ -357,7 +353,7 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
       for (auto& p : r.initial_poses[size_t(s)]) p.T_world_body = scene.T_enu_root * p.T_world_body;
   }
   r.poses = r.coarse_poses = r.initial_poses;
-  r.timings_s["rtk"] = since(t0);
+  r.timings_s["rtk"] = secondsSince(t0);
   recordTimings(r, {clock.stop("rtk", double(sessions.size()), "sessions")});
   r.reached = Stage::Rtk;
   return {};
@@ -534,7 +530,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
         state->problems[k], r.scenes[k].coarse.keyframe_poses, options_.fine, fineGraphConfig(k)));
   fine_ = std::move(state);
   r.poses = r.coarse_poses;
-  r.timings_s["coarse"] = since(t0);
+  r.timings_s["coarse"] = secondsSince(t0);
   recordTimings(
       r, {clock.stop("coarse", double(r.scene_graph.keyframes.keyframes.size()), "keyframes")});
   r.timings_s["fine"] = 0.0;
@@ -560,7 +556,7 @@ Expected<bool> StagedRun::stepFine(ProgressSink& progress) {
     iteration = std::max(iteration, r.scenes[k].fine.size());
     applyScenePoses(fine_->problems[k], stepper.poses(), r.poses);
   }
-  r.timings_s["fine"] += since(t0);
+  r.timings_s["fine"] += secondsSince(t0);
   recordTimings(r, {clock.stop("fine/iteration " + std::to_string(iteration),
                                double(r.scene_graph.keyframes.keyframes.size()), "keyframes")});
   r.reached = Stage::Fine;

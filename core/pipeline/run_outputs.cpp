@@ -15,10 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // The final map against the surveyed checkpoints: report.json's section, and a flag when there
 // are too few for an accuracy statement or the map misses some.
 Expected<eval::CheckpointReport> checkMapAgainstCheckpoints(
@@ -35,8 +31,8 @@ Expected<eval::CheckpointReport> checkMapAgainstCheckpoints(
     r.warnings.push_back(w.message);
     r.flags.push_back({w.code, -1, -1, w.figure, "checkpoints", w.message, Stage::Export});
   }
-  recordTimings(r, {threadSummed("export/checkpoints", since(t0), double(output.checkpoints.size()),
-                                 "checkpoints")});
+  recordTimings(r, {threadSummed("export/checkpoints", secondsSince(t0),
+                                 double(output.checkpoints.size()), "checkpoints")});
   return report;
 }
 
@@ -94,7 +90,7 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
                         result->time_warnings.end());
     }
   }
-  r.timings_s["export"] = since(t0);
+  r.timings_s["export"] = secondsSince(t0);
   const double points = double(parts.points);
   recordTimings(r, {clock.stop("export", points, "points"),
                     threadSummed("export/read_scans", parts.read_s, points, "points"),
@@ -115,9 +111,9 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
       r.warnings.push_back(f.message);
       r.flags.push_back(std::move(f));
     }
-    r.timings_s["overlap_check"] = since(t1);
-    recordTimings(r,
-                  {threadSummed("export/overlap_check", since(t1), double(pairs.size()), "pairs")});
+    r.timings_s["overlap_check"] = secondsSince(t1);
+    recordTimings(
+        r, {threadSummed("export/overlap_check", secondsSince(t1), double(pairs.size()), "pairs")});
   }
   std::optional<eval::CheckpointReport> checkpoints;
   if (!output.checkpoints.empty() && r.has_origin) {
