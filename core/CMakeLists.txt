@@ -57,6 +57,7 @@ add_library(umf_core STATIC
   graph/scene_graph.cpp
   eval/ground_truth.cpp
   eval/gp_coverage.cpp
+  eval/held_spans.cpp
   eval/loop_eval.cpp
   eval/map_eval.cpp
   eval/trajectory_eval.cpp

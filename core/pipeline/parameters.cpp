@@ -146,6 +146,10 @@ std::vector<ParameterSpec> makeSpecs() {
              "this window weigh as one measurement",
              S::Coarse, 0, 600,
              [](RunOptions& o) -> double& { return o.coarse.rtk_wander_correlation_s; }),
+      number("coarse", "max_unheld_error_m", "Unheld-stretch error limit", "m",
+             "A stretch held by no fixed RTK and no loop is flagged when the session's odometry, "
+             "measured where fixed RTK checks it, drifts more than this over such a stretch",
+             S::Coarse, 0.01, 100, [](RunOptions& o) -> double& { return o.max_unheld_error_m; }),
       flag("fine", "plane_factor_per_cluster", "Plane factor per cluster",
            "On: a frame's plane factor counts every plane cluster it touches; off: one "
            "measurement per frame, as the paper writes it",

@@ -65,6 +65,26 @@ nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
   return a;
 }
 
+// A session's unheld stretches, the worst first, at most five (times on its own clock).
+nlohmann::json unheldSpansJson(const RunResult& r, size_t s) {
+  nlohmann::json out = nlohmann::json::array();
+  if (s >= r.unheld_spans.size()) return out;
+  auto spans = r.unheld_spans[s];
+  std::sort(spans.begin(), spans.end(),
+            [](const auto& a, const auto& b) { return a.predicted_error_m > b.predicted_error_m; });
+  spans.resize(std::min<size_t>(spans.size(), 5));
+  for (const auto& span : spans)
+    out.push_back({{"start_s", span.start_s},
+                   {"end_s", span.end_s},
+                   {"length_m", span.length_m},
+                   {"bridged", span.bridged},
+                   {"predicted_error_m", span.predicted_error_m},
+                   {"windows", span.windows},
+                   {"extrapolated", span.extrapolated},
+                   {"measured_length_m", span.measured_length_m}});
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json consistencyJson(const std::vector<io::Session>& sessions,
@@ -165,6 +185,7 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
       e["time_offset_s"] = nullptr;
     }
     e["rtk_status"] = rtkStatus(r, int(s));
+    e["unheld_spans"] = unheldSpansJson(r, s);
     nlohmann::json codes = nlohmann::json::array();
     for (const Flag* f : r.flagsOf(int(s))) codes.push_back(f->code);
     e["flags"] = codes;

@@ -108,7 +108,8 @@ void StagedRun::resetTo(Stage stage) {
   auto& r = result_;
   eraseTimingsAfter(r, stage);
   std::erase_if(r.flags, [&](const Flag& f) { return f.stage > stage; });
-  if (stage <= Stage::Rtk) r.rtk_dropped_by_coarse.clear(), r.rtk_bias_by_coarse.clear();
+  if (stage <= Stage::Rtk)
+    r.rtk_dropped_by_coarse.clear(), r.rtk_bias_by_coarse.clear(), r.unheld_spans.clear();
   if (stage == Stage::SceneGraph) {
     // The scene graph's root-frame poses, no RTK, no georeference.
     r.rtk.assign(sessions.size(), {});
@@ -445,6 +446,35 @@ int StagedRun::coarseRtkOutlier(size_t k, const optim::Problem& problem,
   return forced ? -1 : best;
 }
 
+void StagedRun::checkHeldSpans(size_t k) {
+  auto& r = result_;
+  const auto& scene = r.scenes[k];
+  if (!options_.use_rtk || !scene.georeferenced) return;
+  const auto held = heldScans(*sessions_, r, scene, options_.use_rtk);
+  r.unheld_spans.resize(sessions_->size());
+  for (int s : scene.sessions) {
+    const auto& session = (*sessions_)[size_t(s)];
+    auto& spans = r.unheld_spans[size_t(s)];
+    spans = eval::unheldSpans(session.poses, r.coarse_poses[size_t(s)], held[size_t(s)]);
+    const auto worst = std::max_element(spans.begin(), spans.end(),
+                                        [](const eval::UnheldSpan& a, const eval::UnheldSpan& b) {
+                                          return a.predicted_error_m < b.predicted_error_m;
+                                        });
+    if (worst == spans.end() || worst->predicted_error_m <= options_.max_unheld_error_m) continue;
+    const double t0 = session.poses.front().t_s;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "%s: %.1f s of its track (%.1f–%.1f s, %.0f m) is held by no fixed RTK and no "
+                  "loop to a held session; where fixed RTK checks it, its odometry drifts "
+                  "%.2f m over %.0f m%s (limit %.2f m): the map there may be off by that much",
+                  session.info.name.c_str(), worst->end_s - worst->start_s, worst->start_s - t0,
+                  worst->end_s - t0, worst->length_m, worst->predicted_error_m, worst->length_m,
+                  worst->extrapolated ? " (scaled up from shorter stretches)" : "",
+                  options_.max_unheld_error_m);
+    raiseFlag({"weakly_held", s, -1, worst->predicted_error_m, "m", text, Stage::Coarse});
+  }
+}
+
 optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
   optim::CoarseConfig cc = options_.coarse;
   cc.use_rtk = options_.use_rtk && result_.scenes[scene].georeferenced;
@@ -524,6 +554,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
       r.warnings.push_back("scene " + std::to_string(scene.id) +
                            ": coarse: " + scene.coarse.message);
     applyScenePoses(state->problems.back(), scene.coarse.keyframe_poses, r.coarse_poses);
+    if (scene.coarse.ok) checkHeldSpans(k);
   }
   for (size_t k = 0; k < r.scenes.size(); ++k)
     state->steppers.push_back(std::make_unique<optim::FineStepper>(

@@ -12,6 +12,7 @@
 #include "common/progress.h"
 #include "common/stage_timing.h"
 #include "eval/checkpoint_eval.h"
+#include "eval/held_spans.h"
 #include "graph/scene_graph.h"
 #include "io/session.h"
 #include "optim/fine.h"
@@ -54,6 +55,9 @@ struct RunOptions {
   std::vector<int> forced_rtk_sessions;
   /// A session pair whose DSM heights differ by more than this in the overlap (95 % of |dz|).
   double overlap_warning_m = 0.5;
+  /// A stretch of a session held by no fixed RTK and no loop whose odometry may drift more
+  /// than this there (eval::unheldSpans) is flagged `weakly_held`.
+  double max_unheld_error_m = 0.2;
   std::optional<io::Geodetic> enu_origin;  ///< default: the root session's first RTK fix
   /// A scene graph computed before on the same sessions (the ablation reuses one); the
   /// loop overrides are applied to a copy of it.
@@ -64,8 +68,8 @@ struct RunOptions {
 /// the Sessions table's red row and the log.
 struct Flag {
   /// rtk_suspect, rtk_rejected, rtk_forced, clock_offset_uncertain, rtk_loop_disagreement,
-  /// rtk_bias_corrected, overlap_disagreement, overlap_without_loop, checkpoints_too_few,
-  /// checkpoints_uncovered
+  /// rtk_bias_corrected, weakly_held, overlap_disagreement, overlap_without_loop,
+  /// checkpoints_too_few, checkpoints_uncovered
   std::string code;
   int session = -1, other_session = -1;  ///< session indices; -1: none
   double figure = 0.0;
@@ -114,6 +118,9 @@ struct RunResult {
   std::vector<int> rtk_dropped_by_coarse;
   /// Sessions whose RTK the coarse stage found offset by a constant (ENU, m) and corrected.
   std::map<int, Eigen::Vector3d> rtk_bias_by_coarse;
+  /// Per session after the coarse solve: the stretches held by no fixed RTK and no loop, with
+  /// the error its odometry may have there (empty before the coarse stage or without RTK).
+  std::vector<std::vector<eval::UnheldSpan>> unheld_spans;
   /// The final map against the surveyed checkpoints (set by writeRunOutputs when given).
   std::optional<eval::AccuracyFigures> checkpoint_figures;
   /// The flags about session `s` (index), in the order raised.
@@ -178,6 +185,8 @@ class StagedRun {
   /// or -1.
   int coarseRtkOutlier(size_t k, const optim::Problem& problem, const optim::StepResult& step,
                        ProgressSink& progress);
+  /// After scene k's coarse solve: its sessions' unheld spans, flagged above the limit.
+  void checkHeldSpans(size_t k);
   optim::CoarseConfig coarseConfig(size_t scene) const;
   bool reusableOwnRtk(size_t session, const rtk::TimeAlignmentConfig& config) const;
   /// The fine stage's odometry, loop and RTK factors: the coarse graph's, with the fine

@@ -15,6 +15,22 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+bool rtkUsedByCoarse(const RunResult& r, const SceneOutcome& scene, bool use_rtk, int s) {
+  const bool dropped = std::find(r.rtk_dropped_by_coarse.begin(), r.rtk_dropped_by_coarse.end(),
+                                 s) != r.rtk_dropped_by_coarse.end();
+  return use_rtk && scene.georeferenced && r.rtk[size_t(s)].usable() && !dropped;
+}
+
+// Half the median time between a session's keyframes (1 s without two keyframes).
+double halfKeyframeInterval(const graph::KeyframeSet& set, int s) {
+  const auto& ids = set.by_session[size_t(s)];
+  if (ids.size() < 2) return 1.0;
+  std::vector<double> gaps;
+  for (size_t k = 1; k < ids.size(); ++k)
+    gaps.push_back(set.keyframes[ids[k]].t_s - set.keyframes[ids[k - 1]].t_s);
+  return 0.5 * median(gaps);
+}
+
 }  // namespace
 
 bool sceneGeoreference(const std::vector<int>& members, const std::vector<Trajectory>& root_poses,
@@ -59,14 +75,12 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
       problem.frames.push_back(frame);
     }
     const auto& a = r.rtk[size_t(s)];
-    // Inside a dropout the GP only interpolates between the fixes on either side, and its
-    // predictions there are one correlated guess, not measurements; the odometry bridges it.
-    const bool dropped = std::find(r.rtk_dropped_by_coarse.begin(), r.rtk_dropped_by_coarse.end(),
-                                   s) != r.rtk_dropped_by_coarse.end();
     const auto bias = r.rtk_bias_by_coarse.find(s);
     const Eigen::Vector3d shift =
         bias != r.rtk_bias_by_coarse.end() ? bias->second : Eigen::Vector3d::Zero();
-    if (use_rtk && scene.georeferenced && a.usable() && !dropped)
+    // Inside a dropout the GP only interpolates between the fixes on either side, and its
+    // predictions there are one correlated guess, not measurements; the odometry bridges it.
+    if (rtkUsedByCoarse(r, scene, use_rtk, s))
       for (size_t i = 0; i < a.predictions.size(); ++i)
         if (a.predictions[i].valid && !a.predictions[i].in_gap)
           track.rtk.push_back({i, a.predictions[i].mean - shift,
@@ -81,6 +95,44 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
     problem.loops.push_back({ia->second, ib->second, loop.T_a_b, loop.information});
   }
   return problem;
+}
+
+std::vector<std::vector<bool>> heldScans(const std::vector<io::Session>& sessions,
+                                         const RunResult& r, const SceneOutcome& scene,
+                                         bool use_rtk) {
+  std::vector<std::vector<bool>> held(sessions.size());
+  for (int s : scene.sessions) {
+    auto& mask = held[size_t(s)];
+    mask.assign(sessions[size_t(s)].poses.size(), false);
+    if (!rtkUsedByCoarse(r, scene, use_rtk, s)) continue;
+    const auto& pred = r.rtk[size_t(s)].predictions;
+    for (size_t i = 0; i < pred.size() && i < mask.size(); ++i)
+      mask[i] = pred[i].valid && !pred[i].in_gap && pred[i].fix == io::FixType::RtkFixed;
+  }
+  const auto& set = r.scene_graph.keyframes;
+  auto inScene = [&](int s) { return !held[size_t(s)].empty(); };
+  auto holdAround = [&](const graph::Keyframe& kf) {
+    auto& mask = held[size_t(kf.session)];
+    const auto& poses = sessions[size_t(kf.session)].poses;
+    const double h = halfKeyframeInterval(set, kf.session);
+    bool changed = false;
+    for (size_t i = 0; i < poses.size(); ++i)
+      if (std::abs(poses[i].t_s - kf.t_s) <= h && !mask[i]) mask[i] = true, changed = true;
+    return changed;
+  };
+  // A loop passes holding on from one session to the other; repeated until nothing changes.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& loop : r.scene_graph.loops) {
+      if (!loop.accepted || loop.kind != graph::LoopKind::Inter) continue;
+      const auto &a = set.keyframes[loop.kf_a], &b = set.keyframes[loop.kf_b];
+      if (!inScene(a.session) || !inScene(b.session)) continue;
+      const bool a_held = held[size_t(a.session)][a.scan], b_held = held[size_t(b.session)][b.scan];
+      if (a_held && !b_held) changed |= holdAround(b);
+      if (b_held && !a_held) changed |= holdAround(a);
+    }
+  }
+  return held;
 }
 
 Eigen::Isometry3d startWindowFrameChange(const Trajectory& odometry, const Trajectory& root,

@@ -56,6 +56,14 @@ constexpr double kMinLoopDisagreementM = 0.5;
 Eigen::Vector3d rtkBias(const optim::Problem& p, const optim::StepResult& step, int s,
                         const std::vector<rtk::GpPrediction>& rtk);
 
+/// Per session of the scene (indexed like `sessions`, empty for the others): which scans the
+/// coarse graph holds independently of their odometry — a fixed RTK epoch it used, or an
+/// accepted inter-session loop to a held scan of another session (followed transitively), the
+/// loop holding the scans within half a keyframe interval of its keyframe.
+std::vector<std::vector<bool>> heldScans(const std::vector<io::Session>& sessions,
+                                         const RunResult& r, const SceneOutcome& scene,
+                                         bool use_rtk);
+
 /// The largest median inter-session loop error of a solved scene's sessions (those with at
 /// least three such loops).
 double worstLoopError(const std::vector<SessionConsistency>& stats);

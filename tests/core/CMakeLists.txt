@@ -18,6 +18,7 @@ umf_add_test(test_workspace SOURCES pipeline/test_workspace.cpp LIBS umf_core LA
 umf_add_test(test_map_eval SOURCES eval/test_map_eval.cpp LIBS umf_core LABELS core)
 umf_add_test(test_overlap_qa SOURCES eval/test_overlap_qa.cpp LIBS umf_core LABELS core)
 umf_add_test(test_truth_eval SOURCES eval/test_truth_eval.cpp LIBS umf_core Qt6::Core LABELS core)
+umf_add_test(test_held_spans SOURCES eval/test_held_spans.cpp LIBS umf_core LABELS core)
 umf_add_test(test_checkpoint_eval SOURCES eval/test_checkpoint_eval.cpp LIBS umf_core LABELS core TIMEOUT 600)
 umf_add_test(test_checkpoints SOURCES io/test_checkpoints.cpp LIBS umf_core LABELS core)
 umf_add_test(test_accuracy_report SOURCES report/test_accuracy_report.cpp LIBS umf_core nlohmann_json::nlohmann_json Qt6::Core LABELS core)

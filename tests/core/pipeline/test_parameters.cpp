@@ -109,6 +109,7 @@ class TestParameters : public QObject {
          [](RunOptions& o, double v) { o.coarse.rtk_fixed_correlation_s = v; }},
         {"coarse.rtk_wander_correlation_s",
          [](RunOptions& o, double v) { o.coarse.rtk_wander_correlation_s = v; }},
+        {"coarse.max_unheld_error_m", [](RunOptions& o, double v) { o.max_unheld_error_m = v; }},
         {"fine.plane_factor_per_cluster",
          [](RunOptions& o, double v) { o.fine.per_cluster = v != 0.0; }},
         {"fine.planarity_start_m", [](RunOptions& o, double v) { o.fine.planarity_start_m = v; }},

@@ -158,6 +158,51 @@ class TestRobustness : public QObject {
     }
   }
 
+  // Session 2's RTK falls back to float (metres of wander, σ 0.3 m) from 40 % of its flight on,
+  // and none of its loops there is kept: that stretch is held by its odometry alone, which is
+  // what the run must say — on the session, from where the fixed RTK ended, with the figure.
+  void aStretchHeldByNothingIsFlagged() {
+    auto sessions = sessions_;
+    auto& rtk = sessions[2].rtk;
+    const double t_float = rtk.front().t_s + 0.4 * (rtk.back().t_s - rtk.front().t_s);
+    const io::EnuFrame frame(rtk.front().position);
+    for (auto& x : rtk)
+      if (x.t_s >= t_float) {
+        x.fix = io::FixType::RtkFloat, x.sigma_h_m = 0.3, x.sigma_v_m = 0.5;
+        const Eigen::Vector3d wander(0.8 * std::sin((x.t_s - t_float) / 15.0), 0.0, 0.0);
+        x.position = frame.toGeodetic(frame.toEnu(x.position) + wander);
+      }
+    const double odometry_float_start =
+        sessions[2].poses.front().t_s +
+        0.4 * (sessions[2].poses.back().t_s - sessions[2].poses.front().t_s);
+    pipeline::RunOptions options;
+    for (const auto& l : scene_graph_.loops) {
+      const double t = l.session_a == 2 ? l.time_a : l.session_b == 2 ? l.time_b : -1.0;
+      if (t > odometry_float_start - 5.0)
+        options.loop_overrides.push_back({l.session_a, l.session_b, l.time_a, l.time_b, false});
+    }
+    const auto o = runWith(sessions, options);
+    const pipeline::Flag* flag = nullptr;
+    for (const auto* f : o.run.flagsOf(2))
+      if (f->code == "weakly_held") flag = f;
+    qInfo("session 2: ATE %.3f m; %s", o.ate_m[2], flag ? flag->message.c_str() : "no flag");
+    QVERIFY(flag);
+    QVERIFY(flag->figure > options.max_unheld_error_m && flag->unit == "m");
+    QVERIFY(QString::fromStdString(flag->message)
+                .startsWith(QString::fromStdString(sessions_[2].info.name)));
+    const auto& spans = o.run.unheld_spans[2];
+    const auto worst = std::max_element(spans.begin(), spans.end(), [](auto& a, auto& b) {
+      return a.predicted_error_m < b.predicted_error_m;
+    });
+    QVERIFY(worst != spans.end());
+    QVERIFY2(std::abs(worst->start_s - odometry_float_start) < 6.0 && !worst->bridged,
+             qPrintable(QString("span %1–%2 s").arg(worst->start_s).arg(worst->end_s)));
+    const auto report = nlohmann::json::parse(pipeline::reportJson(sessions, o.run, "enu", 0));
+    QVERIFY(!report["sessions"][2]["unheld_spans"].empty());
+    QCOMPARE(report["sessions"][2]["unheld_spans"][0]["predicted_error_m"].get<double>(),
+             worst->predicted_error_m);
+  }
+
   // The user keeps the rejected RTK: the status says so and the coarse graph uses it again.
   void aRejectedRtkCanBeForcedIn() {
     pipeline::RunOptions options;
