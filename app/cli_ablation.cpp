@@ -118,6 +118,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
   // nominal GNSS-minus-LiDAR epoch shift, not the per-session clock offset.
   no_st.nominal_clock_offset_s = sim::preset(name)->rtk.epoch_shift_s;
   no_st.precomputed_scene_graph = &with_st->scene_graph;
+  no_st.precomputed_own_rtk = &with_st->own_rtk;
   t0 = Clock::now();
   auto without_st = pipeline::runPipeline(*sessions, no_st, progress);
   const double no_st_s = secondsSince(t0) + sg_s;
@@ -170,6 +171,7 @@ nlohmann::json ablationPreset(const std::string& name, uint32_t seed, bool quiet
     pipeline::RunOptions options = v.options;
     options.until = pipeline::Stage::Fine;
     options.precomputed_scene_graph = &with_st->scene_graph;
+    options.precomputed_own_rtk = &with_st->own_rtk;
     t0 = Clock::now();
     auto run = pipeline::runPipeline(*sessions, options, progress);
     if (!run) {

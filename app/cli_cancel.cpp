@@ -111,8 +111,13 @@ int benchCancelCommand(const Options& options) {
   if (!sessions) return std::fprintf(stderr, "bench-cancel: %s\n", sessions.error().c_str()), 1;
   const std::string out_dir =
       (std::filesystem::temp_directory_path() / "umf-bench-cancel").string();
-  // Every stage after the scene graph starts from the same scene graph, computed once.
-  auto scene_graph = graph::buildSceneGraph(*sessions);
+  // Every stage after the scene graph starts from the same own-frame RTK alignment and scene
+  // graph, computed once (the RTK stage then only moves the alignment into the root frame).
+  const auto origin = io::defaultProjectOrigin(*sessions);
+  if (!origin) return std::fprintf(stderr, "bench-cancel: no RTK fix in any session\n"), 1;
+  const rtk::OwnFrameRtk own_rtk =
+      rtk::alignOwnFrames(*sessions, *origin, pipeline::RunOptions{}.rtk, nullProgress());
+  auto scene_graph = graph::buildSceneGraph(*sessions, {}, {}, nullProgress(), &own_rtk);
   if (!scene_graph)
     return std::fprintf(stderr, "bench-cancel: %s\n", scene_graph.error().describe().c_str()), 1;
   const pipeline::OutputOptions output;
@@ -133,7 +138,9 @@ int benchCancelCommand(const Options& options) {
   for (const auto& c : cases) {
     if (only && *only != pipeline::stageName(c.stage)) continue;
     pipeline::RunOptions run_options;
-    if (c.stage != S::SceneGraph) run_options.precomputed_scene_graph = &*scene_graph;
+    if (c.stage != S::SceneGraph)
+      run_options.precomputed_scene_graph = &*scene_graph,
+      run_options.precomputed_own_rtk = &own_rtk;
     table.push_back(measureStage(*sessions, run_options, c, trials, rng));
     const auto& row = table.back();
     if (row.contains("error")) {

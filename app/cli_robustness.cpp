@@ -96,6 +96,27 @@ std::string simulateOnce(const sim::RandomSurvey& draw, const fs::path& dir, boo
   return {};
 }
 
+// Session s's worst unheld stretch: the error the run predicted there and the largest it really
+// has there against the truth (null without such a stretch) — the check's calibration.
+json unheldCalibration(const pipeline::RunResult& run, size_t s, const Trajectory& truth) {
+  json out{{"unheld_predicted_m", nullptr}, {"unheld_actual_max_m", nullptr}};
+  if (s >= run.unheld_spans.size() || run.unheld_spans[s].empty()) return out;
+  const auto& spans = run.unheld_spans[s];
+  const auto worst = *std::max_element(spans.begin(), spans.end(), [](auto& a, auto& b) {
+    return a.predicted_error_m < b.predicted_error_m;
+  });
+  out["unheld_predicted_m"] = worst.predicted_error_m;
+  out["unheld_length_m"] = worst.length_m;
+  const auto& poses = run.poses[s];
+  if (poses.size() != truth.size()) return out;
+  double actual = 0.0;
+  for (size_t i = worst.first; i <= worst.last && i < poses.size(); ++i)
+    actual = std::max(
+        actual, (poses[i].T_world_body.translation() - truth[i].T_world_body.translation()).norm());
+  out["unheld_actual_max_m"] = actual;
+  return out;
+}
+
 json evaluateSurvey(const sim::RandomSurvey& draw, const fs::path& dir, bool quiet) {
   json row{{"survey", draw.preset.name}, {"description", draw.description}};
   if (auto error = simulateOnce(draw, dir, quiet); !error.empty()) return row["error"] = error, row;
@@ -139,6 +160,7 @@ json evaluateSurvey(const sim::RandomSurvey& draw, const fs::path& dir, bool qui
          {"ate_m", ate(run->poses[s], truth->poses[s])},
          {"ate_raw_m", ate(run->initial_poses[s], truth->poses[s])},
          {"ate_rtk_only_m", ate(naive[s], truth->poses[s])}});
+    row["sessions"].back().update(unheldCalibration(*run, s, truth->poses[s]));
   }
   const auto e = eval::trajectoryError(run->poses, truth->poses);
   const auto e_raw = eval::trajectoryError(run->initial_poses, truth->poses);
@@ -288,10 +310,9 @@ int faultsCommand(const Options& options) {
         x.position = frame.toGeodetic(frame.toEnu(x.position) +
                                       Eigen::Vector3d(0.8 * c.bias_m, 0.6 * c.bias_m, 0));
     }
-    graph::SceneGraphResult graph = *sg;
-    graph.own_rtk.clear();
+    // The clean scene graph without its own-frame RTK: the RTK stage aligns the corrupted RTK.
     pipeline::RunOptions run_options;
-    run_options.precomputed_scene_graph = &graph;
+    run_options.precomputed_scene_graph = &*sg;
     run_options.until = pipeline::Stage::Coarse;
     if (c.clock_s > 0) run_options.injected_clock_error_s[faulty] = c.clock_s;
     auto run = pipeline::runPipeline(corrupted, run_options);

@@ -9,6 +9,7 @@
 #include "pipeline/report_json.h"
 #include "pipeline/run.h"
 #include "pipeline/run_outputs.h"
+#include "pipeline/workspace.h"
 #include "project/project.h"
 
 namespace umf::cli {
@@ -35,6 +36,8 @@ tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& a
     auto options = pipeline::runOptionsFor(*project, *sessions);
     if (!options) return tl::unexpected(options.error().describe());
     in.options = std::move(*options);
+    // The own-frame RTK alignment cached beside the project, as the GUI reads and writes it.
+    in.options.rtk_cache_dir = pipeline::projectCacheDir(args[0]);
     in.sessions = std::move(*sessions);
     in.checkpoints_path = project->checkpoints_path;
     return in;

@@ -44,6 +44,7 @@ add_library(umf_core STATIC
   rtk/local_gp.cpp
   common/rigid_align.cpp
   rtk/time_alignment.cpp
+  rtk/own_frames.cpp
   rtk/clock_search.cpp
   place/voxel_grid.cpp
   place/btc.cpp

@@ -999,6 +999,10 @@ Add this loop? ICP verifies it from this placement.</source>
         <source>&amp;Redo %1</source>
         <translation>重做 %1(&amp;R)</translation>
     </message>
+    <message>
+        <source>Trajectories in their session&apos;s colour, stretches held by no fixed RTK and no loop in orange, accepted loops yellow, rejected ones red</source>
+        <translation>轨迹按其架次颜色显示，既无固定解 RTK 也无回环约束的航段显示为橙色，已接受的回环为黄色，已拒绝的为红色</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::OptimisationPanel</name>

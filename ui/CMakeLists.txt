@@ -1,6 +1,7 @@
 # umf_ui: the application layer (main window, docks, actions, undo stack, engine controller).
 add_library(umf_ui STATIC
   main_window.h main_window.cpp
+  overlay_lines.h overlay_lines.cpp
   engine_controller.h engine_controller.cpp
   about_dialog.h about_dialog.cpp
   preferences_dialog.h preferences_dialog.cpp

@@ -47,6 +47,7 @@
 #include "ui/loops_panel.h"
 #include "ui/optimisation_panel.h"
 #include "ui/overlap_panel.h"
+#include "ui/overlay_lines.h"
 #include "ui/pipeline_controller.h"
 #include "ui/preferences_dialog.h"
 #include "ui/project_document.h"
@@ -241,6 +242,9 @@ void MainWindow::createActions() {
   toolbar->addAction(before_action_);
   overlays_action_ = view_menu_->addAction(QString());
   texts_->set(overlays_action_, "text", QT_TR_NOOP("Trajectories and &Loops"));
+  texts_->set(overlays_action_, "toolTip",
+              QT_TR_NOOP("Trajectories in their session's colour, stretches held by no fixed RTK "
+                         "and no loop in orange, accepted loops yellow, rejected ones red"));
   overlays_action_->setCheckable(true);
   overlays_action_->setChecked(true);
   connect(overlays_action_, &QAction::toggled, this, [this] { refreshViewport(); });
@@ -721,23 +725,10 @@ void MainWindow::refreshViewport() {
   if (snapshot_) setPerScanScalars(shown);
   applyColorMode();
   std::vector<widgets::Polyline> lines;
-  if (snapshot_ && overlays_action_->isChecked()) {
-    const auto& s = *snapshot_;
-    for (size_t k = 0; k < s.poses.size(); ++k) {
-      if (hidden.count(uint16_t(s.session_ids[k]))) continue;
-      widgets::Polyline line;
-      line.color = viewport_->sessionColorOf(uint16_t(s.session_ids[k])).lighter(140);
-      for (size_t i = 0; i < s.poses[k].size(); i += 10)
-        line.points.push_back(s.poses[k][i].T_world_body.translation().cast<float>());
-      lines.push_back(std::move(line));
-    }
-    for (const auto& loop : s.loops) {
-      const auto& a = s.keyframes[loop.kf_a];
-      const auto& b = s.keyframes[loop.kf_b];
-      lines.push_back(
-          {{a.position, b.position}, loop.accepted ? QColor(250, 230, 80) : QColor(230, 60, 50)});
-    }
-  }
+  if (snapshot_ && overlays_action_->isChecked())
+    lines = runOverlayLines(*snapshot_, hidden, [this](uint16_t id) {
+      return viewport_->sessionColorOf(id).lighter(140);
+    });
   viewport_->setOverlayLines(lines);
   refreshCheckpointMarkers();
 }

@@ -187,6 +187,11 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
     for (const auto* f : r.flagsOf(int(s))) messages.push_back(f->message);
     snap->session_flags.push_back(std::move(messages));
   }
+  snap->weak_spans.resize(sessions.size());
+  for (size_t s = 0; s < r.unheld_spans.size() && s < sessions.size(); ++s)
+    for (const auto& span : r.unheld_spans[s])
+      if (span.predicted_error_m > run.options().max_unheld_error_m)
+        snap->weak_spans[s].push_back({span.first, span.last});
   for (size_t s = 0; s < r.rtk.size(); ++s) {
     const auto& a = r.rtk[s];
     std::vector<float> sigma(r.poses[s].size(), NAN), residual(r.poses[s].size(), NAN);
@@ -307,6 +312,9 @@ pipeline::RunOptions PipelineController::currentOptions(QString* error) const {
     if (error) *error = QString::fromStdString(options.error().describe());
     return {};
   }
+  // The own-frame RTK alignment the workspace made on opening, and the cache the CLI shares.
+  options->precomputed_own_rtk = &workspace_->own_rtk;
+  options->rtk_cache_dir = pipeline::projectCacheDir(workspace_->project_path);
   return *options;
 }
 

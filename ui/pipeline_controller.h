@@ -76,6 +76,9 @@ struct RunSnapshot {
   std::vector<std::string> rtk_status;  ///< per session: pipeline::rtkStatus
   /// Per session: the messages of the self-check flags that concern it (empty: none).
   std::vector<std::vector<std::string>> session_flags;
+  /// Per session: the scan ranges (first, last) its weakly_held flag is about — held by no
+  /// fixed RTK and no loop, their odometry's predicted error over the limit.
+  std::vector<std::vector<std::pair<size_t, size_t>>> weak_spans;
   /// Per session: its RTK was rejected by its own self-check (the user may keep it).
   std::vector<bool> rtk_rejected_by_check;
   /// Per session and scan: the RTK prediction's σ (m, RMS over the axes; NaN without RTK)

@@ -67,8 +67,8 @@ void RtkPanel::setWorkspace(std::shared_ptr<const pipeline::Workspace> workspace
 void RtkPanel::showSession(int index) {
   alignment_->clear();
   gp_->clear();
-  if (!workspace_ || index < 0 || index >= int(workspace_->rtk.size())) return;
-  const auto& r = workspace_->rtk[size_t(index)];
+  if (!workspace_ || index < 0 || index >= int(workspace_->own_rtk.sessions.size())) return;
+  const auto& r = workspace_->own_rtk.sessions[size_t(index)];
   const auto& session = workspace_->sessions[size_t(index)];
   if (!r.ok) {
     summary_->setText(tr("No RTK alignment: %1").arg(QString::fromStdString(r.message)));

@@ -10,7 +10,10 @@ namespace {
 struct Stretches {
   const Trajectory& odometry;
   const Trajectory& solved;
-  std::vector<double> path;           // odometry path length up to each scan
+  // Horizontal odometry path up to each scan. Drift is a matter of horizontal travel: heading,
+  // the one angle gravity does not pin, turns it into position error, and a vertical climb
+  // turns nothing (a take-off measured by its path length would borrow a cruise's drift).
+  std::vector<double> path;
   std::vector<size_t> unheld_before;  // unheld scans before each index (prefix count)
 
   bool allHeld(size_t a, size_t b) const { return unheld_before[b + 1] == unheld_before[a]; }
@@ -100,6 +103,7 @@ std::vector<UnheldSpan> unheldSpans(const Trajectory& odometry, const Trajectory
     if (i > 0)
       stretches.path[i] = stretches.path[i - 1] + (odometry[i].T_world_body.translation() -
                                                    odometry[i - 1].T_world_body.translation())
+                                                      .head<2>()
                                                       .norm();
     stretches.unheld_before[i + 1] = stretches.unheld_before[i] + (held[i] ? 0 : 1);
   }

@@ -3,10 +3,11 @@
 // there. A scan is "held" when something independent of the session's odometry pins it: a fixed
 // RTK epoch, or a loop to another session's held scan. Between held scans the solution follows
 // the odometry, so its error there is what the odometry drifts over such a stretch. That drift
-// is measured on the same session where it can be checked: over held stretches of the same path
-// length, the odometry anchored at one end (or both, for a gap) against the solution. A float
-// RTK episode or a dropout at the end of a flight is then a figure ("up to 1.1 m over these
-// 158 m"), not a silent assumption that the map is as good there as where RTK was fixed.
+// is measured on the same session where it can be checked: over held stretches of the same
+// horizontal path length, the odometry anchored at one end (or both, for a gap) against the
+// solution. A float RTK episode or a dropout at the end of a flight is then a figure ("up to
+// 0.4 m over these 158 m"), not a silent assumption that the map is as good there as where RTK
+// was fixed.
 #include <cstddef>
 #include <vector>
 
@@ -17,8 +18,10 @@ namespace umf::eval {
 struct UnheldSpan {
   size_t first = 0, last = 0;         ///< scan indices, inclusive
   double start_s = 0.0, end_s = 0.0;  ///< the scans' times
-  double length_m = 0.0;              ///< odometry path from the held scan before to the one after
-  bool bridged = false;               ///< held on both sides (else at the session's start or end)
+  /// Horizontal odometry path from the held scan before to the one after (the odometry frame's
+  /// z is up: a gravity-aligned front end).
+  double length_m = 0.0;
+  bool bridged = false;  ///< held on both sides (else at the session's start or end)
   /// The error the solution may have inside the span: the given quantile of the odometry's
   /// error over held stretches of the same length. Negative when nothing was held to measure on.
   double predicted_error_m = -1.0;

@@ -31,31 +31,19 @@ std::vector<std::string> isolationWarnings(const std::vector<int>& ids,
   return out;
 }
 
-// Each session's odometry fitted to its own RTK (the clock offset and GP of the RTK stage),
-// in the ENU frame of the first RTK fix: the whole flight in one rigid fit to the RTK-fixed
-// predictions (to the odometry's drift: 8–12 m where airfield's sessions meet), and every
-// keyframe by a fit over the scans around it (centimetres where RTK is fixed).
+// Each session's odometry fitted to its own RTK (its own-frame alignment: the clock offset and
+// GP the RTK stage uses too), in that alignment's ENU frame: the whole flight in one rigid fit to
+// the RTK-fixed predictions (to the odometry's drift: 8–12 m where airfield's sessions meet), and
+// every keyframe by a fit over the scans around it (centimetres where RTK is fixed).
 RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
-                       double local_window_s, const rtk::TimeAlignmentConfig& config,
-                       std::vector<rtk::SessionRtkResult>& own_rtk, io::Geodetic& own_origin,
-                       const ProgressSink& cancel) {
+                       double local_window_s, const std::vector<rtk::SessionRtkResult>& own_rtk) {
   RtkPrior out;
-  own_rtk.assign(sessions.size(), {});
   out.T_enu_odom.resize(sessions.size());
   out.T_enu_keyframe.resize(set.keyframes.size());
-  const auto origin = io::defaultProjectOrigin(sessions);
-  if (!origin) return out;
-  own_origin = *origin;
-  const io::EnuFrame frame(*origin);
   oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t s) {
-    if (!sessions[s].hasRtk()) return;
+    if (s >= own_rtk.size() || !own_rtk[s].ok) return;
     const auto& poses = sessions[s].poses;
-    // Its own sink (the sessions run in parallel): reports stay quiet, Cancel reaches it.
-    ProgressSink quiet = cancel.silentChild();
-    own_rtk[s] =
-        rtk::alignSessionRtk({sessions[s].info.name, poses, sessions[s].rtk}, frame, config, quiet);
     const auto& a = own_rtk[s];
-    if (!a.ok) return;
     auto usable = [&](size_t i) {
       const auto& p = a.predictions[i];
       return p.valid && !p.in_gap && p.fix == io::FixType::RtkFixed;
@@ -169,7 +157,8 @@ Trajectory SceneGraphResult::rootPoses(const io::Session& session, int s) const 
 Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessions,
                                            const SceneGraphConfig& c,
                                            const std::vector<LoopOverride>& overrides,
-                                           ProgressSink& progress) {
+                                           ProgressSink& progress,
+                                           const rtk::OwnFrameRtk* own_rtk) {
   SceneGraphResult r;
   auto t0 = std::chrono::steady_clock::now();
   StageClock keyframe_clock;
@@ -201,12 +190,18 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   r.timings.insert(r.timings.end(), detection.timings.begin(), detection.timings.end());
   r.loops_s = secondsSince(t0);
   if (with_rtk) {
-    progress.report(detection_end, "aligning each session's RTK for the prior");
     StageClock prior_clock;
+    rtk::OwnFrameRtk aligned_here;
+    const bool given = own_rtk && own_rtk->computed && own_rtk->config == c.rtk_alignment &&
+                       own_rtk->sessions.size() == sessions.size();
+    if (!given) {
+      progress.report(detection_end, "aligning each session's RTK for the prior");
+      if (const auto origin = io::defaultProjectOrigin(sessions))
+        aligned_here = rtk::alignOwnFrames(sessions, *origin, c.rtk_alignment, progress);
+      if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+    }
     auto placement = rtkPlacements(sessions, r.keyframes, c.proposals.local_window_s,
-                                   c.rtk_alignment, r.own_rtk, r.own_rtk_origin, progress);
-    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
-    r.own_rtk_config = c.rtk_alignment;
+                                   given ? own_rtk->sessions : aligned_here.sessions);
     r.timings.push_back(
         prior_clock.stop("scene_graph/rtk_prior", double(sessions.size()), "sessions"));
     if (c.proposals.enabled) {

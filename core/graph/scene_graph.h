@@ -13,6 +13,7 @@
 #include "graph/root_frame.h"
 #include "graph/session_graph.h"
 #include "io/session.h"
+#include "rtk/own_frames.h"
 #include "rtk/time_alignment.h"
 
 namespace umf::graph {
@@ -35,8 +36,8 @@ struct SceneGraphConfig {
   LoopConfig loops;
   SessionGraphConfig graph;
   RtkProposalConfig proposals;
-  /// How each session's own RTK is aligned for the RTK prior (the run passes its RTK stage's
-  /// options, so that stage can reuse the result instead of aligning again).
+  /// How each session's own RTK is aligned for the RTK prior when no own-frame alignment is
+  /// given to buildSceneGraph (the run gives its own, aligned with its RTK stage's options).
   rtk::TimeAlignmentConfig rtk_alignment;
 };
 
@@ -51,11 +52,6 @@ struct SceneGraphResult {
   StageTimings timings;
   std::vector<std::string> warnings;  ///< e.g. sessions that overlap nothing
   RtkPrior rtk_prior;  ///< the sessions' RTK-only placement; empty when the gate is off
-  /// Per session: its RTK aligned in its own odometry frame with `own_rtk_config` (ok =
-  /// false where not computed: no RTK, or neither the gate nor the proposals on).
-  std::vector<rtk::SessionRtkResult> own_rtk;
-  rtk::TimeAlignmentConfig own_rtk_config;
-  io::Geodetic own_rtk_origin;  ///< the ENU frame of own_rtk's predictions
 
   RootFrameStatistics root_frame;  ///< the loop-only pose graph of the root-frame refinement
 
@@ -66,10 +62,14 @@ struct SceneGraphResult {
   Trajectory rigidRootPoses(const io::Session& session, int s) const;
 };
 
+/// `own_rtk`: the sessions' RTK aligned in their own frames (rtk::alignOwnFrames) for the RTK
+/// prior and proposals; when none is given (or it was aligned otherwise than
+/// `config.rtk_alignment`), the scene graph aligns it itself.
 Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessions,
                                            const SceneGraphConfig& config = {},
                                            const std::vector<LoopOverride>& overrides = {},
-                                           ProgressSink& progress = nullProgress());
+                                           ProgressSink& progress = nullProgress(),
+                                           const rtk::OwnFrameRtk* own_rtk = nullptr);
 
 /// Re-runs only RANSAC, the scenes and the root-frame refinement after a change of the
 /// user's decisions.

@@ -122,4 +122,33 @@ std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const
   }
 }
 
+std::string rtkCachePath(const std::string& cache_dir, int session_id) {
+  return (fs::path(cache_dir) / ("rtk_" + std::to_string(session_id) + ".json")).string();
+}
+
+rtk::OwnFrameRtk alignOwnFramesCached(const std::vector<io::Session>& sessions,
+                                      const io::Geodetic& origin,
+                                      const rtk::TimeAlignmentConfig& config,
+                                      const std::string& cache_dir, const ProgressSink& progress,
+                                      std::vector<std::string>* keys) {
+  const io::EnuFrame frame(origin);
+  std::vector<rtk::SessionRtkResult> known(sessions.size());
+  std::vector<std::string> session_keys(sessions.size());
+  if (!cache_dir.empty())
+    for (size_t s = 0; s < sessions.size(); ++s) {
+      session_keys[s] = rtkCacheKey(sessions[s], origin, config);
+      const auto path = rtkCachePath(cache_dir, sessions[s].info.id);
+      if (auto hit = loadRtkCache(path, session_keys[s], sessions[s], frame, config))
+        known[s] = std::move(*hit);
+    }
+  auto out = rtk::alignOwnFrames(sessions, origin, config, progress, std::move(known));
+  if (!cache_dir.empty() && !progress.cancelled())
+    for (size_t s = 0; s < sessions.size(); ++s)
+      if (!out.from_cache[s] && out.sessions[s].ok)
+        saveRtkCache(rtkCachePath(cache_dir, sessions[s].info.id), session_keys[s],
+                     out.sessions[s]);
+  if (keys) *keys = std::move(session_keys);
+  return out;
+}
+
 }  // namespace umf::pipeline

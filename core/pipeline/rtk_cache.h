@@ -6,7 +6,9 @@
 #include <optional>
 #include <string>
 
+#include "common/progress.h"
 #include "io/session.h"
+#include "rtk/own_frames.h"
 #include "rtk/time_alignment.h"
 
 namespace umf::pipeline {
@@ -22,5 +24,17 @@ std::optional<rtk::SessionRtkResult> loadRtkCache(const std::string& path, const
                                                   const io::Session& session,
                                                   const io::EnuFrame& frame,
                                                   const rtk::TimeAlignmentConfig& config);
+
+/// The cache file of session `session_id` in `cache_dir`.
+std::string rtkCachePath(const std::string& cache_dir, int session_id);
+
+/// rtk::alignOwnFrames with each session's result read from `cache_dir` when its key matches
+/// and written there when computed; an empty `cache_dir`: no cache. `keys` (when given) gets
+/// each session's cache key.
+rtk::OwnFrameRtk alignOwnFramesCached(const std::vector<io::Session>& sessions,
+                                      const io::Geodetic& origin,
+                                      const rtk::TimeAlignmentConfig& config,
+                                      const std::string& cache_dir, const ProgressSink& progress,
+                                      std::vector<std::string>* keys = nullptr);
 
 }  // namespace umf::pipeline

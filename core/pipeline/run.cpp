@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "pipeline/rtk_cache.h"
 #include "pipeline/scene_problem.h"
 
 namespace umf::pipeline {
@@ -163,24 +164,62 @@ double StagedRun::mapThickness(double planarity_m) const {
   return weight > 0 ? sum / weight : 0.0;
 }
 
+rtk::TimeAlignmentConfig StagedRun::ownFrameConfig() const {
+  rtk::TimeAlignmentConfig config = options_.rtk;
+  config.estimate_offset = true, config.nominal_offset_s = 0.0;
+  return config;
+}
+
+void StagedRun::alignOwnFrames(ProgressSink& progress) {
+  auto& r = result_;
+  const auto& sessions = *sessions_;
+  const auto config = ownFrameConfig();
+  if (!options_.use_rtk || !r.has_origin) {
+    r.own_rtk = {};
+    return;
+  }
+  if (r.own_rtk.matches(config, r.origin, sessions.size())) return;  // sessions and RTK unchanged
+  const auto* given = options_.precomputed_own_rtk;
+  if (given && given->matches(config, r.origin, sessions.size())) {
+    r.own_rtk = *given;
+    return;
+  }
+  if (options_.precomputed_scene_graph) {  // the RTK stage aligns in the root frame instead
+    r.own_rtk = {};
+    return;
+  }
+  const StageClock clock;
+  r.own_rtk = alignOwnFramesCached(sessions, r.origin, config, options_.rtk_cache_dir, progress);
+  if (progress.cancelled()) r.own_rtk = {};  // incomplete: never kept as if it were whole
+  recordTimings(r, {clock.stop("scene_graph/own_frame_rtk", double(sessions.size()), "sessions")});
+}
+
 Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
+  // The own-frame RTK alignment depends on the sessions and the RTK options only: a new scene
+  // graph keeps it.
+  auto own_rtk = std::move(result_.own_rtk);
   resetTo(Stage::Import);
+  result_.own_rtk = std::move(own_rtk);
   const auto& sessions = *sessions_;
   auto& r = result_;
   if (sessions.empty()) return fail(ErrorCode::InvalidArgument, "no sessions to process");
   const auto t0 = Clock::now();
   const StageClock clock;
   if (options_.precomputed_scene_graph) {
+    alignOwnFrames(progress);
     r.scene_graph = *options_.precomputed_scene_graph;
     reresolve();
   } else {
     graph::SceneGraphConfig config = options_.scene_graph;
     config.graph.rtk_gate = config.graph.rtk_gate && options_.use_rtk;  // LiDAR-only: no RTK
     config.proposals.enabled = config.proposals.enabled && options_.use_rtk;
-    // The prior aligns each session's RTK as the RTK stage will (which then reuses it).
-    config.rtk_alignment = options_.rtk;
-    config.rtk_alignment.estimate_offset = true, config.rtk_alignment.nominal_offset_s = 0.0;
-    auto sg = graph::buildSceneGraph(sessions, config, options_.loop_overrides, progress);
+    config.rtk_alignment = ownFrameConfig();
+    ProgressSink own_progress = progress.child(0.0, 0.05);
+    if (config.graph.rtk_gate || config.proposals.enabled) alignOwnFrames(own_progress);
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+    ProgressSink graph_progress = progress.child(0.05, 1.0);
+    auto sg = graph::buildSceneGraph(sessions, config, options_.loop_overrides, graph_progress,
+                                     r.own_rtk.computed ? &r.own_rtk : nullptr);
     if (!sg) return tl::unexpected(sg.error());
     r.scene_graph = std::move(*sg);
   }
@@ -189,7 +228,7 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     reresolve();
   }
   r.timings_s["scene_graph"] = secondsSince(t0);
-  eraseTimingsAfter(r, Stage::Import);
+  // resetTo(Import) cleared the timings; the own-frame alignment's, if it ran, is the first.
   recordTimings(r, {clock.stop("scene_graph", double(r.scene_graph.keyframes.keyframes.size()),
                                "keyframes")});
   recordTimings(r, r.scene_graph.timings);
@@ -285,15 +324,12 @@ Expected<void> StagedRun::reverifyLoops(const std::vector<size_t>& indices,
   return {};
 }
 
-// The scene graph's RTK prior aligned session s in its odometry frame with the same options and
-// origin: the RTK stage then only moves that result into the root frame.
+// Session s's own-frame alignment was made with the same options and origin: the RTK stage then
+// only moves that result into the root frame.
 bool StagedRun::reusableOwnRtk(size_t s, const rtk::TimeAlignmentConfig& config) const {
-  const auto& sg = result_.scene_graph;
-  const auto& o = sg.own_rtk_origin;
-  return config.estimate_offset && s < sg.own_rtk.size() && sg.own_rtk[s].ok &&
-         s < sg.graph.T_root_odom.size() && sg.own_rtk_config == config &&
-         o.lat_deg == result_.origin.lat_deg && o.lon_deg == result_.origin.lon_deg &&
-         o.alt_m == result_.origin.alt_m;
+  const auto& own = result_.own_rtk;
+  return config.estimate_offset && own.matches(config, result_.origin, sessions_->size()) &&
+         own.sessions[s].ok && s < result_.scene_graph.graph.T_root_odom.size();
 }
 
 Expected<void> StagedRun::runRtk(ProgressSink& progress) {
@@ -319,9 +355,9 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
         continue;
       }
       r.rtk[s] = reusableOwnRtk(s, rc)
-                     ? rtk::reframeRtk(r.scene_graph.own_rtk[s],
+                     ? rtk::reframeRtk(r.own_rtk.sessions[s],
                                        startWindowFrameChange(sessions[s].poses, root_poses[s],
-                                                              r.scene_graph.own_rtk[s], rc,
+                                                              r.own_rtk.sessions[s], rc,
                                                               r.scene_graph.graph.T_root_odom[s]))
                      : rtk::alignSessionRtk({sessions[s].info.name, root_poses[s], sessions[s].rtk},
                                             frame, rc, progress);
@@ -463,14 +499,15 @@ void StagedRun::checkHeldSpans(size_t k) {
     if (worst == spans.end() || worst->predicted_error_m <= options_.max_unheld_error_m) continue;
     const double t0 = session.poses.front().t_s;
     char text[400];
-    std::snprintf(text, sizeof text,
-                  "%s: %.1f s of its track (%.1f–%.1f s, %.0f m) is held by no fixed RTK and no "
-                  "loop to a held session; where fixed RTK checks it, its odometry drifts "
-                  "%.2f m over %.0f m%s (limit %.2f m): the map there may be off by that much",
-                  session.info.name.c_str(), worst->end_s - worst->start_s, worst->start_s - t0,
-                  worst->end_s - t0, worst->length_m, worst->predicted_error_m, worst->length_m,
-                  worst->extrapolated ? " (scaled up from shorter stretches)" : "",
-                  options_.max_unheld_error_m);
+    std::snprintf(
+        text, sizeof text,
+        "%s: %.1f s of its track (%.1f–%.1f s, %.0f m flown) is held by no fixed RTK and no "
+        "loop to a held session; where fixed RTK checks it, its odometry drifts "
+        "%.2f m over %.0f m%s (limit %.2f m): the map there may be off by that much",
+        session.info.name.c_str(), worst->end_s - worst->start_s, worst->start_s - t0,
+        worst->end_s - t0, worst->length_m, worst->predicted_error_m, worst->length_m,
+        worst->extrapolated ? " (scaled up from shorter stretches)" : "",
+        options_.max_unheld_error_m);
     raiseFlag({"weakly_held", s, -1, worst->predicted_error_m, "m", text, Stage::Coarse});
   }
 }

@@ -17,6 +17,7 @@
 #include "io/session.h"
 #include "optim/fine.h"
 #include "optim/pose_graph.h"
+#include "rtk/own_frames.h"
 #include "rtk/time_alignment.h"
 
 namespace umf::pipeline {
@@ -62,6 +63,12 @@ struct RunOptions {
   /// A scene graph computed before on the same sessions (the ablation reuses one); the
   /// loop overrides are applied to a copy of it.
   const graph::SceneGraphResult* precomputed_scene_graph = nullptr;
+  /// The sessions' own-frame RTK alignment computed before (the GUI's workspace, the
+  /// ablation's first run): used when it was aligned with this run's options and origin.
+  const rtk::OwnFrameRtk* precomputed_own_rtk = nullptr;
+  /// Where the own-frame alignment is cached per session (a project's `.umf-cache`, shared by
+  /// the GUI and the CLI); empty: not cached.
+  std::string rtk_cache_dir;
 };
 
 /// A self-check that failed, with the figure behind it: report.json's `flags` (first lines),
@@ -102,6 +109,10 @@ struct RunResult {
   io::Geodetic origin;
   bool has_origin = false;
   Stage reached = Stage::Import;
+  /// Each session's RTK aligned in its own odometry frame (StagedRun::alignOwnFrames): the
+  /// input of the scene graph's RTK prior and of the RTK stage, which moves it into the root
+  /// frame. Not computed without RTK, or when the scene graph was given and this was not.
+  rtk::OwnFrameRtk own_rtk;
   graph::SceneGraphResult scene_graph;
   std::vector<rtk::SessionRtkResult> rtk;  ///< per session (ok = false when not used)
   std::vector<SceneOutcome> scenes;
@@ -179,6 +190,11 @@ class StagedRun {
   void addManualLoops();
   void reresolve();
   void raiseFlag(Flag flag);
+  /// The own-frame RTK alignment (result().own_rtk): kept when it was aligned with the current
+  /// options, else taken from the options' precomputed one, the cache, or computed.
+  void alignOwnFrames(ProgressSink& progress);
+  /// The options the own-frame alignment uses: the RTK stage's, with the offset estimated.
+  rtk::TimeAlignmentConfig ownFrameConfig() const;
   /// The RTK stage's flags for session s (suspect, rejected, forced in by the user).
   void raiseRtkFlags(int s);
   /// After scene k's coarse solve: the session whose RTK disagrees with its loops (flagged),

@@ -60,6 +60,13 @@ PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
   return out;
 }
 
+std::string projectCacheDir(const std::string& project_path) {
+  if (project_path.empty()) return {};  // an unsaved project has nowhere to keep one
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(project_path, ec);
+  return ((ec ? fs::path(project_path) : absolute).parent_path() / ".umf-cache").string();
+}
+
 Expected<Workspace> openWorkspace(const std::string& path, const PreviewConfig& preview,
                                   ProgressSink& progress) {
   auto project = project::loadProject(path);
@@ -93,37 +100,32 @@ Expected<Workspace> openWorkspace(const project::Project& project, const std::st
     return tl::unexpected(ok.error());
   w.errors.insert(w.errors.end(), set_warnings.begin(), set_warnings.end());
   w.origin = w.project.enu_origin ? w.project.enu_origin : io::defaultProjectOrigin(w.sessions);
-  const io::EnuFrame frame(w.origin.value_or(io::Geodetic{}));
+  // Each session's RTK in its own frame, with the options the run's RTK stage will use (the
+  // project's parameters): the run then reads the same cache instead of aligning again.
+  if (w.origin) {
+    progress.report(0.3, "aligning each session's RTK");
+    rtk::TimeAlignmentConfig config;
+    if (auto options = runOptionsFor(w.project, w.sessions)) config = options->rtk;
+    config.estimate_offset = true, config.nominal_offset_s = 0.0;
+    std::vector<std::string> keys;
+    ProgressSink align_progress = progress.child(0.3, 0.6);
+    w.own_rtk = alignOwnFramesCached(w.sessions, *w.origin, config, projectCacheDir(path),
+                                     align_progress, &keys);
+    for (size_t k = 0; k < w.sessions.size(); ++k)
+      if (w.own_rtk.sessions[k].ok)
+        w.project.caches["rtk/" + std::to_string(w.sessions[k].info.id)] = {
+            keys[k], ".umf-cache/rtk_" + std::to_string(w.sessions[k].info.id) + ".json"};
+  }
+  w.own_rtk.sessions.resize(w.sessions.size());
+  w.own_rtk.from_cache.resize(w.sessions.size(), false);
   for (size_t k = 0; k < w.sessions.size(); ++k) {
-    const auto& s = w.sessions[k];
-    progress.report(0.3 + 0.3 * double(k) / double(w.sessions.size()),
-                    "aligning RTK of " + s.info.name);
-    const rtk::TimeAlignmentConfig config;
-    rtk::SessionRtkResult r;
-    bool cached = false;
-    if (w.origin) {
-      const std::string key = rtkCacheKey(s, *w.origin, config);
-      const std::string file = ".umf-cache/rtk_" + std::to_string(s.info.id) + ".json";
-      std::error_code ec;
-      const fs::path absolute = fs::absolute(path, ec);
-      const std::string cache_path =
-          ((ec ? fs::path(path) : absolute).parent_path() / file).string();
-      if (auto hit = loadRtkCache(cache_path, key, s, frame, config)) {
-        r = std::move(*hit), cached = true;
-      } else {
-        r = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, frame, config);
-        saveRtkCache(cache_path, key, r);
-      }
-      if (r.ok) w.project.caches["rtk/" + std::to_string(s.info.id)] = {key, file};
-    }
-    w.rtk_from_cache.push_back(cached);
-    Trajectory enu = s.poses;
+    const auto& r = w.own_rtk.sessions[k];
+    Trajectory enu = w.sessions[k].poses;
     if (r.ok) {
       const Eigen::Isometry3d T_enu_odom = r.T_root_enu.inverse();
       for (auto& p : enu) p.T_world_body = T_enu_odom * p.T_world_body;
     }
-    w.summaries.push_back(summarise(s, r));
-    w.rtk.push_back(std::move(r));
+    w.summaries.push_back(summarise(w.sessions[k], r));
     w.poses_enu.push_back(std::move(enu));
   }
   for (size_t k = 0; k < w.sessions.size(); ++k) {

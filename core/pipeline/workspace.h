@@ -14,7 +14,7 @@
 #include "common/progress.h"
 #include "io/session.h"
 #include "project/project.h"
-#include "rtk/time_alignment.h"
+#include "rtk/own_frames.h"
 
 namespace umf::pipeline {
 
@@ -39,13 +39,18 @@ struct Workspace {
   project::Project project;
   std::vector<io::Session> sessions;
   std::optional<io::Geodetic> origin;
-  std::vector<rtk::SessionRtkResult> rtk;  ///< per session
-  std::vector<bool> rtk_from_cache;        ///< per session: read from the result cache
-  std::vector<Trajectory> poses_enu;       ///< per session, RTK-only georeference (or odometry)
+  /// Each session's RTK in its own frame, with the project's RTK options (the run reuses it);
+  /// `sessions` and `from_cache` have one entry per session.
+  rtk::OwnFrameRtk own_rtk;
+  std::vector<Trajectory> poses_enu;  ///< per session, RTK-only georeference (or odometry)
   std::vector<SessionSummary> summaries;
   PointCloud preview;               ///< all sessions, project ENU, session_id set
   std::vector<std::string> errors;  ///< sessions that could not be opened, and why
 };
+
+/// The folder of a project's result caches: `.umf-cache` beside the project file (empty for
+/// an unsaved project: no cache).
+std::string projectCacheDir(const std::string& project_path);
 
 Expected<Workspace> openWorkspace(const std::string& project_path,
                                   const PreviewConfig& preview = {},

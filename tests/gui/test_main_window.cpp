@@ -103,7 +103,7 @@ class TestMainWindow : public QObject {
     const auto ws = window.workspace();
     QCOMPARE(ws->sessions.size(), size_t(4));
     QVERIFY(ws->errors.empty());
-    for (const auto& r : ws->rtk) QVERIFY2(r.ok, r.message.c_str());
+    for (const auto& r : ws->own_rtk.sessions) QVERIFY2(r.ok, r.message.c_str());
     QCOMPARE(window.sessionsPanel()->rowCount(), 4);
     QVERIFY(window.viewport()->pointCount() > 100'000);
     QCOMPARE(window.viewport()->colorMode(), widgets::ColorMode::Session);

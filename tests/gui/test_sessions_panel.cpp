@@ -5,8 +5,10 @@
 #include <QtTest>
 
 #include "support/screenshot.h"
+#include "ui/overlay_lines.h"
 #include "ui/pipeline_controller.h"
 #include "ui/sessions_panel.h"
+#include "widgets/point_cloud_viewport.h"
 
 using namespace umf;
 
@@ -75,6 +77,62 @@ class TestSessionsPanel : public QObject {
     QVERIFY(test::near(rowColor(1), red, 30));
     QVERIFY(test::near(rowColor(3), red, 30));
     QVERIFY(!test::near(rowColor(0), red, 30));
+  }
+
+  // A weakly held stretch is drawn orange over its session's trajectory in the viewport, and
+  // nothing is orange without one.
+  void weakStretchesAreDrawnOverTheTrajectory() {
+    ui::RunSnapshot snap;
+    snap.session_ids = {1};
+    Trajectory line;
+    for (int i = 0; i < 300; ++i) {
+      StampedPose p;
+      p.T_world_body.translation() = Eigen::Vector3d(-30.0 + 0.2 * i, 0.0, 5.0);
+      line.push_back(p);
+    }
+    snap.poses = {line};
+    snap.weak_spans = {{{200, 299}}};
+    const auto blue = [](uint16_t) { return QColor(60, 120, 255); };
+    const auto lines = ui::runOverlayLines(snap, {}, blue);
+    QCOMPARE(lines.size(), size_t(2));  // the track up to the stretch, the stretch
+    QCOMPARE(lines[0].color, QColor(60, 120, 255));
+    QVERIFY(lines[0].points.back().isApprox(line[200].T_world_body.translation().cast<float>()));
+    QCOMPARE(lines[1].color, ui::weakSpanColor());
+    QVERIFY(lines[1].points.front().isApprox(line[200].T_world_body.translation().cast<float>()));
+    QVERIFY(lines[1].points.back().isApprox(line[299].T_world_body.translation().cast<float>()));
+    QVERIFY(ui::runOverlayLines(snap, {1}, blue).empty());  // a hidden session: nothing
+
+    widgets::PointCloudViewport view;
+    view.resize(640, 360);
+    const QColor background(25, 28, 34);
+    view.setBackground(background);
+    PointCloud ground;
+    for (int i = 0; i < 120; ++i)
+      for (int j = 0; j < 40; ++j)
+        ground.points.emplace_back(-30.f + 0.5f * i, -10.f + 0.5f * j, 0.f);
+    view.setCloud(ground);
+    view.setView(widgets::ViewDirection::Top);
+    view.setColorMode(widgets::ColorMode::Session);  // no colour bar (it has orange in it)
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    auto orangePixels = [&](const QString& name) {
+      view.update();
+      QTest::qWait(50);
+      const QImage image = test::grabAndSave(&view, name);
+      int count = 0, right = 0;
+      for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x)
+          if (test::near(image.pixelColor(x, y), ui::weakSpanColor(), 40))
+            ++count, right += x > image.width() / 2;
+      return std::pair{count, right};
+    };
+    view.setOverlayLines(lines, 3.0f);
+    const auto [with_span, on_the_right] = orangePixels(QStringLiteral("viewport_weak_span"));
+    QVERIFY2(with_span > 100, qPrintable(QString::number(with_span)));
+    QVERIFY(on_the_right > 0.9 * with_span);  // the last third of a line drawn left to right
+    snap.weak_spans = {{}};
+    view.setOverlayLines(ui::runOverlayLines(snap, {}, blue), 3.0f);
+    QCOMPARE(orangePixels(QStringLiteral("viewport_no_weak_span")).first, 0);
   }
 };
 

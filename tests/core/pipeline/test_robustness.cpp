@@ -31,9 +31,7 @@ class TestRobustness : public QObject {
 
   Outcome runWith(const std::vector<io::Session>& sessions, pipeline::RunOptions options) {
     // The clean scene graph's loops; the RTK stage aligns the (corrupted) RTK afresh.
-    graph::SceneGraphResult sg = scene_graph_;
-    sg.own_rtk.clear();
-    options.precomputed_scene_graph = &sg;
+    options.precomputed_scene_graph = &scene_graph_;
     options.until = pipeline::Stage::Coarse;
     auto r = pipeline::runPipeline(sessions, options);
     if (!r) qFatal("run: %s", r.error().describe().c_str());

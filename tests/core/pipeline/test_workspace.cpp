@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "pipeline/parameters.h"
+#include "pipeline/run.h"
 #include "pipeline/workspace.h"
 #include "project/project.h"
 #include "sim/survey.h"
@@ -40,9 +42,9 @@ class TestWorkspace : public QObject {
     QVERIFY(w->origin.has_value());
     QVERIFY(w->preview.size() > 10000);
     QVERIFY(w->preview.hasSession());
-    for (size_t k = 0; k < w->rtk.size(); ++k) {
-      QVERIFY(w->rtk[k].ok);
-      QVERIFY(!w->rtk_from_cache[k]);
+    for (size_t k = 0; k < w->own_rtk.sessions.size(); ++k) {
+      QVERIFY(w->own_rtk.sessions[k].ok);
+      QVERIFY(!w->own_rtk.from_cache[k]);
       QCOMPARE(w->summaries[k].scans, w->sessions[k].scanCount());
       QVERIFY(w->summaries[k].fixed_share > 0.5);
     }
@@ -52,13 +54,16 @@ class TestWorkspace : public QObject {
     auto first = pipeline::openWorkspace(project_);
     auto again = pipeline::openWorkspace(project_);
     QVERIFY(first && again);
-    for (size_t k = 0; k < again->rtk.size(); ++k) {
-      QVERIFY(again->rtk_from_cache[k]);
-      QCOMPARE(again->rtk[k].offset_s, first->rtk[k].offset_s);
-      QVERIFY(again->rtk[k].T_root_enu.isApprox(first->rtk[k].T_root_enu, 1e-12));
-      QCOMPARE(again->rtk[k].predictions.size(), first->rtk[k].predictions.size());
-      QVERIFY((again->rtk[k].predictions[100].mean - first->rtk[k].predictions[100].mean).norm() <
-              1e-9);
+    for (size_t k = 0; k < again->own_rtk.sessions.size(); ++k) {
+      QVERIFY(again->own_rtk.from_cache[k]);
+      QCOMPARE(again->own_rtk.sessions[k].offset_s, first->own_rtk.sessions[k].offset_s);
+      QVERIFY(again->own_rtk.sessions[k].T_root_enu.isApprox(first->own_rtk.sessions[k].T_root_enu,
+                                                             1e-12));
+      QCOMPARE(again->own_rtk.sessions[k].predictions.size(),
+               first->own_rtk.sessions[k].predictions.size());
+      QVERIFY((again->own_rtk.sessions[k].predictions[100].mean -
+               first->own_rtk.sessions[k].predictions[100].mean)
+                  .norm() < 1e-9);
       QVERIFY(again->project.caches.count("rtk/" + std::to_string(again->sessions[k].info.id)));
     }
     // Changing an input invalidates that session's cache only.
@@ -67,8 +72,44 @@ class TestWorkspace : public QObject {
     std::filesystem::last_write_time(rtk_csv, std::filesystem::file_time_type::clock::now());
     auto third = pipeline::openWorkspace(project_);
     QVERIFY(third);
-    QVERIFY(!third->rtk_from_cache[0]);
-    QVERIFY(third->rtk_from_cache[1]);
+    QVERIFY(!third->own_rtk.from_cache[0]);
+    QVERIFY(third->own_rtk.from_cache[1]);
+  }
+
+  // The own-frame RTK alignment is made once: a run given the workspace's (read from the cache
+  // here) does not align again, a run given only the cache folder reads it, and both place the
+  // RTK in the root frame exactly as a run that aligns afresh.
+  void theRunReusesTheWorkspacesAlignment() {
+    auto ws = pipeline::openWorkspace(project_);
+    QVERIFY(ws);
+    for (size_t k = 0; k < ws->sessions.size(); ++k) QVERIFY(ws->own_rtk.from_cache[k]);
+    auto options = pipeline::runOptionsFor(ws->project, ws->sessions);
+    QVERIFY(options);
+    options->until = pipeline::Stage::Rtk;
+    auto fresh = pipeline::runPipeline(ws->sessions, *options);
+    auto given_options = *options;
+    given_options.precomputed_own_rtk = &ws->own_rtk;
+    auto given = pipeline::runPipeline(ws->sessions, given_options);
+    auto cached_options = *options;
+    cached_options.rtk_cache_dir = pipeline::projectCacheDir(project_);
+    auto cached = pipeline::runPipeline(ws->sessions, cached_options);
+    QVERIFY(fresh && given && cached);
+    auto aligned = [](const pipeline::RunResult& r) {
+      for (const auto& t : r.stage_timings)
+        if (t.name == "scene_graph/own_frame_rtk") return true;
+      return false;
+    };
+    QVERIFY(aligned(*fresh));
+    QVERIFY(!aligned(*given));  // taken as given
+    for (size_t k = 0; k < ws->sessions.size(); ++k) {
+      QVERIFY(!fresh->own_rtk.from_cache[k] && cached->own_rtk.from_cache[k]);
+      for (const auto* r : {&*given, &*cached}) {
+        QVERIFY(r->rtk[k].ok);
+        QCOMPARE(r->rtk[k].offset_s, fresh->rtk[k].offset_s);
+        QVERIFY(r->rtk[k].T_root_enu.isApprox(fresh->rtk[k].T_root_enu, 1e-9));
+        QVERIFY((r->rtk[k].mean_root[100] - fresh->rtk[k].mean_root[100]).norm() < 1e-6);
+      }
+    }
   }
 };
 
