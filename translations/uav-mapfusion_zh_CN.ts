@@ -101,6 +101,161 @@
     </message>
 </context>
 <context>
+    <name>ParameterLabels</name>
+    <message>
+        <source>Keyframe distance</source>
+        <translation>关键帧间距</translation>
+    </message>
+    <message>
+        <source>Keyframe rotation</source>
+        <translation>关键帧旋转</translation>
+    </message>
+    <message>
+        <source>ICP minimum fitness</source>
+        <translation>ICP 最小匹配率</translation>
+    </message>
+    <message>
+        <source>ICP maximum RMSE</source>
+        <translation>ICP 最大均方根误差</translation>
+    </message>
+    <message>
+        <source>RTK gate on inter loops</source>
+        <translation>架次间回环的 RTK 门限</translation>
+    </message>
+    <message>
+        <source>RTK-proposed loops</source>
+        <translation>RTK 提议的回环</translation>
+    </message>
+    <message>
+        <source>Bend sessions onto each other</source>
+        <translation>架次间弯曲对齐</translation>
+    </message>
+    <message>
+        <source>Loop tilt limit</source>
+        <translation>回环倾角上限</translation>
+    </message>
+    <message>
+        <source>RANSAC tolerance</source>
+        <translation>RANSAC 容差</translation>
+    </message>
+    <message>
+        <source>Motion threshold</source>
+        <translation>运动阈值</translation>
+    </message>
+    <message>
+        <source>Motion window</source>
+        <translation>运动窗口</translation>
+    </message>
+    <message>
+        <source>DTW window</source>
+        <translation>DTW 窗口</translation>
+    </message>
+    <message>
+        <source>Clock offset uncertainty floor</source>
+        <translation>时钟偏差不确定度下限</translation>
+    </message>
+    <message>
+        <source>Refine the offset over the whole flight</source>
+        <translation>在整个航程上精化时钟偏差</translation>
+    </message>
+    <message>
+        <source>Clock offset σ limit</source>
+        <translation>时钟偏差 σ 上限</translation>
+    </message>
+    <message>
+        <source>Clock offset along-track limit</source>
+        <translation>时钟偏差沿航迹上限</translation>
+    </message>
+    <message>
+        <source>Estimate the clock offset</source>
+        <translation>估计时钟偏差</translation>
+    </message>
+    <message>
+        <source>Use RTK</source>
+        <translation>使用 RTK</translation>
+    </message>
+    <message>
+        <source>Loop robust scale</source>
+        <translation>回环鲁棒尺度</translation>
+    </message>
+    <message>
+        <source>RTK robust scale</source>
+        <translation>RTK 鲁棒尺度</translation>
+    </message>
+    <message>
+        <source>Odometry sees gravity (IMU)</source>
+        <translation>里程计可观测重力（IMU）</translation>
+    </message>
+    <message>
+        <source>Odometry tilt σ</source>
+        <translation>里程计倾角 σ</translation>
+    </message>
+    <message>
+        <source>Odometry gravity σ</source>
+        <translation>里程计重力 σ</translation>
+    </message>
+    <message>
+        <source>RTK fixed error correlation</source>
+        <translation>RTK 固定解误差相关时间</translation>
+    </message>
+    <message>
+        <source>RTK float error correlation</source>
+        <translation>RTK 浮点解误差相关时间</translation>
+    </message>
+    <message>
+        <source>Unheld-stretch error limit</source>
+        <translation>无约束航段误差上限</translation>
+    </message>
+    <message>
+        <source>Plane factor per cluster</source>
+        <translation>按平面簇的平面因子</translation>
+    </message>
+    <message>
+        <source>Planarity, first iteration</source>
+        <translation>平面度（首次迭代）</translation>
+    </message>
+    <message>
+        <source>Planarity, last iteration</source>
+        <translation>平面度（末次迭代）</translation>
+    </message>
+    <message>
+        <source>RTK fixed correlation, fine stage</source>
+        <translation>RTK 固定解相关时间（精配准）</translation>
+    </message>
+    <message>
+        <source>Thicker-step tolerance</source>
+        <translation>增厚步容差</translation>
+    </message>
+    <message>
+        <source>Plane map voxel</source>
+        <translation>平面地图体素</translation>
+    </message>
+    <message>
+        <source>Step halvings</source>
+        <translation>步长减半次数</translation>
+    </message>
+    <message>
+        <source>Fine iterations</source>
+        <translation>精配准迭代次数</translation>
+    </message>
+    <message>
+        <source>Loops per session pair</source>
+        <translation>每对架次的回环数</translation>
+    </message>
+    <message>
+        <source>Keypoint height bins</source>
+        <translation>关键点高度分箱数</translation>
+    </message>
+    <message>
+        <source>Retrieval neighbours per triangle</source>
+        <translation>每个三角形的检索近邻数</translation>
+    </message>
+    <message>
+        <source>Triangles per query</source>
+        <translation>每次查询的三角形数</translation>
+    </message>
+</context>
+<context>
     <name>main</name>
     <message>
         <source>Multi-session UAV LiDAR map fusion</source>

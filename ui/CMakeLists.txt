@@ -2,6 +2,7 @@
 add_library(umf_ui STATIC
   main_window.h main_window.cpp
   overlay_lines.h overlay_lines.cpp
+  parameter_labels.h parameter_labels.cpp
   engine_controller.h engine_controller.cpp
   about_dialog.h about_dialog.cpp
   preferences_dialog.h preferences_dialog.cpp

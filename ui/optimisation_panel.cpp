@@ -19,6 +19,7 @@
 #include <algorithm>
 
 #include "pipeline/parameters.h"
+#include "ui/parameter_labels.h"
 #include "ui/project_document.h"
 #include "widgets/series_plot.h"
 
@@ -186,8 +187,12 @@ QWidget* OptimisationPanel::makeParameterForm() {
       editor = spin;
     }
     editor->setObjectName(QStringLiteral("param_") + group + QStringLiteral("_") + name);
-    auto* label = new QLabel(QString::fromStdString(spec.label));
-    texts_.add(editor, [editor, label, tip, min = spec.min, max = spec.max, stage = spec.stage] {
+    auto* label = new QLabel(parameterLabel(spec));
+    // The registry's specs live as long as the program: the retranslation may keep a pointer.
+    texts_.add(editor, [editor, label, tip, spec = &spec] {
+      label->setText(parameterLabel(*spec));
+      const double min = spec->min, max = spec->max;
+      const auto stage = spec->stage;
       editor->setToolTip(tip + tr("\nRange %1 … %2; changing it redoes the %3 onwards.")
                                    .arg(min)
                                    .arg(max)

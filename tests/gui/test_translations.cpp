@@ -2,6 +2,10 @@
 #include <QRegularExpression>
 #include <QTranslator>
 #include <QtTest>
+#include <cstring>
+
+#include "pipeline/parameters.h"
+#include "ui/parameter_labels.h"
 
 // The zh_CN translation is complete and compiled into the application's resources.
 class TestTranslations : public QObject {
@@ -22,6 +26,26 @@ class TestTranslations : public QObject {
     QVERIFY(messages > 40);
     QCOMPARE(text.count(QStringLiteral("type=\"unfinished\"")), 0);
     QCOMPARE(text.count(QStringLiteral("<translation></translation>")), 0);
+  }
+  // Every parameter of the registry reaches the translator with its label, and the Chinese
+  // catalogue has a translation of each (a parameter added without one fails here).
+  void everyParameterLabelIsTranslated() {
+    const auto& listed = umf::ui::translatableParameterLabels();
+    QCOMPARE(listed.size(), umf::pipeline::parameterSpecs().size());
+    QTranslator translator;
+    QVERIFY(translator.load(QLocale(QStringLiteral("zh_CN")), QStringLiteral("uav-mapfusion"),
+                            QStringLiteral("_"), QStringLiteral(":/i18n")));
+    QCoreApplication::installTranslator(&translator);
+    for (const auto& spec : umf::pipeline::parameterSpecs()) {
+      bool found = false;
+      for (const char* label : listed) found = found || spec.label == label;
+      QVERIFY2(found, spec.label.c_str());
+      const QString shown = umf::ui::parameterLabel(spec);
+      QVERIFY2(!shown.isEmpty() && shown != QString::fromStdString(spec.label), spec.label.c_str());
+    }
+    QCoreApplication::removeTranslator(&translator);
+    QCOMPARE(umf::ui::parameterLabel(umf::pipeline::parameterSpecs().front()),
+             QString::fromStdString(umf::pipeline::parameterSpecs().front().label));
   }
 };
 
