@@ -48,10 +48,12 @@ bool EngineController::start(const QString& title, Job job, Done done) {
           error = QStringLiteral("internal error (unknown exception)");
         }
         const bool cancelled = sink->cancelled();
+        const auto returned = std::chrono::steady_clock::now();
         QMetaObject::invokeMethod(
             self.data(),
-            [self, done, error, cancelled, title] {
+            [self, done, error, cancelled, title, returned] {
               if (!self) return;
+              self->job_returned_ = returned;
               self->busy_ = false;
               self->sink_.reset();
               if (done) done(error);

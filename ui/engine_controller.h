@@ -5,6 +5,7 @@
 #include <QObject>
 #include <QString>
 #include <QThread>
+#include <chrono>
 #include <functional>
 #include <memory>
 
@@ -28,6 +29,9 @@ class EngineController : public QObject {
   bool start(const QString& title, Job job, Done done = {});
   bool busy() const { return busy_; }
   QString currentTitle() const { return title_; }
+  /// When the last job returned on the worker (the worker idle from then on); the GUI thread
+  /// learns it later, after the events queued before it and the job's Done.
+  std::chrono::steady_clock::time_point lastJobReturned() const { return job_returned_; }
 
  public Q_SLOTS:
   void cancel();
@@ -43,6 +47,7 @@ class EngineController : public QObject {
   std::shared_ptr<ProgressSink> sink_;
   bool busy_ = false;
   QString title_;
+  std::chrono::steady_clock::time_point job_returned_;
 };
 
 }  // namespace ui

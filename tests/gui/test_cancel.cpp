@@ -28,6 +28,8 @@ class TestCancel : public QObject {
   QTemporaryDir dir_;
   QString project_path_;
   std::vector<double> latencies_s_;
+  /// Press to the job's return on the worker (the GUI's redraw of the kept state excluded).
+  std::vector<double> worker_latencies_s_;
 
   static Stage reachedStage(const MainWindow& w) {
     const auto snap = w.pipeline()->snapshot();
@@ -46,8 +48,11 @@ class TestCancel : public QObject {
     while (w.engine()->busy()) QTest::qWait(5);
     const double latency =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - pressed).count();
-    qInfo("%s cancelled after %d ms: idle %.3f s later", pipeline::stageName(stage), after_ms,
-          latency);
+    const double worker =
+        std::chrono::duration<double>(w.engine()->lastJobReturned() - pressed).count();
+    worker_latencies_s_.push_back(std::max(0.0, worker));  // < 0: it ended as it was pressed
+    qInfo("%s cancelled after %d ms: worker idle %.3f s later, GUI idle (state shown) %.3f s",
+          pipeline::stageName(stage), after_ms, worker, latency);
     return latency;
   }
 
@@ -68,7 +73,7 @@ class TestCancel : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.workspace() != nullptr && !w.engine()->busy(), kStageTimeoutMs);
 
     // The scene graph: the keyframes' submaps and descriptors, retrieval, ICP, the RTK prior.
-    for (int after_ms : {1500, 6000, 15000, 25000, 40000}) {
+    for (int after_ms : {1000, 3000, 5000, 8000, 12000}) {
       const double latency = cancelAfter(w, Stage::SceneGraph, after_ms);
       QVERIFY2(latency > -2.0, "the scene graph did not start");
       if (latency < 0) continue;  // it ended first: nothing to measure
@@ -92,10 +97,17 @@ class TestCancel : public QObject {
       QVERIFY(int(reachedStage(w)) >= int(Stage::Coarse));
     }
 
+    QCOMPARE(worker_latencies_s_.size(), latencies_s_.size());
+    for (size_t i = 0; i < latencies_s_.size(); ++i)  // the worker returns before the GUI knows
+      QVERIFY(worker_latencies_s_[i] <= latencies_s_[i]);
     std::sort(latencies_s_.begin(), latencies_s_.end());
     const double median = latencies_s_[latencies_s_.size() / 2], worst = latencies_s_.back();
     qInfo("Cancel to idle over %zu presses: median %.3f s, max %.3f s", latencies_s_.size(), median,
           worst);
+    std::sort(worker_latencies_s_.begin(), worker_latencies_s_.end());
+    qInfo("Cancel to the worker's return over %zu presses: median %.3f s, max %.3f s",
+          worker_latencies_s_.size(), worker_latencies_s_[worker_latencies_s_.size() / 2],
+          worker_latencies_s_.back());
     // The figures (median 0.3 s, max 1 s) are bench-cancel's on an idle machine; here
     // ctest runs another test beside this one and Mesa renders each snapshot, so the bound
     // is looser: still ten times under the minutes Cancel used to wait.
