@@ -11,6 +11,7 @@
 #include "io/session.h"
 #include "pipeline/report_json.h"
 #include "pipeline/run.h"
+#include "pipeline/scene_problem.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
 
@@ -136,6 +137,33 @@ class TestRobustness : public QObject {
     QCOMPARE(pipeline::rtkStatus(o.run, 2), std::string("rtk_bias_corrected"));
     QVERIFY((o.run.rtk_bias_by_coarse.at(2) - bias).norm() < 0.2);
     QVERIFY2(o.ate_m[2] < 0.1, qPrintable(QString::number(o.ate_m[2])));
+    // Both steps are on the session's record: its loops broke, then the offset came off.
+    const pipeline::Flag *broke = nullptr, *corrected = nullptr;
+    for (const auto* f : o.run.flagsOf(2)) {
+      if (f->code == "rtk_loop_disagreement") broke = f;
+      if (f->code == "rtk_bias_corrected") corrected = f;
+    }
+    QVERIFY(broke && corrected);
+    QVERIFY(broke->figure > pipeline::kMinLoopDisagreementM && broke->unit == "m");
+    QVERIFY(std::abs(corrected->figure - bias_m) < 0.2);
+  }
+
+  // With the clock offset given rather than estimated (raw timestamps, no time alignment)
+  // nothing can be retried: a session whose RTK then misses its odometry on fixed epochs is
+  // flagged rtk_suspect, with the misfit in σ as the figure, and keeps its RTK.
+  void aMisfitWithAGivenOffsetIsSuspect() {
+    pipeline::RunOptions options;
+    options.time_alignment = false;  // the sessions' clocks are seconds apart: 0 s is wrong
+    const auto o = runWith(sessions_, options);
+    int suspect = 0;
+    for (int s = 0; s < int(sessions_.size()); ++s)
+      for (const auto* f : o.run.flagsOf(s))
+        if (f->code == "rtk_suspect") {
+          ++suspect;
+          QVERIFY(f->figure > 5.0 && f->unit == "σ");
+          QCOMPARE(pipeline::rtkStatus(o.run, s), std::string("suspect"));
+        }
+    QVERIFY2(suspect == int(sessions_.size()), qPrintable(QString::number(suspect)));
   }
 
   // A clock offset the flight does not pin down (its pooled σ over the limit) is flagged on
