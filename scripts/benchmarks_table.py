@@ -3,6 +3,7 @@
 
   robustness --count N --seed S --out pg.json   ->  scripts/benchmarks_table.py proving-ground pg.json
   bench-cancel --out cancel.json                ->  scripts/benchmarks_table.py cancel cancel.json
+  robustness --faults --out faults.json         ->  scripts/benchmarks_table.py faults faults.json
 
 Only the standard library: the figures come from the JSON, nothing is recomputed here except
 the per-survey rows' worst offset.
@@ -83,7 +84,27 @@ def cancel(path):
               f"{number(r.get('median_s'))} | {number(r.get('max_s'))} |")
 
 
+def faults(path):
+    rows = json.load(open(path))
+    if not rows:
+        return
+    name = rows[0]["faulty_session"]
+    print(f"| fault | {name} ATE | {name} status | its flags | others' ATE (clean) "
+          "| others, worst ÷ clean |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        faulty = r["ate_m"].index(r["faulty_ate_m"])
+        others = " / ".join(f"{a:.3f} ({c:.3f})" for i, (a, c) in
+                            enumerate(zip(r["ate_m"], r["clean_ate_m"])) if i != faulty)
+        own = sorted({f.split(":")[0] for f in r["flags"]
+                      if f.split(": ", 1)[-1].startswith(name + ":")})
+        print(f"| {r['fault']} | {r['faulty_ate_m']:.3f} | {r['faulty_status']} | "
+              f"{', '.join(own) or '–'} | {others} | {r['others_worst_ratio']:.2f} |")
+
+
+TABLES = {"proving-ground": proving_ground, "cancel": cancel, "faults": faults}
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("proving-ground", "cancel"):
+    if len(sys.argv) != 3 or sys.argv[1] not in TABLES:
         sys.exit(__doc__)
-    (proving_ground if sys.argv[1] == "proving-ground" else cancel)(sys.argv[2])
+    TABLES[sys.argv[1]](sys.argv[2])

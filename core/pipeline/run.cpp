@@ -502,7 +502,7 @@ void StagedRun::checkHeldSpans(size_t k) {
     std::snprintf(
         text, sizeof text,
         "%s: %.1f s of its track (%.1f–%.1f s, %.0f m flown) is held by no fixed RTK and no "
-        "loop to a held session; where fixed RTK checks it, its odometry drifts "
+        "loop to a held session; measured where it is held, its odometry drifts "
         "%.2f m over %.0f m%s (limit %.2f m): the map there may be off by that much",
         session.info.name.c_str(), worst->end_s - worst->start_s, worst->start_s - t0,
         worst->end_s - t0, worst->length_m, worst->predicted_error_m, worst->length_m,
