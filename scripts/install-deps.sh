@@ -22,6 +22,8 @@ packages=(
   poppler-utils
   # A CJK font, so that the zh_CN screenshots (and a Chinese desktop) show glyphs, not boxes
   fonts-wqy-microhei
+  # The `cluster` tests start a single-node Slurm cluster (scripts/slurm-local.sh)
+  slurm-wlm munge
 )
 
 missing=()

@@ -59,6 +59,14 @@ set_tests_properties(layout_rules_allow_downward_includes PROPERTIES LABELS "cor
                      FAIL_REGULAR_EXPRESSION "downward.cpp|own_folder.cpp" PASS_REGULAR_EXPRESSION "Layout rules broken")
 
 add_subdirectory(core)
+# The demo preset run as a job on a single-node Slurm cluster started by scripts/slurm-local.sh
+# equals the same run on this machine (poses to 1e-6 m, LAS point records); skipped without
+# slurm-wlm and munge.
+add_test(NAME cluster_slurm_run_equals_local
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_run.sh
+                 $<TARGET_FILE:uav-mapfusion-cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_slurm_run_equals_local PROPERTIES
+                     LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 900)
 if(UMF_BUILD_GUI)
   add_subdirectory(gui)
   add_test(NAME gui_has_no_qt5
