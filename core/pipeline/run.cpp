@@ -228,9 +228,13 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     reresolve();
   }
   r.timings_s["scene_graph"] = secondsSince(t0);
-  // resetTo(Import) cleared the timings; the own-frame alignment's, if it ran, is the first.
+  // resetTo(Import) cleared the timings but for the own-frame alignment's (if it ran): the
+  // stage's total goes first, its parts after it.
+  StageTimings own_frame = std::move(r.stage_timings);
+  r.stage_timings.clear();
   recordTimings(r, {clock.stop("scene_graph", double(r.scene_graph.keyframes.keyframes.size()),
                                "keyframes")});
+  recordTimings(r, own_frame);
   recordTimings(r, r.scene_graph.timings);
   adoptSceneGraph();
   return {};
