@@ -101,6 +101,161 @@
     </message>
 </context>
 <context>
+    <name>ParameterHelp</name>
+    <message>
+        <source>A new keyframe after this much travel</source>
+        <translation>移动这么远后取一个新关键帧</translation>
+    </message>
+    <message>
+        <source>… or after this much rotation</source>
+        <translation>……或旋转这么多之后</translation>
+    </message>
+    <message>
+        <source>Share of a submap&apos;s points that must find a plane in the other for a loop</source>
+        <translation>一个子图中须在另一子图里找到平面的点所占比例，才算回环</translation>
+    </message>
+    <message>
+        <source>Point-to-plane RMSE a verified loop may have</source>
+        <translation>已验证回环允许的点到平面 RMSE</translation>
+    </message>
+    <message>
+        <source>Inter-session loops must agree with the sessions&apos; RTK-only placement (within %1 m plus %2 of the path)</source>
+        <translation>跨架次回环须与各架次仅凭 RTK 的定位一致（误差在 %1 m 加路径长度的 %2 以内）</translation>
+    </message>
+    <message>
+        <source>Where the descriptor links two sessions by fewer than %1 loops, keyframes their RTK places within %2 m are proposed as loops and verified by ICP</source>
+        <translation>描述子连接两个架次的回环少于 %1 个时，RTK 定位相距 %2 m 以内的关键帧被提议为回环，并由 ICP 验证</translation>
+    </message>
+    <message>
+        <source>After the rigid placement in the root frame, a pose graph of the odometry and the accepted loops (no RTK) closes the drift where the sessions meet</source>
+        <translation>在根坐标系中刚性放置之后，由里程计和已接受回环（不含 RTK）组成的位姿图消除架次交汇处的漂移</translation>
+    </message>
+    <message>
+        <source>A loop may turn one level odometry frame into the other by at most this about a horizontal axis (180: off, for odometry without an IMU)</source>
+        <translation>回环绕水平轴把一个水平的里程计坐标系转到另一个时，最多允许这么大角度（180：关闭，用于没有 IMU 的里程计）</translation>
+    </message>
+    <message>
+        <source>Two loops agree on a session pair&apos;s transform within this (plus %1 of the path)</source>
+        <translation>两个回环对架次对变换的估计相差在此值以内（加路径长度的 %1）即视为一致</translation>
+    </message>
+    <message>
+        <source>v_th: the start-up window begins at the first speed above this</source>
+        <translation>v_th：启动窗口从速度首次超过此值时开始</translation>
+    </message>
+    <message>
+        <source>T: length of the start-up window (refinement and RTK-to-scene fit)</source>
+        <translation>T：启动窗口的长度（用于精化和 RTK 到场景的拟合）</translation>
+    </message>
+    <message>
+        <source>Seconds of motion the DTW compares (longer windows pick up odometry scale error)</source>
+        <translation>DTW 比较的运动时长（窗口越长越容易受里程计尺度误差影响）</translation>
+    </message>
+    <message>
+        <source>Least σ of the refined clock offset (the pooled fit&apos;s own σ when larger), carried into the RTK covariance along the track (σ² v²)</source>
+        <translation>精化后时钟偏移的最小 σ（合并拟合自身的 σ 更大时取后者），沿航迹计入 RTK 协方差（σ² v²）</translation>
+    </message>
+    <message>
+        <source>The chosen clock offset refined on every RTK-fixed segment at once (similarity plus drift per segment); off: the start-up or window estimate as it is</source>
+        <translation>所选时钟偏移在所有 RTK 固定解段上一次性精化（相似变换加每段漂移）；关闭：直接使用启动窗口或分窗口的估计</translation>
+    </message>
+    <message>
+        <source>A session whose clock offset σ exceeds this is flagged clock_offset_uncertain</source>
+        <translation>时钟偏移 σ 超过此值的架次标记为 clock_offset_uncertain</translation>
+    </message>
+    <message>
+        <source>A session whose clock offset σ times its flying speed (90th percentile) exceeds this is flagged clock_offset_uncertain</source>
+        <translation>时钟偏移 σ 乘以飞行速度（第 90 百分位）超过此值的架次标记为 clock_offset_uncertain</translation>
+    </message>
+    <message>
+        <source>Off: RTK is used with its raw timestamps</source>
+        <translation>关闭：RTK 使用其原始时间戳</translation>
+    </message>
+    <message>
+        <source>Off: LiDAR-only (odometry and loops)</source>
+        <translation>关闭：仅用激光雷达（里程计和回环）</translation>
+    </message>
+    <message>
+        <source>Cauchy loss scale of the loop factors, in whitened units</source>
+        <translation>回环因子 Cauchy 损失的尺度，以白化单位计</translation>
+    </message>
+    <message>
+        <source>Huber loss scale of the RTK factors, in whitened units</source>
+        <translation>RTK 因子 Huber 损失的尺度，以白化单位计</translation>
+    </message>
+    <message>
+        <source>On: roll and pitch between keyframes held to the tilt σ below (LIO front ends); off: they drift like yaw</source>
+        <translation>开启：关键帧之间的横滚和俯仰受下面的倾斜 σ 约束（LIO 前端）；关闭：它们像航向一样漂移</translation>
+    </message>
+    <message>
+        <source>Roll / pitch uncertainty between two keyframes of an IMU-aided front end</source>
+        <translation>IMU 辅助前端两个关键帧之间横滚 / 俯仰的不确定度</translation>
+    </message>
+    <message>
+        <source>Absolute roll / pitch error of an IMU-aided front end; each keyframe keeps its up axis within it</source>
+        <translation>IMU 辅助前端横滚 / 俯仰的绝对误差；每个关键帧的竖直轴保持在此范围内</translation>
+    </message>
+    <message>
+        <source>RTK factors of a fixed solution within this window share one receiver error and weigh as one measurement</source>
+        <translation>此时间窗口内固定解的 RTK 因子共享同一接收机误差，合计按一次测量加权</translation>
+    </message>
+    <message>
+        <source>How long a float / single solution&apos;s error stays correlated; its factors within this window weigh as one measurement</source>
+        <translation>浮点解 / 单点解误差保持相关的时长；此窗口内的因子合计按一次测量加权</translation>
+    </message>
+    <message>
+        <source>A stretch held by no fixed RTK and no loop is flagged when the session&apos;s odometry, measured where fixed RTK checks it, drifts more than this over such a stretch</source>
+        <translation>既无固定解 RTK 也无回环约束的航段，若该架次里程计（在有固定解 RTK 检核处测得）在同样长度的航段上漂移超过此值，则被标记</translation>
+    </message>
+    <message>
+        <source>On: a frame&apos;s plane factor counts every plane cluster it touches; off: one measurement per frame, as the paper writes it</source>
+        <translation>开启：一帧的平面因子计入它接触的每个平面簇；关闭：每帧一次测量，与论文一致</translation>
+    </message>
+    <message>
+        <source>A voxel is a plane when sqrt(λ3) of its points is below this</source>
+        <translation>体素内点的 sqrt(λ3) 低于此值时视为平面</translation>
+    </message>
+    <message>
+        <source>The planarity test tightens down to this</source>
+        <translation>平面性检验逐步收紧到此值</translation>
+    </message>
+    <message>
+        <source>The fine stage&apos;s RTK factors of a fixed solution within this window weigh as one measurement; longer lets the planes set the sessions&apos; relative alignment</source>
+        <translation>精细阶段中此窗口内固定解的 RTK 因子合计按一次测量加权；窗口越长，架次间的相对对齐越由平面决定</translation>
+    </message>
+    <message>
+        <source>A fine step that makes the plane map thicker than this share is dropped and ends the stage</source>
+        <translation>使平面地图变厚超过此比例的精细步骤被丢弃，并结束该阶段</translation>
+    </message>
+    <message>
+        <source>Root voxel of the plane map (split up to twice)</source>
+        <translation>平面地图的根体素（最多再细分两次）</translation>
+    </message>
+    <message>
+        <source>A fine step that thickens the map is halved this many times before it is dropped</source>
+        <translation>使地图变厚的精细步骤在被丢弃前最多减半这么多次</translation>
+    </message>
+    <message>
+        <source>Most re-association iterations</source>
+        <translation>重新关联的最多迭代次数</translation>
+    </message>
+    <message>
+        <source>Consistent loops a session pair needs to be joined</source>
+        <translation>一对架次被连接所需的一致回环数</translation>
+    </message>
+    <message>
+        <source>Occupied %1 m height bins a BTC keypoint cell needs</source>
+        <translation>BTC 关键点单元所需的已占用 %1 m 高度分箱数</translation>
+    </message>
+    <message>
+        <source>Nearest database triangles each query triangle votes for</source>
+        <translation>每个查询三角形投票的最近数据库三角形数</translation>
+    </message>
+    <message>
+        <source>A query searches at most this many of its triangles, spread evenly (0: all)</source>
+        <translation>一次查询最多搜索这么多个三角形，均匀选取（0：全部）</translation>
+    </message>
+</context>
+<context>
     <name>ParameterLabels</name>
     <message>
         <source>Keyframe distance</source>

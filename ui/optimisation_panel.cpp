@@ -157,7 +157,6 @@ QWidget* OptimisationPanel::makeParameterForm() {
       groups[spec.group] = new QFormLayout(box);
       outer->addWidget(box);
     }
-    const QString tip = QString::fromStdString(spec.help);
     const QString group = QString::fromStdString(spec.group);
     const QString name = QString::fromStdString(spec.name);
     QWidget* editor = nullptr;
@@ -189,14 +188,15 @@ QWidget* OptimisationPanel::makeParameterForm() {
     editor->setObjectName(QStringLiteral("param_") + group + QStringLiteral("_") + name);
     auto* label = new QLabel(parameterLabel(spec));
     // The registry's specs live as long as the program: the retranslation may keep a pointer.
-    texts_.add(editor, [editor, label, tip, spec = &spec] {
+    texts_.add(editor, [editor, label, spec = &spec] {
       label->setText(parameterLabel(*spec));
       const double min = spec->min, max = spec->max;
       const auto stage = spec->stage;
-      editor->setToolTip(tip + tr("\nRange %1 … %2; changing it redoes the %3 onwards.")
-                                   .arg(min)
-                                   .arg(max)
-                                   .arg(PipelineController::stageTitle(stage)));
+      editor->setToolTip(parameterHelp(*spec) +
+                         tr("\nRange %1 … %2; changing it redoes the %3 onwards.")
+                             .arg(min)
+                             .arg(max)
+                             .arg(PipelineController::stageTitle(stage)));
       label->setToolTip(editor->toolTip());
     });
     groups[spec.group]->addRow(label, editor);

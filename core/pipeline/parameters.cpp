@@ -16,27 +16,61 @@ std::string percent(double share) {
   return shown(100.0 * share) + " %";
 }
 
+// A help text whose numbers come from the defaults: the translator sees the template with
+// %1, %2, … (so a translation keeps the numbers right when a default changes).
+struct Help {
+  std::string text;
+  std::vector<std::string> args;
+  Help(const char* plain) : text(plain) {}
+  Help(std::string with_placeholders, std::vector<std::string> values)
+      : text(std::move(with_placeholders)), args(std::move(values)) {}
+};
+
+// `help` with %1 … %9 replaced by its arguments.
+std::string filled(const Help& help) {
+  std::string out;
+  for (size_t i = 0; i < help.text.size(); ++i) {
+    const char c = help.text[i];
+    const size_t k = i + 1 < help.text.size() ? size_t(help.text[i + 1] - '1') : 99;
+    if (c == '%' && k < help.args.size()) {
+      out += help.args[k];
+      ++i;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void setHelp(ParameterSpec& s, Help help) {
+  s.help = filled(help);
+  s.help_template = std::move(help.text);
+  s.help_args = std::move(help.args);
+}
+
 ParameterSpec number(std::string group, std::string name, std::string label, std::string unit,
-                     std::string help, Stage stage, double min, double max,
+                     Help help, Stage stage, double min, double max,
                      std::function<double&(RunOptions&)> field) {
   ParameterSpec s;
   s.group = std::move(group), s.name = std::move(name), s.label = std::move(label);
-  s.unit = std::move(unit), s.help = std::move(help), s.stage = stage;
+  s.unit = std::move(unit), s.stage = stage;
+  setHelp(s, std::move(help));
   s.min = min, s.max = max, s.number = std::move(field);
   return s;
 }
 
-ParameterSpec flag(std::string group, std::string name, std::string label, std::string help,
-                   Stage stage, std::function<bool&(RunOptions&)> field) {
+ParameterSpec flag(std::string group, std::string name, std::string label, Help help, Stage stage,
+                   std::function<bool&(RunOptions&)> field) {
   ParameterSpec s;
   s.group = std::move(group), s.name = std::move(name), s.label = std::move(label);
-  s.help = std::move(help), s.stage = stage, s.flag = true, s.min = 0, s.max = 1;
+  s.stage = stage, s.flag = true, s.min = 0, s.max = 1;
+  setHelp(s, std::move(help));
   s.boolean = std::move(field);
   return s;
 }
 
-ParameterSpec whole(std::string group, std::string name, std::string label, std::string help,
-                    Stage stage, int min, int max, std::function<int&(RunOptions&)> field) {
+ParameterSpec whole(std::string group, std::string name, std::string label, Help help, Stage stage,
+                    int min, int max, std::function<int&(RunOptions&)> field) {
   ParameterSpec s = number(std::move(group), std::move(name), std::move(label), "", std::move(help),
                            stage, min, max, {});
   s.integer = true, s.whole = std::move(field);
@@ -61,16 +95,14 @@ std::vector<ParameterSpec> makeSpecs() {
              "Point-to-plane RMSE a verified loop may have", S::SceneGraph, 0.01, 2,
              [](RunOptions& o) -> double& { return o.scene_graph.loops.icp.max_rmse_m; }),
       flag("scene_graph", "rtk_gate", "RTK gate on inter loops",
-           "Inter-session loops must agree with the sessions' RTK-only placement (within " +
-               shown(d.scene_graph.graph.rtk_gate_m) + " m plus " +
-               percent(d.scene_graph.graph.rtk_gate_rate) + " of the path)",
+           {"Inter-session loops must agree with the sessions' RTK-only placement (within %1 m "
+            "plus %2 of the path)",
+            {shown(d.scene_graph.graph.rtk_gate_m), percent(d.scene_graph.graph.rtk_gate_rate)}},
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.graph.rtk_gate; }),
       flag("scene_graph", "rtk_proposals", "RTK-proposed loops",
-           "Where the descriptor links two sessions by fewer than " +
-               shown(d.scene_graph.proposals.below_loops) +
-               " loops, keyframes their RTK places within " +
-               shown(d.scene_graph.proposals.radius_m) +
-               " m are proposed as loops and verified by ICP",
+           {"Where the descriptor links two sessions by fewer than %1 loops, keyframes their "
+            "RTK places within %2 m are proposed as loops and verified by ICP",
+            {shown(d.scene_graph.proposals.below_loops), shown(d.scene_graph.proposals.radius_m)}},
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.proposals.enabled; }),
       flag("scene_graph", "refine_root_frame", "Bend sessions onto each other",
            "After the rigid placement in the root frame, a pose graph of the odometry and the "
@@ -83,8 +115,8 @@ std::vector<ParameterSpec> makeSpecs() {
              S::SceneGraph, 0.1, 180,
              [](RunOptions& o) -> double& { return o.scene_graph.loops.max_tilt_deg; }),
       number("scene_graph", "ransac_tolerance_m", "RANSAC tolerance", "m",
-             "Two loops agree on a session pair's transform within this (plus " +
-                 percent(d.scene_graph.graph.ransac_tolerance_rate) + " of the path)",
+             {"Two loops agree on a session pair's transform within this (plus %1 of the path)",
+              {percent(d.scene_graph.graph.ransac_tolerance_rate)}},
              S::SceneGraph, 0.1, 50,
              [](RunOptions& o) -> double& { return o.scene_graph.graph.ransac_tolerance_m; }),
       number("rtk", "speed_threshold_mps", "Motion threshold", "m/s",
@@ -181,8 +213,8 @@ std::vector<ParameterSpec> makeSpecs() {
             "Consistent loops a session pair needs to be joined", S::SceneGraph, 1, 20,
             [](RunOptions& o) -> int& { return o.scene_graph.graph.min_pair_loops; }),
       whole("scene_graph", "keypoint_min_bins", "Keypoint height bins",
-            "Occupied " + shown(d.scene_graph.btc.height_bin_m) +
-                " m height bins a BTC keypoint cell needs",
+            {"Occupied %1 m height bins a BTC keypoint cell needs",
+             {shown(d.scene_graph.btc.height_bin_m)}},
             S::SceneGraph, 1, 60,
             [](RunOptions& o) -> int& { return o.scene_graph.btc.summary_min; }),
       whole("scene_graph", "retrieval_neighbours", "Retrieval neighbours per triangle",

@@ -17,9 +17,12 @@ namespace umf::pipeline {
 struct ParameterSpec {
   std::string group;  ///< the project file's stage key: scene_graph, rtk, coarse, fine
   std::string name;
-  std::string label, unit, help;
-  Stage stage = Stage::SceneGraph;  ///< the first stage a change invalidates
-  bool flag = false;                ///< a yes/no parameter (else a number)
+  std::string label, unit;
+  std::string help;           ///< the help text in English, defaults filled in
+  std::string help_template;  ///< the same with %1, %2, … where `help_args` go (translatable)
+  std::vector<std::string> help_args;  ///< the defaults the help quotes, formatted
+  Stage stage = Stage::SceneGraph;     ///< the first stage a change invalidates
+  bool flag = false;                   ///< a yes/no parameter (else a number)
   bool integer = false;
   double min = 0.0, max = 0.0;  ///< numbers: the accepted range
   std::function<double&(RunOptions&)> number;

@@ -47,6 +47,31 @@ class TestTranslations : public QObject {
     QCOMPARE(umf::ui::parameterLabel(umf::pipeline::parameterSpecs().front()),
              QString::fromStdString(umf::pipeline::parameterSpecs().front().label));
   }
+  // The same for the help texts; a help that quotes a default gets the number from the
+  // registry in either language (no placeholder is left, the default appears in both).
+  void everyParameterHelpIsTranslated() {
+    const auto& listed = umf::ui::translatableParameterHelps();
+    QCOMPARE(listed.size(), umf::pipeline::parameterSpecs().size());
+    QTranslator translator;
+    QVERIFY(translator.load(QLocale(QStringLiteral("zh_CN")), QStringLiteral("uav-mapfusion"),
+                            QStringLiteral("_"), QStringLiteral(":/i18n")));
+    const auto& gate = *umf::pipeline::findParameter("scene_graph", "rtk_gate");
+    QCOMPARE(umf::ui::parameterHelp(gate), QString::fromStdString(gate.help));
+    QVERIFY(!gate.help_args.empty());
+    QCoreApplication::installTranslator(&translator);
+    for (const auto& spec : umf::pipeline::parameterSpecs()) {
+      bool found = false;
+      for (const char* help : listed) found = found || spec.help_template == help;
+      QVERIFY2(found, spec.help_template.c_str());
+      const QString shown = umf::ui::parameterHelp(spec);
+      QVERIFY2(!shown.isEmpty() && shown != QString::fromStdString(spec.help), spec.name.c_str());
+      QVERIFY2(!shown.contains(QLatin1Char('%')) || shown.contains(QStringLiteral(" %")),
+               qPrintable(shown));
+      for (const auto& value : spec.help_args)
+        QVERIFY2(shown.contains(QString::fromStdString(value)), qPrintable(shown));
+    }
+    QCoreApplication::removeTranslator(&translator);
+  }
 };
 
 QTEST_MAIN(TestTranslations)

@@ -1,6 +1,7 @@
 #include <QtTest>
 #include <functional>
 #include <map>
+#include <sstream>
 
 #include "pipeline/parameters.h"
 
@@ -146,6 +147,29 @@ class TestParameters : public QObject {
                                                      other.name)));
     }
     QCOMPARE(fields.size(), pipeline::parameterSpecs().size());
+  }
+
+  // A help text that quotes a default quotes the default in force (computed, not written
+  // twice), and every placeholder of its template is filled.
+  void helpTextsQuoteTheDefaults() {
+    const auto* gate = pipeline::findParameter("scene_graph", "rtk_gate");
+    QVERIFY(gate);
+    const pipeline::RunOptions d;
+    std::ostringstream metres;
+    metres << d.scene_graph.graph.rtk_gate_m;
+    const std::string quoted = "within " + metres.str();
+    QVERIFY2(gate->help.find(quoted) != std::string::npos,
+             gate->help.c_str());
+    QCOMPARE(gate->help_args.size(), size_t(2));
+    for (const auto& spec : pipeline::parameterSpecs()) {
+      QVERIFY2(!spec.help.empty() && !spec.help_template.empty(), spec.name.c_str());
+      for (size_t k = 1; k <= 9; ++k) {
+        const std::string placeholder = {'%', char('0' + k)};
+        QVERIFY2(spec.help.find(placeholder) == std::string::npos, spec.help.c_str());
+        QCOMPARE(spec.help_template.find(placeholder) != std::string::npos,
+                 k <= spec.help_args.size());
+      }
+    }
   }
 
   void loopDecisionsBecomeOverridesByIndex() {
