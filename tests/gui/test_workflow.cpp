@@ -3,6 +3,9 @@
 // submaps, reject a loop and watch the metrics change, undo it, toggle before / after, drape
 // the overlap raster, edit a parameter, save, recover an autosave, export a LAS that the
 // independent reader accepts. Screenshots of every panel go to the test artifacts.
+//
+// One window walks through the steps in order, one test function per step (Qt Test runs them
+// in the order written); each waits for a condition, never for a fixed time.
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
@@ -14,10 +17,13 @@
 #include <QStandardPaths>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QUndoStack>
 #include <QUndoView>
 #include <QtTest>
+#include <cstring>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -66,6 +72,35 @@ class TestWorkflow : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
   QString project_path_;
+  // The walk's window and what one step leaves for the next.
+  std::unique_ptr<MainWindow> w_;
+  QTimer ticker_;
+  int ticks_ = 0;              ///< GUI timer ticks: the GUI thread keeps serving during runs
+  double ate_coarse_ = 0.0;    ///< ATE after the coarse stage
+  MetricRow full_;             ///< metrics after the fine stage ran to convergence
+  graph::Loop chosen_;         ///< the inter-session loop rejected and restored
+  size_t history_before_ = 0;  ///< metric rows before the rejection
+
+  bool walk_broken_ = false;  ///< a step failed: the later ones would only repeat it
+
+  MainWindow& w() { return *w_; }
+
+  // The first step (it opens the walk's window) and the tests with windows of their own.
+  static bool standsAlone(const char* test) {
+    for (const char* name : {"openingShowsTheSessionsAndTheNextStep",
+                             "autosaveIsOfferedForRecovery", "removingAndAddingSessionsIsUndoable"})
+      if (std::strcmp(test, name) == 0) return true;
+    return false;
+  }
+
+  // Brings a dock to the front and lets it lay out before anything is grabbed.
+  void raiseDock(const char* name) {
+    auto* dock = w().findChild<QDockWidget*>(QString::fromLatin1(name));
+    QVERIFY2(dock, name);
+    dock->raise();
+    QTRY_VERIFY(dock->widget()->isVisible());
+    QCoreApplication::processEvents();
+  }
 
   static bool reached(const MainWindow& w, Stage stage, const QString& label = {}) {
     const auto snap = w.pipeline()->snapshot();
@@ -128,188 +163,204 @@ class TestWorkflow : public QObject {
     QVERIFY2(!project_path_.isEmpty(), error.c_str());
   }
 
-  void wholeWorkflow() {
-    MainWindow w;
-    w.resize(1700, 1050);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    int ticks = 0;  // the GUI thread keeps serving while the stages run
-    QTimer timer;
-    connect(&timer, &QTimer::timeout, [&] { ++ticks; });
-    timer.start(50);
+  void cleanupTestCase() { w_.reset(); }
 
-    w.openProject(project_path_);
-    QTRY_VERIFY_WITH_TIMEOUT(w.workspace() != nullptr && !w.engine()->busy(), kStageTimeoutMs);
-    QCOMPARE(w.sessionsPanel()->rowCount(), 4);
-    QVERIFY(!w.isWindowModified());
+  void init() {
+    if (standsAlone(QTest::currentTestFunction())) return;
+    if (walk_broken_ || !w_) QSKIP("an earlier step of the walk failed");
+  }
+
+  void cleanup() {
+    if (QTest::currentTestFailed()) walk_broken_ = true;
+  }
+
+  void openingShowsTheSessionsAndTheNextStep() {
+    w_ = std::make_unique<MainWindow>();
+    w().resize(1700, 1050);
+    w().show();
+    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    connect(&ticker_, &QTimer::timeout, this, [this] { ++ticks_; });
+    ticker_.start(50);
+    w().openProject(project_path_);
+    QTRY_VERIFY_WITH_TIMEOUT(w().workspace() != nullptr && !w().engine()->busy(), kStageTimeoutMs);
+    QCOMPARE(w().sessionsPanel()->rowCount(), 4);
+    QVERIFY(!w().isWindowModified());
     // The hint names the state and the next action, not "open a project" with one open.
-    QVERIFY2(w.optimisationPanel()->hintText().contains(QStringLiteral("Next:</b> 1. Scene Graph")),
-             qPrintable(w.optimisationPanel()->hintText()));
+    QVERIFY2(
+        w().optimisationPanel()->hintText().contains(QStringLiteral("Next:</b> 1. Scene Graph")),
+        qPrintable(w().optimisationPanel()->hintText()));
+  }
 
-    // 1. Scene graph, from the optimisation panel's button.
-    const int ticks_before = ticks;
-    QTest::mouseClick(button(w, "runSceneGraph"), Qt::LeftButton);
-    QVERIFY(w.engine()->busy());
-    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::SceneGraph), kStageTimeoutMs);
-    QVERIFY2(ticks - ticks_before > 20, qPrintable(QString::number(ticks - ticks_before)));
-    auto* graph = w.sceneGraphPanel()->graphView();
+  void sceneGraphRunsFromThePanel() {
+    const int ticks_before = ticks_;
+    QTest::mouseClick(button(w(), "runSceneGraph"), Qt::LeftButton);
+    QVERIFY(w().engine()->busy());
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w(), Stage::SceneGraph), kStageTimeoutMs);
+    QVERIFY2(ticks_ - ticks_before > 20, qPrintable(QString::number(ticks_ - ticks_before)));
+    auto* graph = w().sceneGraphPanel()->graphView();
     QCOMPARE(graph->nodeCount(), 4);
     QCOMPARE(graph->componentCount(), 1);
     QVERIFY2(graph->edgeCount() >= 3, qPrintable(QString::number(graph->edgeCount())));
-    w.findChild<QDockWidget*>(QStringLiteral("sceneGraphDock"))->raise();
-    QTest::qWait(100);
+    raiseDock("sceneGraphDock");
     // Click the middle of the first edge: its loops are listed.
-    const auto snap = w.pipeline()->snapshot();
+    const auto snap = w().pipeline()->snapshot();
     const auto& edge = *std::find_if(snap->graph.edges.begin(), snap->graph.edges.end(),
                                      [](const auto& e) { return e.connected; });
     const QPointF mid = 0.5 * (graph->nodePosition(edge.a) + graph->nodePosition(edge.b));
     QTest::mouseClick(graph, Qt::LeftButton, {}, mid.toPoint());
-    auto* edge_loops = w.sceneGraphPanel()->edgeLoops();
+    auto* edge_loops = w().sceneGraphPanel()->edgeLoops();
     QCOMPARE(edge_loops->rowCount(), edge.loops_accepted + edge.loops_rejected);
     edge_loops->selectRow(0);
     const QImage graph_png =
-        test::grabAndSave(w.sceneGraphPanel(), QStringLiteral("workflow_scene_graph"));
-    QVERIFY(distinctColours(graph_png, w.sceneGraphPanel()->palette().base().color()) >= 4);
-    // The chosen loop's two submaps, placed by ICP.
-    QMetaObject::invokeMethod(&w, [&] { w.showLoopSubmaps(0, true); });
-    QTRY_VERIFY(w.viewport()->pointCount() > 1000);
-    QTest::qWait(300);
+        test::grabAndSave(w().sceneGraphPanel(), QStringLiteral("workflow_scene_graph"));
+    QVERIFY(distinctColours(graph_png, w().sceneGraphPanel()->palette().base().color()) >= 4);
+  }
+
+  void aLoopsSubmapsAreShownPlacedByIcp() {
+    QMetaObject::invokeMethod(w_.get(), [this] { w().showLoopSubmaps(0, true); });
+    QTRY_VERIFY(w().viewport()->pointCount() > 1000);
     const QImage submaps =
-        test::grabAndSave(w.viewport(), QStringLiteral("workflow_loop_submaps_after_icp"));
+        test::grabAndSave(w().viewport(), QStringLiteral("workflow_loop_submaps_after_icp"));
     QVERIFY(distinctColours(submaps, QColor(25, 28, 34)) >= 2);
+  }
 
-    // A manual loop by picking: two clicks on the trajectories choose the keyframes, their
-    // submaps are shown before ICP, and confirming adds the loop (undone again right after).
-    {
-      const auto snap_sg = w.pipeline()->snapshot();
-      w.startManualLoopPick();
-      QCOMPARE(w.manualLoopPickStep(), 1);
-      w.viewport()->setView(widgets::ViewDirection::Top);
-      QTest::qWait(200);
-      size_t first_b = 0;  // the first keyframe of another session
-      while (first_b < snap_sg->keyframes.size() && snap_sg->keyframes[first_b].session == 0)
-        ++first_b;
-      QVERIFY(first_b < snap_sg->keyframes.size());
-      const QPoint at_a = w.viewport()->project(snap_sg->keyframes[0].position).toPoint();
-      const QPoint at_b = w.viewport()->project(snap_sg->keyframes[first_b].position).toPoint();
-      // The keyframe under a click (another may be drawn within the 20 px tolerance).
-      auto under = [&](const QPoint& at, int k) {
-        return k >= 0 &&
-               QLineF(w.viewport()->project(snap_sg->keyframes[size_t(k)].position), at).length() <=
-                   20.0;
-      };
-      QTest::mouseClick(w.viewport(), Qt::LeftButton, {}, at_a);
-      QCOMPARE(w.manualLoopPickStep(), 2);
-      QCOMPARE(w.viewport()->markerCount(), size_t(1));
-      const int picked_a = w.pickedKeyframes().first;
-      QVERIFY(under(at_a, picked_a));
-      const int expected_b = w.keyframeAt(at_b);  // before the click re-fits the camera
-      QVERIFY(under(at_b, expected_b) && expected_b != picked_a);
-      QTest::mouseClick(w.viewport(), Qt::LeftButton, {}, at_b);
-      QCOMPARE(w.manualLoopPickStep(), 3);
-      const int picked_b = w.pickedKeyframes().second;
-      QCOMPARE(picked_b, expected_b);
-      // The pair's submaps, before ICP, in two session colours.
-      QVERIFY(w.viewport()->pointCount() > 1000);
-      QCOMPARE(w.viewport()->cloud().session_id.front(), uint16_t(1));
-      QCOMPARE(w.viewport()->cloud().session_id.back(), uint16_t(2));
-      QTest::qWait(200);
-      test::grabAndSave(w.viewport(), QStringLiteral("workflow_manual_loop_picked"));
-      const int undo_count = w.document()->undoStack()->count();
-      QVERIFY(w.confirmPickedLoop());
-      QCOMPARE(w.manualLoopPickStep(), 0);
-      QCOMPARE(w.document()->undoStack()->count(), undo_count + 1);
-      const auto& added = w.document()->project().loop_decisions.back();
-      QCOMPARE(added.verdict, project::LoopVerdict::AddManual);
-      const auto& kf_a = snap_sg->keyframes[size_t(picked_a)];
-      const auto& kf_b = snap_sg->keyframes[size_t(picked_b)];
-      QCOMPARE(added.session_a, snap_sg->session_ids[size_t(kf_a.session)]);
-      QCOMPARE(added.session_b, snap_sg->session_ids[size_t(kf_b.session)]);
-      QCOMPARE(added.time_a, kf_a.t_s);
-      QCOMPARE(added.time_b, kf_b.t_s);
-      QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy(), kStageTimeoutMs);
-      w.document()->undoStack()->undo();
-      QVERIFY(w.document()->project().loop_decisions.empty());
-      QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::SceneGraph), kStageTimeoutMs);
-      w.viewport()->setView(widgets::ViewDirection::Iso);
-    }
+  // A manual loop by picking: two clicks on the trajectories choose the keyframes, their
+  // submaps are shown before ICP, and confirming adds the loop (undone again right after).
+  void aManualLoopIsPickedOnTheTrajectories() {
+    const auto snap_sg = w().pipeline()->snapshot();
+    w().startManualLoopPick();
+    QCOMPARE(w().manualLoopPickStep(), 1);
+    w().viewport()->setView(widgets::ViewDirection::Top);
+    QCoreApplication::processEvents();
+    size_t first_b = 0;  // the first keyframe of another session
+    while (first_b < snap_sg->keyframes.size() && snap_sg->keyframes[first_b].session == 0)
+      ++first_b;
+    QVERIFY(first_b < snap_sg->keyframes.size());
+    const QPoint at_a = w().viewport()->project(snap_sg->keyframes[0].position).toPoint();
+    const QPoint at_b = w().viewport()->project(snap_sg->keyframes[first_b].position).toPoint();
+    // The keyframe under a click (another may be drawn within the 20 px tolerance).
+    auto under = [&](const QPoint& at, int k) {
+      return k >= 0 &&
+             QLineF(w().viewport()->project(snap_sg->keyframes[size_t(k)].position), at).length() <=
+                 20.0;
+    };
+    QTest::mouseClick(w().viewport(), Qt::LeftButton, {}, at_a);
+    QCOMPARE(w().manualLoopPickStep(), 2);
+    QCOMPARE(w().viewport()->markerCount(), size_t(1));
+    const int picked_a = w().pickedKeyframes().first;
+    QVERIFY(under(at_a, picked_a));
+    const int expected_b = w().keyframeAt(at_b);  // before the click re-fits the camera
+    QVERIFY(under(at_b, expected_b) && expected_b != picked_a);
+    QTest::mouseClick(w().viewport(), Qt::LeftButton, {}, at_b);
+    QCOMPARE(w().manualLoopPickStep(), 3);
+    const int picked_b = w().pickedKeyframes().second;
+    QCOMPARE(picked_b, expected_b);
+    // The pair's submaps, before ICP, in two session colours.
+    QVERIFY(w().viewport()->pointCount() > 1000);
+    QCOMPARE(w().viewport()->cloud().session_id.front(), uint16_t(1));
+    QCOMPARE(w().viewport()->cloud().session_id.back(), uint16_t(2));
+    test::grabAndSave(w().viewport(), QStringLiteral("workflow_manual_loop_picked"));
+    const int undo_count = w().document()->undoStack()->count();
+    QVERIFY(w().confirmPickedLoop());
+    QCOMPARE(w().manualLoopPickStep(), 0);
+    QCOMPARE(w().document()->undoStack()->count(), undo_count + 1);
+    const auto& added = w().document()->project().loop_decisions.back();
+    QCOMPARE(added.verdict, project::LoopVerdict::AddManual);
+    const auto& kf_a = snap_sg->keyframes[size_t(picked_a)];
+    const auto& kf_b = snap_sg->keyframes[size_t(picked_b)];
+    QCOMPARE(added.session_a, snap_sg->session_ids[size_t(kf_a.session)]);
+    QCOMPARE(added.session_b, snap_sg->session_ids[size_t(kf_b.session)]);
+    QCOMPARE(added.time_a, kf_a.t_s);
+    QCOMPARE(added.time_b, kf_b.t_s);
+    QTRY_VERIFY_WITH_TIMEOUT(!w().engine()->busy(), kStageTimeoutMs);
+    w().document()->undoStack()->undo();
+    QVERIFY(w().document()->project().loop_decisions.empty());
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w(), Stage::SceneGraph), kStageTimeoutMs);
+    w().viewport()->setView(widgets::ViewDirection::Iso);
+  }
 
-    // 2. RTK, 3. coarse, 4. one fine step, then to convergence.
-    QVERIFY(w.optimisationPanel()->hintText().contains(QStringLiteral("2. RTK Alignment")));
-    QTest::mouseClick(button(w, "runRtk"), Qt::LeftButton);
-    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Rtk), kStageTimeoutMs);
-    QVERIFY(w.optimisationPanel()->hintText().contains(QStringLiteral("3. Coarse")));
-    const double ate_rtk = w.pipeline()->snapshot()->metrics.ate_m;
-    QTest::mouseClick(button(w, "runCoarse"), Qt::LeftButton);
-    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Coarse), kStageTimeoutMs);
-    const double ate_coarse = w.pipeline()->snapshot()->metrics.ate_m;
+  // 2. RTK, 3. coarse: the coarse graph halves the RTK-only error at least.
+  void rtkThenCoarseReduceTheError() {
+    QVERIFY(w().optimisationPanel()->hintText().contains(QStringLiteral("2. RTK Alignment")));
+    QTest::mouseClick(button(w(), "runRtk"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w(), Stage::Rtk), kStageTimeoutMs);
+    QVERIFY(w().optimisationPanel()->hintText().contains(QStringLiteral("3. Coarse")));
+    const double ate_rtk = w().pipeline()->snapshot()->metrics.ate_m;
+    QTest::mouseClick(button(w(), "runCoarse"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w(), Stage::Coarse), kStageTimeoutMs);
+    ate_coarse_ = w().pipeline()->snapshot()->metrics.ate_m;
     const bool small = !qEnvironmentVariableIsSet("UMF_WORKFLOW_PROJECT");
-    QVERIFY2(ate_coarse < 0.5 * ate_rtk && (!small || ate_coarse < 0.15),
-             qPrintable(QStringLiteral("ATE rtk %1 coarse %2").arg(ate_rtk).arg(ate_coarse)));
-    QTest::mouseClick(button(w, "stepFine"), Qt::LeftButton);
-    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Fine, QStringLiteral("fine 1")), kStageTimeoutMs);
-    QCOMPARE(w.pipeline()->snapshot()->scenes.front().fine.size(), size_t(1));
-    QTest::mouseClick(button(w, "runFine"), Qt::LeftButton);
-    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+    QVERIFY2(ate_coarse_ < 0.5 * ate_rtk && (!small || ate_coarse_ < 0.15),
+             qPrintable(QStringLiteral("ATE rtk %1 coarse %2").arg(ate_rtk).arg(ate_coarse_)));
+  }
+
+  // 4. One fine step, then to convergence: every iteration is a row of its own.
+  void fineStepThenToConvergence() {
+    QTest::mouseClick(button(w(), "stepFine"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w(), Stage::Fine, QStringLiteral("fine 1")), kStageTimeoutMs);
+    QCOMPARE(w().pipeline()->snapshot()->scenes.front().fine.size(), size_t(1));
+    QTest::mouseClick(button(w(), "runFine"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w(), Stage::Fine) && w().pipeline()->snapshot()->fine_done,
                              kStageTimeoutMs);
-    const MetricRow full = w.pipeline()->snapshot()->metrics;
-    QVERIFY(std::abs(full.ate_m - ate_coarse) < 0.01);  // fine keeps the coarse ATE within 1 cm
-    QVERIFY(full.thickness_m > 0.0);
-    QCOMPARE(w.optimisationPanel()->metricsTable()->rowCount(),
-             int(w.pipeline()->history().size()));
-    // Every fine iteration of "To Convergence" is a row of its own: fine 1 … fine N.
-    {
-      const size_t iterations = w.pipeline()->snapshot()->scenes.front().fine.size();
-      QVERIFY(iterations >= 2);
-      QStringList labels;
-      for (const auto& row : w.pipeline()->history()) labels << row.label;
-      for (size_t k = 1; k <= iterations; ++k)
-        QVERIFY2(labels.contains(QStringLiteral("fine %1").arg(k)), qPrintable(labels.join(", ")));
-      QCOMPARE(labels.back(), QStringLiteral("fine %1").arg(iterations));
-      QVERIFY(w.optimisationPanel()->hintText().contains(QStringLiteral("Export Accuracy Report")));
-    }
-    QVERIFY(w.optimisationPanel()->curve()->seriesCount() >= 2);
-    w.findChild<QDockWidget*>(QStringLiteral("optimisationDock"))->raise();
-    QTest::qWait(200);
-    test::grabAndSave(w.optimisationPanel(), QStringLiteral("workflow_optimisation_panel"));
-    const QImage map = test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_fine"));
+    full_ = w().pipeline()->snapshot()->metrics;
+    QVERIFY(std::abs(full_.ate_m - ate_coarse_) < 0.01);  // fine keeps the coarse ATE within 1 cm
+    QVERIFY(full_.thickness_m > 0.0);
+    QCOMPARE(w().optimisationPanel()->metricsTable()->rowCount(),
+             int(w().pipeline()->history().size()));
+    const size_t iterations = w().pipeline()->snapshot()->scenes.front().fine.size();
+    QVERIFY(iterations >= 2);
+    QStringList labels;
+    for (const auto& row : w().pipeline()->history()) labels << row.label;
+    for (size_t k = 1; k <= iterations; ++k)
+      QVERIFY2(labels.contains(QStringLiteral("fine %1").arg(k)), qPrintable(labels.join(", ")));
+    QCOMPARE(labels.back(), QStringLiteral("fine %1").arg(iterations));
+    QVERIFY(w().optimisationPanel()->hintText().contains(QStringLiteral("Export Accuracy Report")));
+    QVERIFY(w().optimisationPanel()->curve()->seriesCount() >= 2);
+    raiseDock("optimisationDock");
+    test::grabAndSave(w().optimisationPanel(), QStringLiteral("workflow_optimisation_panel"));
+    const QImage map = test::grabAndSave(w().viewport(), QStringLiteral("workflow_viewport_fine"));
     QVERIFY(distinctColours(map, QColor(25, 28, 34)) >= 4);
-    QVERIFY(w.viewport()->overlayLineCount() >= 4);  // trajectories and loop edges
-    // Colour by the RTK prediction's σ: a scalar per point, larger in dropouts.
-    auto* colour = w.findChild<QComboBox*>(QStringLiteral("colorMode"));
+    QVERIFY(w().viewport()->overlayLineCount() >= 4);  // trajectories and loop edges
+  }
+
+  // Colour by the RTK prediction's σ: a scalar per point, larger in dropouts.
+  void theMapIsColouredByRtkSigma() {
+    auto* colour = w().findChild<QComboBox*>(QStringLiteral("colorMode"));
     colour->setCurrentIndex(4);
-    QCOMPARE(w.viewport()->colorMode(), widgets::ColorMode::Scalar);
-    const auto range = w.viewport()->colorRange();
+    QCOMPARE(w().viewport()->colorMode(), widgets::ColorMode::Scalar);
+    const auto range = w().viewport()->colorRange();
     QVERIFY2(range.first > 0.0 && range.second < 5.0 && range.second > range.first,
              qPrintable(QStringLiteral("%1 .. %2").arg(range.first).arg(range.second)));
-    QTest::qWait(200);
-    test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_rtk_sigma"));
+    test::grabAndSave(w().viewport(), QStringLiteral("workflow_viewport_rtk_sigma"));
     colour->setCurrentIndex(3);  // session
+  }
 
-    // Overlap QA: every overlapping pair, a drawn raster, the draped difference.
-    w.findChild<QDockWidget*>(QStringLiteral("overlapDock"))->raise();
-    QTest::qWait(100);
-    // A session's own colour, chosen by the user (undoable like every decision).
-    w.document()->setSessionColor(1, 0xffffff);
-    QCOMPARE(w.viewport()->sessionColorOf(1), QColor(255, 255, 255));
-    w.document()->undoStack()->undo();
-    QCOMPARE(w.viewport()->sessionColorOf(1), widgets::sessionColor(1));
-    auto* pairs = w.overlapPanel()->pairsTable();
+  // A session's own colour, chosen by the user (undoable like every decision).
+  void aSessionColourIsAnUndoableDecision() {
+    w().document()->setSessionColor(1, 0xffffff);
+    QCOMPARE(w().viewport()->sessionColorOf(1), QColor(255, 255, 255));
+    w().document()->undoStack()->undo();
+    QCOMPARE(w().viewport()->sessionColorOf(1), widgets::sessionColor(1));
+  }
+
+  // Overlap QA: every overlapping pair, a drawn raster, the draped difference.
+  void overlapQaShowsThePairsBroughtTogether() {
+    raiseDock("overlapDock");
+    auto* pairs = w().overlapPanel()->pairsTable();
     QVERIFY(pairs->rowCount() >= 3);
-    QVERIFY(!w.overlapPanel()->rasterView()->pixmap().isNull());
-    const QImage overlap =
-        test::grabAndSave(w.overlapPanel(), QStringLiteral("workflow_overlap_qa"));
-    QVERIFY(test::countNonBackground(w.overlapPanel()->rasterView()->grab().toImage(),
-                                     w.overlapPanel()->palette().window().color()) > 1000);
+    QVERIFY(!w().overlapPanel()->rasterView()->pixmap().isNull());
+    test::grabAndSave(w().overlapPanel(), QStringLiteral("workflow_overlap_qa"));
+    QVERIFY(test::countNonBackground(w().overlapPanel()->rasterView()->grab().toImage(),
+                                     w().overlapPanel()->palette().window().color()) > 1000);
     QString csv_error;
     const QString csv = dir_.filePath(QStringLiteral("overlap.csv"));
-    QVERIFY2(w.overlapPanel()->exportCsv(csv, &csv_error), qPrintable(csv_error));
+    QVERIFY2(w().overlapPanel()->exportCsv(csv, &csv_error), qPrintable(csv_error));
     QFile csv_file(csv);
     QVERIFY(csv_file.open(QIODevice::ReadOnly));
     QCOMPARE(csv_file.readAll().count('\n'), pairs->rowCount() + 1);
     // Against the RTK-only georeference, the optimisation has brought the surfaces together.
-    const auto& qa_now = w.pipeline()->snapshot()->overlap;
-    const auto& qa_rtk = w.pipeline()->snapshot()->overlap_unoptimised;
+    const auto& qa_now = w().pipeline()->snapshot()->overlap;
+    const auto& qa_rtk = w().pipeline()->snapshot()->overlap_unoptimised;
     QCOMPARE(qa_rtk.size(), qa_now.size());
     double worst_now = 0.0, worst_rtk = 0.0;
     for (size_t k = 0; k < qa_now.size(); ++k)
@@ -317,19 +368,21 @@ class TestWorkflow : public QObject {
       worst_rtk = std::max(worst_rtk, qa_rtk[k].dz_abs_p95_m);
     QVERIFY2(worst_now < 0.5 * worst_rtk,
              qPrintable(QStringLiteral("%1 vs %2").arg(worst_now).arg(worst_rtk)));
-    w.overlapPanel()->showWhen(OverlapPanel::When::BeforeOptimisation);
-    test::grabAndSave(w.overlapPanel(), QStringLiteral("workflow_overlap_qa_before_optimisation"));
-    w.overlapPanel()->showWhen(OverlapPanel::When::AfterLastStep);
-    w.drapeOverlap(w.pipeline()->snapshot()->overlap.front());
-    QCOMPARE(w.viewport()->colorMode(), widgets::ColorMode::Scalar);
-    QTest::qWait(200);
-    test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_overlap_draped"));
+    w().overlapPanel()->showWhen(OverlapPanel::When::BeforeOptimisation);
+    test::grabAndSave(w().overlapPanel(),
+                      QStringLiteral("workflow_overlap_qa_before_optimisation"));
+    w().overlapPanel()->showWhen(OverlapPanel::When::AfterLastStep);
+    w().drapeOverlap(w().pipeline()->snapshot()->overlap.front());
+    QCOMPARE(w().viewport()->colorMode(), widgets::ColorMode::Scalar);
+    test::grabAndSave(w().viewport(), QStringLiteral("workflow_viewport_overlap_draped"));
+  }
 
-    // Reject an accepted inter-session loop: the run is recomputed and the metrics change.
-    w.findChild<QDockWidget*>(QStringLiteral("loopsDock"))->raise();
-    auto* loops = w.loopsPanel();
+  // Reject an accepted inter-session loop: the run is recomputed and the metrics change.
+  void rejectingALoopChangesTheMetrics() {
+    raiseDock("loopsDock");
+    auto* loops = w().loopsPanel();
     loops->setFilter(1, QString());  // accepted only
-    const auto before = w.pipeline()->snapshot();
+    const auto before = w().pipeline()->snapshot();
     int row = -1;
     for (int r = 0; r < loops->visibleRows(); ++r)
       if (before->loops[size_t(loops->loopAtRow(r))].kind == graph::LoopKind::Inter) {
@@ -337,80 +390,92 @@ class TestWorkflow : public QObject {
         break;
       }
     QVERIFY(row >= 0);
-    const auto chosen = before->loops[size_t(loops->loopAtRow(row))];
+    chosen_ = before->loops[size_t(loops->loopAtRow(row))];
     loops->table()->selectRow(row);
-    const size_t history_before = w.pipeline()->history().size();
+    history_before_ = w().pipeline()->history().size();
     QTest::mouseClick(loops->findChild<QPushButton*>(QStringLiteral("rejectLoop")), Qt::LeftButton);
-    QVERIFY(w.isWindowModified());
-    QCOMPARE(w.document()->project().loop_decisions.size(), size_t(1));
-    QTRY_VERIFY_WITH_TIMEOUT(w.pipeline()->history().size() > history_before &&
-                                 reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+    QVERIFY(w().isWindowModified());
+    QCOMPARE(w().document()->project().loop_decisions.size(), size_t(1));
+    QTRY_VERIFY_WITH_TIMEOUT(w().pipeline()->history().size() > history_before_ &&
+                                 reached(w(), Stage::Fine) && w().pipeline()->snapshot()->fine_done,
                              kStageTimeoutMs);
-    auto after = w.pipeline()->snapshot();
-    int index = findLoop(*after, chosen.time_a, chosen.time_b);
+    const auto after = w().pipeline()->snapshot();
+    const int index = findLoop(*after, chosen_.time_a, chosen_.time_b);
     QVERIFY(index >= 0);
     QVERIFY(!after->loops[size_t(index)].accepted);
     QCOMPARE(QString::fromStdString(after->loops[size_t(index)].reason),
              QStringLiteral("rejected by the user"));
     // One fewer at least: a pair left with fewer than min_pair_loops loses the other one too.
-    QVERIFY(after->metrics.loops_accepted < full.loops_accepted);
-    QVERIFY2(after->metrics.cost != full.cost || after->metrics.thickness_m != full.thickness_m,
+    QVERIFY(after->metrics.loops_accepted < full_.loops_accepted);
+    QVERIFY2(after->metrics.cost != full_.cost || after->metrics.thickness_m != full_.thickness_m,
              "the metrics did not respond to the rejected loop");
     loops->setFilter(0, QString());
     test::grabAndSave(loops, QStringLiteral("workflow_loop_review_after_reject"));
-    test::grabAndSave(w.undoView(), QStringLiteral("workflow_history"));
-    QCOMPARE(w.undoView()->stack()->count(), 1);
+    test::grabAndSave(w().undoView(), QStringLiteral("workflow_history"));
+    QCOMPARE(w().undoView()->stack()->count(), 1);
+  }
 
-    // Before / after toggle.
-    QVERIFY(!after->cloud_before.empty());
-    w.showBefore(true);
-    QCOMPARE(w.viewport()->pointCount(), after->cloud_before.size());
-    w.showBefore(false);
-    QCOMPARE(w.viewport()->pointCount(), after->cloud.size());
+  void beforeAndAfterToggle() {
+    const auto now = w().pipeline()->snapshot();
+    QVERIFY(!now->cloud_before.empty());
+    w().showBefore(true);
+    QCOMPARE(w().viewport()->pointCount(), now->cloud_before.size());
+    w().showBefore(false);
+    QCOMPARE(w().viewport()->pointCount(), now->cloud.size());
+  }
 
-    // Undo: the loop is accepted again and the metrics come back.
-    w.document()->undoStack()->undo();
-    QVERIFY(!w.isWindowModified());
-    QTRY_VERIFY_WITH_TIMEOUT(w.pipeline()->history().size() > history_before + 1 &&
-                                 reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+  // Undo: the loop is accepted again and the metrics come back.
+  void undoingTheRejectionBringsTheMetricsBack() {
+    w().document()->undoStack()->undo();
+    QVERIFY(!w().isWindowModified());
+    QTRY_VERIFY_WITH_TIMEOUT(w().pipeline()->history().size() > history_before_ + 1 &&
+                                 reached(w(), Stage::Fine) && w().pipeline()->snapshot()->fine_done,
                              kStageTimeoutMs);
-    after = w.pipeline()->snapshot();
-    index = findLoop(*after, chosen.time_a, chosen.time_b);
+    const auto after = w().pipeline()->snapshot();
+    const int index = findLoop(*after, chosen_.time_a, chosen_.time_b);
     QVERIFY(index >= 0 && after->loops[size_t(index)].accepted);
-    QCOMPARE(after->metrics.loops_accepted, full.loops_accepted);
-    QVERIFY2(std::abs(after->metrics.ate_m - full.ate_m) < 0.005,
-             qPrintable(QStringLiteral("%1 vs %2").arg(after->metrics.ate_m).arg(full.ate_m)));
+    QCOMPARE(after->metrics.loops_accepted, full_.loops_accepted);
+    QVERIFY2(std::abs(after->metrics.ate_m - full_.ate_m) < 0.005,
+             qPrintable(QStringLiteral("%1 vs %2").arg(after->metrics.ate_m).arg(full_.ate_m)));
+  }
 
-    // A parameter edit is a decision too: undoable, and it redoes its stage onwards.
-    w.document()->setParameter(QStringLiteral("fine"), QStringLiteral("max_iterations"), 1, false);
-    QVERIFY(w.isWindowModified());
-    auto* editor = qobject_cast<QSpinBox*>(w.optimisationPanel()->parameterEditor(
+  // A parameter edit is a decision too: undoable, and it redoes its stage onwards.
+  void aParameterEditRedoesItsStageAndUndoes() {
+    w().document()->setParameter(QStringLiteral("fine"), QStringLiteral("max_iterations"), 1,
+                                 false);
+    QVERIFY(w().isWindowModified());
+    auto* editor = qobject_cast<QSpinBox*>(w().optimisationPanel()->parameterEditor(
         QStringLiteral("fine"), QStringLiteral("max_iterations")));
     QVERIFY(editor);
     QCOMPARE(editor->value(), 1);
-    QTRY_VERIFY_WITH_TIMEOUT(reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done &&
-                                 w.pipeline()->snapshot()->scenes.front().fine.size() == 1,
+    QTRY_VERIFY_WITH_TIMEOUT(reached(w(), Stage::Fine) && w().pipeline()->snapshot()->fine_done &&
+                                 w().pipeline()->snapshot()->scenes.front().fine.size() == 1,
                              kStageTimeoutMs);
-    w.document()->undoStack()->undo();
+    w().document()->undoStack()->undo();
     QCOMPARE(editor->value(), 5);
-    QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy(), kStageTimeoutMs);
+    QTRY_VERIFY_WITH_TIMEOUT(!w().engine()->busy(), kStageTimeoutMs);
+  }
 
-    // Save with a decision in it; the file holds it.
+  // Save with a decision in it; the file holds it.
+  void savingKeepsTheDecisions() {
+    auto* loops = w().loopsPanel();
     loops->setFilter(1, QString());
     loops->table()->selectRow(0);
     loops->rejectSelected();
     const QString saved = dir_.filePath(QStringLiteral("saved.umf.json"));
-    QVERIFY(w.saveProjectAs(saved));
-    QVERIFY(!w.isWindowModified());
+    QVERIFY(w().saveProjectAs(saved));
+    QVERIFY(!w().isWindowModified());
     auto reloaded = project::loadProject(saved.toStdString());
     QVERIFY(reloaded.has_value());
     QCOMPARE(reloaded->loop_decisions.size(), size_t(1));
     QCOMPARE(reloaded->loop_decisions[0].verdict, project::LoopVerdict::Reject);
-    QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy() && w.pipeline()->snapshot()->fine_done,
+    QTRY_VERIFY_WITH_TIMEOUT(!w().engine()->busy() && w().pipeline()->snapshot()->fine_done,
                              kStageTimeoutMs);
+  }
 
-    // Export: LAS that the independent reader accepts, PLY, trajectories.
-    ExportDialog* dialog = w.showExportDialog();
+  // Export: LAS that the independent reader accepts, PLY, trajectories.
+  void exportWritesWhatTheIndependentReaderAccepts() {
+    ExportDialog* dialog = w().showExportDialog();
     const QString out = dir_.filePath(QStringLiteral("export"));
     dialog->setFolder(out);
     QVERIFY(dialog->startExport());
@@ -420,53 +485,59 @@ class TestWorkflow : public QObject {
     QVERIFY(QFile::exists(out + QStringLiteral("/map.las")));
     QVERIFY(QFile::exists(out + QStringLiteral("/map.ply")));
     QVERIFY(QFile::exists(out + QStringLiteral("/trajectory_") +
-                          w.pipeline()->snapshot()->session_names[0] + QStringLiteral(".txt")));
+                          w().pipeline()->snapshot()->session_names[0] + QStringLiteral(".txt")));
     validateLas(out + QStringLiteral("/map.las"));
-    test::grabAndSave(&w, QStringLiteral("workflow_main_window"));
+    test::grabAndSave(w_.get(), QStringLiteral("workflow_main_window"));
+  }
 
-    // Checkpoints: imported as an undoable decision, the current map checked at once, the
-    // dock and the viewport markers show them, and the accuracy report carries their table.
+  // Checkpoints: imported as an undoable decision, the current map checked at once, the
+  // dock and the viewport markers show them.
+  void checkpointsCheckTheCurrentMap() {
     QString checkpoint_csv =
         QFileInfo(project_path_).dir().filePath(QStringLiteral("survey/checkpoints.csv"));
     if (!QFile::exists(checkpoint_csv))
       checkpoint_csv = QFileInfo(project_path_).dir().filePath(QStringLiteral("checkpoints.csv"));
     QVERIFY2(QFile::exists(checkpoint_csv), qPrintable(checkpoint_csv));
-    const int undo_before_checkpoints = w.document()->undoStack()->count();
-    const bool had_checkpoints = !w.document()->project().checkpoints_path.empty();  // the demo
-    w.importCheckpoints(checkpoint_csv);
-    QCOMPARE(w.document()->undoStack()->count(),
+    const int undo_before_checkpoints = w().document()->undoStack()->count();
+    const bool had_checkpoints = !w().document()->project().checkpoints_path.empty();  // the demo
+    w().importCheckpoints(checkpoint_csv);
+    QCOMPARE(w().document()->undoStack()->count(),
              undo_before_checkpoints + (had_checkpoints ? 0 : 1));
     QTRY_VERIFY_WITH_TIMEOUT(
-        w.pipeline()->snapshot()->checkpoints.has_value() && !w.engine()->busy(), kStageTimeoutMs);
-    const auto& checked = *w.pipeline()->snapshot()->checkpoints;
+        w().pipeline()->snapshot()->checkpoints.has_value() && !w().engine()->busy(),
+        kStageTimeoutMs);
+    const auto& checked = *w().pipeline()->snapshot()->checkpoints;
     QVERIFY2(checked.figures.count_v >= 30, qPrintable(QString::number(checked.figures.count_v)));
     QVERIFY2(checked.figures.rmse_v_m > 0.0 && checked.figures.rmse_v_m < 0.06,
              qPrintable(QString::number(checked.figures.rmse_v_m)));
-    QCOMPARE(w.checkpointsPanel()->table()->rowCount(), int(checked.residuals.size()));
-    QCOMPARE(w.viewport()->markerCount(), checked.residuals.size());
-    QCOMPARE(w.pipeline()->history().back().checkpoint_rmse_v_m, checked.figures.rmse_v_m);
-    w.findChild<QDockWidget*>(QStringLiteral("checkpointsDock"))->raise();
-    QTest::qWait(200);
-    test::grabAndSave(w.checkpointsPanel(), QStringLiteral("workflow_checkpoints"));
-    test::grabAndSave(w.viewport(), QStringLiteral("workflow_viewport_checkpoints"));
+    QCOMPARE(w().checkpointsPanel()->table()->rowCount(), int(checked.residuals.size()));
+    QCOMPARE(w().viewport()->markerCount(), checked.residuals.size());
+    QCOMPARE(w().pipeline()->history().back().checkpoint_rmse_v_m, checked.figures.rmse_v_m);
+    raiseDock("checkpointsDock");
+    test::grabAndSave(w().checkpointsPanel(), QStringLiteral("workflow_checkpoints"));
+    test::grabAndSave(w().viewport(), QStringLiteral("workflow_viewport_checkpoints"));
+  }
 
-    // The accuracy class chosen in the Checkpoints dock is a project decision the report tests.
-    auto* class_v = w.findChild<QDoubleSpinBox*>(QStringLiteral("accuracyClassV"));
+  // The accuracy class chosen in the Checkpoints dock is a project decision the report tests;
+  // File → Export Accuracy Report uses the same engine as the CLI's `report`, PDF and HTML.
+  void theAccuracyReportCarriesTheCheckpointsAndFigures() {
+    QVERIFY(w().pipeline()->snapshot()->checkpoints.has_value());
+    const auto& checked = *w().pipeline()->snapshot()->checkpoints;
+    auto* class_v = w().findChild<QDoubleSpinBox*>(QStringLiteral("accuracyClassV"));
     QVERIFY(class_v);
     class_v->setValue(5.0);
     Q_EMIT class_v->editingFinished();
-    QCOMPARE(w.document()->project().export_settings.class_rmse_v_m, 0.05);
-    // File → Export Accuracy Report: the same engine as the CLI's `report`, PDF and HTML.
+    QCOMPARE(w().document()->project().export_settings.class_rmse_v_m, 0.05);
     const QString report_pdf = dir_.filePath(QStringLiteral("accuracy-report.pdf"));
     const QString report_html = dir_.filePath(QStringLiteral("accuracy-report.html"));
-    QVERIFY(w.exportReport(report_pdf));
-    QVERIFY(w.exportReport(report_html));
+    QVERIFY(w().exportReport(report_pdf));
+    QVERIFY(w().exportReport(report_html));
     QVERIFY(QFileInfo(report_pdf).size() > 5000);
     QFile html_file(report_html);
     QVERIFY(html_file.open(QIODevice::ReadOnly));
     const QString html = QString::fromUtf8(html_file.readAll());
     QVERIFY(html.contains(QStringLiteral("Positional accuracy report")));
-    QVERIFY(html.contains(w.pipeline()->snapshot()->session_names[0]));
+    QVERIFY(html.contains(w().pipeline()->snapshot()->session_names[0]));
     const QString rmse_v_cm = QString::number(100.0 * checked.figures.rmse_v_m, 'f', 1);
     QVERIFY2(html.contains(QStringLiteral("vertical (RMSE<sub>V</sub>)")), "no checkpoint table");
     QVERIFY2(html.contains(QStringLiteral("<td>%1</td>").arg(rmse_v_cm)), qPrintable(rmse_v_cm));
@@ -474,49 +545,52 @@ class TestWorkflow : public QObject {
                               ? QStringLiteral("<td>meets 5.0 cm</td>")
                               : QStringLiteral("does not meet</b> 5.0 cm")));
     // Its figures: the MOGP-RTK chart of every session, the scene graph, the overlap rasters.
-    const auto& names = w.pipeline()->snapshot()->session_names;
+    const auto& names = w().pipeline()->snapshot()->session_names;
     for (const auto& name : names)
       QVERIFY2(html.contains(name + QStringLiteral(": MOGP-RTK uncertainty")), qPrintable(name));
     QVERIFY(html.contains(QStringLiteral("Figure: the scene graph")));
     QCOMPARE(int(html.count(QStringLiteral("Figure: height difference"))),
-             int(w.pipeline()->snapshot()->overlap.size()));
+             int(w().pipeline()->snapshot()->overlap.size()));
+  }
 
-    // Re-verify the chosen loop by ICP: a fresh measurement, the same verdict on the same data.
-    {
-      const auto snap_before = w.pipeline()->snapshot();
-      const int i = findLoop(*snap_before, chosen.time_a, chosen.time_b);
-      QVERIFY(i >= 0);
-      const size_t history_reverify = w.pipeline()->history().size();
-      QVERIFY(w.pipeline()->reverifyLoops({size_t(i)}));
-      QTRY_VERIFY_WITH_TIMEOUT(
-          w.pipeline()->history().size() > history_reverify && !w.engine()->busy(),
-          kStageTimeoutMs);
-      const auto& again = w.pipeline()->snapshot()->loops[size_t(i)];
-      QCOMPARE(again.verified, snap_before->loops[size_t(i)].verified);
-      QVERIFY(std::abs(again.icp_rmse_m - snap_before->loops[size_t(i)].icp_rmse_m) < 1e-3);
-      QCOMPARE(again.votes, snap_before->loops[size_t(i)].votes);
-    }
+  // Re-verify the chosen loop by ICP: a fresh measurement, the same verdict on the same data.
+  void reverifyingALoopGivesTheSameVerdict() {
+    const auto snap_before = w().pipeline()->snapshot();
+    const int i = findLoop(*snap_before, chosen_.time_a, chosen_.time_b);
+    QVERIFY(i >= 0);
+    const size_t history_reverify = w().pipeline()->history().size();
+    QVERIFY(w().pipeline()->reverifyLoops({size_t(i)}));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w().pipeline()->history().size() > history_reverify && !w().engine()->busy(),
+        kStageTimeoutMs);
+    const auto& again = w().pipeline()->snapshot()->loops[size_t(i)];
+    QCOMPARE(again.verified, snap_before->loops[size_t(i)].verified);
+    QVERIFY(std::abs(again.icp_rmse_m - snap_before->loops[size_t(i)].icp_rmse_m) < 1e-3);
+    QCOMPARE(again.votes, snap_before->loops[size_t(i)].votes);
+  }
 
-    // A manual loop between the keyframes of the loop chosen above: verified by ICP from the
-    // current relative pose, kept against RANSAC.
-    const auto& kfs = w.pipeline()->snapshot()->keyframes;
+  // A manual loop between the keyframes of the loop chosen above: verified by ICP from the
+  // current relative pose, kept against RANSAC.
+  void aManualLoopFromTheLoopsPanelIsKept() {
+    const auto& kfs = w().pipeline()->snapshot()->keyframes;
     size_t kf_a = kfs.size(), kf_b = kfs.size();
     for (size_t k = 0; k < kfs.size(); ++k) {
-      if (kfs[k].session == chosen.session_a && std::abs(kfs[k].t_s - chosen.time_a) < 1e-6)
+      if (kfs[k].session == chosen_.session_a && std::abs(kfs[k].t_s - chosen_.time_a) < 1e-6)
         kf_a = k;
-      if (kfs[k].session == chosen.session_b && std::abs(kfs[k].t_s - chosen.time_b) < 1e-6)
+      if (kfs[k].session == chosen_.session_b && std::abs(kfs[k].t_s - chosen_.time_b) < 1e-6)
         kf_b = k;
     }
     QVERIFY(kf_a < kfs.size() && kf_b < kfs.size());
-    const size_t history_manual = w.pipeline()->history().size();
-    loops->addManualLoop(kf_a, kf_b);
-    QTRY_VERIFY_WITH_TIMEOUT(w.pipeline()->history().size() > history_manual &&
-                                 reached(w, Stage::Fine) && w.pipeline()->snapshot()->fine_done,
+    const size_t history_manual = w().pipeline()->history().size();
+    w().loopsPanel()->addManualLoop(kf_a, kf_b);
+    QTRY_VERIFY_WITH_TIMEOUT(w().pipeline()->history().size() > history_manual &&
+                                 reached(w(), Stage::Fine) && w().pipeline()->snapshot()->fine_done,
                              kStageTimeoutMs);
-    const auto& with_manual = w.pipeline()->snapshot()->loops;
+    const auto& with_manual = w().pipeline()->snapshot()->loops;
     QVERIFY(std::any_of(with_manual.begin(), with_manual.end(),
                         [](const graph::Loop& l) { return l.manual && l.accepted; }));
-    QVERIFY(ticks > 100);
+    QVERIFY(ticks_ > 100);
+    w_.reset();  // the walk ends here; the tests below open windows of their own
   }
 
   void autosaveIsOfferedForRecovery() {
