@@ -2,7 +2,7 @@
 add_executable(uav-mapfusion-cli main_cli.cpp cli_commands.cpp cli_options.cpp cli_support.cpp
                                  cli_bench.cpp cli_run.cpp cli_ablation.cpp
                                  cli_robustness.cpp cli_cancel.cpp cli_checkpoints.cpp
-                                 cli_report.cpp)
+                                 cli_report.cpp cli_workflow.cpp)
 target_link_libraries(uav-mapfusion-cli PRIVATE umf_core nlohmann_json::nlohmann_json)
 umf_project_target(uav-mapfusion-cli)
 if(UMF_BUILD_GUI)  # `report --out FILE.pdf` prints with Qt Gui (no widgets, no VTK)

@@ -18,6 +18,7 @@
 #include "io/tum.h"
 #include "pipeline/input_check.h"
 #include "pipeline/rtk_json.h"
+#include "pipeline/workspace.h"
 #include "rtk/time_alignment.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
@@ -31,6 +32,8 @@ void printUsage(std::FILE* out) {
       "\n"
       "commands:\n"
       "  presets                          list the simulator presets\n"
+      "  demo-project --out DIR           the GUI's built-in demo project (simulated into DIR\n"
+      "                                   once); prints its project file\n"
       "  simulate --preset NAME [--seed N] [--sessions K] [--scale K] [--no-reference-map]\n"
       "           --out DIR              write a simulated multi-session survey; --scale:\n"
       "                                   K x longer flights over a K x larger area at the\n"
@@ -87,6 +90,19 @@ void printUsage(std::FILE* out) {
       "  bench-cancel [--preset NAME] [--seed N] [--trials K] [--stage STAGE] [--out FILE.json]\n"
       "                                   Cancel at K random moments inside each stage: time\n"
       "                                   until the worker stops (median / max per stage)\n"
+      "  batch <project.json> --out DIR [--engine local|slurm] [--submit] [--status]\n"
+      "        [--tiles N] [--tile-size M] [--cache DIR] [--partition P] [--account A]\n"
+      "        [--solve-cpus K] [--crs utm|enu] [--stride N]\n"
+      "                                   the pipeline as resumable steps on a cache: here\n"
+      "                                   one after the other, or as Slurm job arrays\n"
+      "                                   chained by afterok (--submit submits them); only\n"
+      "                                   steps whose output is missing run; --status says\n"
+      "                                   which are done (exit 0 when all are)\n"
+      "  prepare <project.json> --session ID --out DIR [--cache DIR]\n"
+      "  solve <project.json> --out DIR [--cache DIR]\n"
+      "  export <project.json> --tile i/N --out DIR [--cache DIR] [--tile-size M]\n"
+      "  merge-tiles <project.json> --out DIR [--tiles N] [--cache DIR]\n"
+      "                                   one step of the batch workflow (what its jobs run)\n"
       "  --version                        versions of the engine's libraries\n"
       "\n"
       "--set takes the parameter names of the project file and the GUI's parameter tab,\n"
@@ -122,6 +138,22 @@ int checkCommand(const Options& options) {
   }
   if (options.has("json")) std::printf("%s\n", report.dump(2).c_str());
   return all_ok ? 0 : 1;
+}
+
+int demoProjectCommand(const Options& options) {
+  const auto out = options.value("out");
+  if (!out) {
+    std::fprintf(stderr, "demo-project: --out DIR is required\n");
+    return 2;
+  }
+  auto progress = terminalProgress(options.has("quiet"), "simulating ");
+  auto path = pipeline::ensureDemoProject(*out, progress);
+  if (!path) {
+    std::fprintf(stderr, "\ndemo-project: %s\n", path.error().describe().c_str());
+    return 1;
+  }
+  std::printf("%s\n", path->c_str());
+  return 0;
 }
 
 int listPresets(const Options&) {
@@ -173,6 +205,7 @@ int simulate(const Options& options) {
 }
 
 int exportMapCommand(const Options& options) {
+  if (options.value("tile")) return exportTileCommand(options);  // a workflow's map part
   const auto out = options.value("out");
   if (!out || options.positional.empty()) {
     std::fprintf(stderr, "export: session folders and --out DIR are required\n");
@@ -334,6 +367,7 @@ int rtkAlignCommand(const Options& options) {
 int runCommand(const std::string& command, const std::vector<std::string>& args) {
   const std::map<std::string, int (*)(const Options&)> commands = {
       {"presets", &listPresets},
+      {"demo-project", &demoProjectCommand},
       {"simulate", &simulate},
       {"export", &exportMapCommand},
       {"rtk-align", &rtkAlignCommand},
@@ -347,6 +381,10 @@ int runCommand(const std::string& command, const std::vector<std::string>& args)
       {"checkpoints", &checkpointsCommand},
       {"report", &reportCommand},
       {"check", &checkCommand},
+      {"prepare", &prepareCommand},
+      {"solve", &solveCommand},
+      {"merge-tiles", &mergeTilesCommand},
+      {"batch", &batchCommand},
   };
   auto it = commands.find(command);
   if (it == commands.end()) {

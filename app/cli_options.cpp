@@ -43,12 +43,22 @@ struct NumericRange {
 // Every numeric option and the values it accepts.
 const std::map<std::string, NumericRange>& numericOptions() {
   static const std::map<std::string, NumericRange> ranges = {
-      {"seed", {true, 0, 4294967295.0}},     {"sessions", {true, 0, 1000}},
-      {"stride", {true, 1, 100000}},         {"count", {true, 1, 100000}},
-      {"first", {true, 0, 100000}},          {"clock-offset", {false, -1e10, 1e10}},
-      {"refine-window", {false, 0.01, 600}}, {"voxel", {false, 1e-4, 100}},
-      {"trials", {true, 1, 1000}},           {"scale", {false, 0.01, 64}},
-      {"class-v", {false, 0, 100}},          {"class-h", {false, 0, 100}},
+      {"seed", {true, 0, 4294967295.0}},
+      {"sessions", {true, 0, 1000}},
+      {"stride", {true, 1, 100000}},
+      {"count", {true, 1, 100000}},
+      {"first", {true, 0, 100000}},
+      {"clock-offset", {false, -1e10, 1e10}},
+      {"refine-window", {false, 0.01, 600}},
+      {"voxel", {false, 1e-4, 100}},
+      {"trials", {true, 1, 1000}},
+      {"scale", {false, 0.01, 64}},
+      {"class-v", {false, 0, 100}},
+      {"class-h", {false, 0, 100}},
+      {"tiles", {true, 1, 4096}},
+      {"tile-size", {false, 1, 100000}},
+      {"session", {true, 1, 65535}},
+      {"solve-cpus", {true, 1, 1024}},
   };
   return ranges;
 }
@@ -76,11 +86,12 @@ std::string checkNumeric(const std::string& name, const std::string& text) {
 
 tl::expected<Options, std::string> parseOptions(const std::vector<std::string>& args) {
   static const std::set<std::string> with_value = {
-      "out",          "preset",     "seed",          "sessions", "until",    "gt",
-      "points",       "format",     "crs",           "poses",    "stride",   "voxel",
-      "clock-offset", "projection", "refine-window", "set",      "variants", "count",
-      "first",        "trials",     "stage",         "scale",    "formats",  "checkpoints",
-      "class-v",      "class-h",    "title"};
+      "out",          "preset",     "seed",          "sessions",  "until",     "gt",
+      "points",       "format",     "crs",           "poses",     "stride",    "voxel",
+      "clock-offset", "projection", "refine-window", "set",       "variants",  "count",
+      "first",        "trials",     "stage",         "scale",     "formats",   "checkpoints",
+      "class-v",      "class-h",    "title",         "tiles",     "tile-size", "tile",
+      "session",      "cache",      "engine",        "partition", "account",   "solve-cpus"};
   Options options;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];

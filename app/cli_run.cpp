@@ -6,6 +6,7 @@
 
 #include "cli_support.h"
 #include "pipeline/parameters.h"
+#include "pipeline/project_run.h"
 #include "pipeline/report_json.h"
 #include "pipeline/run.h"
 #include "pipeline/run_outputs.h"
@@ -25,21 +26,13 @@ struct RunInputs {
 tl::expected<RunInputs, std::string> runInputs(const std::vector<std::string>& args) {
   RunInputs in;
   if (args.size() == 1 && std::filesystem::path(args[0]).extension() == ".json") {
-    auto project = project::loadProject(args[0]);
+    // As the GUI and the batch workflow's steps read it, with the same RTK cache.
+    auto project = pipeline::loadProjectRun(args[0]);
     if (!project) return tl::unexpected(project.error().describe());
-    std::vector<std::string> folders;
-    std::vector<int> ids;
-    for (const auto& e : project->sessions) folders.push_back(e.path), ids.push_back(e.id);
-    // The project's height reference applies exactly as in the GUI.
-    auto sessions = loadSessions(folders, pipeline::importOptionsFor(*project), ids);
-    if (!sessions) return tl::unexpected(sessions.error());
-    auto options = pipeline::runOptionsFor(*project, *sessions);
-    if (!options) return tl::unexpected(options.error().describe());
-    in.options = std::move(*options);
-    // The own-frame RTK alignment cached beside the project, as the GUI reads and writes it.
-    in.options.rtk_cache_dir = pipeline::projectCacheDir(args[0]);
-    in.sessions = std::move(*sessions);
-    in.checkpoints_path = project->checkpoints_path;
+    for (const auto& w : project->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    in.options = std::move(project->options);
+    in.sessions = std::move(project->sessions);
+    in.checkpoints_path = project->project.checkpoints_path;
     return in;
   }
   auto sessions = loadSessions(args);

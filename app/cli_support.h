@@ -52,5 +52,11 @@ int reportCommand(const Options& options);
 int ablationCommand(const Options& options);
 int robustnessCommand(const Options& options);
 int benchCancelCommand(const Options& options);
+// The cluster workflow (cli_workflow.cpp).
+int prepareCommand(const Options& options);
+int solveCommand(const Options& options);
+int exportTileCommand(const Options& options);
+int mergeTilesCommand(const Options& options);
+int batchCommand(const Options& options);
 
 }  // namespace umf::cli

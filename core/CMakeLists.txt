@@ -37,6 +37,7 @@ add_library(umf_core STATIC
   export/las.cpp
   export/ply.cpp
   export/map_export.cpp
+  export/las_merge.cpp
   export/trajectory_export.cpp
   project/project.cpp
   rtk/motion_window.cpp
@@ -76,6 +77,9 @@ add_library(umf_core STATIC
   pipeline/report_json.cpp
   pipeline/figures_json.cpp
   pipeline/parameters.cpp
+  pipeline/project_run.cpp
+  pipeline/workflow.cpp
+  pipeline/slurm_workflow.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

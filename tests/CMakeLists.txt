@@ -66,7 +66,15 @@ add_test(NAME cluster_slurm_run_equals_local
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_run.sh
                  $<TARGET_FILE:uav-mapfusion-cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cluster_slurm_run_equals_local PROPERTIES
-                     LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 900)
+                     LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 900 RESOURCE_LOCK slurm)
+# The demo project as a batch workflow of Slurm job arrays (prepare, solve, export parts,
+# merge) gives the poses and the map `run` gives; a killed export task and a resubmission
+# redo only that part and the merge.
+add_test(NAME cluster_batch_workflow_equals_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_batch.sh
+                 $<TARGET_FILE:uav-mapfusion-cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_batch_workflow_equals_run PROPERTIES
+                     LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 1200 RESOURCE_LOCK slurm)
 if(UMF_BUILD_GUI)
   add_subdirectory(gui)
   add_test(NAME gui_has_no_qt5

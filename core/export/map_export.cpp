@@ -80,6 +80,18 @@ bool allAbsolute(const std::vector<const SessionMapInput*>& group) {
 
 }  // namespace
 
+bool GroundTiles::contains(const Eigen::Vector3d& xyz) const {
+  if (parts <= 1) return true;
+  const auto column = int64_t(std::floor(xyz.x() / cell_m));
+  const auto row = int64_t(std::floor(xyz.y() / cell_m));
+  // splitmix64 of the cell: neighbouring cells land in unrelated parts.
+  uint64_t h = uint64_t(column) * 0x9E3779B97F4A7C15ull ^ uint64_t(row);
+  h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
+  h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
+  h ^= h >> 31;
+  return int(h % uint64_t(parts)) == part;
+}
+
 double lasTimeOf(const io::TimeBase& base, double t_odometry, double time_offset_s, bool adjusted) {
   const io::GpsTime g = io::toGpsTime(base, t_odometry - time_offset_s);
   if (adjusted) return g.absolute ? g.gps_s - 1e9 : NAN;
@@ -161,6 +173,8 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
             const auto encode0 = std::chrono::steady_clock::now();
             for (size_t m = 0; m < placed.size(); ++m) {
               const Eigen::Vector3d& p = placed[m];
+              if (p.allFinite() && !options.tiles.contains(p)) continue;  // another part's
+              if (!p.allFinite() && options.tiles.part != 0) continue;    // dropped by part 0
               if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
                 ++result.points_dropped;
                 continue;

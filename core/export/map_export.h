@@ -15,6 +15,16 @@
 
 namespace umf::exporter {
 
+/// A share of the map on a fixed ground grid, for exporting one map as independent parts (a
+/// cluster's array tasks): square cells of `cell_m` in the output CRS, each given to one of
+/// `parts` parts by a hash of its column and row, so every part gets cells spread over the
+/// whole survey. parts = 1: everything.
+struct GroundTiles {
+  double cell_m = 100.0;
+  int part = 0, parts = 1;
+  bool contains(const Eigen::Vector3d& xyz) const;
+};
+
 struct MapExportOptions {
   CrsChoice crs = CrsChoice::Utm;
   bool write_las = true;
@@ -22,6 +32,7 @@ struct MapExportOptions {
   bool per_session = false;  ///< one file per session instead of one merged file
   double min_range_m = 1.0;  ///< drop returns closer than this (the platform itself)
   int scan_stride = 1;       ///< export every n-th scan (1: all)
+  GroundTiles tiles;         ///< only the points of one part (default: all)
 };
 
 /// The LAS time of a point taken at `t_odometry` in a session whose RTK clock runs

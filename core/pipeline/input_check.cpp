@@ -1,8 +1,10 @@
 #include "pipeline/input_check.h"
 
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "common/input_file.h"
 #include "export/las.h"
@@ -18,6 +20,26 @@ namespace fs = std::filesystem;
 
 namespace umf::pipeline {
 namespace {
+
+// ", bounds …, by point source (session) id: 1: n, 2: n": what a map holds, to compare two.
+std::string lasContents(const exporter::LasData& d) {
+  std::map<int, size_t> by_source;
+  for (const auto& p : d.points) ++by_source[p.source_id];
+  char bounds[160];
+  std::snprintf(bounds, sizeof bounds, ", bounds %.3f %.3f %.3f .. %.3f %.3f %.3f",
+                d.header.min.x(), d.header.min.y(), d.header.min.z(), d.header.max.x(),
+                d.header.max.y(), d.header.max.z());
+  std::string text = bounds;
+  if (by_source.empty()) return text;
+  text += ", by point source id:";
+  for (const auto& [id, n] : by_source) {
+    char entry[48];
+    std::snprintf(entry, sizeof entry, " %d: %zu,", id, n);
+    text += entry;
+  }
+  text.pop_back();
+  return text;
+}
 
 std::string lowercaseExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -103,7 +125,7 @@ void checkFile(InputCheck& check) {
     take(exporter::readLas(path), [&](const exporter::LasData& d) {
       check.summary = std::to_string(d.points.size()) + " points, LAS " +
                       std::to_string(d.header.version_major) + "." +
-                      std::to_string(d.header.version_minor);
+                      std::to_string(d.header.version_minor) + lasContents(d);
     });
   else if (check.kind == "project")
     take(project::loadProject(path), [&](const project::Project& p) {

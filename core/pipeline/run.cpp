@@ -89,8 +89,7 @@ void StagedRun::resetTo(Stage stage) {
   const auto& sessions = *sessions_;
   if (stage == Stage::Import) {
     RunResult r;
-    const auto origin =
-        options_.enu_origin ? options_.enu_origin : io::defaultProjectOrigin(sessions);
+    const auto origin = runOrigin(sessions, options_);
     r.has_origin = origin.has_value();
     r.origin = origin.value_or(io::Geodetic{0, 0, 0});
     if (!r.has_origin)
@@ -164,10 +163,19 @@ double StagedRun::mapThickness(double planarity_m) const {
   return weight > 0 ? sum / weight : 0.0;
 }
 
-rtk::TimeAlignmentConfig StagedRun::ownFrameConfig() const {
-  rtk::TimeAlignmentConfig config = options_.rtk;
+rtk::TimeAlignmentConfig ownFrameConfig(const RunOptions& options) {
+  rtk::TimeAlignmentConfig config = options.rtk;
   config.estimate_offset = true, config.nominal_offset_s = 0.0;
   return config;
+}
+
+std::optional<io::Geodetic> runOrigin(const std::vector<io::Session>& sessions,
+                                      const RunOptions& options) {
+  return options.enu_origin ? options.enu_origin : io::defaultProjectOrigin(sessions);
+}
+
+rtk::TimeAlignmentConfig StagedRun::ownFrameConfig() const {
+  return pipeline::ownFrameConfig(options_);
 }
 
 void StagedRun::alignOwnFrames(ProgressSink& progress) {

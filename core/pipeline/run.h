@@ -214,6 +214,15 @@ class StagedRun {
   std::unique_ptr<FineState> fine_;
 };
 
+/// The project ENU origin a run of these sessions uses: the options' own, else the root
+/// session's first RTK fix; none when neither exists.
+std::optional<io::Geodetic> runOrigin(const std::vector<io::Session>& sessions,
+                                      const RunOptions& options);
+
+/// The configuration of each session's own-frame RTK alignment under these options: the RTK
+/// stage's, with the clock offset always estimated (the stage applies the user's choice).
+rtk::TimeAlignmentConfig ownFrameConfig(const RunOptions& options);
+
 /// Runs the stages up to `options.until` (Export is done by writeRunOutputs).
 Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const RunOptions& options,
                                 ProgressSink& progress = nullProgress());
