@@ -158,8 +158,7 @@ class TestParameters : public QObject {
     std::ostringstream metres;
     metres << d.scene_graph.graph.rtk_gate_m;
     const std::string quoted = "within " + metres.str();
-    QVERIFY2(gate->help.find(quoted) != std::string::npos,
-             gate->help.c_str());
+    QVERIFY2(gate->help.find(quoted) != std::string::npos, gate->help.c_str());
     QCOMPARE(gate->help_args.size(), size_t(2));
     for (const auto& spec : pipeline::parameterSpecs()) {
       QVERIFY2(!spec.help.empty() && !spec.help_template.empty(), spec.name.c_str());
