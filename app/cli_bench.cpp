@@ -11,13 +11,13 @@
 #include <random>
 
 #include "cli_support.h"
+#include "eval/baselines.h"
 #include "eval/ground_truth.h"
 #include "eval/loop_eval.h"
 #include "graph/scene_graph.h"
 #include "io/geo.h"
 #include "pipeline/report_parts.h"
 #include "place/btc.h"
-#include "rtk/time_alignment.h"
 #include "sim/presets.h"
 
 namespace umf::cli {
@@ -102,14 +102,10 @@ nlohmann::json benchPreset(const std::string& name, uint32_t seed, bool quiet,
   // Mutual offsets: RTK-only georeference (each session alone) versus the root frame, both
   // compared in the truth's ENU frame after one rigid alignment of the root session.
   const io::EnuFrame truth_frame(*truth_origin);
-  std::vector<Trajectory> rtk_only, root, rigid;
+  const std::vector<Trajectory> rtk_only = eval::rtkOnlyPoses(*sessions, truth_frame);
+  std::vector<Trajectory> root, rigid;
   for (size_t s = 0; s < sessions->size(); ++s) {
     const auto& session = (*sessions)[s];
-    auto a = rtk::alignSessionRtk({session.info.name, session.poses, session.rtk}, truth_frame);
-    Trajectory enu = session.poses;
-    if (a.ok)
-      for (auto& p : enu) p.T_world_body = a.T_root_enu.inverse() * p.T_world_body;
-    rtk_only.push_back(enu);
     root.push_back(r->rootPoses(session, int(s)));
     rigid.push_back(r->rigidRootPoses(session, int(s)));
   }

@@ -36,8 +36,7 @@ struct StageCase {
 
 Expected<void> prepare(pipeline::StagedRun& run, pipeline::Stage stage) {
   if (stage == pipeline::Stage::SceneGraph) return {};
-  const auto before = pipeline::Stage(int(stage) - 1);
-  return run.runUntil(before);
+  return run.runUntil(pipeline::previousStage(stage));
 }
 
 // Runs `c` once to completion (its duration) and then `trials` times cancelled at a uniform

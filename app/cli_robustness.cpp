@@ -1,5 +1,6 @@
 // robustness: the randomized proving ground (surveys unlike the presets, judged by their worst
-// case) and, with --faults, one session of a preset made wrong on purpose.
+// case) and, with --faults, one session of a preset made wrong on purpose. The judgement is
+// core/pipeline/proving_ground; here: the draws, the simulation cache, printing.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,16 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
 
 #include "cli_support.h"
-#include "eval/ground_truth.h"
-#include "eval/loop_eval.h"
-#include "eval/map_assembly.h"
-#include "eval/map_eval.h"
-#include "eval/trajectory_eval.h"
-#include "pipeline/overlap_check.h"
-#include "pipeline/report_json.h"
+#include "pipeline/proving_ground.h"
 #include "sim/random_survey.h"
 #include "sim/survey.h"
 
@@ -32,57 +26,6 @@ fs::path cacheRoot() {
   return (xdg ? fs::path(xdg) : fs::path(home ? home : "/tmp") / ".cache") / "uav-mapfusion";
 }
 
-double ate(const Trajectory& poses, const Trajectory& truth) {
-  return eval::trajectoryError({poses}, {truth}).ate_m;
-}
-
-// Worst, 95th percentile and median of a list (NaN when empty).
-json summary(std::vector<double> v) {
-  std::erase_if(v, [](double x) { return !std::isfinite(x); });
-  if (v.empty()) return {{"n", 0}};
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) {
-    return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
-  };
-  return {{"n", v.size()}, {"worst", v.back()}, {"p95", at(0.95)}, {"median", at(0.5)}};
-}
-
-// Each session's odometry fitted to its own RTK alone: the naive georeference.
-std::vector<Trajectory> rtkOnly(const std::vector<io::Session>& sessions, const io::EnuFrame& f) {
-  std::vector<Trajectory> out;
-  for (const auto& s : sessions) {
-    const auto a = rtk::alignSessionRtk({s.info.name, s.poses, s.rtk}, f);
-    Trajectory t = s.poses;
-    if (a.ok)
-      for (auto& p : t) p.T_world_body = a.T_root_enu.inverse() * p.T_world_body;
-    out.push_back(std::move(t));
-  }
-  return out;
-}
-
-// Session pairs whose footprints overlap by at least `share` of the smaller one: 20 m ground
-// cells within ±40 m of the true track (what a nadir scanner at survey height covers).
-std::vector<std::pair<int, int>> overlappingPairs(const std::vector<Trajectory>& truth,
-                                                  double share) {
-  std::vector<std::set<std::pair<int, int>>> cells(truth.size());
-  for (size_t s = 0; s < truth.size(); ++s)
-    for (const auto& p : truth[s]) {
-      const auto t = p.T_world_body.translation();
-      for (int dx = -2; dx <= 2; ++dx)
-        for (int dy = -2; dy <= 2; ++dy)
-          cells[s].insert({int(std::floor(t.x() / 20.0)) + dx, int(std::floor(t.y() / 20.0)) + dy});
-    }
-  std::vector<std::pair<int, int>> out;
-  for (size_t a = 0; a < truth.size(); ++a)
-    for (size_t b = a + 1; b < truth.size(); ++b) {
-      size_t common = 0;
-      for (const auto& c : cells[a]) common += cells[b].count(c);
-      if (double(common) >= share * double(std::min(cells[a].size(), cells[b].size())))
-        out.push_back({int(a), int(b)});
-    }
-  return out;
-}
-
 // Simulates the survey into `dir` unless a complete copy is there already; the error, or "".
 std::string simulateOnce(const sim::RandomSurvey& draw, const fs::path& dir, bool quiet) {
   if (fs::exists(dir / "complete")) return {};
@@ -94,100 +37,6 @@ std::string simulateOnce(const sim::RandomSurvey& draw, const fs::path& dir, boo
   if (!r) return r.error().describe();
   std::ofstream(dir / "complete") << "simulated\n";
   return {};
-}
-
-// Session s's worst unheld stretch: the error the run predicted there and the largest it really
-// has there against the truth (null without such a stretch) — the check's calibration.
-json unheldCalibration(const pipeline::RunResult& run, size_t s, const Trajectory& truth) {
-  json out{{"unheld_predicted_m", nullptr}, {"unheld_actual_max_m", nullptr}};
-  if (s >= run.unheld_spans.size() || run.unheld_spans[s].empty()) return out;
-  const auto& spans = run.unheld_spans[s];
-  const auto worst = *std::max_element(spans.begin(), spans.end(), [](auto& a, auto& b) {
-    return a.predicted_error_m < b.predicted_error_m;
-  });
-  out["unheld_predicted_m"] = worst.predicted_error_m;
-  out["unheld_length_m"] = worst.length_m;
-  const auto& poses = run.poses[s];
-  if (poses.size() != truth.size()) return out;
-  double actual = 0.0;
-  for (size_t i = worst.first; i <= worst.last && i < poses.size(); ++i)
-    actual = std::max(
-        actual, (poses[i].T_world_body.translation() - truth[i].T_world_body.translation()).norm());
-  out["unheld_actual_max_m"] = actual;
-  return out;
-}
-
-json evaluateSurvey(const sim::RandomSurvey& draw, const fs::path& dir, bool quiet) {
-  json row{{"survey", draw.preset.name}, {"description", draw.description}};
-  if (auto error = simulateOnce(draw, dir, quiet); !error.empty()) return row["error"] = error, row;
-  std::vector<std::string> folders;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory()) folders.push_back(e.path().string());
-  std::sort(folders.begin(), folders.end());
-  auto sessions = loadSessions(folders);
-  if (!sessions) return row["error"] = sessions.error(), row;
-  auto progress = terminalProgress(quiet, draw.preset.name + " ");
-  const auto t0 = std::chrono::steady_clock::now();
-  auto run = pipeline::runPipeline(*sessions, {}, progress);
-  if (!quiet) std::fprintf(stderr, "\n");
-  if (!run) return row["error"] = run.error().describe(), row;
-  // The delivered run's own overlap check, as `run` makes it at export: a pair whose surfaces
-  // disagree, or that overlaps widely with no loop between them, is a flag the user sees.
-  const auto overlap = pipeline::runOverlapQa(*sessions, *run);
-  for (auto& f : pipeline::overlapFlags(*sessions, *run, overlap, {}, pipeline::Stage::Export))
-    run->flags.push_back(std::move(f));
-  row["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const io::EnuFrame project(run->origin);
-  auto truth = eval::readSurveyTruth(*sessions, project);
-  if (!truth) return row["error"] = truth.error().describe(), row;
-  const auto naive = rtkOnly(*sessions, project);
-  row["sessions"] = json::array();
-  bool any_flag = !run->flags.empty();
-  for (size_t s = 0; s < sessions->size(); ++s) {
-    const auto gt = eval::readGroundTruth((*sessions)[s].folder);
-    const auto& a = run->rtk[s];
-    json codes = json::array();
-    for (const auto* f : run->flagsOf(int(s))) codes.push_back(f->code);
-    row["sessions"].push_back(
-        {{"name", (*sessions)[s].info.name},
-         {"offset_error_ms",
-          a.ok && gt ? 1000 * std::abs(a.offset_s - gt->rtk_time_offset_s) : std::nan("")},
-         {"rtk_fit_m", a.ok ? a.check.fixed_rmse_m : std::nan("")},
-         {"rtk_to_scene_rmse_m", a.ok ? a.residual_rmse_m : std::nan("")},
-         {"status", pipeline::rtkStatus(*run, int(s))},
-         {"flags", codes},
-         {"flagged", !codes.empty()},
-         {"ate_m", ate(run->poses[s], truth->poses[s])},
-         {"ate_raw_m", ate(run->initial_poses[s], truth->poses[s])},
-         {"ate_rtk_only_m", ate(naive[s], truth->poses[s])}});
-    row["sessions"].back().update(unheldCalibration(*run, s, truth->poses[s]));
-  }
-  const auto e = eval::trajectoryError(run->poses, truth->poses);
-  const auto e_raw = eval::trajectoryError(run->initial_poses, truth->poses);
-  const auto e_rtk = eval::trajectoryError(naive, truth->poses);
-  auto cache = eval::loadScanCache(*sessions, 2);
-  if (!cache) return row["error"] = cache.error().describe(), row;
-  const auto awd = [&](const std::vector<Trajectory>& poses) {
-    return eval::evaluateMap(eval::assembleMap(*cache, poses, Eigen::Isometry3d::Identity(), 0.2),
-                             truth->reference)
-        .awd_m;
-  };
-  const double awd_full = awd(run->poses), awd_floor = awd(truth->poses);
-  // Connectivity: every pair whose footprints overlap by ≥ 20 % in one scene.
-  const auto pairs = overlappingPairs(truth->poses, 0.2);
-  size_t connected = 0;
-  for (const auto& [a, b] : pairs)
-    connected += run->scene_graph.graph.scene_of_session[size_t(a)] ==
-                 run->scene_graph.graph.scene_of_session[size_t(b)];
-  row["ate_m"] = e.ate_m, row["ate_raw_m"] = e_raw.ate_m, row["ate_rtk_only_m"] = e_rtk.ate_m;
-  row["awd_m"] = awd_full, row["awd_floor_m"] = awd_floor, row["awd_ratio"] = awd_full / awd_floor;
-  row["overlapping_pairs"] = pairs.size(), row["connected_pairs"] = connected;
-  row["flagged"] = any_flag;
-  row["relief_m"] = draw.preset.scene.relief_m;
-  row["worse_than_baselines"] = e.ate_m > e_raw.ate_m && e.ate_m > e_rtk.ate_m;
-  row["flags"] = json::array();
-  for (const auto& f : run->flags) row["flags"].push_back(f.code + ": " + f.message);
-  return row;
 }
 
 void printSurvey(const json& row) {
@@ -207,57 +56,6 @@ void printSurvey(const json& row) {
       row["ate_raw_m"].get<double>(), row["ate_rtk_only_m"].get<double>(),
       row["awd_ratio"].get<double>(), worst_offset, row["connected_pairs"].get<size_t>(),
       row["overlapping_pairs"].get<size_t>(), row["flagged"].get<bool>() ? "FLAGGED" : "");
-}
-
-// The table the issue asks for: worst / p95 / median of each metric, and the target counts.
-json summarise(const json& surveys) {
-  std::vector<double> offset, offset_unflagged, ate_session, ate_unflagged, ate_fixed, awd, fit;
-  size_t unflagged_over = 0, worse_unflagged = 0, pairs = 0, connected = 0, flat_pairs = 0,
-         flat_connected = 0, awd_over = 0, surveys_ok = 0;
-  for (const auto& row : surveys) {
-    if (row.contains("error")) continue;
-    ++surveys_ok;
-    const bool survey_flagged = row["flagged"].get<bool>();
-    for (const auto& s : row["sessions"]) {
-      const bool flagged = s["flagged"].get<bool>() || survey_flagged;
-      if (s["offset_error_ms"].is_number()) {
-        offset.push_back(s["offset_error_ms"]);
-        if (!flagged) offset_unflagged.push_back(s["offset_error_ms"]);
-      }
-      if (s["rtk_fit_m"].is_number()) fit.push_back(s["rtk_fit_m"]);
-      ate_session.push_back(s["ate_m"]);
-      if (!flagged) {
-        ate_unflagged.push_back(s["ate_m"]);
-        if (s["status"] == "ok") ate_fixed.push_back(s["ate_m"]);
-        unflagged_over += s["ate_m"].get<double>() > 0.2;
-      }
-    }
-    if (!survey_flagged) {
-      awd.push_back(row["awd_ratio"]);
-      awd_over += row["awd_ratio"].get<double>() > 1.5;
-      worse_unflagged += row["worse_than_baselines"].get<bool>();
-    }
-    pairs += row["overlapping_pairs"].get<size_t>();
-    connected += row["connected_pairs"].get<size_t>();
-    if (row["relief_m"].get<double>() <= 10.0)
-      flat_pairs += row["overlapping_pairs"].get<size_t>(),
-          flat_connected += row["connected_pairs"].get<size_t>();
-  }
-  return {{"surveys", surveys_ok},
-          {"offset_error_ms", summary(offset)},
-          {"offset_error_unflagged_ms", summary(offset_unflagged)},
-          {"rtk_fit_m", summary(fit)},
-          {"session_ate_m", summary(ate_session)},
-          {"session_ate_unflagged_m", summary(ate_unflagged)},
-          {"session_ate_rtk_ok_m", summary(ate_fixed)},
-          {"awd_ratio_unflagged", summary(awd)},
-          {"unflagged_sessions_ate_over_0.2m", unflagged_over},
-          {"unflagged_surveys_awd_over_1.5", awd_over},
-          {"unflagged_surveys_worse_than_raw_and_rtk_only", worse_unflagged},
-          {"overlapping_pairs", pairs},
-          {"connected_pairs", connected},
-          {"overlapping_pairs_relief_le_10m", flat_pairs},
-          {"connected_pairs_relief_le_10m", flat_connected}};
 }
 
 void printSummary(const json& s) {
@@ -286,69 +84,43 @@ int faultsCommand(const Options& options) {
   if (!folders) return std::fprintf(stderr, "robustness: %s\n", folders.error().c_str()), 1;
   auto sessions = loadSessions(*folders);
   if (!sessions) return std::fprintf(stderr, "robustness: %s\n", sessions.error().c_str()), 1;
-  auto sg = graph::buildSceneGraph(*sessions);
-  if (!sg) return std::fprintf(stderr, "robustness: %s\n", sg.error().describe().c_str()), 1;
   const int faulty = sessions->size() > 1 ? 1 : 0;
-  struct Case {
-    std::string label;
-    double clock_s, bias_m;
-  };
-  const std::vector<Case> cases = {{"clean", 0, 0},          {"clock +0.5 s", 0.5, 0},
-                                   {"clock +1 s", 1.0, 0},   {"clock +3 s", 3.0, 0},
-                                   {"clock +10 s", 10.0, 0}, {"bias 1 m", 0, 1.0},
-                                   {"bias 5 m", 0, 5.0},     {"bias 20 m", 0, 20.0}};
-  json out = json::array();
-  std::vector<double> clean;
+  auto table = pipeline::injectedFaultTable(*sessions, faulty);
+  if (!table) return std::fprintf(stderr, "robustness: %s\n", table.error().describe().c_str()), 1;
   std::printf("%-14s %-10s %-13s %-s\n", "fault", "faulty_ate", "faulty_status",
               "other sessions' ATE (m) / clean");
-  for (const auto& c : cases) {
-    auto corrupted = *sessions;
-    if (c.bias_m > 0) {
-      auto& rtk = corrupted[size_t(faulty)].rtk;
-      const io::EnuFrame frame(rtk.front().position);
-      for (auto& x : rtk)
-        x.position = frame.toGeodetic(frame.toEnu(x.position) +
-                                      Eigen::Vector3d(0.8 * c.bias_m, 0.6 * c.bias_m, 0));
-    }
-    // The clean scene graph without its own-frame RTK: the RTK stage aligns the corrupted RTK.
-    pipeline::RunOptions run_options;
-    run_options.precomputed_scene_graph = &*sg;
-    run_options.until = pipeline::Stage::Coarse;
-    if (c.clock_s > 0) run_options.injected_clock_error_s[faulty] = c.clock_s;
-    auto run = pipeline::runPipeline(corrupted, run_options);
-    if (!run) return std::fprintf(stderr, "robustness: %s\n", run.error().describe().c_str()), 1;
-    auto truth = eval::readSurveyTruth(*sessions, io::EnuFrame(run->origin));
-    if (!truth)
-      return std::fprintf(stderr, "robustness: %s\n", truth.error().describe().c_str()), 1;
-    std::vector<double> ates;
-    for (size_t s = 0; s < sessions->size(); ++s)
-      ates.push_back(ate(run->coarse_poses[s], truth->poses[s]));
-    if (clean.empty()) clean = ates;
-    double worst_ratio = 0.0;
+  for (const auto& row : *table) {
     std::string others;
+    const auto& ates = row["ate_m"];
     for (size_t s = 0; s < ates.size(); ++s)
       if (int(s) != faulty) {
-        worst_ratio = std::max(worst_ratio, ates[s] / clean[s]);
         char cell[48];
-        std::snprintf(cell, sizeof cell, "%.3f/%.3f ", ates[s], clean[s]);
+        std::snprintf(cell, sizeof cell, "%.3f/%.3f ", ates[s].get<double>(),
+                      row["clean_ate_m"][s].get<double>());
         others += cell;
       }
-    const std::string status = pipeline::rtkStatus(*run, faulty);
-    std::printf("%-14s %10.3f %-13s %s(worst ×%.2f)\n", c.label.c_str(), ates[size_t(faulty)],
-                status.c_str(), others.c_str(), worst_ratio);
-    json flags = json::array();
-    for (const auto& f : run->flags) flags.push_back(f.code + ": " + f.message);
-    out.push_back({{"fault", c.label},
-                   {"faulty_session", (*sessions)[size_t(faulty)].info.name},
-                   {"faulty_ate_m", ates[size_t(faulty)]},
-                   {"faulty_status", status},
-                   {"ate_m", ates},
-                   {"clean_ate_m", clean},
-                   {"others_worst_ratio", worst_ratio},
-                   {"flags", flags}});
+    std::printf("%-14s %10.3f %-13s %s(worst ×%.2f)\n", row["fault"].get<std::string>().c_str(),
+                row["faulty_ate_m"].get<double>(), row["faulty_status"].get<std::string>().c_str(),
+                others.c_str(), row["others_worst_ratio"].get<double>());
   }
-  if (const auto file = options.value("out")) std::ofstream(*file) << out.dump(2) << "\n";
+  if (const auto file = options.value("out")) std::ofstream(*file) << table->dump(2) << "\n";
   return 0;
+}
+
+// The survey simulated (once) and judged; the row carries the draw's name and description.
+json judgeSurvey(const sim::RandomSurvey& draw, const fs::path& dir, bool quiet) {
+  json row{{"survey", draw.preset.name}, {"description", draw.description}};
+  if (auto error = simulateOnce(draw, dir, quiet); !error.empty()) return row["error"] = error, row;
+  std::vector<std::string> folders;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory()) folders.push_back(e.path().string());
+  std::sort(folders.begin(), folders.end());
+  auto sessions = loadSessions(folders);
+  if (!sessions) return row["error"] = sessions.error(), row;
+  auto progress = terminalProgress(quiet, draw.preset.name + " ");
+  row.update(pipeline::evaluateSurvey(*sessions, draw.preset.scene.relief_m, progress));
+  if (!quiet) std::fprintf(stderr, "\n");
+  return row;
 }
 
 }  // namespace
@@ -373,19 +145,19 @@ int robustnessCommand(const Options& options) {
         std::fprintf(stderr, "%s: %s\n", draw.preset.name.c_str(), error.c_str());
       continue;
     }
-    surveys.push_back(evaluateSurvey(draw, dir, quiet));
+    surveys.push_back(judgeSurvey(draw, dir, quiet));
     printSurvey(surveys.back());
     std::fflush(stdout);
     if (out_file)  // written after every survey: a long run can be read while it goes on
       std::ofstream(*out_file) << json{{"seed", seed},
                                        {"first", first},
                                        {"surveys", surveys},
-                                       {"summary", summarise(surveys)}}
+                                       {"summary", pipeline::summariseSurveys(surveys)}}
                                       .dump(2)
                                << "\n";
   }
   if (options.has("simulate-only")) return 0;
-  const auto s = summarise(surveys);
+  const auto s = pipeline::summariseSurveys(surveys);
   printSummary(s);
   return 0;
 }

@@ -58,6 +58,7 @@ add_library(umf_core STATIC
   graph/root_frame.cpp
   graph/scene_graph.cpp
   eval/ground_truth.cpp
+  eval/baselines.cpp
   eval/gp_coverage.cpp
   eval/held_spans.cpp
   eval/loop_eval.cpp
@@ -80,6 +81,7 @@ add_library(umf_core STATIC
   pipeline/project_run.cpp
   pipeline/workflow.cpp
   pipeline/slurm_workflow.cpp
+  pipeline/proving_ground.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")

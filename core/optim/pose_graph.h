@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
+#include "common/matrix6.h"
 #include "common/pose.h"
 #include "common/progress.h"
-#include "place/icp.h"
 
 namespace umf::optim {
 
@@ -49,7 +49,7 @@ struct Track {  ///< one session of the scene
 struct LoopConstraint {
   size_t a = 0, b = 0;  ///< problem-wide keyframe indices
   Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();
-  place::Matrix6d information = place::Matrix6d::Identity();  ///< [translation; rotation]
+  Matrix6d information = Matrix6d::Identity();  ///< [translation; rotation]
 };
 
 struct FramePoints {  ///< the fine stage's frame: a keyframe's submap (not copied)

@@ -1,4 +1,4 @@
-// StagedRun, one member function per stage and per user decision (~610 lines). The solvers'
+// StagedRun, one member function per stage and per user decision (~690 lines). The solvers'
 // problems and checks live in scene_problem.cpp, the outputs in run_outputs.cpp and
 // report.json in report_json.cpp; what is left here is the class whose state they change.
 #include "pipeline/run.h"
@@ -28,6 +28,23 @@ Expected<Stage> parseStage(const std::string& name) {
     if (name == stageName(s)) return s;
   return fail(ErrorCode::InvalidArgument,
               "unknown stage '" + name + "' (import, scene_graph, rtk, coarse, fine, export)");
+}
+
+Stage previousStage(Stage s) {
+  switch (s) {
+    case Stage::Import:
+    case Stage::SceneGraph:
+      return Stage::Import;
+    case Stage::Rtk:
+      return Stage::SceneGraph;
+    case Stage::Coarse:
+      return Stage::Rtk;
+    case Stage::Fine:
+      return Stage::Coarse;
+    case Stage::Export:
+      return Stage::Fine;
+  }
+  return Stage::Import;
 }
 
 const char* stageName(Stage s) {
@@ -80,7 +97,7 @@ void StagedRun::setOptions(const RunOptions& options, Stage changed) {
   if (changed == Stage::Import || changed == Stage::SceneGraph) {
     resetTo(Stage::Import);
   } else {
-    const Stage before = static_cast<Stage>(static_cast<int>(changed) - 1);
+    const Stage before = previousStage(changed);
     if (result_.reached > before) resetTo(before);
   }
 }

@@ -25,6 +25,8 @@ namespace umf::pipeline {
 enum class Stage { Import, SceneGraph, Rtk, Coarse, Fine, Export };
 Expected<Stage> parseStage(const std::string& name);
 const char* stageName(Stage stage);
+/// The stage run before `stage` (Import for Import): what must be done for `stage` to start.
+Stage previousStage(Stage stage);
 /// The stage a timing entry belongs to: the part of its name before '/' ("fine/iteration 2").
 Stage stageOfTiming(const StageTiming& timing);
 

@@ -9,9 +9,11 @@
 #include <memory>
 #include <vector>
 
+#include "common/matrix6.h"
+
 namespace umf::place {
 
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using umf::Matrix6d;
 
 struct IcpConfig {
   int max_iterations = 24;
