@@ -82,6 +82,8 @@ add_library(umf_core STATIC
   pipeline/workflow.cpp
   pipeline/slurm_workflow.cpp
   pipeline/proving_ground.cpp
+  pipeline/ablation.cpp
+  pipeline/loop_bench.cpp
 )
 target_include_directories(umf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(umf_core PRIVATE UMF_VERSION="${PROJECT_VERSION}")
