@@ -570,6 +570,97 @@
     </message>
 </context>
 <context>
+    <name>umf::ui::ClusterDialog</name>
+    <message>
+        <source>Run on Cluster</source>
+        <translation>在集群上运行</translation>
+    </message>
+    <message>
+        <source>the project&apos;s .umf-cache</source>
+        <translation>项目的 .umf-cache</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>步骤</translation>
+    </message>
+    <message>
+        <source>State</source>
+        <translation>状态</translation>
+    </message>
+    <message>
+        <source>Write Scripts</source>
+        <translation>写出脚本</translation>
+    </message>
+    <message>
+        <source>Submit to Slurm</source>
+        <translation>提交到 Slurm</translation>
+    </message>
+    <message>
+        <source>Run Here</source>
+        <translation>在本机运行</translation>
+    </message>
+    <message>
+        <source>Open Output Folder</source>
+        <translation>打开输出文件夹</translation>
+    </message>
+    <message>
+        <source>Output folder</source>
+        <translation>输出文件夹</translation>
+    </message>
+    <message>
+        <source>Cache folder (shared)</source>
+        <translation>缓存文件夹（共享）</translation>
+    </message>
+    <message>
+        <source>Map parts</source>
+        <translation>地图分块数</translation>
+    </message>
+    <message>
+        <source>Slurm partition</source>
+        <translation>Slurm 分区</translation>
+    </message>
+    <message>
+        <source>Slurm account</source>
+        <translation>Slurm 账户</translation>
+    </message>
+    <message>
+        <source>batch finished with exit code %1</source>
+        <translation>batch 已结束，退出码 %1</translation>
+    </message>
+    <message>
+        <source>A workflow command is still running</source>
+        <translation>仍有工作流命令在运行</translation>
+    </message>
+    <message>
+        <source>Save the project first: the workflow reads the project file</source>
+        <translation>请先保存项目：工作流读取的是项目文件</translation>
+    </message>
+    <message>
+        <source>Choose an output folder first</source>
+        <translation>请先选择输出文件夹</translation>
+    </message>
+    <message>
+        <source>%1 is missing: it runs the workflow</source>
+        <translation>缺少 %1：工作流由它运行</translation>
+    </message>
+    <message>
+        <source>done</source>
+        <translation>完成</translation>
+    </message>
+    <message>
+        <source>missing</source>
+        <translation>缺失</translation>
+    </message>
+    <message>
+        <source>Complete: map, poses and report.json are in %1</source>
+        <translation>已完成：地图、位姿和 report.json 位于 %1</translation>
+    </message>
+    <message>
+        <source>Session / part</source>
+        <translation>架次 / 分块</translation>
+    </message>
+</context>
+<context>
     <name>umf::ui::ExportDialog</name>
     <message>
         <source>Export Map and Trajectories</source>
@@ -1312,6 +1403,14 @@ Add this loop? ICP verifies it from this placement.</source>
     <message>
         <source>Trajectories in their session&apos;s colour, stretches held by no fixed RTK and no loop in orange, accepted loops yellow, rejected ones red</source>
         <translation>轨迹按其架次颜色显示，既无固定解 RTK 也无回环约束的航段显示为橙色，已接受的回环为黄色，已拒绝的为红色</translation>
+    </message>
+    <message>
+        <source>Run on C&amp;luster…</source>
+        <translation>在集群上运行(&amp;L)…</translation>
+    </message>
+    <message>
+        <source>the batch workflow is complete: map, poses and report.json in %1</source>
+        <translation>批处理工作流已完成：地图、位姿和 report.json 位于 %1</translation>
     </message>
 </context>
 <context>

@@ -18,6 +18,7 @@ add_library(umf_ui STATIC
   overlap_panel.h overlap_panel.cpp
   checkpoints_panel.h checkpoints_panel.cpp
   export_dialog.h export_dialog.cpp
+  cluster_dialog.h cluster_dialog.cpp
   ${PROJECT_SOURCE_DIR}/resources/resources.qrc
 )
 set_target_properties(umf_ui PROPERTIES AUTOMOC ON AUTORCC ON)

@@ -41,6 +41,7 @@
 #include "report/accuracy_report.h"
 #include "ui/about_dialog.h"
 #include "ui/checkpoints_panel.h"
+#include "ui/cluster_dialog.h"
 #include "ui/engine_controller.h"
 #include "ui/export_dialog.h"
 #include "ui/loop_text.h"
@@ -204,6 +205,10 @@ void MainWindow::createActions() {
   menuAction(run, QT_TR_NOOP("Fine: To Con&vergence"), [this] {
     pipeline_->runStage(pipeline::Stage::Fine);
   })->setShortcut(QKeySequence(QStringLiteral("F5")));
+  run->addSeparator();
+  menuAction(run, QT_TR_NOOP("Run on C&luster…"), [this] {
+    showClusterDialog();
+  })->setObjectName(QStringLiteral("actionRunOnCluster"));
   run->addSeparator();
   QAction* cancel = run->addAction(QString(), engine_, &EngineController::cancel);
   texts_->set(cancel, "text", QT_TR_NOOP("Cancel the Running Step"));
@@ -935,6 +940,20 @@ void MainWindow::drapeOverlap(const eval::PairOverlap& pair) {
   status_text_->setText(tr("Draped: %1 − %2 height difference")
                             .arg(snapshot_->session_names[size_t(pair.session_a)],
                                  snapshot_->session_names[size_t(pair.session_b)]));
+}
+
+ClusterDialog* MainWindow::showClusterDialog() {
+  if (!cluster_dialog_) {
+    cluster_dialog_ = new ClusterDialog(document_, this);
+    connect(cluster_dialog_, &ClusterDialog::completed, this, [this](const QString& folder) {
+      logMessage(
+          tr("the batch workflow is complete: map, poses and report.json in %1").arg(folder));
+    });
+  }
+  cluster_dialog_->show();
+  cluster_dialog_->raise();
+  cluster_dialog_->refreshStatus();
+  return cluster_dialog_;
 }
 
 ExportDialog* MainWindow::showExportDialog() {

@@ -37,6 +37,7 @@ namespace ui {
 
 class CheckpointsPanel;
 class EngineController;
+class ClusterDialog;
 class ExportDialog;
 class LoopsPanel;
 class OptimisationPanel;
@@ -105,6 +106,8 @@ class MainWindow : public QMainWindow {
   void removeSelectedSession();
   /// The export dialog (non-modal; the returned pointer lives until the window closes).
   ExportDialog* showExportDialog();
+  /// Pipeline → Run on Cluster…: the saved project as a batch workflow (Slurm or here).
+  ClusterDialog* showClusterDialog();
   /// The accuracy report of the current run as PDF or HTML (by the extension); false with a
   /// message in the log when there is no run yet or the file cannot be written.
   bool exportReport(const QString& path);
@@ -190,6 +193,7 @@ class MainWindow : public QMainWindow {
   CheckpointsPanel* checkpoints_ = nullptr;
   QUndoView* undo_view_ = nullptr;
   ExportDialog* export_dialog_ = nullptr;
+  ClusterDialog* cluster_dialog_ = nullptr;
   std::shared_ptr<const pipeline::Workspace> workspace_;
   std::shared_ptr<const RunSnapshot> snapshot_;
   bool showing_before_ = false;

@@ -9,3 +9,7 @@ umf_add_test(test_loops_panel SOURCES test_loops_panel.cpp LIBS umf_ui LABELS gu
 umf_add_test(test_project_document SOURCES test_project_document.cpp LIBS umf_ui LABELS gui)
 umf_add_test(test_checkpoints_panel SOURCES test_checkpoints_panel.cpp LIBS umf_ui LABELS gui)
 umf_add_test(test_layouts SOURCES test_layouts.cpp LIBS umf_ui LABELS "gui;slow" TIMEOUT 900)
+# Pipeline → Run on Cluster… runs the CLI's `batch` as a child process.
+umf_add_test(test_cluster_dialog SOURCES test_cluster_dialog.cpp LIBS umf_ui LABELS "gui;slow" TIMEOUT 900)
+target_compile_definitions(test_cluster_dialog PRIVATE UMF_CLI_PATH="$<TARGET_FILE:uav-mapfusion-cli>")
+add_dependencies(test_cluster_dialog uav-mapfusion-cli)
