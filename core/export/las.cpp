@@ -192,6 +192,7 @@ Expected<void> LasWriter::encode(const LasPoint& p) {
 }
 
 Expected<void> LasWriter::flush(uint64_t points_before) {
+  if (buffer_.empty()) return {};  // nothing encoded (an empty part): fwrite takes no null
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
     return fail(ErrorCode::WriteFailed,
                 "write error after " + std::to_string(points_before) + " points (disk full?)",
