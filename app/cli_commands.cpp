@@ -91,7 +91,8 @@ void printUsage(std::FILE* out) {
       "                                   Cancel at K random moments inside each stage: time\n"
       "                                   until the worker stops (median / max per stage)\n"
       "  batch <project.json> --out DIR [--engine local|slurm] [--submit] [--status]\n"
-      "        [--tiles N] [--tile-size M] [--cache DIR] [--partition P] [--account A]\n"
+      "        [--loop-parts N] [--tiles N] [--tile-size M] [--cache DIR] [--partition P]\n"
+      "        [--account A]\n"
       "        [--solve-cpus K] [--crs utm|enu] [--stride N]\n"
       "                                   the pipeline as resumable steps on a cache: here\n"
       "                                   one after the other, or as Slurm job arrays\n"
@@ -99,7 +100,8 @@ void printUsage(std::FILE* out) {
       "                                   steps whose output is missing run; --status says\n"
       "                                   which are done (exit 0 when all are)\n"
       "  prepare <project.json> --session ID --out DIR [--cache DIR]\n"
-      "  solve <project.json> --out DIR [--cache DIR]\n"
+      "  verify-loops <project.json> --part i/N --out DIR [--cache DIR]\n"
+      "  solve <project.json> --out DIR [--loop-parts N] [--cache DIR]\n"
       "  export <project.json> --tile i/N --out DIR [--cache DIR] [--tile-size M]\n"
       "  merge-tiles <project.json> --out DIR [--tiles N] [--cache DIR]\n"
       "                                   one step of the batch workflow (what its jobs run)\n"
@@ -382,6 +384,7 @@ int runCommand(const std::string& command, const std::vector<std::string>& args)
       {"report", &reportCommand},
       {"check", &checkCommand},
       {"prepare", &prepareCommand},
+      {"verify-loops", &verifyLoopsCommand},
       {"solve", &solveCommand},
       {"merge-tiles", &mergeTilesCommand},
       {"batch", &batchCommand},

@@ -56,6 +56,7 @@ const std::map<std::string, NumericRange>& numericOptions() {
       {"class-v", {false, 0, 100}},
       {"class-h", {false, 0, 100}},
       {"tiles", {true, 1, 4096}},
+      {"loop-parts", {true, 1, 4096}},
       {"tile-size", {false, 1, 100000}},
       {"session", {true, 1, 65535}},
       {"solve-cpus", {true, 1, 1024}},
@@ -91,7 +92,8 @@ tl::expected<Options, std::string> parseOptions(const std::vector<std::string>& 
       "clock-offset", "projection", "refine-window", "set",       "variants",  "count",
       "first",        "trials",     "stage",         "scale",     "formats",   "checkpoints",
       "class-v",      "class-h",    "title",         "tiles",     "tile-size", "tile",
-      "session",      "cache",      "engine",        "partition", "account",   "solve-cpus"};
+      "session",      "cache",      "engine",        "partition", "account",   "solve-cpus",
+      "part",         "loop-parts"};
   Options options;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];

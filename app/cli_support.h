@@ -54,6 +54,7 @@ int robustnessCommand(const Options& options);
 int benchCancelCommand(const Options& options);
 // The cluster workflow (cli_workflow.cpp).
 int prepareCommand(const Options& options);
+int verifyLoopsCommand(const Options& options);
 int solveCommand(const Options& options);
 int exportTileCommand(const Options& options);
 int mergeTilesCommand(const Options& options);

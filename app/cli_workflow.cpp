@@ -1,12 +1,14 @@
-// The cluster workflow from the command line: its steps one by one (prepare, solve, export
-// --tile, merge-tiles) and `batch`, which runs them here or hands them to Slurm. Argument
-// parsing and printing only: the steps are core/pipeline/workflow, the scripts
+// The cluster workflow from the command line: its steps one by one (prepare, verify-loops
+// --part, solve, export --tile, merge-tiles) and `batch`, which runs them here or hands them to
+// Slurm. Argument parsing and printing only: the steps are core/pipeline/workflow, the scripts
 // core/pipeline/slurm_workflow.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_support.h"
 #include "common/memory.h"
@@ -58,11 +60,21 @@ tl::expected<Workflow, std::string> openWorkflow(const Options& o) {
   Workflow w;
   w.out = absolute(*out);
   w.settings.export_parts = int(o.integerOr("tiles", 2));
+  w.settings.loop_parts = int(o.integerOr("loop-parts", 2));
+  if (w.settings.export_parts < 1 || w.settings.export_parts > 4096 || w.settings.loop_parts < 1 ||
+      w.settings.loop_parts > 4096)
+    return tl::unexpected(std::string("--tiles and --loop-parts: 1 to 4096"));
   if (auto tile = o.value("tile")) {
     int part = 0, parts = 0;
     if (!parseTile(*tile, part, parts))
       return tl::unexpected("--tile " + *tile + ": expected i/N with 1 <= i <= N");
     w.settings.export_parts = parts;
+  }
+  if (auto slice = o.value("part")) {
+    int part = 0, parts = 0;
+    if (!parseTile(*slice, part, parts))
+      return tl::unexpected("--part " + *slice + ": expected i/N with 1 <= i <= N");
+    w.settings.loop_parts = parts;
   }
   w.settings.tile_cell_m = o.numberOr("tile-size", 100.0);
   const std::string crs = o.valueOr("crs", "utm");
@@ -104,8 +116,8 @@ int runStep(const Workflow& w, const pipeline::WorkflowStep& step, bool quiet) {
   return 0;
 }
 
-// One step named on the command line: `prepare --session ID`, `export --tile i/N`, or the
-// single solve / merge step.
+// One step named on the command line: `prepare --session ID`, `verify-loops --part i/N`,
+// `export --tile i/N`, or the single solve / merge step.
 int stepCommand(const char* command, StepKind kind, const Options& o) {
   auto w = openWorkflow(o);
   if (!w) {
@@ -124,10 +136,11 @@ int stepCommand(const char* command, StepKind kind, const Options& o) {
       return 2;
     }
   }
-  if (kind == StepKind::Export) {
+  if (kind == StepKind::Export || kind == StepKind::VerifyLoops) {
+    const char* option = kind == StepKind::Export ? "tile" : "part";
     int part = 0, parts = 0;
-    if (!o.value("tile") || !parseTile(*o.value("tile"), part, parts)) {
-      std::fprintf(stderr, "%s: --tile i/N is required\n", command);
+    if (!o.value(option) || !parseTile(*o.value(option), part, parts)) {
+      std::fprintf(stderr, "%s: --%s i/N is required\n", command, option);
       return 2;
     }
     index = part - 1;
@@ -137,11 +150,22 @@ int stepCommand(const char* command, StepKind kind, const Options& o) {
   return runStep(*w, *step, o.has("quiet"));
 }
 
+// The lines a shell command prints; none when it fails or is not installed (stderr dropped).
+std::vector<std::string> commandLines(const std::string& command) {
+  std::vector<std::string> lines;
+  std::FILE* pipe = ::popen((command + " 2>/dev/null").c_str(), "r");
+  if (!pipe) return lines;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe)) lines.emplace_back(line);
+  if (::pclose(pipe) != 0) lines.clear();  // sacct without accounting: an error, not data
+  return lines;
+}
+
 int printStatus(const Workflow& w, const std::string& workflow_dir) {
   size_t done = 0;
   for (const auto& s : w.steps) {
     done += s.done;
-    std::printf("%-8s %4d  %-7s %s  %s\n", pipeline::stepName(s.kind), s.index,
+    std::printf("%-12s %4d  %-7s %s  %s\n", pipeline::stepName(s.kind), s.index,
                 s.done ? "done" : "missing", s.key.c_str(), s.output.c_str());
   }
   // The scheduler's view of the jobs the last submission recorded.
@@ -149,15 +173,15 @@ int printStatus(const Workflow& w, const std::string& workflow_dir) {
   std::string kind, id, ids;
   while (jobs >> kind >> id) ids += (ids.empty() ? "" : ",") + id;
   if (!ids.empty()) {
-    const std::string command = "squeue -h -j " + ids + " -o '%i %j %T %R' 2>/dev/null";
     std::printf("jobs of the last submission (%s):\n", ids.c_str());
-    if (std::FILE* pipe = ::popen(command.c_str(), "r")) {
-      char line[512];
-      bool any = false;
-      while (std::fgets(line, sizeof line, pipe)) std::printf("  %s", line), any = true;
-      ::pclose(pipe);
-      if (!any) std::printf("  none queued or running\n");
-    }
+    const auto queued = commandLines("squeue -h -j " + ids + " -o '%i %j %T %R'");
+    for (const auto& line : queued) std::printf("  %s", line.c_str());
+    if (queued.empty()) std::printf("  none queued or running\n");
+    // The ended ones from the accounting (how each task ended), where the cluster keeps it.
+    const auto ended =
+        commandLines("sacct -n -X -P -j " + ids + " -o JobID,JobName,State,ExitCode,Elapsed");
+    if (!ended.empty()) std::printf("accounting (job|name|state|exit|elapsed):\n");
+    for (const auto& line : ended) std::printf("  %s", line.c_str());
   }
   const bool complete = w.steps.back().done;  // the merge: the delivered map is there
   const std::string where = complete ? ": complete, the map is in " + w.out : "";
@@ -169,9 +193,10 @@ std::string stepArguments(const Workflow& w, const Options& o) {
   std::ostringstream a;
   a.precision(17);
   a << "--out " << pipeline::shellQuoted(w.out) << " --cache "
-    << pipeline::shellQuoted(w.run.cache_dir) << " --tiles " << w.settings.export_parts
-    << " --tile-size " << w.settings.tile_cell_m << " --crs " << o.valueOr("crs", "utm")
-    << " --stride " << w.settings.map.scan_stride << " --quiet";
+    << pipeline::shellQuoted(w.run.cache_dir) << " --loop-parts " << w.settings.loop_parts
+    << " --tiles " << w.settings.export_parts << " --tile-size " << w.settings.tile_cell_m
+    << " --crs " << o.valueOr("crs", "utm") << " --stride " << w.settings.map.scan_stride
+    << " --quiet";
   return a.str();
 }
 
@@ -220,6 +245,9 @@ int submitToSlurm(const Workflow& w, const Options& o, const std::string& workfl
 
 int prepareCommand(const Options& o) {
   return stepCommand("prepare", StepKind::Prepare, o);
+}
+int verifyLoopsCommand(const Options& o) {
+  return stepCommand("verify-loops", StepKind::VerifyLoops, o);
 }
 int solveCommand(const Options& o) {
   return stepCommand("solve", StepKind::Solve, o);

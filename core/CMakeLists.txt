@@ -12,6 +12,7 @@ add_library(umf_core STATIC
   common/progress.cpp
   pipeline/workspace.cpp
   pipeline/rtk_cache.cpp
+  pipeline/scene_graph_cache.cpp
   pipeline/rtk_json.cpp
   pipeline/overlap_check.cpp
   pipeline/input_check.cpp
@@ -57,6 +58,7 @@ add_library(umf_core STATIC
   graph/session_graph.cpp
   graph/root_frame.cpp
   graph/scene_graph.cpp
+  graph/scene_graph_io.cpp
   eval/ground_truth.cpp
   eval/baselines.cpp
   eval/gp_coverage.cpp

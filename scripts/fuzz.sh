@@ -13,7 +13,7 @@ cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 artifacts=build/fuzz/artifacts
 mkdir -p "$artifacts"
-targets=(pcd nmea rtk_csv tum rosbag las project checkpoints)
+targets=(pcd nmea rtk_csv tum rosbag las project checkpoints step_cache)
 
 run_target() {
   local target=$1 work scratch

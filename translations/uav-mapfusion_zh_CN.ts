@@ -659,6 +659,14 @@
         <source>Session / part</source>
         <translation>架次 / 分块</translation>
     </message>
+    <message>
+        <source>Load into Project</source>
+        <translation>载入到项目</translation>
+    </message>
+    <message>
+        <source>Runs the project here to the fine stage, its scene graph read from the workflow&apos;s cache (a workflow on the project&apos;s own cache only)</source>
+        <translation>在本机将项目运行到精细阶段，场景图从工作流缓存读取（仅限使用项目自身缓存的工作流）</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::ExportDialog</name>
@@ -1412,6 +1420,10 @@ Add this loop? ICP verifies it from this placement.</source>
         <source>the batch workflow is complete: map, poses and report.json in %1</source>
         <translation>批处理工作流已完成：地图、位姿和 report.json 位于 %1</translation>
     </message>
+    <message>
+        <source>loading the batch workflow&apos;s result: its scene graph from the project&apos;s cache, then the RTK, coarse and fine stages here</source>
+        <translation>正在载入批处理工作流的结果：场景图取自项目缓存，随后在本机运行 RTK、粗优化和精细优化阶段</translation>
+    </message>
 </context>
 <context>
     <name>umf::ui::OptimisationPanel</name>
@@ -1814,6 +1826,10 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
     <message>
         <source>Checking the map against the checkpoints</source>
         <translation>正在用检查点检核地图</translation>
+    </message>
+    <message>
+        <source>Running the %1 again</source>
+        <translation>重新运行%1</translation>
     </message>
 </context>
 <context>

@@ -63,6 +63,14 @@ ClusterDialog::ClusterDialog(ProjectDocument* document, QWidget* parent)
   open_ = add_button(QT_TR_NOOP("Open Output Folder"), "clusterOpen",
                      [this] { QDesktopServices::openUrl(QUrl::fromLocalFile(output_->text())); });
   open_->setEnabled(false);
+  // The workflow's scene graph is in the project's cache: the project's own run takes it
+  // from there and runs the RTK, coarse and fine stages here.
+  load_ = add_button(QT_TR_NOOP("Load into Project"), "clusterLoad",
+                     [this] { Q_EMIT loadRequested(); });
+  load_->setEnabled(false);
+  texts_.set(load_, "toolTip",
+             QT_TR_NOOP("Runs the project here to the fine stage, its scene graph read from the "
+                        "workflow's cache (a workflow on the project's own cache only)"));
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
   auto* form = new QFormLayout(this);
   auto row = [&](const char* text, QWidget* field) {
@@ -176,7 +184,7 @@ void ClusterDialog::refreshStatus() {
 void ClusterDialog::showStatus(const QString& output) {
   // "<step> <index> <done|missing> <key> <output>" per step, then "N of M steps done…".
   static const QRegularExpression step_line(
-      QStringLiteral("^(prepare|solve|export|merge)\\s+(\\d+)\\s+(done|missing)\\s"));
+      QStringLiteral("^(prepare|verify-loops|solve|export|merge)\\s+(\\d+)\\s+(done|missing)\\s"));
   steps_->setRowCount(0);
   QString last;
   for (const QString& line : output.split(QLatin1Char('\n'), Qt::SkipEmptyParts)) {
@@ -195,6 +203,7 @@ void ClusterDialog::showStatus(const QString& output) {
   const bool was_complete = complete_;
   complete_ = last.contains(QStringLiteral("complete"));
   open_->setEnabled(complete_);
+  load_->setEnabled(complete_ && cache_->text().isEmpty());
   summary_->setText(
       complete_ ? tr("Complete: map, poses and report.json are in %1").arg(output_->text()) : last);
   if (complete_ && !was_complete) Q_EMIT completed(output_->text());

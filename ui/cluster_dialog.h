@@ -3,7 +3,8 @@
 // `batch`, run as a child process so the GUI and the cluster run the same code): write the
 // Slurm scripts, submit them, or run the steps here; the steps' status read from the cache
 // every few seconds, and the delivered map, poses and report named when the merge is done.
-// The cache is the hand-over: the project's `.umf-cache` unless another folder is chosen.
+// The cache is the hand-over: the project's `.umf-cache` unless another folder is chosen;
+// "Load into Project" then runs the project here with the scene graph the workflow computed.
 #include <QDialog>
 #include <QProcess>
 #include <QStringList>
@@ -45,6 +46,8 @@ class ClusterDialog : public QDialog {
 
  Q_SIGNALS:
   void completed(const QString& output_folder);
+  /// "Load into Project": run the project here on the workflow's cache (its scene graph).
+  void loadRequested();
 
  protected:
   void changeEvent(QEvent* event) override;
@@ -63,6 +66,7 @@ class ClusterDialog : public QDialog {
   QLabel* summary_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QPushButton* open_ = nullptr;
+  QPushButton* load_ = nullptr;
   QProcess batch_, status_;
   QTimer poll_;
   bool complete_ = false;

@@ -949,6 +949,12 @@ ClusterDialog* MainWindow::showClusterDialog() {
       logMessage(
           tr("the batch workflow is complete: map, poses and report.json in %1").arg(folder));
     });
+    connect(cluster_dialog_, &ClusterDialog::loadRequested, this, [this] {
+      logMessage(
+          tr("loading the batch workflow's result: its scene graph from the project's "
+             "cache, then the RTK, coarse and fine stages here"));
+      pipeline_->runAgain(pipeline::Stage::Fine);
+    });
   }
   cluster_dialog_->show();
   cluster_dialog_->raise();

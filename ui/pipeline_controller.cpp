@@ -409,6 +409,16 @@ bool PipelineController::resetTo(Stage stage) {
                   });
 }
 
+bool PipelineController::runAgain(Stage stage) {
+  if (stage > target_) target_ = stage;
+  return startJob(
+      tr("Running the %1 again").arg(stageTitle(stage)), stageTitle(stage),
+      [stage, truth = truth_](pipeline::StagedRun& run, ProgressSink& progress, StepLog& log) {
+        run.resetTo(Stage::Import);
+        return runRecorded(run, stage, truth, progress, log);
+      });
+}
+
 bool PipelineController::reverifyLoops(const std::vector<size_t>& loops) {
   if (loops.empty()) return false;
   const Stage target = target_;

@@ -133,6 +133,9 @@ class PipelineController : public QObject {
   bool runStage(pipeline::Stage stage);
   bool stepFine();
   bool resetTo(pipeline::Stage stage);
+  /// Every stage again, from the scene graph up to `stage`: what the project's cache holds
+  /// (a batch workflow's scene graph, the RTK alignments) is taken from it. False when busy.
+  bool runAgain(pipeline::Stage stage);
   /// ICP again for these loops (snapshot indices) with the current parameters, then the
   /// stages up to the target recomputed. Not an undoable decision: a fresh measurement.
   bool reverifyLoops(const std::vector<size_t>& loops);

@@ -194,4 +194,24 @@ Expected<KeyframeSet> buildKeyframes(const std::vector<io::Session>& sessions,
   return set;
 }
 
+KeyframeSet joinKeyframeSets(std::vector<KeyframeSet> per_session) {
+  KeyframeSet set;
+  set.by_session.resize(per_session.size());
+  for (size_t i = 0; i < per_session.size(); ++i) {
+    auto& part = per_session[i];
+    set.read_s += part.read_s, set.submap_s += part.submap_s, set.descriptor_s += part.descriptor_s;
+    set.load_s = std::max(set.load_s, part.load_s);
+    set.scans_read += part.scans_read, set.points_read += part.points_read;
+    for (auto& w : part.warnings) set.warnings.push_back(std::move(w));
+    for (auto& kf : part.keyframes) {
+      kf.session = int(i);
+      set.by_session[i].push_back(set.keyframes.size());
+      set.keyframes.push_back(std::move(kf));
+    }
+  }
+  set.descriptor_ms_per_keyframe =
+      set.keyframes.empty() ? 0.0 : 1000.0 * set.descriptor_s / double(set.keyframes.size());
+  return set;
+}
+
 }  // namespace umf::graph

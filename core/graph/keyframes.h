@@ -63,6 +63,11 @@ Expected<KeyframeSet> buildKeyframes(const std::vector<io::Session>& sessions,
                                      const KeyframeConfig& config, const place::BtcConfig& btc,
                                      ProgressSink& progress = nullProgress());
 
+/// Sessions' keyframes built one by one (buildKeyframes of a single session, the workflow's
+/// prepare steps) as buildKeyframes of all of them gives them: session i of the result is
+/// `per_session[i]`'s only session.
+KeyframeSet joinKeyframeSets(std::vector<KeyframeSet> per_session);
+
 /// T_bodyA_bodyB from the submap-frame transform T_submapA_submapB.
 Eigen::Isometry3d bodyTransform(const Keyframe& a, const Keyframe& b,
                                 const Eigen::Isometry3d& T_sa_sb);

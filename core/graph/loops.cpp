@@ -15,7 +15,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Verified {
-  size_t kf_a, kf_b;
+  size_t kf_a, kf_b, query;
   int votes;
   place::BtcMatch match;
 };
@@ -25,14 +25,21 @@ place::BtcMatch invertedMatch(place::BtcMatch match) {
   return match;
 }
 
-// One entry per keyframe pair: the one with the larger plane overlap when both keyframes
-// found each other.
+// Of two finds of one keyframe pair, the one kept: the larger plane overlap, on a tie the
+// one found by the older keyframe's query (the first in query order).
+bool preferred(double overlap, size_t query, double other_overlap, size_t other_query) {
+  return overlap != other_overlap ? overlap > other_overlap : query < other_query;
+}
+
+// One entry per keyframe pair when both keyframes found each other.
 std::vector<Verified> uniquePairs(const std::vector<std::vector<Verified>>& per_query) {
   std::map<std::pair<size_t, size_t>, Verified> by_pair;
   for (const auto& list : per_query)
     for (const auto& v : list) {
       const auto [it, inserted] = by_pair.try_emplace({v.kf_a, v.kf_b}, v);
-      if (!inserted && v.match.plane_overlap > it->second.match.plane_overlap) it->second = v;
+      if (!inserted && preferred(v.match.plane_overlap, v.query, it->second.match.plane_overlap,
+                                 it->second.query))
+        it->second = v;
     }
   std::vector<Verified> out;
   for (auto& [pair, v] : by_pair) out.push_back(v);
@@ -95,10 +102,33 @@ Loop makeLoop(const KeyframeSet& set, size_t kf_a, size_t kf_b) {
   return loop;
 }
 
+// Loops in keyframe-pair order, and the counts of what reached and what passed ICP.
+void sortAndCount(LoopDetection& d) {
+  std::sort(d.loops.begin(), d.loops.end(), [](const Loop& x, const Loop& y) {
+    return x.kf_a != y.kf_a ? x.kf_a < y.kf_a : x.kf_b < y.kf_b;
+  });
+  d.stats.descriptor_verified = d.loops.size();
+  d.stats.icp_verified = size_t(
+      std::count_if(d.loops.begin(), d.loops.end(), [](const Loop& l) { return l.accepted; }));
+}
+
+// Adds each timing of `more` to the entry of the same name in `timings` (appended if new).
+void addTimings(StageTimings& timings, const StageTimings& more) {
+  for (const auto& t : more) {
+    auto it = std::find_if(timings.begin(), timings.end(),
+                           [&](const StageTiming& x) { return x.name == t.name; });
+    if (it == timings.end()) {
+      timings.push_back(t);
+      continue;
+    }
+    it->wall_s += t.wall_s, it->cpu_s += t.cpu_s, it->items += t.items;
+  }
+}
+
 }  // namespace
 
 LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, const LoopConfig& c,
-                          ProgressSink& progress) {
+                          ProgressSink& progress, QuerySlice slice) {
   LoopDetection out;
   StageClock database_clock;
   place::BtcDatabase db(btc);
@@ -109,6 +139,9 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
   out.timings.push_back(
       database_clock.stop("scene_graph/descriptor_database", double(triangles), "triangles"));
   const size_t n = set.keyframes.size();
+  const size_t parts = size_t(std::max(1, slice.parts)), first = size_t(std::max(0, slice.index));
+  std::vector<size_t> queries;
+  for (size_t q = first; q < n; q += parts) queries.push_back(q);
   StageClock retrieval_clock;
 
   // Retrieval and descriptor verification, every keyframe against all the others except its
@@ -117,8 +150,9 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
   std::atomic<long> retrieval_ns{0}, verify_ns{0};
   std::atomic<size_t> candidates{0}, done{0};
   std::mutex report_mutex;
-  oneapi::tbb::parallel_for(size_t(0), n, [&](size_t q) {
+  oneapi::tbb::parallel_for(size_t(0), queries.size(), [&](size_t i) {
     if (progress.cancelled()) return;
+    const size_t q = queries[i];
     const Keyframe& query = set.keyframes[q];
     const auto t0 = Clock::now();
     const auto found = db.query(query.descriptor, [&](size_t f) {
@@ -134,9 +168,9 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
       auto match = db.verify(query.descriptor, cand);
       if (!match.ok) continue;
       if (cand.frame < q)
-        verified[q].push_back({cand.frame, q, cand.votes, match});
+        verified[q].push_back({cand.frame, q, q, cand.votes, match});
       else  // the loop runs from the older keyframe: invert the descriptor's transform
-        verified[q].push_back({q, cand.frame, cand.votes, invertedMatch(match)});
+        verified[q].push_back({q, cand.frame, q, cand.votes, invertedMatch(match)});
     }
     std::sort(verified[q].begin(), verified[q].end(), [](const Verified& x, const Verified& y) {
       return x.match.plane_overlap > y.match.plane_overlap;
@@ -146,19 +180,20 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
     const size_t d = ++done;
     if (d % 20 == 0) {
       std::lock_guard lock(report_mutex);
-      progress.report(0.6 * double(d) / double(n), "place recognition");
+      progress.report(0.6 * double(d) / double(queries.size()), "place recognition");
     }
   });
+  const size_t nq = queries.size();
   out.timings.push_back(
-      retrieval_clock.stop("scene_graph/place_recognition", double(n), "queries"));
+      retrieval_clock.stop("scene_graph/place_recognition", double(nq), "queries"));
   out.timings.push_back(threadSummed("scene_graph/retrieval", 1e-9 * double(retrieval_ns.load()),
-                                     double(n), "queries"));
+                                     double(nq), "queries"));
   out.timings.push_back(threadSummed("scene_graph/descriptor_verification",
                                      1e-9 * double(verify_ns.load()), double(candidates.load()),
                                      "candidates"));
-  out.stats.queries = n;
+  out.stats.queries = nq;
   out.stats.candidates = candidates.load();
-  out.stats.retrieval_ms_per_query = n ? 1e-6 * double(retrieval_ns.load()) / double(n) : 0.0;
+  out.stats.retrieval_ms_per_query = nq ? 1e-6 * double(retrieval_ns.load()) / double(nq) : 0.0;
   out.stats.verification_ms_per_candidate =
       candidates.load() ? 1e-6 * double(verify_ns.load()) / double(candidates.load()) : 0.0;
 
@@ -177,6 +212,7 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
     for (const auto& v : groups[g].second) {
       if (progress.cancelled()) return;  // a group may hold dozens of candidates
       Loop loop = makeLoop(set, v.kf_a, v.kf_b);
+      loop.query_kf = v.query;
       loop.votes = v.votes, loop.consistent_pairs = v.match.consistent_pairs;
       loop.plane_overlap = v.match.plane_overlap;
       runIcp(set, target, loop, v.match.T_db_query, c);
@@ -191,14 +227,38 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
     for (auto& loop : list) out.loops.push_back(std::move(loop));
   out.timings.push_back(
       icp_clock.stop("scene_graph/icp_verification", double(out.loops.size()), "candidates"));
-  std::sort(out.loops.begin(), out.loops.end(), [](const Loop& x, const Loop& y) {
-    return x.kf_a != y.kf_a ? x.kf_a < y.kf_a : x.kf_b < y.kf_b;
-  });
-  out.stats.descriptor_verified = out.loops.size();
-  out.stats.icp_verified = size_t(
-      std::count_if(out.loops.begin(), out.loops.end(), [](const Loop& l) { return l.accepted; }));
+  sortAndCount(out);
   out.stats.icp_ms_per_loop =
       out.loops.empty() ? 0.0 : 1e-6 * double(icp_ns.load()) / double(out.loops.size());
+  return out;
+}
+
+LoopDetection mergeLoopSlices(std::vector<LoopDetection> slices) {
+  LoopDetection out;
+  std::map<std::pair<size_t, size_t>, Loop> by_pair;
+  double retrieval_ms = 0.0, verification_ms = 0.0, icp_ms = 0.0;
+  size_t loops_verified = 0;
+  for (auto& slice : slices) {
+    const auto& s = slice.stats;
+    out.stats.queries += s.queries, out.stats.candidates += s.candidates;
+    retrieval_ms += s.retrieval_ms_per_query * double(s.queries);
+    verification_ms += s.verification_ms_per_candidate * double(s.candidates);
+    icp_ms += s.icp_ms_per_loop * double(slice.loops.size());
+    loops_verified += slice.loops.size();
+    addTimings(out.timings, slice.timings);
+    for (auto& loop : slice.loops) {
+      const auto [it, inserted] = by_pair.try_emplace({loop.kf_a, loop.kf_b}, loop);
+      if (!inserted && preferred(loop.plane_overlap, loop.query_kf, it->second.plane_overlap,
+                                 it->second.query_kf))
+        it->second = std::move(loop);
+    }
+  }
+  for (auto& [pair, loop] : by_pair) out.loops.push_back(std::move(loop));
+  sortAndCount(out);
+  const auto per = [](double total, size_t n) { return n ? total / double(n) : 0.0; };
+  out.stats.retrieval_ms_per_query = per(retrieval_ms, out.stats.queries);
+  out.stats.verification_ms_per_candidate = per(verification_ms, out.stats.candidates);
+  out.stats.icp_ms_per_loop = per(icp_ms, loops_verified);
   return out;
 }
 

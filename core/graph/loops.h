@@ -18,7 +18,10 @@ namespace umf::graph {
 enum class LoopKind { Intra, Inter };
 
 struct Loop {
-  size_t kf_a = 0, kf_b = 0;         ///< keyframe indices; a is the older (database) one
+  size_t kf_a = 0, kf_b = 0;  ///< keyframe indices; a is the older (database) one
+  /// The keyframe whose query found the loop (kf_a or kf_b): a pair found from both ends is
+  /// kept once, the one with the larger plane overlap, on a tie the one found by kf_a.
+  size_t query_kf = 0;
   int session_a = 0, session_b = 0;  ///< session indices
   double time_a = 0.0, time_b = 0.0;
   LoopKind kind = LoopKind::Inter;
@@ -78,8 +81,21 @@ struct LoopDetection {
   StageTimings timings;
 };
 
+/// A share of the queries, for the workflow's verify-loops steps (a cluster runs the parts
+/// side by side): part `index` of `parts` queries every parts-th keyframe, from `index` on.
+struct QuerySlice {
+  int index = 0, parts = 1;
+};
+
+/// Retrieval against every keyframe, descriptor verification and ICP for the queries of
+/// `slice` (all of them by default).
 LoopDetection detectLoops(const KeyframeSet& keyframes, const place::BtcConfig& btc,
-                          const LoopConfig& config, ProgressSink& progress = nullProgress());
+                          const LoopConfig& config, ProgressSink& progress = nullProgress(),
+                          QuerySlice slice = {});
+
+/// The slices' loops as detectLoops over all queries gives them: a pair that two slices found
+/// is kept once (by Loop::query_kf's rule), statistics and timings summed.
+LoopDetection mergeLoopSlices(std::vector<LoopDetection> slices);
 
 /// ICP between two keyframes' submaps from a guess of T_bodyA_bodyB (manual loops,
 /// re-verification); fills the loop's ICP scores, transform and information.

@@ -154,48 +154,39 @@ Trajectory SceneGraphResult::rootPoses(const io::Session& session, int s) const 
   return optim::correctedScanPoses(track, poses);
 }
 
-Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessions,
-                                           const SceneGraphConfig& c,
-                                           const std::vector<LoopOverride>& overrides,
-                                           ProgressSink& progress,
-                                           const rtk::OwnFrameRtk* own_rtk) {
-  SceneGraphResult r;
-  auto t0 = std::chrono::steady_clock::now();
-  StageClock keyframe_clock;
-  ProgressSink kf_progress = progress.child(0.0, 0.7);
-  auto keyframes = buildKeyframes(sessions, c.keyframes, c.btc, kf_progress);
-  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
-  if (!keyframes) return tl::unexpected(keyframes.error());
-  r.keyframes = std::move(*keyframes);
-  r.keyframes_s = secondsSince(t0);
+namespace {
+
+void recordKeyframeTimings(SceneGraphResult& r) {
   const auto& kfs = r.keyframes;
-  r.timings.push_back(
-      keyframe_clock.stop("scene_graph/keyframe_pass", double(kfs.scans_read), "scans"));
   r.timings.push_back(
       threadSummed("scene_graph/read_scans", kfs.read_s, double(kfs.points_read), "points"));
   r.timings.push_back(
       threadSummed("scene_graph/submaps", kfs.submap_s, double(kfs.points_read), "points"));
   r.timings.push_back(threadSummed("scene_graph/descriptors", kfs.descriptor_s,
                                    double(kfs.keyframes.size()), "keyframes"));
-  t0 = std::chrono::steady_clock::now();
-  // Loop detection 70–95 %, then the RTK prior and its proposed loops.
-  const bool with_rtk = c.graph.rtk_gate || c.proposals.enabled;
-  const double detection_end = with_rtk ? 0.95 : 1.0;
-  ProgressSink loop_progress = progress.child(0.7, detection_end);
-  ProgressSink proposal_progress = progress.child(detection_end, 1.0);
-  auto detection = detectLoops(r.keyframes, c.btc, c.loops, loop_progress);
-  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+}
+
+void adoptDetection(SceneGraphResult& r, LoopDetection detection) {
   r.loops = std::move(detection.loops);
   r.stats = detection.stats;
   r.timings.insert(r.timings.end(), detection.timings.begin(), detection.timings.end());
-  r.loops_s = secondsSince(t0);
-  if (with_rtk) {
+}
+
+// After the loop detection: the RTK prior and its proposed loops (progress from `start`),
+// RANSAC, the scenes, the root-frame refinement and the warnings.
+Expected<void> completeSceneGraph(SceneGraphResult& r, const std::vector<io::Session>& sessions,
+                                  const SceneGraphConfig& c,
+                                  const std::vector<LoopOverride>& overrides,
+                                  ProgressSink& progress, double start,
+                                  const rtk::OwnFrameRtk* own_rtk) {
+  if (c.graph.rtk_gate || c.proposals.enabled) {
+    ProgressSink proposal_progress = progress.child(start, 1.0);
     StageClock prior_clock;
     rtk::OwnFrameRtk aligned_here;
     const bool given = own_rtk && own_rtk->computed && own_rtk->config == c.rtk_alignment &&
                        own_rtk->sessions.size() == sessions.size();
     if (!given) {
-      progress.report(detection_end, "aligning each session's RTK for the prior");
+      progress.report(start, "aligning each session's RTK for the prior");
       if (const auto origin = io::defaultProjectOrigin(sessions))
         aligned_here = rtk::alignOwnFrames(sessions, *origin, c.rtk_alignment, progress);
       if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
@@ -224,6 +215,64 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   r.warnings = r.keyframes.warnings;
   for (auto& w : isolationWarnings(ids, names, r.graph)) r.warnings.push_back(w);
   progress.report(1.0, "scene graph built");
+  return {};
+}
+
+}  // namespace
+
+Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessions,
+                                           const SceneGraphConfig& c,
+                                           const std::vector<LoopOverride>& overrides,
+                                           ProgressSink& progress,
+                                           const rtk::OwnFrameRtk* own_rtk) {
+  SceneGraphResult r;
+  auto t0 = std::chrono::steady_clock::now();
+  StageClock keyframe_clock;
+  ProgressSink kf_progress = progress.child(0.0, 0.7);
+  auto keyframes = buildKeyframes(sessions, c.keyframes, c.btc, kf_progress);
+  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+  if (!keyframes) return tl::unexpected(keyframes.error());
+  r.keyframes = std::move(*keyframes);
+  r.keyframes_s = secondsSince(t0);
+  r.timings.push_back(
+      keyframe_clock.stop("scene_graph/keyframe_pass", double(r.keyframes.scans_read), "scans"));
+  recordKeyframeTimings(r);
+  t0 = std::chrono::steady_clock::now();
+  // Loop detection 70–95 %, then the RTK prior and its proposed loops.
+  const bool with_rtk = c.graph.rtk_gate || c.proposals.enabled;
+  const double detection_end = with_rtk ? 0.95 : 1.0;
+  ProgressSink loop_progress = progress.child(0.7, detection_end);
+  auto detection = detectLoops(r.keyframes, c.btc, c.loops, loop_progress);
+  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+  adoptDetection(r, std::move(detection));
+  r.loops_s = secondsSince(t0);
+  if (auto ok = completeSceneGraph(r, sessions, c, overrides, progress, detection_end, own_rtk);
+      !ok)
+    return tl::unexpected(ok.error());
+  return r;
+}
+
+Expected<SceneGraphResult> sceneGraphFrom(const std::vector<io::Session>& sessions,
+                                          KeyframeSet keyframes, LoopDetection detection,
+                                          const SceneGraphConfig& c,
+                                          const std::vector<LoopOverride>& overrides,
+                                          ProgressSink& progress, const rtk::OwnFrameRtk* own_rtk) {
+  if (keyframes.by_session.size() != sessions.size())
+    return fail(ErrorCode::InvalidArgument,
+                "keyframes of " + std::to_string(keyframes.by_session.size()) + " sessions for " +
+                    std::to_string(sessions.size()) + " sessions");
+  for (const auto& kf : keyframes.keyframes)
+    if (kf.scan >= sessions[size_t(kf.session)].poses.size())
+      return fail(ErrorCode::InvalidArgument, "a keyframe names scan " + std::to_string(kf.scan) +
+                                                  " of " + sessions[size_t(kf.session)].info.name +
+                                                  ", which has fewer");
+  SceneGraphResult r;
+  r.keyframes = std::move(keyframes);
+  r.keyframes_s = r.keyframes.load_s;
+  recordKeyframeTimings(r);
+  adoptDetection(r, std::move(detection));
+  if (auto ok = completeSceneGraph(r, sessions, c, overrides, progress, 0.0, own_rtk); !ok)
+    return tl::unexpected(ok.error());
   return r;
 }
 

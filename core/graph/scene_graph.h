@@ -71,6 +71,16 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
                                            ProgressSink& progress = nullProgress(),
                                            const rtk::OwnFrameRtk* own_rtk = nullptr);
 
+/// buildSceneGraph from keyframes and loops computed before (the workflow's prepare and
+/// verify-loops steps): the RTK prior and its proposals, RANSAC, the scenes and the root-frame
+/// refinement. The keyframes must be of `sessions` (checked: session count, scan indices).
+Expected<SceneGraphResult> sceneGraphFrom(const std::vector<io::Session>& sessions,
+                                          KeyframeSet keyframes, LoopDetection detection,
+                                          const SceneGraphConfig& config = {},
+                                          const std::vector<LoopOverride>& overrides = {},
+                                          ProgressSink& progress = nullProgress(),
+                                          const rtk::OwnFrameRtk* own_rtk = nullptr);
+
 /// Re-runs only RANSAC, the scenes and the root-frame refinement after a change of the
 /// user's decisions.
 void reresolveSceneGraph(SceneGraphResult& result, const std::vector<int>& session_ids,

@@ -13,16 +13,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace umf::pipeline {
-namespace {
-
 std::string fileStamp(const std::string& path) {
   std::error_code ec;
   if (path.empty() || !fs::exists(path, ec)) return "-";
   return std::to_string(fs::file_size(path, ec)) + "@" +
          std::to_string(fs::last_write_time(path, ec).time_since_epoch().count());
 }
-
-}  // namespace
 
 std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
                         const rtk::TimeAlignmentConfig& c) {

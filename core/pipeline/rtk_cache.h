@@ -13,6 +13,10 @@
 
 namespace umf::pipeline {
 
+/// A file's size and modification time ("-" when absent): what a cache key reads of an input
+/// too large to hash.
+std::string fileStamp(const std::string& path);
+
 std::string rtkCacheKey(const io::Session& session, const io::Geodetic& origin,
                         const rtk::TimeAlignmentConfig& config);
 

@@ -3,12 +3,15 @@
 // report.json in report_json.cpp; what is left here is the class whose state they change.
 #include "pipeline/run.h"
 
+#include "pipeline/scene_graph_cache.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "pipeline/rtk_cache.h"
+#include "pipeline/scene_graph_cache.h"
 #include "pipeline/scene_problem.h"
 
 namespace umf::pipeline {
@@ -186,6 +189,14 @@ rtk::TimeAlignmentConfig ownFrameConfig(const RunOptions& options) {
   return config;
 }
 
+graph::SceneGraphConfig sceneGraphConfig(const RunOptions& options) {
+  graph::SceneGraphConfig config = options.scene_graph;
+  config.graph.rtk_gate = config.graph.rtk_gate && options.use_rtk;  // LiDAR-only: no RTK
+  config.proposals.enabled = config.proposals.enabled && options.use_rtk;
+  config.rtk_alignment = ownFrameConfig(options);
+  return config;
+}
+
 std::optional<io::Geodetic> runOrigin(const std::vector<io::Session>& sessions,
                                       const RunOptions& options) {
   return options.enu_origin ? options.enu_origin : io::defaultProjectOrigin(sessions);
@@ -235,18 +246,21 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     r.scene_graph = *options_.precomputed_scene_graph;
     reresolve();
   } else {
-    graph::SceneGraphConfig config = options_.scene_graph;
-    config.graph.rtk_gate = config.graph.rtk_gate && options_.use_rtk;  // LiDAR-only: no RTK
-    config.proposals.enabled = config.proposals.enabled && options_.use_rtk;
-    config.rtk_alignment = ownFrameConfig();
+    const graph::SceneGraphConfig config = sceneGraphConfig(options_);
     ProgressSink own_progress = progress.child(0.0, 0.05);
     if (config.graph.rtk_gate || config.proposals.enabled) alignOwnFrames(own_progress);
     if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
     ProgressSink graph_progress = progress.child(0.05, 1.0);
-    auto sg = graph::buildSceneGraph(sessions, config, options_.loop_overrides, graph_progress,
-                                     r.own_rtk.computed ? &r.own_rtk : nullptr);
-    if (!sg) return tl::unexpected(sg.error());
-    r.scene_graph = std::move(*sg);
+    const rtk::OwnFrameRtk* own = r.own_rtk.computed ? &r.own_rtk : nullptr;
+    if (auto cached = sceneGraphFromWorkflow(graph_progress, own)) {
+      r.scene_graph = std::move(*cached);
+    } else {
+      if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
+      auto sg =
+          graph::buildSceneGraph(sessions, config, options_.loop_overrides, graph_progress, own);
+      if (!sg) return tl::unexpected(sg.error());
+      r.scene_graph = std::move(*sg);
+    }
   }
   if (!options_.manual_loops.empty()) {
     addManualLoops();
@@ -263,6 +277,28 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
   recordTimings(r, r.scene_graph.timings);
   adoptSceneGraph();
   return {};
+}
+
+// The scene graph the batch workflow's prepare and verify-loops steps left in the cache for
+// these sessions and options (the same as computing it, in a fraction of the time); nothing
+// when there is none, or it is unreadable (a warning says so: it is computed here instead).
+std::optional<graph::SceneGraphResult> StagedRun::sceneGraphFromWorkflow(
+    ProgressSink& progress, const rtk::OwnFrameRtk* own_rtk) {
+  if (!options_.reuse_workflow_scene_graph) return std::nullopt;
+  const StageClock clock;
+  auto cached = cachedSceneGraph(*sessions_, options_, options_.rtk_cache_dir, own_rtk, progress);
+  if (!cached) return std::nullopt;
+  if (!*cached) {
+    if (cached->error().code != ErrorCode::Cancelled)
+      result_.warnings.push_back("the workflow cache's scene graph is unreadable (" +
+                                 cached->error().describe() + "): computed here instead");
+    return std::nullopt;
+  }
+  auto sg = std::move(**cached);
+  sg.timings.insert(sg.timings.begin(),
+                    clock.stop("scene_graph/from_workflow_cache",
+                               double(sg.keyframes.keyframes.size()), "keyframes"));
+  return sg;
 }
 
 void StagedRun::adoptSceneGraph() {

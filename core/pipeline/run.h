@@ -71,6 +71,9 @@ struct RunOptions {
   /// Where the own-frame alignment is cached per session (a project's `.umf-cache`, shared by
   /// the GUI and the CLI); empty: not cached.
   std::string rtk_cache_dir;
+  /// Take the scene graph from that cache when the batch workflow left it there for these
+  /// sessions and parameters (pipeline/scene_graph_cache); false: always compute it.
+  bool reuse_workflow_scene_graph = true;
 };
 
 /// A self-check that failed, with the figure behind it: report.json's `flags` (first lines),
@@ -189,6 +192,8 @@ class StagedRun {
  private:
   struct FineState;
   void adoptSceneGraph();
+  std::optional<graph::SceneGraphResult> sceneGraphFromWorkflow(ProgressSink& progress,
+                                                                const rtk::OwnFrameRtk* own_rtk);
   void addManualLoops();
   void reresolve();
   void raiseFlag(Flag flag);
@@ -224,6 +229,10 @@ std::optional<io::Geodetic> runOrigin(const std::vector<io::Session>& sessions,
 /// The configuration of each session's own-frame RTK alignment under these options: the RTK
 /// stage's, with the clock offset always estimated (the stage applies the user's choice).
 rtk::TimeAlignmentConfig ownFrameConfig(const RunOptions& options);
+
+/// The scene graph's configuration in a run with `options`: no RTK gate or proposals when the
+/// run is LiDAR-only, the RTK prior aligned as the run aligns its own frames.
+graph::SceneGraphConfig sceneGraphConfig(const RunOptions& options);
 
 /// Runs the stages up to `options.until` (Export is done by writeRunOutputs).
 Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const RunOptions& options,

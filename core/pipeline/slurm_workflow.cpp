@@ -30,15 +30,19 @@ std::string arraySpec(const std::vector<int>& indices) {
   return spec;
 }
 
-// The CLI command of one task: the array's task id names the session (its id) or the map
-// part (1 … N).
+// The CLI command of one task: the array's task id names the session (its id), the query
+// slice or the map part (1 … N).
 std::string stepCommand(StepKind kind, const ProjectRun& run, const SlurmSettings& settings,
-                        int parts) {
+                        int loop_parts, int parts) {
   const std::string project = shellQuoted(run.path);
   std::string command = "exec " + shellQuoted(settings.cli) + " ";
   switch (kind) {
     case StepKind::Prepare:
       command += "prepare " + project + " --session \"$SLURM_ARRAY_TASK_ID\"";
+      break;
+    case StepKind::VerifyLoops:
+      command += "verify-loops " + project + " --part \"$SLURM_ARRAY_TASK_ID/" +
+                 std::to_string(loop_parts) + "\"";
       break;
     case StepKind::Solve:
       command += "solve " + project;
@@ -54,21 +58,30 @@ std::string stepCommand(StepKind kind, const ProjectRun& run, const SlurmSetting
   return command + " " + settings.step_arguments;
 }
 
+bool isArray(StepKind kind) {
+  return kind == StepKind::Prepare || kind == StepKind::VerifyLoops || kind == StepKind::Export;
+}
+
+// Retrieval and ICP run in parallel within a task, as the solve does.
+int cpusOf(StepKind kind, const SlurmSettings& settings) {
+  return kind == StepKind::Solve || kind == StepKind::VerifyLoops ? settings.solve_cpus : 1;
+}
+
 std::string script(const SlurmJob& job, const ProjectRun& run, const SlurmSettings& settings,
-                   const std::string& workflow_dir, int parts) {
-  const bool array = job.kind == StepKind::Prepare || job.kind == StepKind::Export;
+                   const std::string& workflow_dir, int loop_parts, int parts) {
+  const bool array = isArray(job.kind);
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# UAV-MapFusion workflow step: " << stepName(job.kind) << " of " << run.path << "\n"
     << "#SBATCH --job-name=umf-" << stepName(job.kind) << "\n"
-    << "#SBATCH --cpus-per-task=" << (job.kind == StepKind::Solve ? settings.solve_cpus : 1) << "\n"
+    << "#SBATCH --cpus-per-task=" << cpusOf(job.kind, settings) << "\n"
     << "#SBATCH --mem=" << stepMemoryMb(job.kind, run) << "M\n"
     << "#SBATCH --output=" << workflow_dir << "/logs/" << stepName(job.kind)
     << (array ? "-%A_%a.log" : "-%j.log") << "\n";
   if (array) s << "#SBATCH --array=" << arraySpec(job.indices) << "\n";
   if (!settings.partition.empty()) s << "#SBATCH --partition=" << settings.partition << "\n";
   if (!settings.account.empty()) s << "#SBATCH --account=" << settings.account << "\n";
-  s << "set -euo pipefail\n" << stepCommand(job.kind, run, settings, parts) << "\n";
+  s << "set -euo pipefail\n" << stepCommand(job.kind, run, settings, loop_parts, parts) << "\n";
   return s.str();
 }
 
@@ -85,8 +98,10 @@ int stepMemoryMb(StepKind kind, const ProjectRun& run) {
   switch (kind) {
     case StepKind::Solve:
       return int(std::max(2048.0, 1024.0 + 1.5 * data_mb));
-    case StepKind::Prepare:
-      return 1024;
+    case StepKind::Prepare:  // one session's scans streamed, its submaps held
+      return int(1024.0 + 0.5 * data_mb / double(std::max<size_t>(1, run.sessions.size())));
+    case StepKind::VerifyLoops:  // every session's voxelised submaps and descriptors
+      return int(1024.0 + 0.25 * data_mb);
     case StepKind::Export:
       return 1024;
     case StepKind::Merge:
@@ -97,21 +112,23 @@ int stepMemoryMb(StepKind kind, const ProjectRun& run) {
 
 std::vector<SlurmJob> slurmJobs(const ProjectRun& run, const std::vector<WorkflowStep>& steps,
                                 const SlurmSettings& settings, const std::string& workflow_dir) {
+  const int loop_parts = int(stepsOf(steps, StepKind::VerifyLoops).size());
   const int parts = int(stepsOf(steps, StepKind::Export).size());
   std::vector<SlurmJob> jobs;
   // The merged map is there: the workflow is complete even if a part's output was cleaned up.
   if (stepsOf(steps, StepKind::Merge).front()->done) return jobs;
-  for (StepKind kind : {StepKind::Prepare, StepKind::Solve, StepKind::Export, StepKind::Merge}) {
+  for (StepKind kind : {StepKind::Prepare, StepKind::VerifyLoops, StepKind::Solve, StepKind::Export,
+                        StepKind::Merge}) {
     SlurmJob job;
     job.kind = kind;
     for (const auto* step : stepsOf(steps, kind))
       if (!step->done)
-        job.indices.push_back(kind == StepKind::Prepare  ? run.sessions[size_t(step->index)].info.id
-                              : kind == StepKind::Export ? step->index + 1
-                                                         : 0);
+        job.indices.push_back(kind == StepKind::Prepare ? run.sessions[size_t(step->index)].info.id
+                              : isArray(kind)           ? step->index + 1
+                                                        : 0);
     if (job.indices.empty()) continue;
     job.file = std::string(stepName(kind)) + ".sbatch";
-    job.script = script(job, run, settings, workflow_dir, parts);
+    job.script = script(job, run, settings, workflow_dir, loop_parts, parts);
     jobs.push_back(std::move(job));
   }
   return jobs;

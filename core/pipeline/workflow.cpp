@@ -9,23 +9,18 @@
 
 #include "common/atomic_file.h"
 #include "export/las_merge.h"
+#include "graph/scene_graph_io.h"
 #include "io/checkpoints.h"
 #include "io/geo.h"
 #include "pipeline/rtk_cache.h"
 #include "pipeline/run_outputs.h"
+#include "pipeline/scene_graph_cache.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace umf::pipeline {
 namespace {
-
-std::string fileStamp(const std::string& path) {
-  std::error_code ec;
-  if (path.empty() || !fs::exists(path, ec)) return "-";
-  return std::to_string(fs::file_size(path, ec)) + "@" +
-         std::to_string(fs::last_write_time(path, ec).time_since_epoch().count());
-}
 
 std::string fileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -34,21 +29,13 @@ std::string fileBytes(const std::string& path) {
   return bytes.str();
 }
 
-// What a session's scene graph reads: its folder's poses, RTK, description and every scan, by
-// size and modification time (hashing the scans' bytes would read the whole survey).
-std::string sessionStamp(const io::Session& s) {
-  std::string text = s.folder + "|" + fileStamp(s.folder + "/session.json") + "|" +
-                     fileStamp(s.folder + "/poses.txt") + "|" + fileStamp(s.rtk_path);
-  for (const auto& scan : s.scan_paths) {
-    text += '|';
-    text += fileStamp(scan);
-  }
-  return project::hashText(text);
-}
-
 bool rtkToAlign(const ProjectRun& run, size_t s) {
   return run.options.use_rtk && run.sessions[s].hasRtk() &&
          runOrigin(run.sessions, run.options).has_value();
+}
+
+std::string keyframesKeyOf(const ProjectRun& run, size_t s) {
+  return keyframesKey(run.sessions[s], run.options);
 }
 
 std::string prepareKey(const ProjectRun& run, size_t s) {
@@ -56,16 +43,34 @@ std::string prepareKey(const ProjectRun& run, size_t s) {
   const std::string what = rtkToAlign(run, s)
                                ? rtkCacheKey(run.sessions[s], *origin, ownFrameConfig(run.options))
                                : "nothing to align";
-  return project::hashText("prepare-v1|" + std::to_string(run.sessions[s].info.id) + "|" + what);
+  return project::hashText("prepare-v2|" + std::to_string(run.sessions[s].info.id) + "|" + what +
+                           "|" + keyframesKeyOf(run, s));
 }
 
-std::string solveKey(const ProjectRun& run) {
-  std::string text = "solve-v1|" + fileBytes(run.path);
+std::vector<std::string> allKeyframesKeys(const ProjectRun& run) {
+  std::vector<std::string> keys;
+  for (size_t s = 0; s < run.sessions.size(); ++s) keys.push_back(keyframesKeyOf(run, s));
+  return keys;
+}
+
+std::string verifyKey(const ProjectRun& run, int part, const WorkflowSettings& w) {
+  std::string text = "verify-loops-v2|" + loopSetKey(allKeyframesKeys(run), run.options);
+  text += '|';
+  text += std::to_string(part);
+  text += '/';
+  text += std::to_string(w.loop_parts);
+  return project::hashText(text);
+}
+
+std::string solveKey(const ProjectRun& run, const std::vector<std::string>& verify_keys) {
+  std::string text = "solve-v2|" + fileBytes(run.path);
   for (size_t s = 0; s < run.sessions.size(); ++s) {
     text += '|';
     text += prepareKey(run, s);
+  }
+  for (const auto& key : verify_keys) {
     text += '|';
-    text += sessionStamp(run.sessions[s]);
+    text += key;
   }
   return project::hashText(text);
 }
@@ -212,11 +217,44 @@ std::string partName(size_t group) {
 
 // ---- the steps ----
 
+// Every session's keyframes, from the prepare steps' files, as buildKeyframes gives them.
+Expected<graph::KeyframeSet> readKeyframes(const ProjectRun& run) {
+  std::vector<graph::KeyframeSet> per_session;
+  for (size_t s = 0; s < run.sessions.size(); ++s) {
+    auto set = readSessionKeyframes(keyframesPath(run.cache_dir, keyframesKeyOf(run, s)));
+    if (!set) return tl::unexpected(set.error());
+    per_session.push_back(std::move(*set));
+  }
+  return graph::joinKeyframeSets(std::move(per_session));
+}
+
+std::vector<std::string> sliceFiles(const std::vector<WorkflowStep>& steps) {
+  std::vector<std::string> files;
+  for (const auto* step : stepsOf(steps, StepKind::VerifyLoops)) files.push_back(step->output);
+  return files;
+}
+
 Expected<StepOutcome> prepare(const ProjectRun& run, const WorkflowStep& step,
                               ProgressSink& progress) {
   const size_t s = size_t(step.index);
+  const auto& sg = run.options.scene_graph;
+  auto keyframe_progress = progress.child(0.0, 0.9);
+  auto keyframes =
+      graph::buildKeyframes({run.sessions[s]}, sg.keyframes, sg.btc, keyframe_progress);
+  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "prepare cancelled");
+  if (!keyframes) return tl::unexpected(keyframes.error());
+  std::error_code ec;
+  fs::create_directories(stepsDir(run), ec);
+  if (auto ok = writeFileAtomically(keyframesPath(run.cache_dir, keyframesKeyOf(run, s)),
+                                    graph::encodeKeyframes(*keyframes));
+      !ok)
+    return tl::unexpected(ok.error());
   StepOutcome outcome;
-  json marker = {{"key", step.key}, {"session", run.sessions[s].info.id}};
+  outcome.summary = run.sessions[s].info.name + ": " + std::to_string(keyframes->keyframes.size()) +
+                    " keyframes; ";
+  json marker = {{"key", step.key},
+                 {"session", run.sessions[s].info.id},
+                 {"keyframes", keyframes->keyframes.size()}};
   if (rtkToAlign(run, s)) {
     const std::vector<io::Session> one = {run.sessions[s]};
     const auto own = alignOwnFramesCached(one, *runOrigin(run.sessions, run.options),
@@ -225,23 +263,73 @@ Expected<StepOutcome> prepare(const ProjectRun& run, const WorkflowStep& step,
     const auto& a = own.sessions.front();
     marker["rtk_ok"] = a.ok, marker["offset_s"] = a.offset_s;
     std::ostringstream line;
-    line << run.sessions[s].info.name << ": own-frame RTK "
+    line << "own-frame RTK "
          << (a.ok ? "aligned, clock offset " + std::to_string(a.offset_s) + " s"
                   : "not aligned (" + a.message + ")");
-    outcome.summary = line.str();
+    outcome.summary += line.str();
   } else {
-    outcome.summary = run.sessions[s].info.name + ": no RTK to align";
+    outcome.summary += "no RTK to align";
   }
-  std::error_code ec;
-  fs::create_directories(stepsDir(run), ec);
   if (auto ok = writeFileAtomically(step.output, marker.dump(1) + "\n"); !ok)
     return tl::unexpected(ok.error());
   return outcome;
 }
 
-Expected<StepOutcome> solve(const ProjectRun& run, const WorkflowStep& step,
-                            ProgressSink& progress) {
-  auto result = runPipeline(run.sessions, run.options, progress);
+Expected<StepOutcome> verifyLoops(const ProjectRun& run, const WorkflowSettings& settings,
+                                  const WorkflowStep& step, ProgressSink& progress) {
+  auto keyframes = readKeyframes(run);
+  if (!keyframes) return tl::unexpected(keyframes.error());
+  const auto& sg = run.options.scene_graph;
+  const auto detection =
+      graph::detectLoops(*keyframes, sg.btc, sg.loops, progress, {step.index, settings.loop_parts});
+  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "verify-loops cancelled");
+  if (auto ok = writeFileAtomically(step.output, graph::encodeLoops(detection)); !ok)
+    return tl::unexpected(ok.error());
+  std::ostringstream line;
+  line << "slice " << step.index + 1 << "/" << settings.loop_parts << ": "
+       << detection.stats.queries << " queries of " << keyframes->keyframes.size() << " keyframes, "
+       << detection.stats.candidates << " candidates, " << detection.stats.descriptor_verified
+       << " to ICP, " << detection.stats.icp_verified << " verified";
+  return StepOutcome{false, line.str()};
+}
+
+// The scene graph from the prepare and verify-loops steps' files, as `run` builds it.
+Expected<graph::SceneGraphResult> sceneGraphOfSteps(const ProjectRun& run,
+                                                    const std::vector<WorkflowStep>& steps,
+                                                    const rtk::OwnFrameRtk& own,
+                                                    ProgressSink& progress) {
+  auto keyframes = readKeyframes(run);
+  if (!keyframes) return tl::unexpected(keyframes.error());
+  auto loops = readLoopSlices(sliceFiles(steps), keyframes->keyframes.size());
+  if (!loops) return tl::unexpected(loops.error());
+  // From now on `run` and the GUI find this scene graph in the cache too.
+  if (auto ok = recordLoopSet(run.cache_dir, loopSetKey(allKeyframesKeys(run), run.options),
+                              sliceFiles(steps));
+      !ok)
+    return tl::unexpected(ok.error());
+  return graph::sceneGraphFrom(run.sessions, std::move(*keyframes), std::move(*loops),
+                               sceneGraphConfig(run.options), run.options.loop_overrides, progress,
+                               own.computed ? &own : nullptr);
+}
+
+Expected<StepOutcome> solve(const ProjectRun& run, const std::vector<WorkflowStep>& steps,
+                            const WorkflowStep& step, ProgressSink& progress) {
+  // The own-frame RTK alignment the prepare steps left in the cache, then the scene graph of
+  // their keyframes and the verified loops.
+  rtk::OwnFrameRtk own;
+  const auto origin = runOrigin(run.sessions, run.options);
+  if (run.options.use_rtk && origin)
+    own = alignOwnFramesCached(run.sessions, *origin, ownFrameConfig(run.options), run.cache_dir,
+                               progress);
+  if (progress.cancelled()) return fail(ErrorCode::Cancelled, "solve cancelled");
+  auto graph_progress = progress.child(0.0, 0.2);
+  auto scene_graph = sceneGraphOfSteps(run, steps, own, graph_progress);
+  if (!scene_graph) return tl::unexpected(scene_graph.error());
+  RunOptions options = run.options;
+  options.precomputed_scene_graph = &*scene_graph;
+  if (own.computed) options.precomputed_own_rtk = &own;
+  auto rest = progress.child(0.2, 1.0);
+  auto result = runPipeline(run.sessions, options, rest);
   if (!result) return tl::unexpected(result.error());
   OutputOptions output;
   output.write_map = false;  // the export steps write it, part by part
@@ -350,6 +438,8 @@ const char* stepName(StepKind kind) {
   switch (kind) {
     case StepKind::Prepare:
       return "prepare";
+    case StepKind::VerifyLoops:
+      return "verify-loops";
     case StepKind::Solve:
       return "solve";
     case StepKind::Export:
@@ -370,7 +460,15 @@ std::vector<WorkflowStep> workflowSteps(const ProjectRun& run, const WorkflowSet
     step.done = fs::exists(step.output, ec);
     steps.push_back(step);
   }
-  WorkflowStep solved{StepKind::Solve, 0, solveKey(run), {}, false};
+  std::vector<std::string> verify_keys;
+  for (int p = 0; p < settings.loop_parts; ++p) {
+    WorkflowStep slice{StepKind::VerifyLoops, p, verifyKey(run, p, settings), {}, false};
+    slice.output = stepsDir(run) + "/loops-" + slice.key + ".bin";
+    slice.done = fs::exists(slice.output, ec);
+    verify_keys.push_back(slice.key);
+    steps.push_back(slice);
+  }
+  WorkflowStep solved{StepKind::Solve, 0, solveKey(run, verify_keys), {}, false};
   solved.output = run.cache_dir + "/solve-" + solved.key;
   solved.done = fs::exists(solved.output + "/solution.json", ec);
   steps.push_back(solved);
@@ -423,9 +521,12 @@ Expected<StepOutcome> runWorkflowStep(const ProjectRun& run, const WorkflowSetti
   switch (step.kind) {
     case StepKind::Prepare:
       return prepare(run, *now, progress);
-    case StepKind::Solve:
+    case StepKind::VerifyLoops:
       if (auto ok = require(StepKind::Prepare); !ok) return tl::unexpected(ok.error());
-      return solve(run, *now, progress);
+      return verifyLoops(run, settings, *now, progress);
+    case StepKind::Solve:
+      if (auto ok = require(StepKind::VerifyLoops); !ok) return tl::unexpected(ok.error());
+      return solve(run, steps, *now, progress);
     case StepKind::Export:
       if (auto ok = require(StepKind::Solve); !ok) return tl::unexpected(ok.error());
       return exportPart(run, settings, solve_dir, *now, progress);

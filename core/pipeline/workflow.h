@@ -1,12 +1,13 @@
 #pragma once
 // The pipeline as resumable steps on a content-addressed cache, for a cluster (or this
-// machine) to run one by one: `prepare` per session (its own-frame RTK alignment), `solve`
-// (scene graph, RTK stage, coarse, fine, the run's poses and report), `export` per map part
+// machine) to run one by one: `prepare` per session (its keyframes, submaps and descriptors,
+// and its own-frame RTK alignment), `verify-loops` per slice of the place-recognition queries
+// (retrieval against every session's keyframes, descriptor check, ICP), `solve` (the rest of
+// the scene graph, RTK stage, coarse, fine, the run's poses and report), `export` per map part
 // (a share of a fixed ground grid) and `merge` (one LAS per scene, with the poses and the
 // report, in the output folder). Each step's output is keyed by a hash of its inputs and
 // parameters, written atomically, and found again instead of recomputed: re-running the
-// workflow after a failure redoes only what is missing. The scene graph runs inside `solve`
-// (its keyframes and loop verification are not yet steps of their own).
+// workflow after a failure redoes only what is missing. The result is the same as `run`'s.
 #include <string>
 #include <vector>
 
@@ -17,10 +18,11 @@
 
 namespace umf::pipeline {
 
-enum class StepKind { Prepare, Solve, Export, Merge };
+enum class StepKind { Prepare, VerifyLoops, Solve, Export, Merge };
 const char* stepName(StepKind kind);
 
 struct WorkflowSettings {
+  int loop_parts = 2;              ///< slices of the place-recognition queries
   int export_parts = 2;            ///< map parts exported independently
   double tile_cell_m = 100.0;      ///< the ground grid's cell (exporter::GroundTiles)
   exporter::MapExportOptions map;  ///< CRS, scan stride (LAS only; PLY is not merged)
@@ -28,7 +30,7 @@ struct WorkflowSettings {
 
 struct WorkflowStep {
   StepKind kind = StepKind::Prepare;
-  int index = 0;       ///< session index (prepare) or map part (export)
+  int index = 0;       ///< session index (prepare), query slice (verify-loops), map part (export)
   std::string key;     ///< hash of everything its output depends on
   std::string output;  ///< the file or folder that holds its result
   bool done = false;   ///< the output is there

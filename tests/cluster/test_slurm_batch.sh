@@ -1,26 +1,24 @@
 #!/usr/bin/env bash
-# The demo project as a Slurm workflow (`batch --engine slurm --submit`) on a single-node
-# cluster started here gives what `run` gives on this machine: every session's poses to 1e-6 m
-# and a map with the same point count, bounds and points per session. One export task is
+# The demo project as a Slurm workflow (`batch --engine slurm --submit`: prepare per session,
+# verify-loops in two slices, solve, three export parts, merge) on a single-node cluster
+# started here gives what `run` gives on this machine: every session's poses to 1e-6 m and a
+# map with the same point count, bounds and points per session. One export task is
 # killed while it runs; the workflow then stops (the merge is cancelled), and submitting it
 # again runs only that task and the merge. Skips (77) when Slurm or munge is not installed.
 # Usage: test_slurm_batch.sh <uav-mapfusion-cli> <source dir>
 set -euo pipefail
 cli=$1
 src=$2
-for tool in sbatch squeue scancel slurmctld slurmd munged; do
-  command -v "$tool" > /dev/null || { echo "SKIP: $tool not installed (slurm-wlm, munge)"; exit 77; }
-done
+source "$src/tests/cluster/cluster_test_lib.sh"
+require_tools sbatch squeue scancel slurmctld slurmd munged
 work=$(mktemp -d)
-trap 'bash "$src/scripts/slurm-local.sh" stop "$work/cluster" || true; rm -rf "$work"' EXIT
-bash "$src/scripts/slurm-local.sh" start "$work/cluster"
-export SLURM_CONF=$work/cluster/slurm.conf
+start_cluster "$src"
 status=0
 fail() { echo "FAIL: $*"; status=1; }
 
 project=$("$cli" demo-project --out "$work/demo" --quiet)
 "$cli" run "$project" --out "$work/local" --quiet > "$work/local.log" 2>&1
-batch=("$cli" batch "$project" --out "$work/batch" --cache "$work/cache" --tiles 3)
+batch=("$cli" batch "$project" --out "$work/batch" --cache "$work/cache" --loop-parts 2 --tiles 3)
 
 # Queue empty: every job of the submission has ended one way or another.
 wait_for_queue() {
@@ -54,15 +52,18 @@ code=$?
 set -e
 cat "$work/status1.log"
 [ "$code" = 3 ] || fail "the status after the kill says complete (exit $code)"
-grep -q '^export      0  missing' "$work/status1.log" || fail "export part 1 is not missing"
-grep -q '^solve       0  done' "$work/status1.log" || fail "the solve step is not done"
-[ "$(grep -c '^prepare .* done' "$work/status1.log")" = 4 ] || fail "not every prepare is done"
+step_is() { awk -v k="$1" -v i="$2" -v s="$3" '$1 == k && $2 == i && $3 == s { f = 1 } END { exit !f }' "$work/status1.log"; }
+step_is export 0 missing || fail "export part 1 is not missing"
+step_is solve 0 done || fail "the solve step is not done"
+step_is verify-loops 0 done && step_is verify-loops 1 done || fail "a loop slice is not done"
+[ "$(awk '$1 == "prepare" && $3 == "done"' "$work/status1.log" | wc -l)" = 4 ] ||
+  fail "not every prepare is done"
 
 # Submitted again: only the killed part and the merge.
 "${batch[@]}" --engine slurm --submit | tee "$work/submit2.log"
 grep -q 'export.sbatch: export, 1 task' "$work/submit2.log" || fail "resubmission redoes more parts"
 grep -q 'merge.sbatch' "$work/submit2.log" || fail "no merge resubmitted"
-if grep -q 'prepare.sbatch\|solve.sbatch' "$work/submit2.log"; then
+if grep -q 'prepare.sbatch\|verify-loops.sbatch\|solve.sbatch' "$work/submit2.log"; then
   fail "resubmission redoes a finished step"
 fi
 grep -q -- '--array=1$' "$work/batch/workflow/export.sbatch" || fail "the array is not just part 1"
@@ -70,18 +71,7 @@ wait_for_queue
 "${batch[@]}" --status > "$work/status2.log" || fail "not complete after the resubmission"
 tail -1 "$work/status2.log"
 
-for local in "$work"/local/poses/*.txt; do
-  name=$(basename "$local")
-  remote=$work/batch/poses/$name
-  [ -f "$remote" ] || { fail "the workflow wrote no poses/$name"; continue; }
-  worst=$(paste -d' ' <(grep -v '^#' "$local") <(grep -v '^#' "$remote") | awk '
-    { n = NF / 2; if ($1 != $(n + 1)) { print "time"; exit }
-      for (i = 2; i <= 4; ++i) { d = $i - $(n + i); if (d < 0) d = -d; if (d > m) m = d } }
-    END { printf "%.3g", m + 0 }')
-  echo "poses/$name: largest difference $worst m"
-  [ "$worst" != time ] && awk -v w="$worst" 'BEGIN { exit !(w <= 1e-6) }' ||
-    fail "poses/$name differ"
-done
+compare_poses "$work/local" "$work/batch" || status=1
 # Count, bounds and points per session (point source id), as the readers see them.
 summary() { "$cli" check "$1" | sed 's/^ok: [^(]*//'; }
 summary "$work/local/map.las" > "$work/local.las.txt"

@@ -6,13 +6,10 @@
 set -euo pipefail
 cli=$1
 src=$2
-for tool in sbatch slurmctld slurmd munged; do
-  command -v "$tool" > /dev/null || { echo "SKIP: $tool not installed (slurm-wlm, munge)"; exit 77; }
-done
+source "$src/tests/cluster/cluster_test_lib.sh"
+require_tools sbatch slurmctld slurmd munged
 work=$(mktemp -d)
-trap 'bash "$src/scripts/slurm-local.sh" stop "$work/cluster" || true; rm -rf "$work"' EXIT
-bash "$src/scripts/slurm-local.sh" start "$work/cluster"
-export SLURM_CONF=$work/cluster/slurm.conf
+start_cluster "$src"
 
 "$cli" run --preset demo --out "$work/local" > "$work/local.log" 2>&1
 sbatch --wait --job-name=umf-run --cpus-per-task="$(nproc)" --mem=4G \
@@ -20,19 +17,7 @@ sbatch --wait --job-name=umf-run --cpus-per-task="$(nproc)" --mem=4G \
 echo "the Slurm job's log:"; tail -3 "$work/slurm.log"
 
 status=0
-for local in "$work"/local/poses/*.txt; do
-  name=$(basename "$local")
-  remote=$work/slurm/poses/$name
-  [ -f "$remote" ] || { echo "FAIL: the Slurm run has no poses/$name"; status=1; continue; }
-  # Largest |Δ| over the translations (columns 2-4) of lines with the same timestamp order.
-  worst=$(paste -d' ' <(grep -v '^#' "$local") <(grep -v '^#' "$remote") | awk '
-    { n = NF / 2; if ($1 != $(n + 1)) { print "time"; exit }
-      for (i = 2; i <= 4; ++i) { d = $i - $(n + i); if (d < 0) d = -d; if (d > m) m = d } }
-    END { printf "%.3g", m + 0 }')
-  echo "poses/$name: largest difference $worst m"
-  [ "$worst" != time ] && awk -v w="$worst" 'BEGIN { exit !(w <= 1e-6) }' ||
-    { echo "FAIL: poses/$name differ"; status=1; }
-done
+compare_poses "$work/local" "$work/slurm" || status=1
 
 # LAS 1.4: offset to point data at byte 96 (uint32), point count at 247 (uint64), bounds at
 # 179-226 (six doubles). The header's creation date may differ; the rest may not.

@@ -3,10 +3,12 @@
 // afterok), and "Run Here" runs the same steps until the status table shows every step done
 // and the map, poses and report are in the output folder.
 #include <QFile>
+#include <QPushButton>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <algorithm>
 
 #include "support/gui_test.h"
 #include "support/screenshot.h"
@@ -14,6 +16,7 @@
 #include "ui/cluster_dialog.h"
 #include "ui/engine_controller.h"
 #include "ui/main_window.h"
+#include "ui/pipeline_controller.h"
 
 using namespace umf;
 using namespace umf::ui;
@@ -66,9 +69,12 @@ class TestClusterDialog : public QObject {
                 .contains(QStringLiteral("#SBATCH --array=1,2\n")));
     const QString submit = fileText(out + QStringLiteral("/workflow/submit.sh"));
     QVERIFY2(submit.contains(QStringLiteral("--dependency=afterok")), qPrintable(submit));
-    // The status before anything ran: eight steps, all missing.
+    QVERIFY(fileText(out + QStringLiteral("/workflow/verify-loops.sbatch"))
+                .contains(QStringLiteral("#SBATCH --array=1,2\n")));
+    // The status before anything ran: ten steps (4 prepare, 2 loop slices, solve, 2 parts,
+    // merge), all missing.
     dialog->refreshStatus();
-    QTRY_VERIFY_WITH_TIMEOUT(dialog->stepsTable()->rowCount() == 4 + 1 + 2 + 1, 60000);
+    QTRY_VERIFY_WITH_TIMEOUT(dialog->stepsTable()->rowCount() == 4 + 2 + 1 + 2 + 1, 60000);
     for (int r = 0; r < dialog->stepsTable()->rowCount(); ++r)
       QCOMPARE(dialog->stepsTable()->item(r, 2)->text(), QStringLiteral("missing"));
     QVERIFY(!dialog->complete());
@@ -77,7 +83,7 @@ class TestClusterDialog : public QObject {
     QVERIFY(dialog->runHere());
     QTRY_VERIFY_WITH_TIMEOUT(!dialog->busy(), 600000);
     QTRY_VERIFY_WITH_TIMEOUT(dialog->complete(), 60000);
-    QVERIFY2(dialog->logText().contains(QStringLiteral("8 steps run, 0 found in the cache")),
+    QVERIFY2(dialog->logText().contains(QStringLiteral("10 steps run, 0 found in the cache")),
              qPrintable(dialog->logText()));
     QCOMPARE(completed.count(), 1);
     for (int r = 0; r < dialog->stepsTable()->rowCount(); ++r)
@@ -87,6 +93,22 @@ class TestClusterDialog : public QObject {
     QVERIFY(QFile::exists(out + QStringLiteral("/poses/flight-01.txt")));
     QVERIFY(w.logText().contains(QStringLiteral("batch workflow is complete")));
     test::grabAndSave(dialog, QStringLiteral("cluster_dialog_complete"));
+
+    // Loaded into the project: the window's own run takes the workflow's scene graph from the
+    // cache (no keyframe pass) and ends at the fine stage with the workflow's loops.
+    auto* load = dialog->findChild<QPushButton*>(QStringLiteral("clusterLoad"));
+    QVERIFY(load && load->isEnabled());
+    load->click();
+    QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy(), 600000);
+    const auto snapshot = w.pipeline()->snapshot();
+    QVERIFY(snapshot && snapshot->reached == pipeline::Stage::Fine);
+    auto timed = [&](const char* name) {
+      return std::any_of(snapshot->stage_timings.begin(), snapshot->stage_timings.end(),
+                         [&](const StageTiming& t) { return t.name == name; });
+    };
+    QVERIFY(timed("scene_graph/from_workflow_cache"));
+    QVERIFY(!timed("scene_graph/keyframe_pass"));
+    QVERIFY(w.logText().contains(QStringLiteral("loading the batch workflow's result")));
   }
 };
 

@@ -56,29 +56,62 @@ class TestWorkflowSteps : public QObject {
     auto run = loadProjectRun(project_, cache_);
     QVERIFY2(run.has_value(), run ? "" : run.error().describe().c_str());
     WorkflowSettings settings;
-    settings.export_parts = 3, settings.tile_cell_m = 40.0;
+    settings.loop_parts = 3, settings.export_parts = 3, settings.tile_cell_m = 40.0;
     auto steps = workflowSteps(*run, settings, out_);
-    QCOMPARE(steps.size(), run->sessions.size() + 1 + 3 + 1);
+    QCOMPARE(steps.size(), run->sessions.size() + 3 + 1 + 3 + 1);
     for (const auto& s : steps) QVERIFY(!s.done);
-    // The solve step before the prepare steps: refused, naming what is missing.
-    const auto* solve = stepsOf(steps, StepKind::Solve).front();
-    auto early = runWorkflowStep(*run, settings, out_, *solve);
+    // A step before the ones it reads: refused, naming what is missing.
+    const auto* slice = stepsOf(steps, StepKind::VerifyLoops).front();
+    auto early = runWorkflowStep(*run, settings, out_, *slice);
     QVERIFY(!early.has_value());
     QVERIFY2(early.error().describe().find("prepare step 0") != std::string::npos,
              early.error().describe().c_str());
+    const auto* solve = stepsOf(steps, StepKind::Solve).front();
+    for (const auto* prepare : stepsOf(steps, StepKind::Prepare))
+      QVERIFY(runWorkflowStep(*run, settings, out_, *prepare).has_value());
+    early = runWorkflowStep(*run, settings, out_, *solve);
+    QVERIFY(!early.has_value());
+    QVERIFY2(early.error().describe().find("verify-loops step 0") != std::string::npos,
+             early.error().describe().c_str());
+    steps = workflowSteps(*run, settings, out_);
     for (const auto& s : steps) {
       auto outcome = runWorkflowStep(*run, settings, out_, s);
       QVERIFY2(outcome.has_value(), outcome ? "" : outcome.error().describe().c_str());
-      QVERIFY(!outcome->skipped);
+      QCOMPARE(outcome->skipped, s.kind == StepKind::Prepare);
     }
     steps = workflowSteps(*run, settings, out_);
     for (const auto& s : steps) QVERIFY2(s.done, stepName(s.kind));
     auto again = runWorkflowStep(*run, settings, out_, *stepsOf(steps, StepKind::Solve).front());
     QVERIFY(again.has_value() && again->skipped);
 
-    // The same project through `run` (after the steps, so both read the same RTK cache).
-    auto result = runPipeline(run->sessions, run->options);
+    // The same project through `run` (after the steps, so both read the same RTK cache), its
+    // scene graph computed here, not taken from the workflow's cache.
+    RunOptions independent = run->options;
+    independent.reuse_workflow_scene_graph = false;
+    auto result = runPipeline(run->sessions, independent);
     QVERIFY(result.has_value());
+    auto timed = [](const RunResult& r, const char* name) {
+      return std::any_of(r.stage_timings.begin(), r.stage_timings.end(),
+                         [&](const StageTiming& t) { return t.name == name; });
+    };
+    QVERIFY(!timed(*result, "scene_graph/from_workflow_cache"));
+    // `run` and the GUI on the same project take the workflow's scene graph: the same poses.
+    auto handed_over = runPipeline(run->sessions, run->options);
+    QVERIFY(handed_over.has_value());
+    QVERIFY(timed(*handed_over, "scene_graph/from_workflow_cache"));
+    QVERIFY(!timed(*handed_over, "scene_graph/keyframe_pass"));
+    QCOMPARE(handed_over->scene_graph.loops.size(), result->scene_graph.loops.size());
+    for (size_t s = 0; s < result->poses.size(); ++s)
+      for (size_t k = 0; k < result->poses[s].size(); ++k)
+        QVERIFY(handed_over->poses[s][k].T_world_body.matrix() ==
+                result->poses[s][k].T_world_body.matrix());
+    QVERIFY(result->scene_graph.stats.icp_verified > 10);
+    const std::string report =
+        fileText(stepsOf(steps, StepKind::Solve).front()->output + "/report.json");
+    QVERIFY2(
+        report.find("\"icp_verified\": " +
+                    std::to_string(result->scene_graph.stats.icp_verified)) != std::string::npos,
+        report.substr(0, 2000).c_str());
     OutputOptions output;
     const std::string direct = dir_.filePath(QStringLiteral("direct")).toStdString();
     QVERIFY(writeRunOutputs(run->sessions, *result, run->options, output, direct).has_value());
@@ -110,7 +143,7 @@ class TestWorkflowSteps : public QObject {
     auto run = loadProjectRun(project_, cache_);
     QVERIFY(run.has_value());
     WorkflowSettings settings;
-    settings.export_parts = 3, settings.tile_cell_m = 40.0;
+    settings.loop_parts = 3, settings.export_parts = 3, settings.tile_cell_m = 40.0;
     const auto before = workflowSteps(*run, settings, out_);
     std::filesystem::remove_all(stepsOf(before, StepKind::Export)[1]->output);
     auto lost = workflowSteps(*run, settings, out_);
@@ -129,7 +162,7 @@ class TestWorkflowSteps : public QObject {
     auto changed = loadProjectRun(project_, cache_);
     QVERIFY(changed.has_value());
     const auto after = workflowSteps(*changed, settings, out_);
-    for (size_t k = 0; k < run->sessions.size(); ++k) {
+    for (size_t k = 0; k < run->sessions.size() + 3; ++k) {  // prepare and verify-loops
       QCOMPARE(after[k].key, before[k].key);
       QVERIFY(after[k].done);
     }
@@ -152,6 +185,31 @@ class TestWorkflowSteps : public QObject {
     QVERIFY(text.find("solve.sbatch") < text.find("export.sbatch"));
     QVERIFY(text.find("export.sbatch") < text.find("merge.sbatch"));
     QVERIFY(text.find("prepare.sbatch") == std::string::npos);
+
+    // An ICP gate: the keyframes stay, the loop slices and all after them are new.
+    project->parameters["scene_graph"]["icp_max_rmse_m"] = 0.2;
+    QVERIFY(project::saveProject(*project, project_).has_value());
+    auto icp = loadProjectRun(project_, cache_);
+    QVERIFY(icp.has_value());
+    const auto icp_steps = workflowSteps(*icp, settings, out_);
+    for (const auto* s : stepsOf(icp_steps, StepKind::Prepare)) QVERIFY(s->done);
+    for (const auto* s : stepsOf(icp_steps, StepKind::VerifyLoops)) QVERIFY(!s->done);
+    const auto icp_jobs = slurmJobs(*icp, icp_steps, slurm, out_ + "/workflow");
+    QCOMPARE(icp_jobs.size(), size_t(4));
+    QCOMPARE(icp_jobs[0].kind, StepKind::VerifyLoops);
+    QVERIFY2(icp_jobs[0].script.find("verify-loops '" + project_ +
+                                     "' --part \"$SLURM_ARRAY_TASK_ID/3\"") != std::string::npos,
+             icp_jobs[0].script.c_str());
+    // The keyframe spacing: every step is new, prepare as an array of the session ids.
+    project->parameters["scene_graph"]["keyframe_distance_m"] = 12.0;
+    QVERIFY(project::saveProject(*project, project_).has_value());
+    auto spacing = loadProjectRun(project_, cache_);
+    QVERIFY(spacing.has_value());
+    const auto spacing_jobs =
+        slurmJobs(*spacing, workflowSteps(*spacing, settings, out_), slurm, out_ + "/workflow");
+    QCOMPARE(spacing_jobs.size(), size_t(5));
+    QCOMPARE(spacing_jobs[0].kind, StepKind::Prepare);
+    QCOMPARE(spacing_jobs[0].indices.size(), spacing->sessions.size());
   }
 };
 
