@@ -57,6 +57,7 @@ const std::map<std::string, NumericRange>& numericOptions() {
       {"class-h", {false, 0, 100}},
       {"tiles", {true, 1, 4096}},
       {"loop-parts", {true, 1, 4096}},
+      {"tile-set", {false, 0, 1e6}},
       {"tile-size", {false, 1, 100000}},
       {"session", {true, 1, 65535}},
       {"solve-cpus", {true, 1, 1024}},
@@ -93,7 +94,7 @@ tl::expected<Options, std::string> parseOptions(const std::vector<std::string>& 
       "first",        "trials",     "stage",         "scale",     "formats",   "checkpoints",
       "class-v",      "class-h",    "title",         "tiles",     "tile-size", "tile",
       "session",      "cache",      "engine",        "partition", "account",   "solve-cpus",
-      "part",         "loop-parts"};
+      "part",         "loop-parts", "tile-set"};
   Options options;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];

@@ -77,6 +77,7 @@ tl::expected<Workflow, std::string> openWorkflow(const Options& o) {
     w.settings.loop_parts = parts;
   }
   w.settings.tile_cell_m = o.numberOr("tile-size", 100.0);
+  w.settings.tile_set_m = o.numberOr("tile-set", 0.0);
   const std::string crs = o.valueOr("crs", "utm");
   if (crs != "utm" && crs != "enu") return tl::unexpected("--crs " + crs + ": utm or enu");
   w.settings.map.crs = crs == "enu" ? exporter::CrsChoice::LocalEnu : exporter::CrsChoice::Utm;

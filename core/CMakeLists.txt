@@ -39,6 +39,7 @@ add_library(umf_core STATIC
   export/ply.cpp
   export/map_export.cpp
   export/las_merge.cpp
+  export/las_tiles.cpp
   export/trajectory_export.cpp
   project/project.cpp
   rtk/motion_window.cpp

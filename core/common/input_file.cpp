@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 namespace umf {
 
@@ -29,6 +30,22 @@ Expected<uint64_t> checkInputFile(const std::string& path) {
   const uint64_t size = fs::file_size(path, ec);
   if (ec) return fail(ErrorCode::CannotOpen, "cannot read its size: " + ec.message(), path);
   return size;
+}
+
+Expected<std::string> readWholeFile(const std::string& path, uint64_t max_bytes) {
+  auto size = checkInputFile(path);
+  if (!size) return tl::unexpected(size.error());
+  if (*size > max_bytes)
+    return fail(ErrorCode::BadValue,
+                "is " + std::to_string(*size) + " bytes, over the " + std::to_string(max_bytes) +
+                    " this file may have",
+                path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(ErrorCode::CannotOpen, "cannot open for reading", path);
+  std::string bytes(size_t(*size), '\0');
+  if (!bytes.empty() && !in.read(bytes.data(), std::streamsize(bytes.size())))
+    return fail(ErrorCode::CannotOpen, "could not be read to its end", path);
+  return bytes;
 }
 
 bool LineReader::next(std::string& line) {

@@ -17,6 +17,9 @@ constexpr size_t kMaxLineBytes = 64 * 1024;
 /// device or socket, or unreadable.
 Expected<uint64_t> checkInputFile(const std::string& path);
 
+/// The whole file's bytes (a regular file of at most `max_bytes`), or an error naming why not.
+Expected<std::string> readWholeFile(const std::string& path, uint64_t max_bytes);
+
 /// Reads '\n'-terminated lines (a trailing '\r' removed) of at most kMaxLineBytes.
 class LineReader {
  public:

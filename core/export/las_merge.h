@@ -11,6 +11,35 @@
 
 namespace umf::exporter {
 
+/// A LAS 1.4 file's header and VLRs (everything before the point records), checked against its
+/// size on disk; what a merge or a tile set copies records under.
+struct LasHead {
+  std::string path;
+  std::string head;
+  uint64_t count = 0;
+  uint32_t point_offset = 0;
+  uint16_t record_length = 0;
+  uint8_t format = 0;
+  double scale[3] = {1, 1, 1}, offset[3] = {0, 0, 0};
+};
+
+Expected<LasHead> readLasHead(const std::string& path);
+/// Same point format, record length, scale, offset and VLRs byte for byte.
+bool sameLasLayout(const LasHead& a, const LasHead& b);
+
+/// Point counts by return number and bounds (max x, min x, max y, min y, max z, min z) of a
+/// set of records, summed as they are added.
+struct LasTally {
+  uint64_t count = 0;
+  uint64_t by_return[15] = {};
+  double bounds[6];
+  LasTally();
+  void add(const LasTally& other);
+};
+
+/// `like`'s header and VLRs with the counts and bounds of `tally`.
+std::string lasHeadFor(const LasHead& like, const LasTally& tally);
+
 struct LasMergeResult {
   uint64_t points = 0;
   std::vector<uint64_t> points_per_input;

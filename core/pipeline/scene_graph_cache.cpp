@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/input_file.h"
 #include "graph/scene_graph_io.h"
 #include "pipeline/rtk_cache.h"
 #include "project/project.h"
@@ -16,12 +17,8 @@ using nlohmann::json;
 namespace umf::pipeline {
 namespace {
 
-std::string fileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
+// A keyframes or loops file larger than this is not one the workflow wrote.
+constexpr uint64_t kMaxStepFileBytes = 64ull << 30;
 
 // What a session's scene graph reads: its folder's poses, RTK, description and every scan, by
 // size and modification time (hashing the scans' bytes would read the whole survey).
@@ -102,7 +99,9 @@ Expected<graph::KeyframeSet> readSessionKeyframes(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec))
     return fail(ErrorCode::FileNotFound, "a prepare step's keyframes are missing", path);
-  auto set = graph::decodeKeyframes(fileBytes(path), path);
+  auto bytes = readWholeFile(path, kMaxStepFileBytes);
+  if (!bytes) return tl::unexpected(bytes.error());
+  auto set = graph::decodeKeyframes(*bytes, path);
   if (set && set->by_session.size() != 1)
     return fail(ErrorCode::BadValue, "holds the keyframes of more than one session", path);
   return set;
@@ -115,7 +114,9 @@ Expected<graph::LoopDetection> readLoopSlices(const std::vector<std::string>& pa
     std::error_code ec;
     if (!fs::exists(path, ec))
       return fail(ErrorCode::FileNotFound, "a verify-loops step's loops are missing", path);
-    auto slice = graph::decodeLoops(fileBytes(path), keyframe_count, path);
+    auto bytes = readWholeFile(path, kMaxStepFileBytes);
+    if (!bytes) return tl::unexpected(bytes.error());
+    auto slice = graph::decodeLoops(*bytes, keyframe_count, path);
     if (!slice) return tl::unexpected(slice.error());
     slices.push_back(std::move(*slice));
   }

@@ -8,7 +8,10 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/input_file.h"
+#include "common/json_input.h"
 #include "export/las_merge.h"
+#include "export/las_tiles.h"
 #include "graph/scene_graph_io.h"
 #include "io/checkpoints.h"
 #include "io/geo.h"
@@ -21,13 +24,6 @@ using nlohmann::json;
 
 namespace umf::pipeline {
 namespace {
-
-std::string fileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
 
 bool rtkToAlign(const ProjectRun& run, size_t s) {
   return run.options.use_rtk && run.sessions[s].hasRtk() &&
@@ -63,7 +59,10 @@ std::string verifyKey(const ProjectRun& run, int part, const WorkflowSettings& w
 }
 
 std::string solveKey(const ProjectRun& run, const std::vector<std::string>& verify_keys) {
-  std::string text = "solve-v2|" + fileBytes(run.path);
+  // The project file as it is now: its parameters and decisions (read and checked before).
+  const auto project_bytes = readWholeFile(run.path, kMaxJsonFileBytes);
+  std::string text = "solve-v2|";
+  text += project_bytes ? *project_bytes : project_bytes.error().describe();
   for (size_t s = 0; s < run.sessions.size(); ++s) {
     text += '|';
     text += prepareKey(run, s);
@@ -388,9 +387,31 @@ Expected<void> copyFile(const std::string& from, const std::string& to) {
   return {};
 }
 
-Expected<StepOutcome> merge(const ProjectRun& run, const std::vector<WorkflowStep>& steps,
-                            const std::string& solve_dir, const WorkflowStep& step,
-                            const std::string& out_dir) {
+// One scene's map from its parts: one LAS, or a tile set (a folder of tiles and index.json).
+Expected<json> mergeScene(const std::vector<std::string>& parts, const std::string& map_path,
+                          double tile_set_m, uint64_t& points) {
+  if (tile_set_m > 0.0) {
+    const std::string folder = map_path + "_tiles";
+    auto set = exporter::writeLasTileSet(parts, folder, tile_set_m);
+    if (!set) return tl::unexpected(set.error());
+    points += set->points;
+    return json{{"tile_set", fs::path(folder).filename().string()},
+                {"points", set->points},
+                {"tiles", set->tiles.size()},
+                {"tile_m", tile_set_m}};
+  }
+  const std::string map = map_path + ".las";
+  auto merged = exporter::mergeLas(parts, map);
+  if (!merged) return tl::unexpected(merged.error());
+  points += merged->points;
+  return json{{"file", fs::path(map).filename().string()},
+              {"points", merged->points},
+              {"points_per_part", merged->points_per_input}};
+}
+
+Expected<StepOutcome> merge(const ProjectRun& run, const WorkflowSettings& settings,
+                            const std::vector<WorkflowStep>& steps, const std::string& solve_dir,
+                            const WorkflowStep& step, const std::string& out_dir) {
   auto solution = readSolution(solve_dir + "/solution.json", run.sessions);
   if (!solution) return tl::unexpected(solution.error());
   std::error_code ec;
@@ -400,15 +421,12 @@ Expected<StepOutcome> merge(const ProjectRun& run, const std::vector<WorkflowSte
   json record = {{"key", step.key}, {"maps", json::array()}};
   uint64_t points = 0;
   for (size_t g = 0; g < solution->groups.size(); ++g) {
-    std::vector<std::string> tiles;
-    for (const auto* part : parts) tiles.push_back(part->output + "/" + partName(g) + ".las");
-    const std::string map = out_dir + "/" + mapName(g, solution->groups.size()) + ".las";
-    auto merged = exporter::mergeLas(tiles, map);
-    if (!merged) return tl::unexpected(merged.error());
-    points += merged->points;
-    record["maps"].push_back({{"file", fs::path(map).filename().string()},
-                              {"points", merged->points},
-                              {"points_per_part", merged->points_per_input}});
+    std::vector<std::string> inputs;
+    for (const auto* part : parts) inputs.push_back(part->output + "/" + partName(g) + ".las");
+    auto map = mergeScene(inputs, out_dir + "/" + mapName(g, solution->groups.size()),
+                          settings.tile_set_m, points);
+    if (!map) return tl::unexpected(map.error());
+    record["maps"].push_back(std::move(*map));
   }
   for (const auto& entry : fs::directory_iterator(solve_dir + "/poses", ec))
     if (auto ok =
@@ -422,7 +440,8 @@ Expected<StepOutcome> merge(const ProjectRun& run, const std::vector<WorkflowSte
   if (auto ok = writeFileAtomically(step.output, record.dump(1) + "\n"); !ok)
     return tl::unexpected(ok.error());
   return StepOutcome{false, std::to_string(points) + " points merged from " +
-                                std::to_string(parts.size()) + " parts into " + out_dir};
+                                std::to_string(parts.size()) + " parts into " + out_dir +
+                                (settings.tile_set_m > 0.0 ? " as tile sets" : "")};
 }
 
 bool mergeRecorded(const std::string& path, const std::string& key) {
@@ -472,7 +491,7 @@ std::vector<WorkflowStep> workflowSteps(const ProjectRun& run, const WorkflowSet
   solved.output = run.cache_dir + "/solve-" + solved.key;
   solved.done = fs::exists(solved.output + "/solution.json", ec);
   steps.push_back(solved);
-  std::string merge_text = "merge-v1";
+  std::string merge_text = "merge-v2|" + std::to_string(settings.tile_set_m);
   for (int p = 0; p < settings.export_parts; ++p) {
     WorkflowStep part{StepKind::Export, p, exportKey(solved.key, p, settings), {}, false};
     part.output = run.cache_dir + "/export-" + part.key;
@@ -532,7 +551,7 @@ Expected<StepOutcome> runWorkflowStep(const ProjectRun& run, const WorkflowSetti
       return exportPart(run, settings, solve_dir, *now, progress);
     case StepKind::Merge:
       if (auto ok = require(StepKind::Export); !ok) return tl::unexpected(ok.error());
-      return merge(run, steps, solve_dir, *now, out_dir);
+      return merge(run, settings, steps, solve_dir, *now, out_dir);
   }
   return fail(ErrorCode::InvalidArgument, "unknown step");
 }

@@ -22,9 +22,12 @@ enum class StepKind { Prepare, VerifyLoops, Solve, Export, Merge };
 const char* stepName(StepKind kind);
 
 struct WorkflowSettings {
-  int loop_parts = 2;              ///< slices of the place-recognition queries
-  int export_parts = 2;            ///< map parts exported independently
-  double tile_cell_m = 100.0;      ///< the ground grid's cell (exporter::GroundTiles)
+  int loop_parts = 2;          ///< slices of the place-recognition queries
+  int export_parts = 2;        ///< map parts exported independently
+  double tile_cell_m = 100.0;  ///< the ground grid's cell (exporter::GroundTiles)
+  /// > 0: the merge delivers each scene's map as a tile set of this size (map coordinates,
+  /// exporter::writeLasTileSet) instead of one LAS
+  double tile_set_m = 0.0;
   exporter::MapExportOptions map;  ///< CRS, scan stride (LAS only; PLY is not merged)
 };
 

@@ -8,7 +8,7 @@ umf_add_test(test_real_data SOURCES io/test_real_data.cpp LIBS umf_core LABELS c
 umf_add_test(test_malformed SOURCES io/test_malformed.cpp LIBS umf_core Qt6::Core LABELS core TIMEOUT 600)
 add_dependencies(test_malformed uav-mapfusion-cli)
 umf_add_test(test_export SOURCES export/test_export.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core TIMEOUT 600)
-umf_add_test(test_las_merge SOURCES export/test_las_merge.cpp LIBS umf_core LABELS core)
+umf_add_test(test_las_merge SOURCES export/test_las_merge.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core)
 umf_add_test(test_project SOURCES project/test_project.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS core)
 umf_add_test(test_dtw SOURCES rtk/test_dtw.cpp LIBS umf_core LABELS core)
 umf_add_test(test_local_gp SOURCES rtk/test_local_gp.cpp LIBS umf_core LABELS core)

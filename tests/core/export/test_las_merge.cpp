@@ -2,12 +2,16 @@
 // merged file holds every part's records with the counts and bounds of all.
 #include <QTemporaryDir>
 #include <QtTest>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "export/las.h"
 #include "export/las_merge.h"
+#include "export/las_tiles.h"
 #include "export/map_export.h"
+#include "support/copc_validator.h"
 
 using namespace umf;
 using namespace umf::exporter;
@@ -87,6 +91,76 @@ class TestLasMerge : public QObject {
     QVERIFY(std::abs(read->header.min.z() + 2.0) < 1e-3);
     QVERIFY(std::abs(read->header.max.z() - 6.0) < 1e-3);
     QVERIFY(read->header.wkt.find("UTM zone 50N") != std::string::npos);
+  }
+
+  // A tile set: every record of every part in exactly one tile of the grid, each tile a LAS 1.4
+  // file whose header counts and bounds are its own, and the index saying so.
+  void aTileSetHoldsEveryRecordOnce() {
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> x(499700.0, 500450.0), y(3999800.0, 4000300.0),
+        z(-5.0, 40.0);
+    std::vector<LasPoint> a, b;
+    for (int n = 0; n < 6000; ++n)
+      (n % 3 ? a : b).push_back(pointAt(x(random), y(random), z(random), uint16_t(1 + n % 4)));
+    writeLas(path("ta.las"), a);
+    writeLas(path("tb.las"), b);
+    const std::string folder = path("tiles");
+    auto set = writeLasTileSet({path("ta.las"), path("tb.las")}, folder, 250.0);
+    QVERIFY2(set.has_value(), set ? "" : set.error().describe().c_str());
+    QCOMPARE(set->points, uint64_t(6000));
+    // x spans cells 1998..2001 (4) and y 15999..16001 (3) of 250 m.
+    QCOMPARE(set->tiles.size(), size_t(12));
+    uint64_t sum = 0;
+    std::map<uint16_t, uint64_t> per_source;
+    for (const auto& tile : set->tiles) {
+      auto read = readLas(folder + "/" + tile.file);
+      QVERIFY2(read.has_value(), read ? "" : read.error().describe().c_str());
+      QCOMPARE(read->header.point_count, tile.points);
+      QCOMPARE(read->points.size(), size_t(tile.points));
+      QVERIFY(read->header.wkt.find("UTM zone 50N") != std::string::npos);
+      for (const auto& p : read->points) {
+        QVERIFY(p.xyz.x() >= double(tile.ix) * 250.0 && p.xyz.x() < double(tile.ix + 1) * 250.0);
+        QVERIFY(p.xyz.y() >= double(tile.iy) * 250.0 && p.xyz.y() < double(tile.iy + 1) * 250.0);
+        QVERIFY(p.xyz.x() >= read->header.min.x() - 1e-3 &&
+                p.xyz.x() <= read->header.max.x() + 1e-3);
+        ++per_source[p.source_id];
+      }
+      QVERIFY(std::abs(read->header.min.z() - tile.min[2]) < 1e-9);
+      sum += tile.points;
+    }
+    QCOMPARE(sum, uint64_t(6000));
+    for (uint16_t source = 1; source <= 4; ++source) QCOMPARE(per_source[source], uint64_t(1500));
+    // A tile as an independent LAS 1.4 reader sees it: its own count, bounds and records.
+    const auto& tile = set->tiles[4];
+    auto read = readLas(folder + "/" + tile.file);
+    QVERIFY(read.has_value() && !read->points.empty());
+    const auto& last = read->points.back();
+    const nlohmann::json expected = {{"point_count", tile.points},
+                                     {"point_format", read->header.point_format},
+                                     {"system_identifier", read->header.system_identifier},
+                                     {"file_source_id", read->header.file_source_id},
+                                     {"wkt_contains", "UTM zone 50N"},
+                                     {"min", {tile.min[0], tile.min[1], tile.min[2]}},
+                                     {"max", {tile.max[0], tile.max[1], tile.max[2]}},
+                                     {"points",
+                                      {{{"index", tile.points - 1},
+                                        {"x", last.xyz.x()},
+                                        {"y", last.xyz.y()},
+                                        {"z", last.xyz.z()},
+                                        {"source_id", last.source_id},
+                                        {"gps_time", last.gps_time}}}}};
+    test::validateWithCopc(folder + "/" + tile.file, expected);
+    auto index = readLasTileIndex(folder);
+    QVERIFY2(index.has_value(), index ? "" : index.error().describe().c_str());
+    QCOMPARE(index->tiles.size(), set->tiles.size());
+    QCOMPARE(index->tiles[5].points_per_source, set->tiles[5].points_per_source);
+    QVERIFY(!QFile::exists(QString::fromStdString(folder + "/.records")));
+    // An index naming a file outside its folder is refused.
+    std::filesystem::create_directories(path("badtiles"));
+    std::ofstream(path("badtiles") + "/index.json")
+        << R"({"cell_m": 250, "points": 1, "tiles": [{"file": "../x.las", "cell": [0, 0],)"
+        << R"( "min": [0, 0, 0], "max": [1, 1, 1], "points": 1, "points_per_source": {}}]})";
+    QVERIFY(!readLasTileIndex(path("badtiles")).has_value());
   }
 
   void aPartOfAnotherLayoutOrTruncatedIsRefused() {

@@ -6,9 +6,11 @@
 #include <QtTest>
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "export/las.h"
+#include "export/las_tiles.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/slurm_workflow.h"
 #include "pipeline/workflow.h"
@@ -135,6 +137,33 @@ class TestWorkflowSteps : public QObject {
       QVERIFY2(las->points.size() > merged->points.size() / 10,
                qPrintable(QString::number(las->points.size())));
     }
+  }
+
+  // The same parts merged as a tile set: a new merge step only, and the tiles together hold the
+  // map's points, session by session.
+  void aTileSetHoldsTheSameMap() {
+    auto run = loadProjectRun(project_, cache_);
+    QVERIFY(run.has_value());
+    WorkflowSettings settings;
+    settings.loop_parts = 3, settings.export_parts = 3, settings.tile_cell_m = 40.0;
+    settings.tile_set_m = 60.0;
+    const std::string tiled = dir_.filePath(QStringLiteral("tiled")).toStdString();
+    const auto steps = workflowSteps(*run, settings, tiled);
+    for (const auto& s : steps) QCOMPARE(s.done, s.kind != StepKind::Merge);
+    auto merged = runWorkflowStep(*run, settings, tiled, *stepsOf(steps, StepKind::Merge).front());
+    QVERIFY2(merged.has_value(), merged ? "" : merged.error().describe().c_str());
+    auto index = exporter::readLasTileIndex(tiled + "/map_tiles");
+    QVERIFY2(index.has_value(), index ? "" : index.error().describe().c_str());
+    auto single = exporter::readLas(out_ + "/map.las");
+    QVERIFY(single.has_value());
+    QCOMPARE(index->points, single->header.point_count);
+    QVERIFY(index->tiles.size() > 4);
+    std::map<uint16_t, uint64_t> tiles_per_source, map_per_source;
+    for (const auto& t : index->tiles)
+      for (const auto& [id, n] : t.points_per_source) tiles_per_source[id] += n;
+    for (const auto& p : single->points) ++map_per_source[p.source_id];
+    QCOMPARE(tiles_per_source, map_per_source);
+    QVERIFY(!QFile::exists(QString::fromStdString(tiled + "/map.las")));
   }
 
   // A fine-stage parameter: the per-session RTK alignment stays, the solve and what follows
