@@ -122,9 +122,7 @@ std::string lasHeadFor(const LasHead& like, const LasTally& t) {
   return header;
 }
 
-Expected<LasMergeResult> mergeLas(const std::vector<std::string>& inputs,
-                                  const std::string& output) {
-  if (inputs.empty()) return fail(ErrorCode::InvalidArgument, "no tiles to merge", output);
+Expected<std::vector<LasHead>> readLasHeads(const std::vector<std::string>& inputs) {
   std::vector<LasHead> heads;
   for (const auto& path : inputs) {
     auto head = readLasHead(path);
@@ -135,6 +133,15 @@ Expected<LasMergeResult> mergeLas(const std::vector<std::string>& inputs,
                   path);
     heads.push_back(std::move(*head));
   }
+  return heads;
+}
+
+Expected<LasMergeResult> mergeLas(const std::vector<std::string>& inputs,
+                                  const std::string& output) {
+  if (inputs.empty()) return fail(ErrorCode::InvalidArgument, "no tiles to merge", output);
+  auto read = readLasHeads(inputs);
+  if (!read) return tl::unexpected(read.error());
+  const std::vector<LasHead>& heads = *read;
   // The merged header: counts summed, bounds over the inputs that hold points.
   LasMergeResult result;
   LasTally total;

@@ -26,6 +26,9 @@ struct LasHead {
 Expected<LasHead> readLasHead(const std::string& path);
 /// Same point format, record length, scale, offset and VLRs byte for byte.
 bool sameLasLayout(const LasHead& a, const LasHead& b);
+/// The heads of `inputs`, all of the first one's layout; an input that cannot be read or
+/// differs is an error naming it.
+Expected<std::vector<LasHead>> readLasHeads(const std::vector<std::string>& inputs);
 
 /// Point counts by return number and bounds (max x, min x, max y, min y, max z, min z) of a
 /// set of records, summed as they are added.

@@ -144,16 +144,9 @@ Expected<LasTileSet> writeLasTileSet(const std::vector<std::string>& inputs,
   if (inputs.empty()) return fail(ErrorCode::InvalidArgument, "no map parts to tile", folder);
   if (!(cell_m >= 1.0 && cell_m <= 1e6))
     return fail(ErrorCode::InvalidArgument, "the tile size must be 1 m to 1000 km", folder);
-  std::vector<LasHead> heads;
-  for (const auto& path : inputs) {
-    auto head = readLasHead(path);
-    if (!head) return tl::unexpected(head.error());
-    if (!heads.empty() && !sameLasLayout(heads.front(), *head))
-      return fail(ErrorCode::InvalidArgument,
-                  "not the layout of " + heads.front().path + " (format, scale, offset, VLRs)",
-                  path);
-    heads.push_back(std::move(*head));
-  }
+  auto read = readLasHeads(inputs);
+  if (!read) return tl::unexpected(read.error());
+  const std::vector<LasHead>& heads = *read;
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) return fail(ErrorCode::WriteFailed, "cannot create the tile folder", folder);

@@ -38,6 +38,17 @@ Expected<eval::CheckpointReport> checkMapAgainstCheckpoints(
 
 }  // namespace
 
+std::vector<MapGroup> mapGroups(const RunResult& r, size_t session_count) {
+  std::vector<MapGroup> groups;
+  if (r.scenes.empty()) {
+    groups.push_back({{}, r.has_origin});
+    for (size_t s = 0; s < session_count; ++s) groups.back().sessions.push_back(int(s));
+  }
+  for (const auto& scene : r.scenes)
+    groups.push_back({scene.sessions, scene.georeferenced && r.has_origin});
+  return groups;
+}
+
 Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResult& r,
                                const RunOptions& options, const OutputOptions& output,
                                const std::string& out_dir, ProgressSink& progress) {
@@ -57,21 +68,13 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
       return tl::unexpected(ok.error());
   std::string crs = "local ENU";
   if (output.write_map) {
-    // One map per scene graph when there are several.
-    std::vector<std::vector<int>> groups;
-    if (r.scenes.empty()) {
-      groups.emplace_back();
-      for (size_t s = 0; s < sessions.size(); ++s) groups.back().push_back(int(s));
-    } else {
-      for (const auto& scene : r.scenes) groups.push_back(scene.sessions);
-    }
+    const std::vector<MapGroup> groups = mapGroups(r, sessions.size());
     std::vector<double> offsets;  // the RTK clock offsets give the LAS its GPS time
     for (const auto& a : r.rtk) offsets.push_back(a.ok ? a.offset_s : 0.0);
     for (size_t g = 0; g < groups.size(); ++g) {
-      const auto inputs = exporter::mapInputs(sessions, r.poses, offsets, groups[g]);
+      const auto inputs = exporter::mapInputs(sessions, r.poses, offsets, groups[g].sessions);
       exporter::MapExportOptions mo = output.map;
-      const bool geo = !r.scenes.empty() ? r.scenes[g].georeferenced && r.has_origin : r.has_origin;
-      if (!geo) mo.crs = exporter::CrsChoice::LocalEnu;
+      if (!groups[g].georeferenced) mo.crs = exporter::CrsChoice::LocalEnu;
       const std::string stem =
           out_dir + (groups.size() > 1 ? "/map_scene" + std::to_string(g) : "/map");
       auto sub =

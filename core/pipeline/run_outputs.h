@@ -23,6 +23,14 @@ struct OutputOptions {
   std::string checkpoints_file;
 };
 
+/// The sessions of one delivered map and whether it is georeferenced: one map per scene graph,
+/// or one of all sessions when the run found no scenes.
+struct MapGroup {
+  std::vector<int> sessions;
+  bool georeferenced = false;
+};
+std::vector<MapGroup> mapGroups(const RunResult& result, size_t session_count);
+
 /// Writes poses/<session>.txt, the map(s), report.json and figures.json into `out_dir`, after
 /// the delivered map's own checks (overlap QA, checkpoints), which add their flags to `result`.
 Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResult& result,

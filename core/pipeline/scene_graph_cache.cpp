@@ -32,6 +32,19 @@ std::string sessionStamp(const io::Session& s) {
   return project::hashText(text);
 }
 
+// The two texts below list every field of these configs by hand. A field added to one of them
+// and not to its text would let the cache hand out results computed with the old value, so the
+// sizes are pinned here (LP64): a new field fails the build until it is listed and the size
+// updated.
+static_assert(sizeof(void*) != 8 || sizeof(graph::KeyframeConfig) == 72,
+              "KeyframeConfig changed: list the new field in keyframeConfigText");
+static_assert(sizeof(void*) != 8 || sizeof(place::BtcConfig) == 240,
+              "BtcConfig changed: list the new field in keyframeConfigText or loopConfigText");
+static_assert(sizeof(void*) != 8 || sizeof(graph::LoopConfig) == 144,
+              "LoopConfig changed: list the new field in loopConfigText");
+static_assert(sizeof(void*) != 8 || sizeof(place::IcpConfig) == 88,
+              "IcpConfig changed: list the new field in loopConfigText");
+
 // Every value of the keyframe pass's configuration, in full precision.
 std::string keyframeConfigText(const graph::KeyframeConfig& k, const place::BtcConfig& b) {
   std::ostringstream t;
@@ -66,6 +79,17 @@ std::string loopConfigText(const place::BtcConfig& b, const graph::LoopConfig& l
     << l.icp.max_source_points << ',' << l.icp.min_fitness << ',' << l.icp.max_rmse_m << ','
     << l.icp.sigma_floor_m << ',' << l.icp.convergence_m;
   return t.str();
+}
+
+// Whether any prepare step has written keyframes here: without them there is nothing to take,
+// and the keys, which stat every scan of every session, need not be computed.
+bool holdsKeyframes(const std::string& cache_dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(cache_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.starts_with("keyframes-") && name.ends_with(".bin")) return true;
+  }
+  return false;
 }
 
 std::string loopSetIndexPath(const std::string& cache_dir, const std::string& key) {
@@ -134,7 +158,7 @@ Expected<void> recordLoopSet(const std::string& cache_dir, const std::string& lo
 std::optional<Expected<graph::SceneGraphResult>> cachedSceneGraph(
     const std::vector<io::Session>& sessions, const RunOptions& options,
     const std::string& cache_dir, const rtk::OwnFrameRtk* own_rtk, ProgressSink& progress) {
-  if (cache_dir.empty() || sessions.empty()) return std::nullopt;
+  if (cache_dir.empty() || sessions.empty() || !holdsKeyframes(cache_dir)) return std::nullopt;
   std::vector<std::string> keys, kf_paths;
   std::error_code ec;
   for (const auto& s : sessions) {

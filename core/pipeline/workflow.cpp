@@ -115,11 +115,7 @@ struct StagingFolder {
 struct Solution {
   io::Geodetic origin;
   bool has_origin = false;
-  struct Group {
-    std::vector<int> sessions;
-    bool georeferenced = false;
-  };
-  std::vector<Group> groups;  ///< one map per group (scene)
+  std::vector<MapGroup> groups;  ///< one map per group (scene)
   std::vector<int> ids;
   std::vector<double> offsets_s;
   std::vector<Trajectory> poses;  ///< per session, per scan, project ENU
@@ -128,13 +124,7 @@ struct Solution {
 Solution solutionOf(const RunResult& r, size_t session_count) {
   Solution s;
   s.origin = r.origin, s.has_origin = r.has_origin;
-  if (r.scenes.empty()) {  // as writeRunOutputs groups the maps
-    Solution::Group all{{}, r.has_origin};
-    for (size_t k = 0; k < session_count; ++k) all.sessions.push_back(int(k));
-    s.groups.push_back(all);
-  }
-  for (const auto& scene : r.scenes)
-    s.groups.push_back({scene.sessions, scene.georeferenced && r.has_origin});
+  s.groups = mapGroups(r, session_count);
   for (size_t k = 0; k < session_count; ++k)
     s.offsets_s.push_back(k < r.rtk.size() && r.rtk[k].ok ? r.rtk[k].offset_s : 0.0);
   s.poses = r.poses;
@@ -171,8 +161,7 @@ Expected<Solution> readSolution(const std::string& path, const std::vector<io::S
     const auto& o = j.at("origin");
     s.origin = {o.at(0).get<double>(), o.at(1).get<double>(), o.at(2).get<double>()};
     for (const auto& g : j.at("groups")) {
-      Solution::Group group{g.at("sessions").get<std::vector<int>>(),
-                            g.at("georeferenced").get<bool>()};
+      MapGroup group{g.at("sessions").get<std::vector<int>>(), g.at("georeferenced").get<bool>()};
       for (int k : group.sessions)
         if (k < 0 || size_t(k) >= sessions.size())
           return fail(ErrorCode::BadValue, "a scene names session index " + std::to_string(k),
