@@ -157,7 +157,13 @@ int benchRetrievalCommand(const Options& options) {
   const uint32_t seed = uint32_t(options.integerOr("seed", 5));
   const auto names = presetList(options.valueOr("preset", "all"));
   const bool quiet = options.has("quiet");
-  const graph::SceneGraphConfig config;
+  pipeline::RunOptions set_options;  // --set: the registry's scene_graph parameters
+  set_options.scene_graph = graph::SceneGraphConfig{};
+  if (auto set = applySetOption(options, set_options); !set) {
+    std::fprintf(stderr, "bench-retrieval: %s\n", set.error().c_str());
+    return 2;
+  }
+  const graph::SceneGraphConfig config = set_options.scene_graph;
   std::vector<place::BtcDescriptor> pool;
   for (const auto& name : names) {
     auto descriptors = presetDescriptors(name, seed, quiet, config);

@@ -32,24 +32,10 @@ Eigen::Isometry3d bodyTransform(const Keyframe& a, const Keyframe& b,
          b.T_odom_body;
 }
 
-namespace {
-
-struct SessionKeyframes {
-  std::vector<Keyframe> keyframes;
-  std::string error;
-  double descriptor_s = 0.0, read_s = 0.0, submap_s = 0.0;
-  size_t scans_read = 0, points_read = 0;
-  std::vector<std::string> warnings;
-};
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Scans on each side of a keyframe: those within `submap_half_path_m` of path at the
-// session's typical spacing (the median step while moving), and enough for
-// `submap_min_points` judged from the session's first readable scans. A window in scans alone
-// made a 5 Hz survey's submaps twice as long, and twice as costly, as a 10 Hz one's.
+// The scans within `submap_half_path_m` of path at the session's typical spacing (the median
+// step while moving), and enough for `submap_min_points` judged from the session's first
+// readable scans. A window in scans alone made a 5 Hz survey's submaps twice as long, and twice
+// as costly, as a 10 Hz one's.
 long submapHalfScans(const io::Session& s, const KeyframeConfig& c) {
   std::vector<double> steps;
   for (size_t i = 1; i < s.poses.size(); ++i) {
@@ -74,8 +60,40 @@ long submapHalfScans(const io::Session& s, const KeyframeConfig& c) {
                           c.submap_max_half_scans);
 }
 
-// One pass over a session's scans; each scan is added to the submaps of the keyframes within
-// ±N scans, and a submap is finished as soon as the pass leaves its range.
+namespace {
+
+struct SessionKeyframes {
+  std::vector<Keyframe> keyframes;
+  std::string error;
+  double descriptor_s = 0.0, read_s = 0.0, submap_s = 0.0;
+  size_t scans_read = 0, points_read = 0;
+  std::vector<std::string> warnings;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Where the submaps' scan windows start and end: the pass's segments run between consecutive
+// boundaries, so each segment lies wholly inside or wholly outside every submap.
+std::vector<long> segmentEnds(const std::vector<size_t>& chosen, long half, long n) {
+  std::vector<long> ends;  // a segment ends before each of these scan indices
+  for (size_t c : chosen) {
+    ends.push_back(std::clamp(long(c) - half, 0L, n));
+    ends.push_back(std::clamp(long(c) + half + 1, 0L, n));
+  }
+  ends.push_back(n);
+  std::sort(ends.begin(), ends.end());
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+  return ends;
+}
+
+// One pass over a session's scans. A scan lies in the submaps of the keyframes within ±N
+// scans (about four on a survey); rather than adding its points to each of them, the points of
+// a segment of scans go into one voxel grid in the odometry frame, which is then merged into
+// the grids of the submaps holding that segment: a point costs one lookup in a small grid, and
+// a submap's grid one lookup per voxel of each of its segments. A submap is finished as soon
+// as its last segment is in; its centroids are then taken into its own frame.
 SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const KeyframeConfig& c,
                                   const place::BtcConfig& btc, const std::atomic<bool>& cancelled,
                                   const std::function<void()>& scan_done) {
@@ -87,6 +105,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
         path[i - 1] +
         (s.poses[i].T_world_body.translation() - s.poses[i - 1].T_world_body.translation()).norm();
   const long n = long(s.poses.size()), half = submapHalfScans(s, c);
+  const float voxel_m = float(c.descriptor_voxel_m);
   std::vector<place::VoxelAccumulator> acc;
   acc.reserve(chosen.size());
   for (size_t k = 0; k < chosen.size(); ++k) {
@@ -96,25 +115,43 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
     kf.T_odom_body = s.poses[chosen[k]].T_world_body;
     kf.T_odom_submap.translation() = kf.T_odom_body.translation();
     out.keyframes.push_back(std::move(kf));
-    acc.emplace_back(float(c.descriptor_voxel_m));
+    acc.emplace_back(voxel_m);
   }
   size_t first_open = 0;  // keyframes before this one are finished
   auto finish = [&](size_t k) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto dense = acc[k].centroids();
-    acc[k] = place::VoxelAccumulator(float(c.descriptor_voxel_m));  // free it
+    auto dense = acc[k].centroids(out.keyframes[k].T_odom_submap.translation());
+    acc[k] = place::VoxelAccumulator(voxel_m);  // free it
     out.keyframes[k].descriptor = place::extractBtc(dense, btc);
     out.keyframes[k].cloud = place::voxelDownsample(dense, float(c.cloud_voxel_m));
     out.descriptor_s += secondsSince(t0);
   };
+  const auto ends = segmentEnds(chosen, half, n);
+  size_t next_end = 0;  // index into ends of the current segment's end
+  long segment_begin = 0;
+  place::VoxelAccumulator segment(voxel_m);
+  // The segment [segment_begin, end) into every submap holding it, then the submaps it
+  // completes finished.
+  auto closeSegment = [&](long end) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= segment_begin; ++k)
+      if (long(chosen[k]) + half >= end - 1) acc[k].merge(segment);
+    segment = place::VoxelAccumulator(voxel_m);
+    out.submap_s += secondsSince(t0);
+    while (first_open < chosen.size() && long(chosen[first_open]) + half < end)
+      finish(first_open++);
+    segment_begin = end;
+  };
   const float min_r2 = float(c.min_range_m * c.min_range_m);
   int missing = 0;
-  std::vector<Eigen::Vector3f> world;  // the scan in the odometry frame
   for (long i = 0; i < n && !cancelled.load(); ++i) {
-    while (first_open < chosen.size() && long(chosen[first_open]) + half < i) finish(first_open++);
+    while (next_end < ends.size() && ends[next_end] <= i) {
+      if (ends[next_end] > segment_begin) closeSegment(ends[next_end]);
+      ++next_end;
+    }
     bool needed = false;
     for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= i; ++k)
-      needed = true;
+      needed = needed || long(chosen[k]) + half >= i;
     scan_done();
     if (!needed) continue;
     const auto read0 = std::chrono::steady_clock::now();
@@ -131,15 +168,11 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
     ++out.scans_read, out.points_read += scan->points.size();
     const auto submap0 = std::chrono::steady_clock::now();
     const Eigen::Isometry3f T = s.poses[size_t(i)].T_world_body.cast<float>();
-    world.clear();
     for (const auto& p : scan->points)
-      if (p.squaredNorm() >= min_r2) world.push_back(T * p);
-    for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= i; ++k) {
-      const Eigen::Vector3f origin = out.keyframes[k].T_odom_submap.translation().cast<float>();
-      for (const auto& p : world) acc[k].add(p - origin);
-    }
+      if (p.squaredNorm() >= min_r2) segment.add(T * p);
     out.submap_s += secondsSince(submap0);
   }
+  if (!cancelled.load() && n > segment_begin) closeSegment(n);
   while (first_open < chosen.size() && !cancelled.load()) finish(first_open++);
   if (missing)
     out.warnings.push_back(s.info.name + ": " + std::to_string(missing) +

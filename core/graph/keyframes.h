@@ -57,6 +57,10 @@ struct KeyframeSet {
 /// Pose indices chosen as keyframes.
 std::vector<size_t> selectKeyframes(const Trajectory& poses, const KeyframeConfig& config);
 
+/// Scans on each side of a keyframe that its submap holds: those within the configured path
+/// at the session's typical spacing, more on sparse sensors (see KeyframeConfig).
+long submapHalfScans(const io::Session& session, const KeyframeConfig& config);
+
 /// Builds every session's keyframes (sessions in parallel); an unreadable scan is an error
 /// naming the file, unless the session allows missing scans.
 Expected<KeyframeSet> buildKeyframes(const std::vector<io::Session>& sessions,

@@ -109,7 +109,7 @@ std::string keyframesPath(const std::string& cache_dir, const std::string& keyfr
 }
 
 std::string loopSetKey(const std::vector<std::string>& keyframes_keys, const RunOptions& options) {
-  std::string text = "loops-v1";
+  std::string text = "loops-v2";  // v2: retrieval gated on the sides in the tree
   for (const auto& key : keyframes_keys) {
     text += '|';
     text += key;

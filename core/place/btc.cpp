@@ -402,7 +402,6 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
   // The search ball: the side tolerance and, weighted, the heights' tolerance.
   const double height_radius = c.height_key_weight * c.height_key_tolerance_m;
   const double radius = std::hypot(c.side_tolerance_m, height_radius);
-  const float tolerance2 = float(c.side_tolerance_m * c.side_tolerance_m);
   // At most `query_triangles` of the query's triangles, spread evenly over its list (which
   // runs keypoint by keypoint, strongest first): a dense submap's thousands of triangles
   // vote with a bounded share, so a query's cost does not grow with the point density.
@@ -414,11 +413,10 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
     const Triangle& qt = q.triangles[t];
     uint64_t bits[3];
     for (int k = 0; k < 3; ++k) bits[k] = q.keypoints[size_t(qt.vertex[k])].bits;
-    tree.nearest(triangleKey(qt.sides, bits, c), float(radius), c.neighbours_per_triangle, accepted,
-                 near);
+    tree.nearest(triangleKey(qt.sides, bits, c), float(radius), float(c.side_tolerance_m),
+                 c.neighbours_per_triangle, accepted, near);
     for (const auto& n : near) {
       const SideEntry& ref = tree.entries()[n.entry];
-      if ((ref.sides - qt.sides).squaredNorm() > tolerance2) continue;
       const double similarity =
           (dice(bits[0], ref.bits[0]) + dice(bits[1], ref.bits[1]) + dice(bits[2], ref.bits[2])) /
           3.0;

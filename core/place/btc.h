@@ -59,14 +59,14 @@ struct BtcConfig {
   double min_angle_deg = 5.0;  ///< triangles with a smaller angle are degenerate
   // Retrieval: a k-d tree over each triangle's key — its sorted sides and, weighted, its
   // vertices' mean occupied heights (side_tree.h). Each query triangle takes the nearest
-  // `neighbours_per_triangle` entries within the ball, then the side and similarity gates:
-  // bounded work per triangle, so a query grows with log(database), not with bucket sizes.
-  // The height part makes the nearest entries likely to pass the similarity gate (few of the
-  // entries within the side tolerance alone do).
+  // `neighbours_per_triangle` entries within the ball among those within the side tolerance
+  // (the tree prunes on it, and triangles of other shapes take no slot), then the similarity
+  // gate: bounded work per triangle. The height part makes the nearest entries likely to pass
+  // the similarity gate (few of the entries within the side tolerance alone do).
   double side_tolerance_m = 0.75;  ///< norm of the sorted-sides difference
   /// Nearest database triangles voted per query triangle. Fewer is faster on dense surveys but
   /// loses loops on sparse ones (docs/benchmarks.md, "Why the defaults").
-  int neighbours_per_triangle = 128;
+  int neighbours_per_triangle = 32;
   int query_triangles = 0;              ///< query triangles searched, spread evenly; 0: all
   double height_key_weight = 1.0;       ///< weight of the vertices' mean heights in the key
   double height_key_tolerance_m = 2.0;  ///< the mean heights' part of the search ball

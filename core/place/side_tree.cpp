@@ -5,7 +5,7 @@
 namespace umf::place {
 namespace {
 
-constexpr uint32_t kLeafSize = 8;
+constexpr uint32_t kLeafSize = 32;
 
 // The k best so far as a max-heap on distance: the root is the current k-th nearest.
 struct BoundedNearest {
@@ -32,8 +32,12 @@ SideTree::SideTree(std::vector<SideEntry> entries) : entries_(std::move(entries)
   if (entries_.empty()) return;
   nodes_.reserve(2 * entries_.size() / kLeafSize + 2);
   build(0, uint32_t(entries_.size()));
-  keys_.reserve(entries_.size());
-  for (const auto& e : entries_) keys_.push_back(e.key);
+  for (int d = 0; d < kKeyDims; ++d) {
+    coords_[size_t(d)].reserve(entries_.size());
+    for (const auto& e : entries_) coords_[size_t(d)].push_back(e.key[d]);
+  }
+  frames_.reserve(entries_.size());
+  for (const auto& e : entries_) frames_.push_back(e.frame);
 }
 
 uint32_t SideTree::build(uint32_t begin, uint32_t end) {
@@ -56,30 +60,32 @@ uint32_t SideTree::build(uint32_t begin, uint32_t end) {
   return index;
 }
 
-void SideTree::nearest(const TriangleKey& key, float radius, int k,
+void SideTree::nearest(const TriangleKey& key, float radius, float side_radius, int k,
                        const std::function<bool(uint32_t)>& accept,
                        std::vector<SideNeighbour>& out) const {
-  search(key, radius, k, accept, out);
+  search(key, radius, side_radius, k, accept, out);
 }
 
-void SideTree::nearest(const TriangleKey& key, float radius, int k,
+void SideTree::nearest(const TriangleKey& key, float radius, float side_radius, int k,
                        const std::vector<uint8_t>& accepted_frames,
                        std::vector<SideNeighbour>& out) const {
   const auto accept = [&](uint32_t frame) {
     return frame < accepted_frames.size() && accepted_frames[frame] != 0;
   };
-  search(key, radius, k, accept, out);
+  search(key, radius, side_radius, k, accept, out);
 }
 
 template <class Accept>
-void SideTree::search(const TriangleKey& key, float radius, int k, const Accept& accept,
-                      std::vector<SideNeighbour>& out) const {
+void SideTree::search(const TriangleKey& key, float radius, float side_radius, int k,
+                      const Accept& accept, std::vector<SideNeighbour>& out) const {
   out.clear();
   if (nodes_.empty() || k <= 0) return;
   BoundedNearest best{out, size_t(k), radius * radius};
+  const float side2 = side_radius * side_radius;
   // Depth-first, nearer child first. Each pending node carries the query's offset from its
   // cell along every split axis so far, whose squared sum bounds the distance to anything in
-  // the cell (tighter than the last plane alone, which matters in six dimensions).
+  // the cell (tighter than the last plane alone, which matters in six dimensions); its sides'
+  // part bounds the sides' distance, and a cell beyond the side radius holds nothing we take.
   struct Pending {
     uint32_t node;
     float distance2;
@@ -92,12 +98,25 @@ void SideTree::search(const TriangleKey& key, float radius, int k, const Accept&
     const Pending pending = stack.back();
     stack.pop_back();
     if (pending.distance2 > best.worst()) continue;
+    if (pending.offset.template head<kSideDims>().squaredNorm() > side2) continue;
     const Node& node = nodes_[pending.node];
     if (node.axis < 0) {
-      for (uint32_t i = node.begin; i < node.end; ++i) {
-        const float d2 = (keys_[i] - key).squaredNorm();
-        if (d2 <= best.worst() && accept(entries_[i].frame)) best.offer(i, d2);
+      // The leaf's distances in one pass over its coordinates, axis by axis (contiguous, so
+      // the compiler vectorises it), the sides' part on the way; then the few within the
+      // current k-th distance and the side radius are offered.
+      const uint32_t count = node.end - node.begin;
+      float d2[kLeafSize], sides2[kLeafSize];
+      for (uint32_t j = 0; j < count; ++j) d2[j] = 0.0f;
+      for (int d = 0; d < kKeyDims; ++d) {
+        if (d == kSideDims)
+          for (uint32_t j = 0; j < count; ++j) sides2[j] = d2[j];
+        const float* c = coords_[size_t(d)].data() + node.begin;
+        const float q = key[d];
+        for (uint32_t j = 0; j < count; ++j) d2[j] += (c[j] - q) * (c[j] - q);
       }
+      for (uint32_t j = 0; j < count; ++j)
+        if (d2[j] <= best.worst() && sides2[j] <= side2 && accept(frames_[node.begin + j]))
+          best.offer(node.begin + j, d2[j]);
       continue;
     }
     const float diff = key[node.axis] - node.split;

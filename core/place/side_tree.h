@@ -4,6 +4,7 @@
 // about O(k log N) in the number N of database triangles instead of scanning hash buckets
 // whose occupancy grows linearly with the database.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -33,15 +34,17 @@ class SideTree {
   SideTree() = default;
   explicit SideTree(std::vector<SideEntry> entries);
 
-  /// The `k` entries nearest to `key` within `radius` whose frame passes `accept`, nearest
-  /// first. Rejected frames are skipped without taking a slot, so excluded neighbours of the
-  /// query cannot crowd out the others.
-  void nearest(const TriangleKey& key, float radius, int k,
+  /// The `k` entries nearest to `key` within `radius` whose sides (the key's first three
+  /// coordinates) are within `side_radius` of the key's and whose frame passes `accept`,
+  /// nearest first. Entries failing either test are skipped without taking a slot, so
+  /// excluded neighbours of the query and triangles of other shapes cannot crowd out the
+  /// others, and cells beyond the side radius are not searched.
+  void nearest(const TriangleKey& key, float radius, float side_radius, int k,
                const std::function<bool(uint32_t frame)>& accept,
                std::vector<SideNeighbour>& out) const;
   /// The same with the filter as a table, frame -> nonzero when accepted (frames beyond its
   /// end are rejected): no call per entry, for the retrieval's inner loop.
-  void nearest(const TriangleKey& key, float radius, int k,
+  void nearest(const TriangleKey& key, float radius, float side_radius, int k,
                const std::vector<uint8_t>& accepted_frames, std::vector<SideNeighbour>& out) const;
 
   const std::vector<SideEntry>& entries() const { return entries_; }
@@ -55,11 +58,15 @@ class SideTree {
   };
   uint32_t build(uint32_t begin, uint32_t end);
   template <class Accept>
-  void search(const TriangleKey& key, float radius, int k, const Accept& accept,
+  void search(const TriangleKey& key, float radius, float side_radius, int k, const Accept& accept,
               std::vector<SideNeighbour>& out) const;
 
   std::vector<SideEntry> entries_;
-  std::vector<TriangleKey> keys_;  ///< entries_' keys, contiguous for the leaf scans
+  static constexpr int kKeyDims = TriangleKey::RowsAtCompileTime;
+  static constexpr int kSideDims = 3;  ///< the sorted sides lead the key
+  /// entries_' keys axis by axis, and their frames: the leaf scans read these contiguously.
+  std::array<std::vector<float>, kKeyDims> coords_;
+  std::vector<uint32_t> frames_;
   std::vector<Node> nodes_;
 };
 

@@ -38,15 +38,26 @@ void VoxelAccumulator::add(const Eigen::Vector3f& p) {
   ++impl_->last->count;
 }
 
+void VoxelAccumulator::merge(const VoxelAccumulator& other) {
+  const auto& keys = other.impl_->voxels.keys();
+  const auto& sums = other.impl_->voxels.values();
+  for (size_t i = 0; i < keys.size(); ++i) {
+    Impl::Sum& mine = impl_->voxels[keys[i]];
+    mine.sum += sums[i].sum;
+    mine.count += sums[i].count;
+  }
+  impl_->last_key = ~VoxelKey(0), impl_->last = nullptr;  // the table may have moved
+}
+
 size_t VoxelAccumulator::voxels() const {
   return impl_->voxels.size();
 }
 
-std::vector<Eigen::Vector3f> VoxelAccumulator::centroids() const {
+std::vector<Eigen::Vector3f> VoxelAccumulator::centroids(const Eigen::Vector3d& origin) const {
   const auto& sums = impl_->voxels.values();
   std::vector<Eigen::Vector3f> out(sums.size());
   for (size_t i = 0; i < out.size(); ++i)
-    out[i] = (sums[i].sum / double(sums[i].count)).cast<float>();
+    out[i] = (sums[i].sum / double(sums[i].count) - origin).cast<float>();
   return out;
 }
 

@@ -33,9 +33,14 @@ class VoxelAccumulator {
   VoxelAccumulator& operator=(VoxelAccumulator&&) noexcept;
 
   void add(const Eigen::Vector3f& p);
+  /// Adds every voxel's sum and count of `other`, which must have the same voxel size: the
+  /// result is that of adding other's points here (up to the sums' rounding).
+  void merge(const VoxelAccumulator& other);
   size_t voxels() const;
-  /// Centroids in insertion order of their voxels (deterministic for a given input order).
-  std::vector<Eigen::Vector3f> centroids() const;
+  /// Centroids in insertion order of their voxels (deterministic for a given input order),
+  /// less `origin`.
+  std::vector<Eigen::Vector3f> centroids(
+      const Eigen::Vector3d& origin = Eigen::Vector3d::Zero()) const;
 
  private:
   struct Impl;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "place/btc.h"
+#include "place/voxel_grid.h"
 
 namespace {
 
@@ -39,7 +40,8 @@ void retrieval(benchmark::State& state, const umf::place::BtcConfig& config) {
   state.counters["database_frames"] = double(state.range(0));
   state.counters["triangles_per_frame"] = double(queries[0].triangles.size());
 }
-// The default: the nearest 128 entries per query triangle in the sides + heights key.
+// The default: the nearest 32 entries within the side tolerance per query triangle, in the
+// sides + heights key.
 void BM_BtcRetrieval(benchmark::State& state) {
   retrieval(state, {});
 }
@@ -57,6 +59,30 @@ BENCHMARK(BM_BtcRetrievalExhaustive)
     ->RangeMultiplier(2)
     ->Range(125, 1000)
     ->Unit(benchmark::kMillisecond);
+
+// Submap accumulation as the keyframe pass does it: each scan's points added to the voxel
+// grids of the four submaps around it, about 10⁵ voxels each (a survey submap at 0.25 m).
+// Points per second per submap add.
+void BM_SubmapVoxelAdds(benchmark::State& state) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> xy(-60.0f, 60.0f), ground(-0.2f, 0.2f), wall(0.0f, 12.0f);
+  std::bernoulli_distribution on_wall(0.2);
+  std::vector<Eigen::Vector3f> scan(24'000);
+  size_t added = 0;
+  for (auto _ : state) {
+    std::vector<umf::place::VoxelAccumulator> submaps;
+    for (int k = 0; k < 4; ++k) submaps.emplace_back(0.25f);
+    for (int s = 0; s < 20; ++s) {
+      for (auto& p : scan) p = {xy(rng), xy(rng), on_wall(rng) ? wall(rng) : ground(rng)};
+      for (auto& submap : submaps)
+        for (const auto& p : scan) submap.add(p);
+      added += 4 * scan.size();
+    }
+    benchmark::DoNotOptimize(submaps.front().voxels());
+  }
+  state.counters["adds_per_s"] = benchmark::Counter(double(added), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SubmapVoxelAdds)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

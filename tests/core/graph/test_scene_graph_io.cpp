@@ -10,6 +10,7 @@
 #include "graph/loops.h"
 #include "graph/scene_graph_io.h"
 #include "io/session.h"
+#include "place/voxel_grid.h"
 #include "sim/presets.h"
 #include "sim/survey.h"
 
@@ -211,6 +212,41 @@ class TestSceneGraphIo : public QObject {
         QCOMPARE(loops->loops.size(), size_t(1));
         QVERIFY(loops->loops[0].accepted);
       }
+    }
+  }
+
+  // The keyframe pass adds each segment of scans once and merges it into the submaps holding
+  // it: every submap must still hold exactly the scans of its window, ±N around its keyframe.
+  void submapsHoldTheScansOfTheirWindows() {
+    QTemporaryDir dir;
+    sim::SurveyOptions options;
+    options.seed = 7, options.sessions = 1, options.write_reference_map = false;
+    auto survey = sim::simulateSurvey(*sim::preset("small"), options, dir.path().toStdString());
+    QVERIFY2(survey.has_value(), survey ? "" : survey.error().describe().c_str());
+    auto session = io::loadSession(survey->sessions[0].folder);
+    QVERIFY2(session.has_value(), session ? "" : session.error().describe().c_str());
+    const KeyframeConfig kc;
+    auto set = buildKeyframes({*session}, kc, place::BtcConfig{});
+    QVERIFY(set.has_value() && set->keyframes.size() > 4);
+    const long half = submapHalfScans(*session, kc), n = long(session->poses.size());
+    QVERIFY(half >= kc.submap_half_scans && half <= kc.submap_max_half_scans);
+    const float min_r2 = float(kc.min_range_m * kc.min_range_m);
+    // First, middle and last keyframes: clipped windows at both ends and a whole one.
+    for (size_t k : {size_t(0), set->keyframes.size() / 2, set->keyframes.size() - 1}) {
+      const Keyframe& kf = set->keyframes[k];
+      place::VoxelAccumulator direct(float(kc.descriptor_voxel_m));
+      for (long i = std::max(0L, long(kf.scan) - half); i <= std::min(n - 1, long(kf.scan) + half);
+           ++i) {
+        auto scan = io::loadScan(*session, size_t(i));
+        QVERIFY(scan.has_value());
+        const Eigen::Isometry3f T = session->poses[size_t(i)].T_world_body.cast<float>();
+        for (const auto& p : scan->points)
+          if (p.squaredNorm() >= min_r2) direct.add(T * p);
+      }
+      const auto dense = direct.centroids(kf.T_odom_submap.translation());
+      const auto cloud = place::voxelDownsample(dense, float(kc.cloud_voxel_m));
+      QCOMPARE(kf.cloud.size(), cloud.size());
+      for (size_t i = 0; i < cloud.size(); ++i) QVERIFY((kf.cloud[i] - cloud[i]).norm() < 1e-3f);
     }
   }
 

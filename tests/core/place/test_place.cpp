@@ -96,6 +96,29 @@ class TestPlace : public QObject {
     QVERIFY(db.query(d, [&](size_t f) { return f != id; }).empty());
   }
 
+  // Grids merged (the keyframe pass's segments into submaps) hold what one grid of all the
+  // points holds: the same voxels in the same order, the same centroids to rounding.
+  void mergedVoxelGridsEqualOneGridOfAllPoints() {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-20.0f, 20.0f);
+    place::VoxelAccumulator whole(0.5f), merged(0.5f);
+    for (int part = 0; part < 3; ++part) {
+      place::VoxelAccumulator segment(0.5f);
+      for (int i = 0; i < 4000; ++i) {
+        const Eigen::Vector3f p(u(rng), u(rng), 0.1f * u(rng));
+        whole.add(p), segment.add(p);
+      }
+      merged.merge(segment);
+    }
+    const Eigen::Vector3d origin(3.0, -2.0, 1.0);
+    const auto expected = whole.centroids(origin), got = merged.centroids(origin);
+    QCOMPARE(got.size(), expected.size());
+    QVERIFY(got.size() > 1000 && got.size() < 12000);  // voxels hold several points
+    for (size_t i = 0; i < got.size(); ++i) QVERIFY((got[i] - expected[i]).norm() < 1e-5f);
+    const auto at_zero = whole.centroids();
+    QVERIFY((at_zero[0] - (expected[0] + origin.cast<float>())).norm() < 1e-5f);
+  }
+
   void sideTreeFindsTheBruteForceNearestAndSkipsRejectedFrames() {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(0.0f, 20.0f);
@@ -113,13 +136,15 @@ class TestPlace : public QObject {
       place::TriangleKey key;
       for (int k = 0; k < 6; ++k) key[k] = u(rng);
       const float radius = 6.0f;
-      tree.nearest(key, radius, 16, accept, found);
-      tree.nearest(key, radius, 16, table, by_table);  // the filter as a table: the same
+      const float side_radius = q % 2 ? 4.0f : 100.0f;  // half the queries gated on the sides
+      tree.nearest(key, radius, side_radius, 16, accept, found);
+      tree.nearest(key, radius, side_radius, 16, table, by_table);  // the filter as a table
       QCOMPARE(by_table.size(), found.size());
       for (size_t k = 0; k < found.size(); ++k) QCOMPARE(by_table[k].entry, found[k].entry);
       std::vector<float> brute;  // squared distances of every accepted entry in the ball
       for (const auto& e : entries)
-        if (accept(e.frame) && (e.key - key).squaredNorm() <= radius * radius)
+        if (accept(e.frame) && (e.key - key).squaredNorm() <= radius * radius &&
+            (e.key.head<3>() - key.head<3>()).squaredNorm() <= side_radius * side_radius)
           brute.push_back((e.key - key).squaredNorm());
       std::sort(brute.begin(), brute.end());
       QCOMPARE(found.size(), std::min<size_t>(16, brute.size()));
