@@ -149,9 +149,9 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
       if (ends[next_end] > segment_begin) closeSegment(ends[next_end]);
       ++next_end;
     }
-    bool needed = false;
-    for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= i; ++k)
-      needed = needed || long(chosen[k]) + half >= i;
+    // Every open submap's window reaches past i (its end is a segment end, and a submap is
+    // finished at the first segment end past its window), so the first open one decides.
+    const bool needed = first_open < chosen.size() && long(chosen[first_open]) - half <= i;
     scan_done();
     if (!needed) continue;
     const auto read0 = std::chrono::steady_clock::now();

@@ -75,6 +75,23 @@ LoopDetection syntheticLoops() {
   return d;
 }
 
+// A simulated `small` survey of `count` sessions in `dir`, loaded; on failure empty, with
+// `error` saying why.
+std::vector<io::Session> simulatedSessions(const QTemporaryDir& dir, uint32_t seed, int count,
+                                           std::string& error) {
+  sim::SurveyOptions options;
+  options.seed = seed, options.sessions = count, options.write_reference_map = false;
+  auto survey = sim::simulateSurvey(*sim::preset("small"), options, dir.path().toStdString());
+  if (!survey) return error = survey.error().describe(), std::vector<io::Session>{};
+  std::vector<io::Session> sessions;
+  for (const auto& s : survey->sessions) {
+    auto session = io::loadSession(s.folder);
+    if (!session) return error = session.error().describe(), std::vector<io::Session>{};
+    sessions.push_back(std::move(*session));
+  }
+  return sessions;
+}
+
 void compareKeyframes(const KeyframeSet& a, const KeyframeSet& b) {
   QCOMPARE(a.keyframes.size(), b.keyframes.size());
   QCOMPARE(a.by_session, b.by_session);
@@ -219,12 +236,10 @@ class TestSceneGraphIo : public QObject {
   // it: every submap must still hold exactly the scans of its window, ±N around its keyframe.
   void submapsHoldTheScansOfTheirWindows() {
     QTemporaryDir dir;
-    sim::SurveyOptions options;
-    options.seed = 7, options.sessions = 1, options.write_reference_map = false;
-    auto survey = sim::simulateSurvey(*sim::preset("small"), options, dir.path().toStdString());
-    QVERIFY2(survey.has_value(), survey ? "" : survey.error().describe().c_str());
-    auto session = io::loadSession(survey->sessions[0].folder);
-    QVERIFY2(session.has_value(), session ? "" : session.error().describe().c_str());
+    std::string error;
+    const auto sessions = simulatedSessions(dir, 7, 1, error);
+    QVERIFY2(error.empty(), error.c_str());
+    const io::Session* session = &sessions.front();
     const KeyframeConfig kc;
     auto set = buildKeyframes({*session}, kc, place::BtcConfig{});
     QVERIFY(set.has_value() && set->keyframes.size() > 4);
@@ -253,16 +268,9 @@ class TestSceneGraphIo : public QObject {
   // Session by session and slice by slice, through the files: the whole pass, exactly.
   void slicesGiveTheWholePass() {
     QTemporaryDir dir;
-    sim::SurveyOptions options;
-    options.seed = 5, options.sessions = 3, options.write_reference_map = false;
-    auto survey = sim::simulateSurvey(*sim::preset("small"), options, dir.path().toStdString());
-    QVERIFY2(survey.has_value(), survey ? "" : survey.error().describe().c_str());
-    std::vector<io::Session> sessions;
-    for (const auto& s : survey->sessions) {
-      auto session = io::loadSession(s.folder);
-      QVERIFY2(session.has_value(), session ? "" : session.error().describe().c_str());
-      sessions.push_back(std::move(*session));
-    }
+    std::string error;
+    const auto sessions = simulatedSessions(dir, 5, 3, error);
+    QVERIFY2(error.empty(), error.c_str());
     const KeyframeConfig kc;
     const place::BtcConfig btc;
     const LoopConfig lc;
