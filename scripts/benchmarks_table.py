@@ -4,6 +4,7 @@
   robustness --count N --seed S --out pg.json   ->  scripts/benchmarks_table.py proving-ground pg.json
   bench-cancel --out cancel.json                ->  scripts/benchmarks_table.py cancel cancel.json
   robustness --faults --out faults.json         ->  scripts/benchmarks_table.py faults faults.json
+  scripts/clock-offsets.sh CLI > offsets.json   ->  scripts/benchmarks_table.py clock-offsets offsets.json
 
 Only the standard library: the figures come from the JSON, nothing is recomputed here except
 the per-survey rows' worst offset.
@@ -102,7 +103,49 @@ def faults(path):
               f"{', '.join(own) or '–'} | {others} | {r['others_worst_ratio']:.2f} |")
 
 
-TABLES = {"proving-ground": proving_ground, "cancel": cancel, "faults": faults}
+def quantiles(values):
+    """n, worst, p95, median with the proving ground's convention (nearest rank)."""
+    v = sorted(values)
+    at = lambda q: v[min(len(v) - 1, int(q * (len(v) - 1) + 0.5))]
+    return len(v), v[-1], at(0.95), at(0.5)
+
+
+def clock_offsets(path):
+    """The clock-offset error of every cached proving-ground session, used and per estimator."""
+    surveys = json.load(open(path))
+    used, sigma_ratio, by_source, covered_badly = [], [], {}, 0
+    for survey in surveys:
+        for s in survey["sessions"]:
+            truth = s["truth_offset_s"]
+            error_ms = 1000 * abs(s["time_offset_s"] - truth)
+            sigma_ms = 1000 * s["time_offset_sigma_s"]
+            used.append(error_ms)
+            sigma_ratio.append(error_ms / max(sigma_ms, 1e-9))
+            covered_badly += error_ms > 20 and sigma_ms <= 20
+            seen = set()
+            for c in s["clock_search"]["candidates"]:
+                if c["source"] in seen or c["source"] == "correlation":
+                    continue
+                seen.add(c["source"])
+                by_source.setdefault(c["source"], []).append(1000 * abs(c["offset_s"] - truth))
+    print("| estimate | n | within 1 s | worst ms | p95 ms | median ms |")
+    print("|---|---|---|---|---|---|")
+    n, worst, p95, median = quantiles(used)
+    print(f"| used | {n} | {n} | {worst:.1f} | {p95:.1f} | {median:.1f} |")
+    for source, errors in by_source.items():
+        near = [e for e in errors if e < 1000]
+        if not near:
+            continue
+        _, worst, p95, median = quantiles(near)
+        print(f"| {source} | {len(errors)} | {len(near)} | {worst:.1f} | {p95:.1f} | {median:.1f} |")
+    _, worst, p95, _ = quantiles(sigma_ratio)
+    print(f"\n- |error| / σ: p95 {p95:.2f}, worst {worst:.2f}")
+    print(f"- sessions over 20 ms: {sum(e > 20 for e in used)}, of them with σ ≤ 20 ms: "
+          f"{covered_badly}")
+
+
+TABLES = {"proving-ground": proving_ground, "cancel": cancel, "faults": faults,
+          "clock-offsets": clock_offsets}
 
 if __name__ == "__main__":
     if len(sys.argv) != 3 or sys.argv[1] not in TABLES:

@@ -238,21 +238,29 @@ void robustSpread(std::vector<double> values, double& median, double& spread) {
 }
 
 double driftFreeSquares(const std::vector<Eigen::Vector3d>& src,
-                        const std::vector<Eigen::Vector3d>& dst, const std::vector<double>& t_s) {
+                        const std::vector<Eigen::Vector3d>& dst, const std::vector<double>& t_s,
+                        int drift_degree) {
   const long n = long(src.size());
   if (n < 4 || dst.size() != src.size() || t_s.size() != src.size()) return 0.0;
   Eigen::Matrix3Xd S(3, n), D(3, n);
   Eigen::VectorXd tau(n);
   for (long i = 0; i < n; ++i) S.col(i) = src[size_t(i)], D.col(i) = dst[size_t(i)];
   for (long i = 0; i < n; ++i) tau[i] = t_s[size_t(i)];
-  // Variable projection: the translation and the drift rate enter linearly, so both point
-  // sets lose their components along [1, τ] and the rotation and scale come from what is left
-  // in closed form (the similarity fit of the projected sets is the exact minimiser).
+  // Variable projection: the translation and the drift polynomial enter linearly, so both
+  // point sets lose their components along [1, τ, τ², …] and the rotation and scale come from
+  // what is left in closed form (the similarity fit of the projected sets is the exact
+  // minimiser). The basis is made orthonormal by Gram–Schmidt.
   tau.array() -= tau.mean();
-  const double tau_norm = std::max(tau.squaredNorm(), 1e-12);
+  std::vector<Eigen::VectorXd> basis;
+  Eigen::VectorXd power = Eigen::VectorXd::Ones(n);
+  for (int k = 0; k <= std::max(0, drift_degree); ++k) {
+    Eigen::VectorXd b = power;
+    for (const auto& q : basis) b -= q.dot(b) * q;
+    if (b.norm() > 1e-9) basis.push_back(b / b.norm());
+    power = power.cwiseProduct(tau);
+  }
   auto project = [&](Eigen::Matrix3Xd& M) {
-    M.colwise() -= M.rowwise().mean();
-    M -= (M * tau / tau_norm) * tau.transpose();
+    for (const auto& q : basis) M -= (M * q) * q.transpose();
   };
   project(S), project(D);
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(D * S.transpose(),

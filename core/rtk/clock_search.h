@@ -47,6 +47,9 @@ struct ClockSearchConfig {
   /// is within 10 % plus this of the best candidate's.
   double keep_startup_within_s = 0.25;
   double keep_startup_tolerance_m = 0.02;
+  /// … but never when its score is worse than this many times the best candidate's (plus the
+  /// tolerance): a start-up refined on a few samples of a 1 Hz receiver can sit 0.2 s off.
+  double keep_startup_max_ratio = 2.0;
   /// The last refinement of whichever candidate won: the RTK-fixed scans of the whole flight
   /// in segments of `pooled_segment_s`, each fitted by a similarity plus a velocity-bias
   /// drift, and the offset within ±pooled_half_range_s minimising their pooled squared
@@ -54,7 +57,12 @@ struct ClockSearchConfig {
   /// `residual_correlation_s` (the odometry's drift and the GP's smoothing).
   bool pooled_refinement = true;
   double pooled_segment_s = 20.0;
-  double pooled_half_range_s = 0.1;
+  /// ±0.2 s: the candidate it starts from can be 0.1–0.2 s off where the odometry drifts fast.
+  double pooled_half_range_s = 0.2;
+  int pooled_drift_degree = 2;  ///< see driftFreeSquares
+  /// A kept start-up estimate gives way to the pooled fit when the two are farther apart than
+  /// this: well beyond the scatter of either where both hold (docs/benchmarks.md).
+  double startup_max_disagreement_s = 0.04;
   double residual_correlation_s = 5.0;
   /// A session whose offset σ exceeds this is flagged clock_offset_uncertain, and so is one
   /// whose σ times its flying speed (90th percentile) exceeds max_along_track_sigma_m.
@@ -152,12 +160,14 @@ LocalFit interpolatedFit(const TimedPositions& odometry, const TimedPositions& r
                          const std::vector<char>& rtk_fixed, double offset_s, double segment_s,
                          double max_gap_s, double spacing_s = 0.2);
 
-/// Squared residuals, summed, of dst ≈ s·R·src + a + b·(t − t̄): a similarity plus a
-/// velocity-bias drift that grows linearly over the segment (the odometry's dominant error over
-/// tens of seconds), fitted exactly by variable projection. An offset error survives it wherever
-/// the velocity changes direction or size, which neither term can follow.
+/// Squared residuals, summed, of dst ≈ s·R·src + a + p(t − t̄): a similarity plus a drift
+/// polynomial of `drift_degree` in time (1: the velocity bias, constant over the segment; 2: a
+/// bias that changes too, the odometry's error over tens of seconds at several times the presets'
+/// drift), fitted exactly by variable projection. An offset error survives it wherever the
+/// velocity changes direction or size, which neither term can follow.
 double driftFreeSquares(const std::vector<Eigen::Vector3d>& src,
-                        const std::vector<Eigen::Vector3d>& dst, const std::vector<double>& t_s);
+                        const std::vector<Eigen::Vector3d>& dst, const std::vector<double>& t_s,
+                        int drift_degree = 2);
 
 /// Median and 1.4826 × median absolute deviation.
 void robustSpread(std::vector<double> values, double& median, double& spread);

@@ -110,8 +110,12 @@ GpConfig gpConfigFor(const GpConfig& config, const std::vector<io::RtkSample>& r
   GpConfig out = config;
   if (dt.empty()) return out;
   std::nth_element(dt.begin(), dt.begin() + long(dt.size() / 2), dt.end());
-  // A 1 Hz receiver leaves every scan half a second from its nearest fix: not a dropout.
-  out.max_gap_s = std::max(config.max_gap_s, 0.75 * dt[dt.size() / 2]);
+  // A 1 Hz receiver leaves every scan half a second from its nearest fix: not a dropout. A
+  // 20 Hz receiver's second without a sample is one: its GP (short ℓ) strays by decimetres
+  // half a second from the last sample, which moved a take-off's clock offset by 50–80 ms
+  // (random-2026-8). So the tolerance is 1.5 intervals, within [0.75 intervals, max_gap_s].
+  const double interval = dt[dt.size() / 2];
+  out.max_gap_s = std::max(0.75 * interval, std::min(config.max_gap_s, 1.5 * interval));
   return out;
 }
 
@@ -419,7 +423,7 @@ double pooledResidual(const AlignmentContext& x, const TimedPositions& mean_grid
       dst.push_back(mean);
       t.push_back(x.in.poses[i].t_s);
     }
-    sum += driftFreeSquares(src, dst, t);
+    sum += driftFreeSquares(src, dst, t, x.c.clock.pooled_drift_degree);
   }
   return sum;
 }
@@ -496,7 +500,8 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
   for (const auto& k : candidates)
     if (k.source == (x.c.refine ? "startup_refined" : "startup_dtw") &&
         (std::abs(k.offset_s - best->offset_s) < cc.keep_startup_within_s ||
-         k.score_m <= 1.1 * best->score_m + cc.keep_startup_tolerance_m))
+         k.score_m <= 1.1 * best->score_m + cc.keep_startup_tolerance_m) &&
+        k.score_m <= cc.keep_startup_max_ratio * best->score_m + cc.keep_startup_tolerance_m)
       chosen = &k;
   out.offset_s = chosen->offset_s;
   out.clock.chosen = chosen->source;
@@ -544,13 +549,16 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
     candidates.push_back(
         {"pooled", pooled->offset_s, std::nan(""), interpolatedScore(x, pooled->offset_s)});
     out.clock.pooled = *pooled;
-    if (out.clock.chosen.rfind("startup", 0) == 0) {
+    const bool startup = out.clock.chosen.rfind("startup", 0) == 0;
+    if (startup && std::abs(pooled->offset_s - out.offset_s) <= cc.startup_max_disagreement_s) {
       // The start-up estimate is the sharper one where it holds (the drone accelerates from
       // rest before the odometry has drifted: 0.6–2 ms on `small` where the pooled fit is
       // 2–11 ms off); the pooled fit is its independent check, their disagreement its σ.
       out.offset_sigma_s =
           std::max(out.offset_sigma_s, 0.5 * std::abs(pooled->offset_s - out.offset_s));
     } else {
+      // Farther apart than either scatters, the start-up estimate is the one that failed (a
+      // take-off refined on a few 1 Hz samples, or next to a dropout): the whole flight decides.
       out.offset_s = pooled->offset_s, out.clock.chosen = "pooled";
       out.offset_sigma_s = std::max(offsetSigma(x.c), pooled->sigma_s);
     }

@@ -84,8 +84,9 @@ struct SessionRtkResult {
 /// predictions' means (central differences; predictions ordered by time).
 void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s);
 
-/// The GP configuration for a receiver's log: a query counts as in a gap only when it is
-/// farther than max(config.max_gap_s, 0.75 × the median sample interval) from both neighbours.
+/// The GP configuration for a receiver's log: a query counts as in a gap when it is farther
+/// than 1.5 median sample intervals from both neighbours, bounded to [0.75 intervals,
+/// config.max_gap_s] (0.075 s at 20 Hz, 0.3 s at 5 Hz, 0.75 s at 1 Hz).
 GpConfig gpConfigFor(const GpConfig& config, const std::vector<io::RtkSample>& rtk);
 
 /// The q-quantile (0–1) of the speed between consecutive poses, 0 for fewer than two poses: an

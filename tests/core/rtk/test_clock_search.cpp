@@ -115,6 +115,29 @@ class TestClockSearch : public QObject {
     }
   }
 
+  // A velocity bias that changes over the segment (a drift quadratic in time, as the odometry
+  // drifts at several times the presets' rate): the degree-2 fit leaves no residual where the
+  // degree-1 fit does, and a clock shift still survives the degree-2 fit.
+  void aChangingDriftIsNotTakenForAClockError() {
+    const auto truth = lawnMower(10.0, 1010.0, 20.0, 0.0);
+    const Eigen::Vector3d drift_rate(0.02, -0.015, 0.01), drift_change(0.004, 0.003, -0.002);
+    std::vector<Eigen::Vector3d> drifted;
+    for (size_t i = 0; i < truth.p.size(); ++i) {
+      const double t = truth.t_s[i] - 1010.0;
+      drifted.push_back(truth.p[i] + drift_rate * t + drift_change * t * t);
+    }
+    const double linear = rtk::driftFreeSquares(drifted, truth.p, truth.t_s, 1);
+    const double quadratic = rtk::driftFreeSquares(drifted, truth.p, truth.t_s, 2);
+    const auto late = lawnMower(10.0, 1010.0 - 0.02, 20.0, 0.02);
+    const double shifted = rtk::driftFreeSquares(drifted, late.p, truth.t_s, 2);
+    const double n = double(truth.p.size());
+    qInfo("changing drift: RMS %.4f m (degree 1), %.6f m (degree 2), %.4f m shifted by 20 ms",
+          std::sqrt(linear / n), std::sqrt(quadratic / n), std::sqrt(shifted / n));
+    QVERIFY(quadratic < 1e-8);
+    QVERIFY(linear > 1e-2 * n);  // over 0.1 m RMS left by the degree-1 fit
+    QVERIFY(shifted > 1e-4 * n);
+  }
+
   // A pair metres apart and a large overlap without a loop become flags naming the pair; a
   // small overlap is not judged.
   void overlapFlagsNameThePair() {

@@ -25,6 +25,28 @@ class TestTimeAlignment : public QObject {
     survey_ = *r;
   }
 
+  // A second without a sample is a dropout for a 20 Hz receiver and the normal spacing of a
+  // 1 Hz one: the GP's gap tolerance follows the receiver's rate.
+  void gapToleranceFollowsTheReceiverRate() {
+    auto log = [](double rate_hz) {
+      std::vector<io::RtkSample> rtk(50);
+      for (size_t i = 0; i < rtk.size(); ++i) rtk[i].t_s = 1000.0 + double(i) / rate_hz;
+      return rtk;
+    };
+    const rtk::GpConfig base;  // max_gap_s 0.5
+    QVERIFY(std::abs(rtk::gpConfigFor(base, log(20.0)).max_gap_s - 0.075) < 1e-9);
+    QVERIFY(std::abs(rtk::gpConfigFor(base, log(5.0)).max_gap_s - 0.3) < 1e-9);
+    QVERIFY(std::abs(rtk::gpConfigFor(base, log(1.0)).max_gap_s - 0.75) < 1e-9);
+    // At 20 Hz a query 0.3 s into a one-second dropout is in the gap.
+    auto rtk = log(20.0);
+    std::vector<rtk::GpSample> samples;
+    for (const auto& r : rtk)
+      if (r.t_s < 1001.0 || r.t_s > 1002.0)
+        samples.push_back({r.t_s, Eigen::Vector3d(r.t_s - 1000.0, 0, 0), 0.015, 0.025});
+    const auto p = rtk::predict(samples, {0.2, 0.03, 1.0}, {1001.3}, rtk::gpConfigFor(base, rtk));
+    QVERIFY(p.front().in_gap);
+  }
+
   void rigidAlignRecoversAKnownTransform() {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() =
