@@ -24,7 +24,7 @@ std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
                         const rtk::TimeAlignmentConfig& c) {
   std::ostringstream text;
   text.precision(17);
-  text << "rtk-alignment-v6|" << s.folder << "|" << fileStamp(s.folder + "/poses.txt") << "|"
+  text << "rtk-alignment-v7|" << s.folder << "|" << fileStamp(s.folder + "/poses.txt") << "|"
        << fileStamp(s.rtk_path) << "|" << s.poses.size() << "|" << s.rtk.size() << "|" << o.lat_deg
        << "," << o.lon_deg << "," << o.alt_m << "|" << c.window.speed_threshold_mps << ","
        << c.window.speed_baseline_s << "," << c.window.window_s << "," << c.dtw_window_s << ","
@@ -38,7 +38,7 @@ std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
        << c.clock.pooled_segment_s << "," << c.clock.pooled_half_range_s << ","
        << c.clock.residual_correlation_s << "," << c.clock.max_along_track_sigma_m << ","
        << c.clock.keep_startup_max_ratio << "," << c.clock.pooled_drift_degree << ","
-       << c.clock.startup_max_disagreement_s;
+       << c.clock.startup_max_disagreement_s << "," << c.clock.score_fixed_min_fraction;
   return project::hashText(text.str());
 }
 

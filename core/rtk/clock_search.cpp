@@ -205,7 +205,7 @@ LocalFit localFit(const std::vector<double>& t_s, const std::vector<Eigen::Vecto
 
 LocalFit interpolatedFit(const TimedPositions& odometry, const TimedPositions& rtk,
                          const std::vector<char>& rtk_fixed, double offset_s, double segment_s,
-                         double max_gap_s, double spacing_s) {
+                         double max_gap_s, double spacing_s, bool fixed_only) {
   std::vector<double> t;
   std::vector<Eigen::Vector3d> src, dst;
   std::vector<char> fixed;
@@ -219,6 +219,7 @@ LocalFit interpolatedFit(const TimedPositions& odometry, const TimedPositions& r
     const size_t j =
         size_t(std::lower_bound(rtk.t_s.begin(), rtk.t_s.end(), t_rtk) - rtk.t_s.begin());
     const bool is_fixed = j < rtk_fixed.size() && rtk_fixed[j] && (j == 0 || rtk_fixed[j - 1]);
+    if (fixed_only && !is_fixed) continue;
     t.push_back(odometry.t_s[i]), src.push_back(odometry.p[i]), dst.push_back(p);
     fixed.push_back(is_fixed);
   }

@@ -30,6 +30,10 @@ struct ClockSearchConfig {
   /// Segments of the score that picks and refines a candidate: long enough to hold a turn and
   /// the next strip flown the other way, where an offset cannot hide as a shift along the line.
   double segment_s = 60.0;
+  /// Candidates are scored on RTK-fixed pairs alone when at least this fraction of the log
+  /// (and 30 samples) is fixed: float epochs scatter by decimetres, and a wrong offset that
+  /// maps the flight onto fewer of them would score better than the right one.
+  double score_fixed_min_fraction = 0.25;
   /// Segments of the self-check: short, so that the odometry's drift stays under the RTK's σ.
   double check_segment_s = 10.0;
   /// A session is suspect when the local fit on RTK-fixed epochs misses by more than this many
@@ -155,10 +159,11 @@ struct RtkSelfCheck {
 
 /// The local fit at `offset` with RTK positions interpolated linearly between its samples
 /// (never across more than `max_gap_s`), on odometry samples at least `spacing_s` apart: cheap
-/// enough to score every candidate over the whole session.
+/// enough to score every candidate over the whole session. `fixed_only`: only pairs between
+/// two RTK-fixed samples.
 LocalFit interpolatedFit(const TimedPositions& odometry, const TimedPositions& rtk,
                          const std::vector<char>& rtk_fixed, double offset_s, double segment_s,
-                         double max_gap_s, double spacing_s = 0.2);
+                         double max_gap_s, double spacing_s = 0.2, bool fixed_only = false);
 
 /// Squared residuals, summed, of dst ≈ s·R·src + a + p(t − t̄): a similarity plus a drift
 /// polynomial of `drift_degree` in time (1: the velocity bias, constant over the segment; 2: a

@@ -172,6 +172,7 @@ struct AlignmentContext {
   std::vector<GpSample> samples;
   TimedPositions rtk_line, odom_line;
   std::vector<char> rtk_fixed;
+  bool score_fixed_only = false;  ///< see ClockSearchConfig::score_fixed_min_fraction
   double rtk_max_gap_s = 1.0;
   MotionWindow odometry_window;
   const ProgressSink* progress = nullptr;
@@ -233,7 +234,7 @@ void startupOffset(AlignmentContext& x, SessionRtkResult& out,
 double interpolatedScore(const AlignmentContext& x, double offset) {
   if (x.stopped()) return 0.0;
   return interpolatedFit(x.odom_line, x.rtk_line, x.rtk_fixed, offset, x.c.clock.segment_s,
-                         x.rtk_max_gap_s)
+                         x.rtk_max_gap_s, 0.2, x.score_fixed_only)
       .score_m;
 }
 
@@ -258,7 +259,7 @@ void correlationCandidates(const AlignmentContext& x, double half_range_s,
 
 // The local fit of the odometry onto the GP means at `offset` over the whole session.
 LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offset,
-                    double segment_s) {
+                    double segment_s, bool fixed_only = false) {
   if (x.stopped()) return {};
   std::vector<size_t> scans;
   std::vector<double> queries;
@@ -272,7 +273,7 @@ LocalFit gpLocalFit(const AlignmentContext& x, const GpHyper& hyper, double offs
   std::vector<char> fixed;
   for (size_t k = 0; k < scans.size(); ++k) {
     const auto& p = predictions[k];
-    if (!p.valid || p.in_gap) continue;
+    if (!p.valid || p.in_gap || (fixed_only && p.fix != io::FixType::RtkFixed)) continue;
     t.push_back(x.in.poses[scans[k]].t_s);
     src.push_back(x.in.poses[scans[k]].T_world_body.translation());
     dst.push_back(p.mean), fixed.push_back(p.fix == io::FixType::RtkFixed);
@@ -520,7 +521,7 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
       return sum / double(std::max<size_t>(1, windows_scans.size()));
     };
     auto flight_score = [&](double offset) {
-      return gpLocalFit(x, out.gp.hyper, offset, x.c.clock.segment_s).score_m;
+      return gpLocalFit(x, out.gp.hyper, offset, x.c.clock.segment_s, x.score_fixed_only).score_m;
     };
     const bool by_windows = windows_scans.size() >= 2;
     const double flight = scanThenGolden(flight_score, out.offset_s, 0.1, 0.01);
@@ -681,7 +682,7 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   }
   TimeAlignmentConfig adapted = c;
   adapted.gp = gpConfigFor(c.gp, in.rtk);
-  AlignmentContext x{in, adapted, {}, {}, {}, {}, 1.0, {}, &progress};
+  AlignmentContext x{in, adapted, {}, {}, {}, {}, false, 1.0, {}, &progress};
   auto cancelled = [&] {
     if (!progress.cancelled()) return false;
     out = {};
@@ -697,6 +698,9 @@ SessionRtkResult alignSessionRtk(const SessionRtkInput& in, const io::EnuFrame& 
   for (const auto& p : in.poses)
     x.odom_line.t_s.push_back(p.t_s), x.odom_line.p.push_back(p.T_world_body.translation());
   x.rtk_max_gap_s = rtkInterpolationGap(x.rtk_line);
+  const auto fixed = size_t(std::count(x.rtk_fixed.begin(), x.rtk_fixed.end(), char(1)));
+  x.score_fixed_only =
+      fixed >= 30 && double(fixed) >= c.clock.score_fixed_min_fraction * double(x.rtk_fixed.size());
   out.samples_used = x.samples.size();
   progress.report(0.05, in.name + ": motion-excitation windows");
 

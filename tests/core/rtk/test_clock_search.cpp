@@ -2,6 +2,7 @@
 // overlap check's flags on a hand-made overlap table.
 #include <QtTest>
 #include <cmath>
+#include <random>
 
 #include "pipeline/overlap_check.h"
 #include "rtk/clock_search.h"
@@ -68,6 +69,33 @@ class TestClockSearch : public QObject {
     QVERIFY2(at_truth < 0.01, qPrintable(QString::number(at_truth)));
     QVERIFY(off_100ms > 5 * at_truth + 0.05);
     QVERIFY(off_1s > off_100ms);
+  }
+
+  // On a lawn-mower two strips later is the same shape, so an offset one period off fits as
+  // well wherever both hold. Float epochs (decimetres of scatter) on the first strips, and the
+  // offset that pairs the odometry with later strips scores better on all pairs (the island
+  // preset's flight-04, 78 s off, measured); on the fixed pairs alone the truth wins.
+  void floatEpochsDoNotDrawTheScoreToAWrongPeriod() {
+    const double period = 2 * (60.0 + M_PI * 15.0) / 8.0;
+    const auto odom = lawnMower(10.0, 1010.0, 180.0, 0.0);
+    auto rtk = lawnMower(5.0, 1002.3, 240.0, -12.3);
+    std::vector<char> fixed(rtk.t_s.size(), 1);
+    std::mt19937 random(7);
+    std::normal_distribution<double> scatter(0.0, 0.4);
+    for (size_t i = 0; i < rtk.t_s.size(); ++i)
+      if (rtk.t_s[i] + 12.3 < 1060.0) {
+        fixed[i] = 0;
+        rtk.p[i] += Eigen::Vector3d(scatter(random), scatter(random), scatter(random));
+      }
+    const double truth = 12.3, wrong = 12.3 - 2 * period;
+    auto score = [&](double offset, bool fixed_only) {
+      return rtk::interpolatedFit(odom, rtk, fixed, offset, 60.0, 1.0, 0.2, fixed_only).score_m;
+    };
+    qInfo("all pairs: truth %.3f m, two strips off %.3f m; fixed pairs: %.3f m, %.3f m",
+          score(truth, false), score(wrong, false), score(truth, true), score(wrong, true));
+    QVERIFY(score(wrong, false) < score(truth, false));  // the trap
+    QVERIFY(score(truth, true) < 0.01);
+    QVERIFY(score(truth, true) <= score(wrong, true));
   }
 
   // Jerk peaks: the take-off and each turn's entry or exit.
