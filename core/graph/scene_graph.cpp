@@ -31,46 +31,6 @@ std::vector<std::string> isolationWarnings(const std::vector<int>& ids,
   return out;
 }
 
-// Each session's odometry fitted to its own RTK (its own-frame alignment: the clock offset and
-// GP the RTK stage uses too), in that alignment's ENU frame: the whole flight in one rigid fit to
-// the RTK-fixed predictions (to the odometry's drift: 8–12 m where airfield's sessions meet), and
-// every keyframe by a fit over the scans around it (centimetres where RTK is fixed).
-RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
-                       double local_window_s, const std::vector<rtk::SessionRtkResult>& own_rtk) {
-  RtkPrior out;
-  out.T_enu_odom.resize(sessions.size());
-  out.T_enu_keyframe.resize(set.keyframes.size());
-  oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t s) {
-    if (s >= own_rtk.size() || !own_rtk[s].ok) return;
-    const auto& poses = sessions[s].poses;
-    const auto& a = own_rtk[s];
-    auto usable = [&](size_t i) {
-      const auto& p = a.predictions[i];
-      return p.valid && !p.in_gap && p.fix == io::FixType::RtkFixed;
-    };
-    auto fit = [&](double t0, double t1) -> std::optional<Eigen::Isometry3d> {
-      std::vector<Eigen::Vector3d> odometry, rtk;
-      for (size_t i = 0; i < poses.size(); ++i)
-        if (poses[i].t_s >= t0 && poses[i].t_s <= t1 && usable(i))
-          odometry.push_back(poses[i].T_world_body.translation()),
-              rtk.push_back(a.predictions[i].mean);
-      if (odometry.size() < 20) return std::nullopt;
-      const auto f = rigidAlign(odometry, rtk, AlignMode::Auto);
-      if (!f.ok) return std::nullopt;
-      return f.T_dst_src;
-    };
-    out.T_enu_odom[s] = fit(-1e300, 1e300);
-    if (!out.T_enu_odom[s]) out.T_enu_odom[s] = a.T_root_enu.inverse();
-    if (s < set.by_session.size())
-      for (size_t k : set.by_session[s]) {
-        const auto& kf = set.keyframes[k];
-        if (auto local = fit(kf.t_s - local_window_s, kf.t_s + local_window_s))
-          out.T_enu_keyframe[k] = *local * kf.T_odom_body;
-      }
-  });
-  return out;
-}
-
 // Keyframe pairs of weakly connected session pairs that RTK places within radius_m of each
 // other, nearest first per keyframe, spread along the first session's flight.
 std::vector<std::pair<size_t, size_t>> proposalPairs(const KeyframeSet& set,
@@ -132,6 +92,49 @@ std::vector<Loop> verifyProposals(const KeyframeSet& set, const RtkPrior& placem
 }
 
 }  // namespace
+
+// In the own-frame alignment's ENU frame (its clock offset and GP are the RTK stage's too): the
+// whole flight fitted to the RTK-fixed predictions is off by the odometry's drift (8–12 m where
+// airfield's sessions meet), a keyframe's local fit by centimetres where RTK is fixed. The
+// user's forcing a rejected session's RTK in applies to the georeference and the coarse graph,
+// not to this gate.
+RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
+                       double local_window_s, const std::vector<rtk::SessionRtkResult>& own_rtk) {
+  RtkPrior out;
+  out.T_enu_odom.resize(sessions.size());
+  out.T_enu_keyframe.resize(set.keyframes.size());
+  oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t s) {
+    // RTK its self-check rejected neither gates nor proposes loops: on island (seed 5) a wrong
+    // clock offset placed flight-04 120 m off and the gate threw out its 201 verified loops.
+    if (s >= own_rtk.size() || !own_rtk[s].ok || own_rtk[s].rejected) return;
+    const auto& poses = sessions[s].poses;
+    const auto& a = own_rtk[s];
+    auto usable = [&](size_t i) {
+      const auto& p = a.predictions[i];
+      return p.valid && !p.in_gap && p.fix == io::FixType::RtkFixed;
+    };
+    auto fit = [&](double t0, double t1) -> std::optional<Eigen::Isometry3d> {
+      std::vector<Eigen::Vector3d> odometry, rtk;
+      for (size_t i = 0; i < poses.size(); ++i)
+        if (poses[i].t_s >= t0 && poses[i].t_s <= t1 && usable(i))
+          odometry.push_back(poses[i].T_world_body.translation()),
+              rtk.push_back(a.predictions[i].mean);
+      if (odometry.size() < 20) return std::nullopt;
+      const auto f = rigidAlign(odometry, rtk, AlignMode::Auto);
+      if (!f.ok) return std::nullopt;
+      return f.T_dst_src;
+    };
+    out.T_enu_odom[s] = fit(-1e300, 1e300);
+    if (!out.T_enu_odom[s]) out.T_enu_odom[s] = a.T_root_enu.inverse();
+    if (s < set.by_session.size())
+      for (size_t k : set.by_session[s]) {
+        const auto& kf = set.keyframes[k];
+        if (auto local = fit(kf.t_s - local_window_s, kf.t_s + local_window_s))
+          out.T_enu_keyframe[k] = *local * kf.T_odom_body;
+      }
+  });
+  return out;
+}
 
 Trajectory SceneGraphResult::rigidRootPoses(const io::Session& session, int s) const {
   Trajectory out = session.poses;

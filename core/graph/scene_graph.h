@@ -81,6 +81,13 @@ Expected<SceneGraphResult> sceneGraphFrom(const std::vector<io::Session>& sessio
                                           ProgressSink& progress = nullProgress(),
                                           const rtk::OwnFrameRtk* own_rtk = nullptr);
 
+/// Each session's odometry placed by its own-frame RTK (`own_rtk`, one per session): the whole
+/// flight by one rigid fit, each keyframe by a fit over the scans within `local_window_s`. A
+/// session whose RTK the self-check rejected has no placement, so it neither gates nor proposes
+/// loops.
+RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
+                       double local_window_s, const std::vector<rtk::SessionRtkResult>& own_rtk);
+
 /// Re-runs only RANSAC, the scenes and the root-frame refinement after a change of the
 /// user's decisions.
 void reresolveSceneGraph(SceneGraphResult& result, const std::vector<int>& session_ids,

@@ -4,6 +4,7 @@
 // scene of its own; the root is the smallest session id.
 #include <QtTest>
 
+#include "graph/scene_graph.h"
 #include "graph/session_graph.h"
 
 using namespace umf;
@@ -104,6 +105,43 @@ graph::RtkPrior exactPrior(const Scenario& s) {
   return prior;
 }
 
+// Sessions 0 and 1 of the scenario as flown (poses every 0.125 s between their keyframes) and
+// their own-frame RTK: fixed predictions where the odometry is, in ENU = the world, session 1's
+// `shifted_m` east (a wrong clock offset's placement).
+struct FlownSessions {
+  std::vector<io::Session> sessions;
+  std::vector<rtk::SessionRtkResult> rtk;
+};
+
+FlownSessions flown(const Scenario& s, double shifted_m) {
+  FlownSessions out;
+  const std::vector<Eigen::Isometry3d> T_world_odom = {Eigen::Isometry3d::Identity(), trueT01(),
+                                                       poseAt(4000.0, 0, 0)};
+  for (size_t session = 0; session < s.set.by_session.size(); ++session) {
+    io::Session flight;
+    rtk::SessionRtkResult r;
+    const auto& kfs = s.set.by_session[session];
+    for (size_t k = 0; k + 1 < kfs.size(); ++k) {
+      const auto &a = s.set.keyframes[kfs[k]], &b = s.set.keyframes[kfs[k + 1]];
+      for (double t = a.t_s; t < b.t_s - 1e-9; t += 0.125) {
+        const double w = (t - a.t_s) / (b.t_s - a.t_s);
+        StampedPose p{t, a.T_odom_body};
+        p.T_world_body.translation() =
+            (1 - w) * a.T_odom_body.translation() + w * b.T_odom_body.translation();
+        flight.poses.push_back(p);
+        rtk::GpPrediction g;
+        g.t_s = t, g.valid = true, g.fix = io::FixType::RtkFixed;
+        g.mean = T_world_odom[session] * p.T_world_body.translation();
+        if (session == 1) g.mean.x() += shifted_m;
+        r.predictions.push_back(g);
+      }
+    }
+    r.ok = session < 2;
+    out.sessions.push_back(std::move(flight)), out.rtk.push_back(std::move(r));
+  }
+  return out;
+}
+
 const Loop& findLoop(const std::vector<Loop>& loops, size_t a, size_t b) {
   for (const auto& l : loops)
     if ((l.kf_a == a && l.kf_b == b) || (l.kf_a == b && l.kf_b == a)) return l;
@@ -194,6 +232,32 @@ class TestSessionGraph : public QObject {
     graph::buildSessionGraph(coarse.set, coarse.loops, {3, 1, 7}, {}, c, prior);
     QVERIFY(!findLoop(coarse.loops, 4, 3 * kLine + 4).accepted);
     QVERIFY(findLoop(coarse.loops, 5, 2 * kLine + 5).accepted);
+  }
+
+  // A session whose RTK places it 120 m off (island, seed 5: a wrong clock offset) has its
+  // true loops thrown out by the RTK gate; once the self-check rejects that RTK, it gates
+  // nothing and the loops join the sessions.
+  void rtkTheSelfCheckRejectedGatesNoLoop() {
+    auto trusted = makeScenario();
+    auto placed = flown(trusted, 120.0);
+    graph::SessionGraphConfig c;
+    auto prior = graph::rtkPlacements(placed.sessions, trusted.set, 5.0, placed.rtk);
+    QVERIFY(prior.T_enu_odom[0] && prior.T_enu_odom[1] && !prior.T_enu_odom[2]);
+    QVERIFY(prior.T_enu_keyframe[2 * kLine + 5].has_value());
+    auto g = graph::buildSessionGraph(trusted.set, trusted.loops, {3, 1, 7}, {}, c, prior);
+    const Loop& thrown = findLoop(trusted.loops, 5, 2 * kLine + 5);
+    QVERIFY(!thrown.accepted);
+    QVERIFY2(thrown.reason.find("RTK placement") != std::string::npos, thrown.reason.c_str());
+    QVERIFY(g.scene_of_session[1] != g.scene_of_session[0]);
+
+    auto rejected = makeScenario();
+    placed.rtk[1].rejected = true;
+    prior = graph::rtkPlacements(placed.sessions, rejected.set, 5.0, placed.rtk);
+    QVERIFY(prior.T_enu_odom[0] && !prior.T_enu_odom[1]);
+    QVERIFY(!prior.T_enu_keyframe[2 * kLine + 5].has_value());
+    g = graph::buildSessionGraph(rejected.set, rejected.loops, {3, 1, 7}, {}, c, prior);
+    QVERIFY(findLoop(rejected.loops, 5, 2 * kLine + 5).accepted);
+    QCOMPARE(g.scene_of_session[1], g.scene_of_session[0]);
   }
 
   void aUserAcceptedLoopBypassesTheChecks() {
