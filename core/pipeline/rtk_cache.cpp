@@ -38,7 +38,8 @@ std::string rtkCacheKey(const io::Session& s, const io::Geodetic& o,
        << c.clock.pooled_segment_s << "," << c.clock.pooled_half_range_s << ","
        << c.clock.residual_correlation_s << "," << c.clock.max_along_track_sigma_m << ","
        << c.clock.keep_startup_max_ratio << "," << c.clock.pooled_drift_degree << ","
-       << c.clock.startup_max_disagreement_s << "," << c.clock.score_fixed_min_fraction;
+       << c.clock.startup_max_disagreement_s << "," << c.clock.score_fixed_min_fraction << ","
+       << c.clock.pooled_min_segments;
   return project::hashText(text.str());
 }
 

@@ -64,6 +64,10 @@ struct ClockSearchConfig {
   /// ±0.2 s: the candidate it starts from can be 0.1–0.2 s off where the odometry drifts fast.
   double pooled_half_range_s = 0.2;
   int pooled_drift_degree = 2;  ///< see driftFreeSquares
+  /// A pooled fit over fewer segments does not replace a whole-flight or excitation-window
+  /// estimate (their disagreement enters its σ): on the clock-offset corpora (seeds 2026, 4242
+  /// and 2026 on true poses) the worst errors drop 151 → 76, 34 → 22 and 211 → 145 ms.
+  int pooled_min_segments = 3;
   /// A kept start-up estimate gives way to the pooled fit when the two are farther apart than
   /// this: well beyond the scatter of either where both hold (docs/benchmarks.md).
   double startup_max_disagreement_s = 0.04;

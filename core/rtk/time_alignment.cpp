@@ -557,6 +557,11 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
       // 2–11 ms off); the pooled fit is its independent check, their disagreement its σ.
       out.offset_sigma_s =
           std::max(out.offset_sigma_s, 0.5 * std::abs(pooled->offset_s - out.offset_s));
+    } else if (!startup && pooled->segments < size_t(cc.pooled_min_segments)) {
+      // Too little fixed RTK for the pooled fit's drift terms (one or two segments): the
+      // excitation windows or the whole flight decide, the pooled fit is their check.
+      out.offset_sigma_s =
+          std::max(out.offset_sigma_s, 0.5 * std::abs(pooled->offset_s - out.offset_s));
     } else {
       // Farther apart than either scatters, the start-up estimate is the one that failed (a
       // take-off refined on a few 1 Hz samples, or next to a dropout): the whole flight decides.

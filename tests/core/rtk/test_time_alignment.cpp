@@ -128,7 +128,9 @@ class TestTimeAlignment : public QObject {
           1000 * (r.offset_s - truth), r.clock.chosen.c_str());
     QVERIFY(std::abs(r.offset_refined_s - truth) > 1.0);  // the start-up estimate fails …
     QVERIFY2(std::abs(r.offset_s - truth) < 0.02, qPrintable(QString::number(r.offset_s - truth)));
-    QCOMPARE(r.clock.chosen, std::string("pooled"));  // … and the whole flight overrides it
+    // … and the whole flight overrides it (the pooled fit, or where the fixed RTK left after
+    // 25 s holds fewer than three of its segments, the whole-flight fit with it as a check).
+    QVERIFY2(r.clock.chosen.rfind("startup", 0) != 0, r.clock.chosen.c_str());
     QVERIFY2(std::abs(r.offset_s - truth) < 3.0 * r.offset_sigma_s,
              qPrintable(QString::number(r.offset_sigma_s)));
     QVERIFY(!r.check.suspect && !r.rejected);
