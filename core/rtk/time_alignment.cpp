@@ -498,12 +498,14 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
   // the same motion): it is kept unless the best candidate lies farther off and scores
   // clearly better, since over minutes the odometry's drift blurs the score's minimum.
   const OffsetCandidate* chosen = &*best;
-  for (const auto& k : candidates)
-    if (k.source == (x.c.refine ? "startup_refined" : "startup_dtw") &&
-        (std::abs(k.offset_s - best->offset_s) < cc.keep_startup_within_s ||
-         k.score_m <= 1.1 * best->score_m + cc.keep_startup_tolerance_m) &&
-        k.score_m <= cc.keep_startup_max_ratio * best->score_m + cc.keep_startup_tolerance_m)
-      chosen = &k;
+  for (const auto& k : candidates) {
+    if (k.source != (x.c.refine ? "startup_refined" : "startup_dtw")) continue;
+    const bool close = std::abs(k.offset_s - best->offset_s) < cc.keep_startup_within_s;
+    const bool similar = k.score_m <= 1.1 * best->score_m + cc.keep_startup_tolerance_m;
+    const bool not_much_worse =
+        k.score_m <= cc.keep_startup_max_ratio * best->score_m + cc.keep_startup_tolerance_m;
+    if ((close || similar) && not_much_worse) chosen = &k;
+  }
   out.offset_s = chosen->offset_s;
   out.clock.chosen = chosen->source;
   windowEstimates(x, out.gp.hyper, out.offset_s, out.clock);
