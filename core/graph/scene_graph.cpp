@@ -102,11 +102,13 @@ RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeS
                        double local_window_s, const std::vector<rtk::SessionRtkResult>& own_rtk) {
   RtkPrior out;
   out.T_enu_odom.resize(sessions.size());
+  out.gates.assign(sessions.size(), 0);
   out.T_enu_keyframe.resize(set.keyframes.size());
   oneapi::tbb::parallel_for(size_t(0), sessions.size(), [&](size_t s) {
-    // RTK its self-check rejected neither gates nor proposes loops: on island (seed 5) a wrong
-    // clock offset placed flight-04 120 m off and the gate threw out its 201 verified loops.
-    if (s >= own_rtk.size() || !own_rtk[s].ok || own_rtk[s].rejected) return;
+    if (s >= own_rtk.size() || !own_rtk[s].ok) return;
+    // RTK its self-check rejected vetoes no loop: on island (seed 5) a wrong clock offset
+    // placed flight-04 120 m off and the gate threw out its 201 verified loops.
+    out.gates[s] = !own_rtk[s].rejected;
     const auto& poses = sessions[s].poses;
     const auto& a = own_rtk[s];
     auto usable = [&](size_t i) {

@@ -83,8 +83,7 @@ Expected<SceneGraphResult> sceneGraphFrom(const std::vector<io::Session>& sessio
 
 /// Each session's odometry placed by its own-frame RTK (`own_rtk`, one per session): the whole
 /// flight by one rigid fit, each keyframe by a fit over the scans within `local_window_s`. A
-/// session whose RTK the self-check rejected has no placement, so it neither gates nor proposes
-/// loops.
+/// session whose RTK the self-check rejected is placed (for proposals) but does not gate.
 RtkPrior rtkPlacements(const std::vector<io::Session>& sessions, const KeyframeSet& set,
                        double local_window_s, const std::vector<rtk::SessionRtkResult>& own_rtk);
 

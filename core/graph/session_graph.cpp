@@ -214,7 +214,8 @@ void rejectAgainstRtk(const KeyframeSet& set, std::vector<Loop>& loops, const Rt
   };
   for (auto& l : loops) {
     l.rtk_disagreement_m = -1.0, l.rtk_confirmed = false;
-    if (l.kind != LoopKind::Inter) continue;
+    if (l.kind != LoopKind::Inter || !rtk.gatesWith(l.session_a) || !rtk.gatesWith(l.session_b))
+      continue;
     const Keyframe& b = set.keyframes[l.kf_b];
     double tolerance = 0.0;
     const auto* kf_a = get(rtk.T_enu_keyframe, l.kf_a);

@@ -59,6 +59,13 @@ struct SessionGraphConfig {
 struct RtkPrior {
   std::vector<std::optional<Eigen::Isometry3d>> T_enu_odom;      ///< per session
   std::vector<std::optional<Eigen::Isometry3d>> T_enu_keyframe;  ///< per keyframe
+  /// Per session: its RTK passed the self-check, so its placement may veto loops (a rejected
+  /// session's still proposes them: ICP verifies a proposal, nothing verifies a veto). Empty:
+  /// every session's does.
+  std::vector<char> gates;
+  bool gatesWith(int session) const {
+    return gates.empty() || (size_t(session) < gates.size() && gates[size_t(session)]);
+  }
 };
 
 /// A user's verdict on one loop (from the project file), matched by keyframe times.

@@ -235,8 +235,8 @@ class TestSessionGraph : public QObject {
   }
 
   // A session whose RTK places it 120 m off (island, seed 5: a wrong clock offset) has its
-  // true loops thrown out by the RTK gate; once the self-check rejects that RTK, it gates
-  // nothing and the loops join the sessions.
+  // true loops thrown out by the RTK gate; once the self-check rejects that RTK, it still
+  // places the session (for RTK-proposed loops) but vetoes nothing, and the loops join it.
   void rtkTheSelfCheckRejectedGatesNoLoop() {
     auto trusted = makeScenario();
     auto placed = flown(trusted, 120.0);
@@ -244,6 +244,7 @@ class TestSessionGraph : public QObject {
     auto prior = graph::rtkPlacements(placed.sessions, trusted.set, 5.0, placed.rtk);
     QVERIFY(prior.T_enu_odom[0] && prior.T_enu_odom[1] && !prior.T_enu_odom[2]);
     QVERIFY(prior.T_enu_keyframe[2 * kLine + 5].has_value());
+    QVERIFY(prior.gatesWith(0) && prior.gatesWith(1) && !prior.gatesWith(2));
     auto g = graph::buildSessionGraph(trusted.set, trusted.loops, {3, 1, 7}, {}, c, prior);
     const Loop& thrown = findLoop(trusted.loops, 5, 2 * kLine + 5);
     QVERIFY(!thrown.accepted);
@@ -253,10 +254,12 @@ class TestSessionGraph : public QObject {
     auto rejected = makeScenario();
     placed.rtk[1].rejected = true;
     prior = graph::rtkPlacements(placed.sessions, rejected.set, 5.0, placed.rtk);
-    QVERIFY(prior.T_enu_odom[0] && !prior.T_enu_odom[1]);
-    QVERIFY(!prior.T_enu_keyframe[2 * kLine + 5].has_value());
+    QVERIFY(prior.T_enu_odom[1] && prior.T_enu_keyframe[2 * kLine + 5]);
+    QVERIFY(prior.gatesWith(0) && !prior.gatesWith(1));
     g = graph::buildSessionGraph(rejected.set, rejected.loops, {3, 1, 7}, {}, c, prior);
-    QVERIFY(findLoop(rejected.loops, 5, 2 * kLine + 5).accepted);
+    const Loop& kept = findLoop(rejected.loops, 5, 2 * kLine + 5);
+    QVERIFY2(kept.accepted, kept.reason.c_str());
+    QCOMPARE(kept.rtk_disagreement_m, -1.0);  // not compared with the rejected placement
     QCOMPARE(g.scene_of_session[1], g.scene_of_session[0]);
   }
 
