@@ -66,7 +66,7 @@ struct ClockSearchConfig {
   int pooled_drift_degree = 2;  ///< see driftFreeSquares
   /// A pooled fit over fewer segments does not replace a whole-flight or excitation-window
   /// estimate (their disagreement enters its σ): on the clock-offset corpora (seeds 2026, 4242
-  /// and 2026 on true poses) the worst errors drop 151 → 76, 34 → 22 and 211 → 145 ms.
+  /// and 2026 on true poses) the worst errors drop 148 → 76, 34 → 22 and 211 → 145 ms.
   int pooled_min_segments = 3;
   /// A kept start-up estimate gives way to the pooled fit when the two are farther apart than
   /// this: well beyond the scatter of either where both hold (docs/benchmarks.md).

@@ -553,15 +553,15 @@ void estimateOffset(const AlignmentContext& x, double half_range_s, SessionRtkRe
         {"pooled", pooled->offset_s, std::nan(""), interpolatedScore(x, pooled->offset_s)});
     out.clock.pooled = *pooled;
     const bool startup = out.clock.chosen.rfind("startup", 0) == 0;
-    if (startup && std::abs(pooled->offset_s - out.offset_s) <= cc.startup_max_disagreement_s) {
-      // The start-up estimate is the sharper one where it holds (the drone accelerates from
-      // rest before the odometry has drifted: 0.6–2 ms on `small` where the pooled fit is
-      // 2–11 ms off); the pooled fit is its independent check, their disagreement its σ.
-      out.offset_sigma_s =
-          std::max(out.offset_sigma_s, 0.5 * std::abs(pooled->offset_s - out.offset_s));
-    } else if (!startup && pooled->segments < size_t(cc.pooled_min_segments)) {
-      // Too little fixed RTK for the pooled fit's drift terms (one or two segments): the
-      // excitation windows or the whole flight decide, the pooled fit is their check.
+    // The pooled fit only checks the estimate it started from (their disagreement its σ)
+    // where that estimate is the sharper one: a start-up estimate that holds (the drone
+    // accelerates from rest before the odometry has drifted: 0.6–2 ms on `small` where the
+    // pooled fit is 2–11 ms off), or a whole-flight / excitation-window one when the pooled fit
+    // has too little fixed RTK for its drift terms (one or two segments).
+    const bool pooled_checks =
+        startup ? std::abs(pooled->offset_s - out.offset_s) <= cc.startup_max_disagreement_s
+                : pooled->segments < size_t(cc.pooled_min_segments);
+    if (pooled_checks) {
       out.offset_sigma_s =
           std::max(out.offset_sigma_s, 0.5 * std::abs(pooled->offset_s - out.offset_s));
     } else {

@@ -131,6 +131,7 @@ class TestTimeAlignment : public QObject {
     // … and the whole flight overrides it (the pooled fit, or where the fixed RTK left after
     // 25 s holds fewer than three of its segments, the whole-flight fit with it as a check).
     QVERIFY2(r.clock.chosen.rfind("startup", 0) != 0, r.clock.chosen.c_str());
+    QVERIFY(r.clock.chosen == "pooled" || r.clock.pooled.segments < 3);
     QVERIFY2(std::abs(r.offset_s - truth) < 3.0 * r.offset_sigma_s,
              qPrintable(QString::number(r.offset_sigma_s)));
     QVERIFY(!r.check.suspect && !r.rejected);
