@@ -408,25 +408,49 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
   const size_t n_query = q.triangles.size();
   const size_t used =
       c.query_triangles > 0 ? std::min(n_query, size_t(c.query_triangles)) : n_query;
+  // The searches run in the order of the tree cells the query triangles fall in, so that
+  // consecutive searches visit the cells still in the cache (the tree is far larger than
+  // it); their results are then voted in the triangles' own order, which the candidates'
+  // pair lists, and so the verification, depend on.
+  struct Search {
+    uint32_t cell = 0, triangle = 0;
+    uint64_t bits[3] = {0, 0, 0};
+    TriangleKey key;
+  };
+  std::vector<Search> searches(used);
   for (size_t u = 0; u < used; ++u) {
-    const size_t t = used == n_query ? u : u * n_query / used;
-    const Triangle& qt = q.triangles[t];
-    uint64_t bits[3];
-    for (int k = 0; k < 3; ++k) bits[k] = q.keypoints[size_t(qt.vertex[k])].bits;
-    tree.nearest(triangleKey(qt.sides, bits, c), float(radius), float(c.side_tolerance_m),
-                 c.neighbours_per_triangle, accepted, near);
+    Search& s = searches[u];
+    s.triangle = uint32_t(used == n_query ? u : u * n_query / used);
+    const Triangle& qt = q.triangles[s.triangle];
+    for (int k = 0; k < 3; ++k) s.bits[k] = q.keypoints[size_t(qt.vertex[k])].bits;
+    s.key = triangleKey(qt.sides, s.bits, c);
+    s.cell = tree.cellOf(s.key);
+  }
+  std::vector<uint32_t> order(used);
+  for (uint32_t u = 0; u < order.size(); ++u) order[u] = u;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return searches[a].cell < searches[b].cell; });
+  std::vector<std::vector<uint32_t>> similar(used);  // per search: the entries passing the gate
+  for (const uint32_t u : order) {
+    const Search& s = searches[u];
+    tree.nearest(s.key, float(radius), float(c.side_tolerance_m), c.neighbours_per_triangle,
+                 accepted, near);
     for (const auto& n : near) {
       const SideEntry& ref = tree.entries()[n.entry];
-      const double similarity =
-          (dice(bits[0], ref.bits[0]) + dice(bits[1], ref.bits[1]) + dice(bits[2], ref.bits[2])) /
-          3.0;
-      if (similarity < c.similarity_min) continue;
+      const double similarity = (dice(s.bits[0], ref.bits[0]) + dice(s.bits[1], ref.bits[1]) +
+                                 dice(s.bits[2], ref.bits[2])) /
+                                3.0;
+      if (similarity >= c.similarity_min) similar[u].push_back(n.entry);
+    }
+  }
+  for (size_t u = 0; u < used; ++u)
+    for (const uint32_t entry : similar[u]) {
+      const SideEntry& ref = tree.entries()[entry];
       auto& cand = by_frame[ref.frame];
       cand.frame = ref.frame;
       ++cand.votes;
-      if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({uint32_t(t), ref.triangle});
+      if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({searches[u].triangle, ref.triangle});
     }
-  }
   std::vector<BtcCandidate> out;
   for (auto& [f, cand] : by_frame)
     if (cand.votes >= c.min_votes) out.push_back(std::move(cand));

@@ -1,6 +1,7 @@
 #include "place/side_tree.h"
 
 #include <algorithm>
+#include <bit>
 
 namespace umf::place {
 namespace {
@@ -32,12 +33,27 @@ SideTree::SideTree(std::vector<SideEntry> entries) : entries_(std::move(entries)
   if (entries_.empty()) return;
   nodes_.reserve(2 * entries_.size() / kLeafSize + 2);
   build(0, uint32_t(entries_.size()));
-  for (int d = 0; d < kKeyDims; ++d) {
-    coords_[size_t(d)].reserve(entries_.size());
-    for (const auto& e : entries_) coords_[size_t(d)].push_back(e.key[d]);
+  blocks_.resize(size_t(kBlockDims) * entries_.size());
+  for (const Node& node : nodes_) {
+    if (node.axis >= 0) continue;
+    const uint32_t count = node.end - node.begin;
+    float* block = blocks_.data() + size_t(kBlockDims) * node.begin;
+    for (uint32_t j = 0; j < count; ++j) {
+      const SideEntry& e = entries_[node.begin + j];
+      for (int d = 0; d < kKeyDims; ++d) block[d * count + j] = e.key[d];
+      block[kKeyDims * count + j] = std::bit_cast<float>(e.frame);
+    }
   }
-  frames_.reserve(entries_.size());
-  for (const auto& e : entries_) frames_.push_back(e.frame);
+}
+
+uint32_t SideTree::cellOf(const TriangleKey& key) const {
+  if (nodes_.empty()) return 0;
+  uint32_t index = 0;
+  while (nodes_[index].axis >= 0) {
+    const Node& node = nodes_[index];
+    index = key[node.axis] < node.split ? node.begin : node.end;
+  }
+  return index;
 }
 
 uint32_t SideTree::build(uint32_t begin, uint32_t end) {
@@ -105,17 +121,20 @@ void SideTree::search(const TriangleKey& key, float radius, float side_radius, i
       // the compiler vectorises it), the sides' part on the way; then the few within the
       // current k-th distance and the side radius are offered.
       const uint32_t count = node.end - node.begin;
+      const float* block = blocks_.data() + size_t(kBlockDims) * node.begin;
+      const float* frames = block + kKeyDims * count;
       float d2[kLeafSize], sides2[kLeafSize];
       for (uint32_t j = 0; j < count; ++j) d2[j] = 0.0f;
       for (int d = 0; d < kKeyDims; ++d) {
         if (d == kSideDims)
           for (uint32_t j = 0; j < count; ++j) sides2[j] = d2[j];
-        const float* c = coords_[size_t(d)].data() + node.begin;
+        const float* c = block + d * count;
         const float q = key[d];
         for (uint32_t j = 0; j < count; ++j) d2[j] += (c[j] - q) * (c[j] - q);
       }
       for (uint32_t j = 0; j < count; ++j)
-        if (d2[j] <= best.worst() && sides2[j] <= side2 && accept(frames_[node.begin + j]))
+        if (d2[j] <= best.worst() && sides2[j] <= side2 &&
+            accept(std::bit_cast<uint32_t>(frames[j])))
           best.offer(node.begin + j, d2[j]);
       continue;
     }

@@ -4,7 +4,6 @@
 // about O(k log N) in the number N of database triangles instead of scanning hash buckets
 // whose occupancy grows linearly with the database.
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -47,6 +46,10 @@ class SideTree {
   void nearest(const TriangleKey& key, float radius, float side_radius, int k,
                const std::vector<uint8_t>& accepted_frames, std::vector<SideNeighbour>& out) const;
 
+  /// The leaf cell that holds `key` (an index in depth-first order, so neighbouring cells
+  /// have close indices): searches made in this order reuse the cells still in the cache.
+  uint32_t cellOf(const TriangleKey& key) const;
+
   const std::vector<SideEntry>& entries() const { return entries_; }
   size_t size() const { return entries_.size(); }
 
@@ -64,9 +67,11 @@ class SideTree {
   std::vector<SideEntry> entries_;
   static constexpr int kKeyDims = TriangleKey::RowsAtCompileTime;
   static constexpr int kSideDims = 3;  ///< the sorted sides lead the key
-  /// entries_' keys axis by axis, and their frames: the leaf scans read these contiguously.
-  std::array<std::vector<float>, kKeyDims> coords_;
-  std::vector<uint32_t> frames_;
+  /// entries_' keys and frames leaf by leaf, one row per key axis and a last row of frames
+  /// (their bits), so that a leaf scan reads one contiguous block: a leaf [b, e) holds axis d
+  /// of entry b + j at 7 b + d (e − b) + j.
+  static constexpr int kBlockDims = kKeyDims + 1;
+  std::vector<float> blocks_;
   std::vector<Node> nodes_;
 };
 

@@ -41,6 +41,7 @@ void VoxelAccumulator::add(const Eigen::Vector3f& p) {
 void VoxelAccumulator::merge(const VoxelAccumulator& other) {
   const auto& keys = other.impl_->voxels.keys();
   const auto& sums = other.impl_->voxels.values();
+  impl_->voxels.reserve(impl_->voxels.size() + keys.size());  // at most that many
   for (size_t i = 0; i < keys.size(); ++i) {
     Impl::Sum& mine = impl_->voxels[keys[i]];
     mine.sum += sums[i].sum;

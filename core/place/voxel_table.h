@@ -17,7 +17,7 @@ class VoxelTable {
  public:
   /// The value of `key`, default-constructed on first use.
   Value& operator[](VoxelKey key) {
-    if (2 * (values_.size() + 1) > slots_.size()) grow();
+    if (2 * (values_.size() + 1) > slots_.size()) grow(values_.size() + 1);
     size_t slot = probe(key);
     if (slots_[slot] == kEmpty) {
       slots_[slot] = key, index_[slot] = uint32_t(values_.size());
@@ -30,6 +30,12 @@ class VoxelTable {
     if (slots_.empty()) return nullptr;
     const size_t slot = probe(key);
     return slots_[slot] == kEmpty ? nullptr : &values_[index_[slot]];
+  }
+
+  /// Slots for `count` values, so that a merge of a known size rehashes once, not at every
+  /// doubling on the way.
+  void reserve(size_t count) {
+    if (2 * count > slots_.size()) grow(count);
   }
 
   size_t size() const { return values_.size(); }
@@ -58,8 +64,11 @@ class VoxelTable {
     return slot;
   }
 
-  void grow() {
-    slots_.assign(std::max<size_t>(256, 2 * slots_.size()), kEmpty);
+  // At least twice `count` slots (a power of two, at least double the current), filled again.
+  void grow(size_t count) {
+    size_t size = std::max<size_t>(256, 2 * slots_.size());
+    while (size < 2 * count) size *= 2;
+    slots_.assign(size, kEmpty);
     index_.assign(slots_.size(), 0);
     for (uint32_t i = 0; i < keys_.size(); ++i) {
       const size_t slot = probe(keys_[i]);
