@@ -145,55 +145,64 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
   StageClock retrieval_clock;
 
   // Retrieval and descriptor verification, every keyframe against all the others except its
-  // own session's neighbours in time; a pair found from both ends is kept once, below.
+  // own session's neighbours in time; a pair found from both ends is kept once, below. The
+  // queries go to the database in batches (its searches share the cache across a batch).
   std::vector<std::vector<Verified>> verified(n);
-  std::atomic<long> retrieval_ns{0}, verify_ns{0};
-  std::atomic<size_t> candidates{0}, done{0};
+  double retrieval_s = 0.0;
+  std::atomic<long> verify_ns{0};
+  std::atomic<size_t> candidates{0};
   std::mutex report_mutex;
-  oneapi::tbb::parallel_for(size_t(0), queries.size(), [&](size_t i) {
-    if (progress.cancelled()) return;
-    const size_t q = queries[i];
-    const Keyframe& query = set.keyframes[q];
-    const auto t0 = Clock::now();
-    const auto found = db.query(query.descriptor, [&](size_t f) {
-      if (f == q) return false;
-      const Keyframe& other = set.keyframes[f];
-      return other.session != query.session ||
-             std::abs(other.t_s - query.t_s) >= c.intra_min_separation_s;
-    });
-    const auto t1 = Clock::now();
-    retrieval_ns += long(std::chrono::nanoseconds(t1 - t0).count());
-    candidates += found.size();
-    for (const auto& cand : found) {
-      auto match = db.verify(query.descriptor, cand);
-      if (!match.ok) continue;
-      if (cand.frame < q)
-        verified[q].push_back({cand.frame, q, q, cand.votes, match});
-      else  // the loop runs from the older keyframe: invert the descriptor's transform
-        verified[q].push_back({q, cand.frame, q, cand.votes, invertedMatch(match)});
+  constexpr size_t kBatch = 256;
+  for (size_t begin = 0; begin < queries.size() && !progress.cancelled(); begin += kBatch) {
+    const size_t end = std::min(queries.size(), begin + kBatch);
+    std::vector<const place::BtcDescriptor*> batch;
+    std::vector<std::vector<uint8_t>> accepted;
+    for (size_t i = begin; i < end; ++i) {
+      const size_t q = queries[i];
+      const Keyframe& query = set.keyframes[q];
+      batch.push_back(&query.descriptor);
+      auto& table = accepted.emplace_back(n, 0);
+      for (size_t f = 0; f < n; ++f) {
+        const Keyframe& other = set.keyframes[f];
+        table[f] = f != q && (other.session != query.session ||
+                              std::abs(other.t_s - query.t_s) >= c.intra_min_separation_s);
+      }
     }
-    std::sort(verified[q].begin(), verified[q].end(), [](const Verified& x, const Verified& y) {
-      return x.match.plane_overlap > y.match.plane_overlap;
+    double batch_s = 0.0;
+    const auto found = db.queryBatch(batch, accepted, &batch_s);
+    retrieval_s += batch_s;
+    oneapi::tbb::parallel_for(begin, end, [&](size_t i) {
+      const size_t q = queries[i];
+      const Keyframe& query = set.keyframes[q];
+      const auto t1 = Clock::now();
+      candidates += found[i - begin].size();
+      for (const auto& cand : found[i - begin]) {
+        auto match = db.verify(query.descriptor, cand);
+        if (!match.ok) continue;
+        if (cand.frame < q)
+          verified[q].push_back({cand.frame, q, q, cand.votes, match});
+        else  // the loop runs from the older keyframe: invert the descriptor's transform
+          verified[q].push_back({q, cand.frame, q, cand.votes, invertedMatch(match)});
+      }
+      std::sort(verified[q].begin(), verified[q].end(), [](const Verified& x, const Verified& y) {
+        return x.match.plane_overlap > y.match.plane_overlap;
+      });
+      if (int(verified[q].size()) > c.loops_per_query)
+        verified[q].resize(size_t(c.loops_per_query));
+      verify_ns += long(std::chrono::nanoseconds(Clock::now() - t1).count());
     });
-    if (int(verified[q].size()) > c.loops_per_query) verified[q].resize(size_t(c.loops_per_query));
-    verify_ns += long(std::chrono::nanoseconds(Clock::now() - t1).count());
-    const size_t d = ++done;
-    if (d % 20 == 0) {
-      std::lock_guard lock(report_mutex);
-      progress.report(0.6 * double(d) / double(queries.size()), "place recognition");
-    }
-  });
+    progress.report(0.6 * double(end) / double(queries.size()), "place recognition");
+  }
   const size_t nq = queries.size();
   out.timings.push_back(
       retrieval_clock.stop("scene_graph/place_recognition", double(nq), "queries"));
-  out.timings.push_back(threadSummed("scene_graph/retrieval", 1e-9 * double(retrieval_ns.load()),
-                                     double(nq), "queries"));
+  out.timings.push_back(threadSummed("scene_graph/retrieval", retrieval_s, double(nq), "queries"));
   out.timings.push_back(threadSummed("scene_graph/descriptor_verification",
                                      1e-9 * double(verify_ns.load()), double(candidates.load()),
                                      "candidates"));
   out.stats.queries = nq;
   out.stats.candidates = candidates.load();
-  out.stats.retrieval_ms_per_query = nq ? 1e-6 * double(retrieval_ns.load()) / double(nq) : 0.0;
+  out.stats.retrieval_ms_per_query = nq ? 1e3 * retrieval_s / double(nq) : 0.0;
   out.stats.verification_ms_per_candidate =
       candidates.load() ? 1e-6 * double(verify_ns.load()) / double(candidates.load()) : 0.0;
 

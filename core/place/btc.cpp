@@ -8,10 +8,14 @@
 #include <array>
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <set>
 #include <unordered_map>
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 
 #include "common/rigid_align.h"
 #include "place/side_tree.h"
@@ -389,75 +393,103 @@ const BtcDescriptor& BtcDatabase::descriptor(size_t frame) const {
 
 std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
                                                  const std::function<bool(size_t)>& accept) const {
+  std::vector<uint8_t> accepted(impl_->frames.size());
+  for (size_t f = 0; f < accepted.size(); ++f) accepted[f] = accept(f) ? 1 : 0;
+  return std::move(queryBatch({&q}, {std::move(accepted)}).front());
+}
+
+std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
+    const std::vector<const BtcDescriptor*>& queries,
+    const std::vector<std::vector<uint8_t>>& accepted, double* search_thread_s) const {
   const auto& c = impl_->config;
   const SideTree& tree = impl_->currentTree();
-  std::unordered_map<size_t, BtcCandidate> by_frame;
-  constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
-  // The caller's filter as a table, asked once per frame: the tree's inner loop then reads a
-  // byte per entry instead of calling through two std::functions.
-  thread_local std::vector<uint8_t> accepted;
-  accepted.resize(impl_->frames.size());
-  for (size_t f = 0; f < accepted.size(); ++f) accepted[f] = accept(f) ? 1 : 0;
-  std::vector<SideNeighbour> near;
   // The search ball: the side tolerance and, weighted, the heights' tolerance.
   const double height_radius = c.height_key_weight * c.height_key_tolerance_m;
-  const double radius = std::hypot(c.side_tolerance_m, height_radius);
-  // At most `query_triangles` of the query's triangles, spread evenly over its list (which
-  // runs keypoint by keypoint, strongest first): a dense submap's thousands of triangles
-  // vote with a bounded share, so a query's cost does not grow with the point density.
-  const size_t n_query = q.triangles.size();
-  const size_t used =
-      c.query_triangles > 0 ? std::min(n_query, size_t(c.query_triangles)) : n_query;
-  // The searches run in the order of the tree cells the query triangles fall in, so that
-  // consecutive searches visit the cells still in the cache (the tree is far larger than
-  // it); their results are then voted in the triangles' own order, which the candidates'
-  // pair lists, and so the verification, depend on.
+  const float radius = float(std::hypot(c.side_tolerance_m, height_radius));
+  const size_t k = size_t(std::max(0, c.neighbours_per_triangle));
+  // Every query's searches: at most `query_triangles` of its triangles, spread evenly over its
+  // list (which runs keypoint by keypoint, strongest first), so that a dense submap's
+  // thousands of triangles vote with a bounded share.
   struct Search {
-    uint32_t cell = 0, triangle = 0;
+    uint32_t cell = 0, query = 0, triangle = 0;
     uint64_t bits[3] = {0, 0, 0};
     TriangleKey key;
   };
-  std::vector<Search> searches(used);
-  for (size_t u = 0; u < used; ++u) {
-    Search& s = searches[u];
-    s.triangle = uint32_t(used == n_query ? u : u * n_query / used);
-    const Triangle& qt = q.triangles[s.triangle];
-    for (int k = 0; k < 3; ++k) s.bits[k] = q.keypoints[size_t(qt.vertex[k])].bits;
-    s.key = triangleKey(qt.sides, s.bits, c);
-    s.cell = tree.cellOf(s.key);
+  std::vector<Search> searches;
+  std::vector<size_t> first_search(queries.size() + 1, 0);
+  for (size_t qi = 0; qi < queries.size(); ++qi) {
+    const BtcDescriptor& q = *queries[qi];
+    const size_t n_query = q.triangles.size();
+    const size_t used =
+        c.query_triangles > 0 ? std::min(n_query, size_t(c.query_triangles)) : n_query;
+    for (size_t u = 0; u < used; ++u) {
+      Search& s = searches.emplace_back();
+      s.query = uint32_t(qi);
+      s.triangle = uint32_t(used == n_query ? u : u * n_query / used);
+      const Triangle& qt = q.triangles[s.triangle];
+      for (int v = 0; v < 3; ++v) s.bits[v] = q.keypoints[size_t(qt.vertex[v])].bits;
+      s.key = triangleKey(qt.sides, s.bits, c);
+      s.cell = tree.cellOf(s.key);
+    }
+    first_search[qi + 1] = searches.size();
   }
-  std::vector<uint32_t> order(used);
-  for (uint32_t u = 0; u < order.size(); ++u) order[u] = u;
+  // The searches run in the order of the tree cells their keys fall in, over all the queries
+  // of the batch: consecutive searches then visit cells still in the cache (the tree is far
+  // larger than it). Each keeps its neighbours that pass the similarity gate, and they are
+  // voted below in each query's own triangle order, which the candidates' pair lists, and so
+  // the verification, depend on.
+  std::vector<uint32_t> order(searches.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](uint32_t a, uint32_t b) { return searches[a].cell < searches[b].cell; });
-  std::vector<std::vector<uint32_t>> similar(used);  // per search: the entries passing the gate
-  for (const uint32_t u : order) {
-    const Search& s = searches[u];
-    tree.nearest(s.key, float(radius), float(c.side_tolerance_m), c.neighbours_per_triangle,
-                 accepted, near);
-    for (const auto& n : near) {
-      const SideEntry& ref = tree.entries()[n.entry];
-      const double similarity = (dice(s.bits[0], ref.bits[0]) + dice(s.bits[1], ref.bits[1]) +
-                                 dice(s.bits[2], ref.bits[2])) /
-                                3.0;
-      if (similarity >= c.similarity_min) similar[u].push_back(n.entry);
-    }
-  }
-  for (size_t u = 0; u < used; ++u)
-    for (const uint32_t entry : similar[u]) {
-      const SideEntry& ref = tree.entries()[entry];
-      auto& cand = by_frame[ref.frame];
-      cand.frame = ref.frame;
-      ++cand.votes;
-      if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({searches[u].triangle, ref.triangle});
-    }
-  std::vector<BtcCandidate> out;
-  for (auto& [f, cand] : by_frame)
-    if (cand.votes >= c.min_votes) out.push_back(std::move(cand));
-  std::sort(out.begin(), out.end(), [](const BtcCandidate& a, const BtcCandidate& b) {
-    return a.votes != b.votes ? a.votes > b.votes : a.frame < b.frame;
+  std::vector<uint32_t> similar(searches.size() * k);  // per search: k slots of entries
+  std::vector<uint32_t> similar_count(searches.size(), 0);
+  std::atomic<long> search_ns{0};
+  const size_t grain = std::max<size_t>(256, order.size() / 16);
+  oneapi::tbb::parallel_for(
+      oneapi::tbb::blocked_range<size_t>(0, order.size(), grain),
+      [&](const oneapi::tbb::blocked_range<size_t>& range) {
+        const auto t0 = std::chrono::steady_clock::now();
+        std::vector<SideNeighbour> near;
+        for (size_t o = range.begin(); o < range.end(); ++o) {
+          const uint32_t i = order[o];
+          const Search& s = searches[i];
+          tree.nearest(s.key, radius, float(c.side_tolerance_m), int(k), accepted[s.query], near);
+          uint32_t count = 0;
+          for (const auto& n : near) {
+            const SideEntry& ref = tree.entries()[n.entry];
+            const double similarity = (dice(s.bits[0], ref.bits[0]) + dice(s.bits[1], ref.bits[1]) +
+                                       dice(s.bits[2], ref.bits[2])) /
+                                      3.0;
+            if (similarity >= c.similarity_min) similar[i * k + count++] = n.entry;
+          }
+          similar_count[i] = count;
+        }
+        search_ns += long(std::chrono::nanoseconds(std::chrono::steady_clock::now() - t0).count());
+      });
+  if (search_thread_s) *search_thread_s = 1e-9 * double(search_ns.load());
+
+  constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
+  std::vector<std::vector<BtcCandidate>> out(queries.size());
+  oneapi::tbb::parallel_for(size_t(0), queries.size(), [&](size_t qi) {
+    std::unordered_map<size_t, BtcCandidate> by_frame;
+    for (size_t i = first_search[qi]; i < first_search[qi + 1]; ++i)
+      for (size_t j = 0; j < similar_count[i]; ++j) {
+        const SideEntry& ref = tree.entries()[similar[i * k + j]];
+        auto& cand = by_frame[ref.frame];
+        cand.frame = ref.frame;
+        ++cand.votes;
+        if (cand.pairs.size() < kMaxPairs)
+          cand.pairs.push_back({searches[i].triangle, ref.triangle});
+      }
+    auto& list = out[qi];
+    for (auto& [f, cand] : by_frame)
+      if (cand.votes >= c.min_votes) list.push_back(std::move(cand));
+    std::sort(list.begin(), list.end(), [](const BtcCandidate& a, const BtcCandidate& b) {
+      return a.votes != b.votes ? a.votes > b.votes : a.frame < b.frame;
+    });
+    if (int(list.size()) > c.candidates_per_query) list.resize(size_t(c.candidates_per_query));
   });
-  if (int(out.size()) > c.candidates_per_query) out.resize(size_t(c.candidates_per_query));
   return out;
 }
 

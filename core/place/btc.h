@@ -151,6 +151,14 @@ class BtcDatabase {
   std::vector<BtcCandidate> query(const BtcDescriptor& query, Filter accept) const {
     return queryImpl(query, [&](size_t frame) { return bool(accept(frame)); });
   }
+  /// Candidates for several queries at once, each as query() gives them; `accepted[i]` is
+  /// query i's frame filter as a table (frame -> nonzero when accepted; frames beyond its end
+  /// rejected). All the batch's triangle searches run together, ordered by where they fall
+  /// in the index and spread over the cores: far fewer cache misses than query by query.
+  /// `search_thread_s`: the searches' time summed over threads.
+  std::vector<std::vector<BtcCandidate>> queryBatch(
+      const std::vector<const BtcDescriptor*>& queries,
+      const std::vector<std::vector<uint8_t>>& accepted, double* search_thread_s = nullptr) const;
   BtcMatch verify(const BtcDescriptor& query, const BtcCandidate& candidate) const;
 
  private:

@@ -96,6 +96,48 @@ class TestPlace : public QObject {
     QVERIFY(db.query(d, [&](size_t f) { return f != id; }).empty());
   }
 
+  // A batch's searches run together in index order; each query must still get exactly what
+  // it gets alone: the same frames, votes and triangle pairs in the same order.
+  void batchQueriesGiveWhatSingleQueriesGive() {
+    place::BtcDatabase db;
+    std::vector<place::BtcDescriptor> queries;
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Vector2f centre(-30.0f + 12.0f * float(i), 5.0f * float(i % 2));
+      const auto T = pose(25.0f * float(i), {centre.x(), centre.y(), 0.0f});
+      db.add(place::extractBtc(submap(scene_, centre, 40.0f, T), {}));
+      const auto U = pose(-15.0f * float(i), {centre.x() + 6.0f, centre.y() - 4.0f, 0.0f});
+      queries.push_back(place::extractBtc(submap(scene_, centre, 40.0f, U), {}));
+    }
+    std::vector<const place::BtcDescriptor*> batch;
+    std::vector<std::vector<uint8_t>> accepted;
+    for (size_t q = 0; q < queries.size(); ++q) {
+      batch.push_back(&queries[q]);
+      accepted.emplace_back(db.size(), 1);
+      accepted.back()[q] = 0;  // each query blind to a different frame
+    }
+    double search_s = -1.0;
+    const auto together = db.queryBatch(batch, accepted, &search_s);
+    QCOMPARE(together.size(), queries.size());
+    QVERIFY(search_s >= 0.0);
+    size_t pairs = 0;
+    for (size_t q = 0; q < queries.size(); ++q) {
+      const auto alone = db.query(queries[q], [&](size_t f) { return f != q; });
+      QCOMPARE(together[q].size(), alone.size());
+      for (size_t c = 0; c < alone.size(); ++c) {
+        QCOMPARE(together[q][c].frame, alone[c].frame);
+        QVERIFY(together[q][c].frame != q);
+        QCOMPARE(together[q][c].votes, alone[c].votes);
+        QCOMPARE(together[q][c].pairs.size(), alone[c].pairs.size());
+        for (size_t p = 0; p < alone[c].pairs.size(); ++p) {
+          QCOMPARE(together[q][c].pairs[p].query_triangle, alone[c].pairs[p].query_triangle);
+          QCOMPARE(together[q][c].pairs[p].db_triangle, alone[c].pairs[p].db_triangle);
+        }
+        pairs += alone[c].pairs.size();
+      }
+    }
+    QVERIFY2(pairs > 100, qPrintable(QString::number(pairs)));  // the queries found something
+  }
+
   // Grids merged (the keyframe pass's segments into submaps) hold what one grid of all the
   // points holds: the same voxels in the same order, the same centroids to rounding.
   void mergedVoxelGridsEqualOneGridOfAllPoints() {
