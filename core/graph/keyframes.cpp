@@ -136,7 +136,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
     const auto t0 = std::chrono::steady_clock::now();
     for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= segment_begin; ++k)
       if (long(chosen[k]) + half >= end - 1) acc[k].merge(segment);
-    segment = place::VoxelAccumulator(voxel_m);
+    segment.clear();
     out.submap_s += secondsSince(t0);
     while (first_open < chosen.size() && long(chosen[first_open]) + half < end)
       finish(first_open++);

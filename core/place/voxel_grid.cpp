@@ -50,6 +50,11 @@ void VoxelAccumulator::merge(const VoxelAccumulator& other) {
   impl_->last_key = ~VoxelKey(0), impl_->last = nullptr;  // the table may have moved
 }
 
+void VoxelAccumulator::clear() {
+  impl_->voxels.clear();
+  impl_->last_key = ~VoxelKey(0), impl_->last = nullptr;
+}
+
 size_t VoxelAccumulator::voxels() const {
   return impl_->voxels.size();
 }

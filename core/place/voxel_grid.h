@@ -37,6 +37,8 @@ class VoxelAccumulator {
   /// result is that of adding other's points here (up to the sums' rounding).
   void merge(const VoxelAccumulator& other);
   size_t voxels() const;
+  /// Empties it, keeping its table's room: the keyframe pass refills one grid per segment.
+  void clear();
   /// Centroids in insertion order of their voxels (deterministic for a given input order),
   /// less `origin`.
   std::vector<Eigen::Vector3f> centroids(

@@ -38,6 +38,12 @@ class VoxelTable {
     if (2 * count > slots_.size()) grow(count);
   }
 
+  /// Empties the table and keeps its slots.
+  void clear() {
+    std::fill(slots_.begin(), slots_.end(), kEmpty);
+    keys_.clear(), values_.clear();
+  }
+
   size_t size() const { return values_.size(); }
   /// Keys and values in insertion order.
   const std::vector<VoxelKey>& keys() const { return keys_; }

@@ -144,13 +144,16 @@ class TestPlace : public QObject {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-20.0f, 20.0f);
     place::VoxelAccumulator whole(0.5f), merged(0.5f);
+    place::VoxelAccumulator segment(0.5f);  // cleared and refilled, as the keyframe pass does
     for (int part = 0; part < 3; ++part) {
-      place::VoxelAccumulator segment(0.5f);
       for (int i = 0; i < 4000; ++i) {
         const Eigen::Vector3f p(u(rng), u(rng), 0.1f * u(rng));
         whole.add(p), segment.add(p);
       }
       merged.merge(segment);
+      QVERIFY(segment.voxels() > 1000);
+      segment.clear();
+      QCOMPARE(segment.voxels(), size_t(0));
     }
     const Eigen::Vector3d origin(3.0, -2.0, 1.0);
     const auto expected = whole.centroids(origin), got = merged.centroids(origin);
