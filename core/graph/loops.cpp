@@ -169,9 +169,12 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
       }
     }
     double batch_s = 0.0;
-    const auto found = db.queryBatch(batch, accepted, &batch_s);
+    const auto found =
+        db.queryBatch(batch, accepted, &batch_s, [&] { return progress.cancelled(); });
     retrieval_s += batch_s;
+    if (progress.cancelled()) break;  // the batch's candidates are incomplete
     oneapi::tbb::parallel_for(begin, end, [&](size_t i) {
+      if (progress.cancelled()) return;
       const size_t q = queries[i];
       const Keyframe& query = set.keyframes[q];
       const auto t1 = Clock::now();

@@ -400,7 +400,8 @@ std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
 
 std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
     const std::vector<const BtcDescriptor*>& queries,
-    const std::vector<std::vector<uint8_t>>& accepted, double* search_thread_s) const {
+    const std::vector<std::vector<uint8_t>>& accepted, double* search_thread_s,
+    const std::function<bool()>& cancelled) const {
   const auto& c = impl_->config;
   const SideTree& tree = impl_->currentTree();
   // The search ball: the side tolerance and, weighted, the heights' tolerance.
@@ -452,6 +453,8 @@ std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
         const auto t0 = std::chrono::steady_clock::now();
         std::vector<SideNeighbour> near;
         for (size_t o = range.begin(); o < range.end(); ++o) {
+          // A batch takes seconds: Cancel is looked at every few hundred searches (~10 ms).
+          if (o % 256 == 0 && cancelled && cancelled()) break;
           const uint32_t i = order[o];
           const Search& s = searches[i];
           tree.nearest(s.key, radius, float(c.side_tolerance_m), int(k), accepted[s.query], near);

@@ -155,10 +155,12 @@ class BtcDatabase {
   /// query i's frame filter as a table (frame -> nonzero when accepted; frames beyond its end
   /// rejected). All the batch's triangle searches run together, ordered by where they fall
   /// in the index and spread over the cores: far fewer cache misses than query by query.
-  /// `search_thread_s`: the searches' time summed over threads.
+  /// `search_thread_s`: the searches' time summed over threads. When `cancelled` returns true
+  /// the searches stop within milliseconds and the candidates are incomplete.
   std::vector<std::vector<BtcCandidate>> queryBatch(
       const std::vector<const BtcDescriptor*>& queries,
-      const std::vector<std::vector<uint8_t>>& accepted, double* search_thread_s = nullptr) const;
+      const std::vector<std::vector<uint8_t>>& accepted, double* search_thread_s = nullptr,
+      const std::function<bool()>& cancelled = {}) const;
   BtcMatch verify(const BtcDescriptor& query, const BtcCandidate& candidate) const;
 
  private:
