@@ -391,6 +391,73 @@ const BtcDescriptor& BtcDatabase::descriptor(size_t frame) const {
   return impl_->frames[frame];
 }
 
+namespace {
+
+// One triangle search of a query batch: the query, its triangle, the triangle's key and bits,
+// and the tree cell the key falls in.
+struct TriangleSearch {
+  uint32_t cell = 0, query = 0, triangle = 0;
+  uint64_t bits[3] = {0, 0, 0};
+  TriangleKey key;
+};
+
+// Every query's searches, query by query: at most `query_triangles` of its triangles, spread
+// evenly over its list (which runs keypoint by keypoint, strongest first), so that a dense
+// submap's thousands of triangles vote with a bounded share. Query i's searches are
+// [first[i], first[i + 1]).
+std::vector<TriangleSearch> batchSearches(const std::vector<const BtcDescriptor*>& queries,
+                                          const SideTree& tree, const BtcConfig& c,
+                                          std::vector<size_t>& first) {
+  std::vector<TriangleSearch> searches;
+  first.assign(queries.size() + 1, 0);
+  for (size_t qi = 0; qi < queries.size(); ++qi) {
+    const BtcDescriptor& q = *queries[qi];
+    const size_t n_query = q.triangles.size();
+    const size_t used =
+        c.query_triangles > 0 ? std::min(n_query, size_t(c.query_triangles)) : n_query;
+    for (size_t u = 0; u < used; ++u) {
+      TriangleSearch& s = searches.emplace_back();
+      s.query = uint32_t(qi);
+      s.triangle = uint32_t(used == n_query ? u : u * n_query / used);
+      const Triangle& qt = q.triangles[s.triangle];
+      for (int v = 0; v < 3; ++v) s.bits[v] = q.keypoints[size_t(qt.vertex[v])].bits;
+      s.key = triangleKey(qt.sides, s.bits, c);
+      s.cell = tree.cellOf(s.key);
+    }
+    first[qi + 1] = searches.size();
+  }
+  return searches;
+}
+
+// Searches [begin, end)'s gated neighbours (`k` slots each in `similar`, `count` used) voted in
+// that order: a vote and a triangle pair per neighbour for its frame; the frames with enough
+// votes, best first.
+std::vector<BtcCandidate> votedCandidates(const std::vector<TriangleSearch>& searches, size_t begin,
+                                          size_t end, const std::vector<uint32_t>& similar,
+                                          const std::vector<uint32_t>& count, size_t k,
+                                          const SideTree& tree, const BtcConfig& c) {
+  constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
+  std::unordered_map<size_t, BtcCandidate> by_frame;
+  for (size_t i = begin; i < end; ++i)
+    for (size_t j = 0; j < count[i]; ++j) {
+      const SideEntry& ref = tree.entries()[similar[i * k + j]];
+      auto& cand = by_frame[ref.frame];
+      cand.frame = ref.frame;
+      ++cand.votes;
+      if (cand.pairs.size() < kMaxPairs) cand.pairs.push_back({searches[i].triangle, ref.triangle});
+    }
+  std::vector<BtcCandidate> list;
+  for (auto& [f, cand] : by_frame)
+    if (cand.votes >= c.min_votes) list.push_back(std::move(cand));
+  std::sort(list.begin(), list.end(), [](const BtcCandidate& a, const BtcCandidate& b) {
+    return a.votes != b.votes ? a.votes > b.votes : a.frame < b.frame;
+  });
+  if (int(list.size()) > c.candidates_per_query) list.resize(size_t(c.candidates_per_query));
+  return list;
+}
+
+}  // namespace
+
 std::vector<BtcCandidate> BtcDatabase::queryImpl(const BtcDescriptor& q,
                                                  const std::function<bool(size_t)>& accept) const {
   std::vector<uint8_t> accepted(impl_->frames.size());
@@ -408,37 +475,13 @@ std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
   const double height_radius = c.height_key_weight * c.height_key_tolerance_m;
   const float radius = float(std::hypot(c.side_tolerance_m, height_radius));
   const size_t k = size_t(std::max(0, c.neighbours_per_triangle));
-  // Every query's searches: at most `query_triangles` of its triangles, spread evenly over its
-  // list (which runs keypoint by keypoint, strongest first), so that a dense submap's
-  // thousands of triangles vote with a bounded share.
-  struct Search {
-    uint32_t cell = 0, query = 0, triangle = 0;
-    uint64_t bits[3] = {0, 0, 0};
-    TriangleKey key;
-  };
-  std::vector<Search> searches;
-  std::vector<size_t> first_search(queries.size() + 1, 0);
-  for (size_t qi = 0; qi < queries.size(); ++qi) {
-    const BtcDescriptor& q = *queries[qi];
-    const size_t n_query = q.triangles.size();
-    const size_t used =
-        c.query_triangles > 0 ? std::min(n_query, size_t(c.query_triangles)) : n_query;
-    for (size_t u = 0; u < used; ++u) {
-      Search& s = searches.emplace_back();
-      s.query = uint32_t(qi);
-      s.triangle = uint32_t(used == n_query ? u : u * n_query / used);
-      const Triangle& qt = q.triangles[s.triangle];
-      for (int v = 0; v < 3; ++v) s.bits[v] = q.keypoints[size_t(qt.vertex[v])].bits;
-      s.key = triangleKey(qt.sides, s.bits, c);
-      s.cell = tree.cellOf(s.key);
-    }
-    first_search[qi + 1] = searches.size();
-  }
+  std::vector<size_t> first;
+  const auto searches = batchSearches(queries, tree, c, first);
   // The searches run in the order of the tree cells their keys fall in, over all the queries
   // of the batch: consecutive searches then visit cells still in the cache (the tree is far
   // larger than it). Each keeps its neighbours that pass the similarity gate, and they are
-  // voted below in each query's own triangle order, which the candidates' pair lists, and so
-  // the verification, depend on.
+  // voted afterwards in each query's own triangle order, which the candidates' pair lists, and
+  // so the verification, depend on.
   std::vector<uint32_t> order(searches.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
@@ -456,7 +499,7 @@ std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
           // A batch takes seconds: Cancel is looked at every few hundred searches (~10 ms).
           if (o % 256 == 0 && cancelled && cancelled()) break;
           const uint32_t i = order[o];
-          const Search& s = searches[i];
+          const TriangleSearch& s = searches[i];
           tree.nearest(s.key, radius, float(c.side_tolerance_m), int(k), accepted[s.query], near);
           uint32_t count = 0;
           for (const auto& n : near) {
@@ -471,27 +514,10 @@ std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
         search_ns += long(std::chrono::nanoseconds(std::chrono::steady_clock::now() - t0).count());
       });
   if (search_thread_s) *search_thread_s = 1e-9 * double(search_ns.load());
-
-  constexpr size_t kMaxPairs = 400;  // per frame, enough for verification
   std::vector<std::vector<BtcCandidate>> out(queries.size());
   oneapi::tbb::parallel_for(size_t(0), queries.size(), [&](size_t qi) {
-    std::unordered_map<size_t, BtcCandidate> by_frame;
-    for (size_t i = first_search[qi]; i < first_search[qi + 1]; ++i)
-      for (size_t j = 0; j < similar_count[i]; ++j) {
-        const SideEntry& ref = tree.entries()[similar[i * k + j]];
-        auto& cand = by_frame[ref.frame];
-        cand.frame = ref.frame;
-        ++cand.votes;
-        if (cand.pairs.size() < kMaxPairs)
-          cand.pairs.push_back({searches[i].triangle, ref.triangle});
-      }
-    auto& list = out[qi];
-    for (auto& [f, cand] : by_frame)
-      if (cand.votes >= c.min_votes) list.push_back(std::move(cand));
-    std::sort(list.begin(), list.end(), [](const BtcCandidate& a, const BtcCandidate& b) {
-      return a.votes != b.votes ? a.votes > b.votes : a.frame < b.frame;
-    });
-    if (int(list.size()) > c.candidates_per_query) list.resize(size_t(c.candidates_per_query));
+    out[qi] =
+        votedCandidates(searches, first[qi], first[qi + 1], similar, similar_count, k, tree, c);
   });
   return out;
 }
