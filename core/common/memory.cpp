@@ -5,12 +5,25 @@
 
 namespace umf {
 
-double peakRssMb() {
+namespace {
+
+// A "Name:   123 kB" line of /proc/self/status in MB.
+double statusFieldMb(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+    if (line.rfind(field, 0) == 0) return std::stod(line.substr(field.size())) / 1024.0;
   return 0.0;
+}
+
+}  // namespace
+
+double peakRssMb() {
+  return statusFieldMb("VmHWM:");
+}
+
+double currentRssMb() {
+  return statusFieldMb("VmRSS:");
 }
 
 }  // namespace umf

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "common/memory.h"
+
 namespace umf {
 
 double processCpuSeconds() {
@@ -25,6 +27,8 @@ StageTiming StageClock::stop(std::string name, double items, std::string unit) c
   t.cpu_s = processCpuSeconds() - cpu0_;
   t.items = items;
   t.unit = std::move(unit);
+  t.rss_mb = currentRssMb();
+  t.peak_rss_mb = peakRssMb();
   return t;
 }
 
@@ -41,16 +45,17 @@ StageTiming threadSummed(std::string name, double thread_s, double items, std::s
 std::string formatTimingTable(const StageTimings& timings) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-48s %9s %9s %8s %12s %-10s %12s\n", "stage", "wall s",
-                "CPU s", "CPU/wall", "items", "unit", "items/s");
+  std::snprintf(line, sizeof line, "%-48s %9s %9s %8s %8s %12s %-10s %12s\n", "stage", "wall s",
+                "CPU s", "CPU/wall", "peak MB", "items", "unit", "items/s");
   out += line;
   for (const auto& t : timings) {
     const std::string name = t.summed_over_threads ? "  " + t.name + " (thread sum)" : t.name;
     if (t.summed_over_threads)
-      std::snprintf(line, sizeof line, "%-48s %9.3f %9s %8s", name.c_str(), t.wall_s, "", "");
+      std::snprintf(line, sizeof line, "%-48s %9.3f %9s %8s %8s", name.c_str(), t.wall_s, "", "",
+                    "");
     else
-      std::snprintf(line, sizeof line, "%-48s %9.3f %9.3f %8.2f", name.c_str(), t.wall_s, t.cpu_s,
-                    t.parallelism());
+      std::snprintf(line, sizeof line, "%-48s %9.3f %9.3f %8.2f %8.0f", name.c_str(), t.wall_s,
+                    t.cpu_s, t.parallelism(), t.peak_rss_mb);
     out += line;
     if (t.items > 0.0)
       std::snprintf(line, sizeof line, " %12.0f %-10s %12.1f\n", t.items, t.unit.c_str(),

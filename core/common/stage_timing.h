@@ -16,6 +16,9 @@ struct StageTiming {
   double items = 0.0;
   std::string unit;  ///< what the items are: "scans", "queries", "points"
   bool summed_over_threads = false;
+  /// Memory at the interval's end (0 for a part summed over threads): the process's resident
+  /// set then, and its peak so far — the first entry whose peak jumps is where memory went.
+  double rss_mb = 0.0, peak_rss_mb = 0.0;
 
   double itemsPerSecond() const { return wall_s > 0.0 ? items / wall_s : 0.0; }
   /// Cores kept busy: CPU time ÷ wall time (1 for a part summed over threads).

@@ -252,7 +252,9 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
                                   {"items", t.items},
                                   {"unit", t.unit},
                                   {"items_per_s", t.itemsPerSecond()},
-                                  {"summed_over_threads", t.summed_over_threads}});
+                                  {"summed_over_threads", t.summed_over_threads},
+                                  {"rss_mb", t.rss_mb},
+                                  {"peak_rss_mb", t.peak_rss_mb}});
   j["peak_rss_mb"] = peak_rss_mb;
   j["warnings"] = r.warnings;
   return j.dump(2) + "\n";

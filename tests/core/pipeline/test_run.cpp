@@ -53,6 +53,16 @@ void checkStageTimings(const nlohmann::json& timings, const pipeline::RunResult&
   QVERIFY2(parts <= stage * 1.001 + 1e-3 && parts > 0.8 * stage,
            qPrintable(QString("parts %1 s, stage %2 s").arg(parts).arg(stage)));
   QVERIFY(by_name["scene_graph"]["cpu_s"].get<double>() > 0.0);
+  // Memory at each stage's end: resident then ≤ the peak so far; the whole scene graph's peak
+  // is at least that of any of its parts (the stage is listed before them but ends after).
+  for (const auto& name : order) {
+    const auto& t = by_name[name];
+    if (t["summed_over_threads"].get<bool>()) continue;
+    const double rss = t["rss_mb"].get<double>(), peak = t["peak_rss_mb"].get<double>();
+    QVERIFY2(rss > 0.0 && rss <= peak + 1e-9, name.c_str());
+    if (name.rfind("scene_graph/", 0) == 0)
+      QVERIFY2(peak <= by_name["scene_graph"]["peak_rss_mb"].get<double>() + 1e-9, name.c_str());
+  }
   QCOMPARE(by_name["export"]["items"].get<double>(), 0.0);  // no map written here
 }
 
