@@ -1,5 +1,7 @@
 #include "common/memory.h"
 
+#include <malloc.h>
+
 #include <fstream>
 #include <string>
 
@@ -24,6 +26,12 @@ double peakRssMb() {
 
 double currentRssMb() {
   return statusFieldMb("VmRSS:");
+}
+
+double releaseFreeMemory() {
+  const double before = currentRssMb();
+  malloc_trim(0);
+  return before - currentRssMb();
 }
 
 }  // namespace umf

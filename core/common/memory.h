@@ -9,4 +9,9 @@ double peakRssMb();
 /// Resident set size of this process now in MB (VmRSS of /proc/self/status; 0 if unknown).
 double currentRssMb();
 
+/// Gives the heap's free pages back to the system (glibc's malloc_trim). After a pass whose
+/// large transient buffers were freed among long-lived ones, their pages otherwise stay
+/// resident; returns the resident MB released.
+double releaseFreeMemory();
+
 }  // namespace umf

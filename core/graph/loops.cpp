@@ -133,8 +133,9 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
   StageClock database_clock;
   place::BtcDatabase db(btc);
   size_t triangles = 0;
+  db.reserve(set.keyframes.size());
   for (const auto& kf : set.keyframes)
-    db.add(kf.descriptor), triangles += kf.descriptor.triangles.size();
+    db.addShared(kf.descriptor), triangles += kf.descriptor.triangles.size();  // set outlives db
   db.prepare();
   out.timings.push_back(
       database_clock.stop("scene_graph/descriptor_database", double(triangles), "triangles"));

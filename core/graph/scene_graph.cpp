@@ -7,6 +7,7 @@
 #include <mutex>
 #include <set>
 
+#include "common/memory.h"
 #include "common/rigid_align.h"
 #include "optim/pose_graph.h"
 #include "rtk/time_alignment.h"
@@ -239,6 +240,9 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   if (!keyframes) return tl::unexpected(keyframes.error());
   r.keyframes = std::move(*keyframes);
   r.keyframes_s = secondsSince(t0);
+  // The submaps' voxel grids are gone (100–300 MB of free heap on the presets): back to the
+  // system before the descriptor index is built.
+  releaseFreeMemory();
   r.timings.push_back(
       keyframe_clock.stop("scene_graph/keyframe_pass", double(r.keyframes.scans_read), "scans"));
   recordKeyframeTimings(r);
@@ -250,6 +254,7 @@ Expected<SceneGraphResult> buildSceneGraph(const std::vector<io::Session>& sessi
   auto detection = detectLoops(r.keyframes, c.btc, c.loops, loop_progress);
   if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
   adoptDetection(r, std::move(detection));
+  releaseFreeMemory();  // the index and the query batches' buffers
   r.loops_s = secondsSince(t0);
   if (auto ok = completeSceneGraph(r, sessions, c, overrides, progress, detection_end, own_rtk);
       !ok)

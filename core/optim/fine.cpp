@@ -153,6 +153,7 @@ std::vector<std::vector<Eigen::Vector3f>> thinnedFrames(const Problem& problem, 
     std::vector<Eigen::Vector3f> pts;
     const size_t n = f.points ? f.points->size() : 0;
     const size_t step = std::max<size_t>(1, n / size_t(std::max(1, per_frame)));
+    pts.reserve((n + step - 1) / step);
     for (size_t i = 0; i < n; i += step) pts.push_back(f.T_body_cloud * (*f.points)[i]);
     out.push_back(std::move(pts));
   }
@@ -167,6 +168,7 @@ PlaneMap buildPlaneMap(const std::vector<std::vector<Eigen::Vector3f>>& frames,
   world.assign(frames.size(), {});
   std::unordered_map<place::VoxelKey, std::vector<PointRef>> roots;
   for (size_t f = 0; f < frames.size(); ++f) {
+    world[f].reserve(frames[f].size());
     for (size_t i = 0; i < frames[f].size(); ++i) {
       const Eigen::Vector3d p = poses[f] * frames[f][i].cast<double>();
       world[f].push_back(p);

@@ -52,7 +52,7 @@ nlohmann::json retrievalGrowth(const graph::KeyframeSet& set) {
     if (n / divisor >= 16 || divisor == 1) sizes.push_back(n / divisor);
   for (const size_t size : sizes) {
     place::BtcDatabase db;
-    for (size_t k = 0; k < size; ++k) db.add(set.keyframes[order[k]].descriptor);
+    for (size_t k = 0; k < size; ++k) db.addShared(set.keyframes[order[k]].descriptor);
     db.query(set.keyframes[order[0]].descriptor, [](size_t) { return true; });  // builds the index
     const auto t0 = std::chrono::steady_clock::now();
     for (size_t q = 0; q < queries; ++q)

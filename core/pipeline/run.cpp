@@ -3,13 +3,12 @@
 // report.json in report_json.cpp; what is left here is the class whose state they change.
 #include "pipeline/run.h"
 
-#include "pipeline/scene_graph_cache.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "common/memory.h"
 #include "pipeline/rtk_cache.h"
 #include "pipeline/scene_graph_cache.h"
 #include "pipeline/scene_problem.h"
@@ -266,6 +265,7 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
     addManualLoops();
     reresolve();
   }
+  releaseDescriptors();
   r.timings_s["scene_graph"] = secondsSince(t0);
   // resetTo(Import) cleared the timings but for the own-frame alignment's (if it ran): the
   // stage's total goes first, its parts after it.
@@ -277,6 +277,14 @@ Expected<void> StagedRun::runSceneGraph(ProgressSink& progress) {
   recordTimings(r, r.scene_graph.timings);
   adoptSceneGraph();
   return {};
+}
+
+// Nothing after the loop search reads the keyframes' BTC descriptors (a loop is re-verified,
+// and a manual one verified, by ICP on the submap clouds), and at survey scale they are a
+// quarter of the run's memory: dropped once the scene graph is resolved.
+void StagedRun::releaseDescriptors() {
+  for (auto& kf : result_.scene_graph.keyframes.keyframes) kf.descriptor = {};
+  releaseFreeMemory();
 }
 
 // The scene graph the batch workflow's prepare and verify-loops steps left in the cache for
@@ -737,7 +745,6 @@ Expected<RunResult> runPipeline(const std::vector<io::Session>& sessions, const 
   StagedRun run(sessions, o);
   const Stage last = o.until == Stage::Export ? Stage::Fine : o.until;
   if (auto ok = run.runUntil(last, progress); !ok) return tl::unexpected(ok.error());
-  RunResult r = run.result();
-  return r;
+  return std::move(run).takeResult();
 }
 }  // namespace umf::pipeline

@@ -163,6 +163,9 @@ class StagedRun {
   /// New options whose first changed stage is `changed`: its results and later ones go.
   void setOptions(const RunOptions& options, Stage changed);
   const RunResult& result() const { return result_; }
+  /// The result moved out (the run is spent): no copy of the keyframes' clouds and descriptors,
+  /// which at survey scale are gigabytes.
+  RunResult takeResult() && { return std::move(result_); }
   Stage reached() const { return result_.reached; }
   bool fineDone() const;
   /// Mean plane thickness of the current poses' map (the sharpness metric), weighted by
@@ -196,6 +199,7 @@ class StagedRun {
                                                                 const rtk::OwnFrameRtk* own_rtk);
   void addManualLoops();
   void reresolve();
+  void releaseDescriptors();
   void raiseFlag(Flag flag);
   /// The own-frame RTK alignment (result().own_rtk): kept when it was aligned with the current
   /// options, else taken from the options' precomputed one, the cache, or computed.

@@ -10,9 +10,11 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <mutex>
 #include <set>
 #include <unordered_map>
+#include <utility>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -61,6 +63,7 @@ std::vector<PlaneVoxel> planeVoxels(const std::vector<Eigen::Vector3f>& points,
   // By key, so that the planes' order does not depend on the points' order.
   std::sort(planes.begin(), planes.end(), [](auto& a, auto& b) { return a.first < b.first; });
   std::vector<PlaneVoxel> out;
+  out.reserve(planes.size());  // kept with the keyframe: no spare capacity
   for (auto& p : planes) out.push_back(p.second);
   return out;
 }
@@ -334,27 +337,58 @@ BtcDescriptor extractBtc(const std::vector<Eigen::Vector3f>& points, const BtcCo
   }
   d.keypoints = suppressAndCut(std::move(candidates), c);
   d.triangles = btcTriangles(d.keypoints, c);
+  // Kept for the whole run, thousands of them: no spare capacity left from growing.
+  d.keypoints.shrink_to_fit(), d.triangles.shrink_to_fit();
   return d;
 }
 
 struct BtcDatabase::Impl {
   BtcConfig config;
-  std::vector<BtcDescriptor> frames;
-  std::vector<SideEntry> pending;  // every triangle added, in frame order
-  // Built on the first query after an add; queries may then run concurrently.
+  std::vector<const BtcDescriptor*> frames;  // the owned ones or the caller's
+  std::deque<BtcDescriptor> owned;           // descriptors given by value (addresses stable)
+  // Built from the frames on the first query after an add (so a database grown after a query
+  // has the tree of one built at once); queries may then run concurrently.
   mutable std::mutex tree_mutex;
   mutable std::atomic<bool> tree_current{false};
   mutable SideTree tree;
+  // Frame f holds the entries [first_triangle[f], first_triangle[f + 1]).
+  std::vector<uint32_t> first_triangle{0};
 
   const SideTree& currentTree() const {
     if (!tree_current.load(std::memory_order_acquire)) {
       std::lock_guard lock(tree_mutex);
       if (!tree_current.load(std::memory_order_relaxed)) {
-        tree = SideTree(pending);
+        tree = buildTree();
         tree_current.store(true, std::memory_order_release);
       }
     }
     return tree;
+  }
+
+  // Entry i is a triangle of frame f (first_triangle[f] <= i < first_triangle[f + 1]).
+  std::pair<uint32_t, uint32_t> frameAndTriangle(size_t i) const {
+    const auto next = std::upper_bound(first_triangle.begin(), first_triangle.end(), uint32_t(i));
+    const auto f = uint32_t(next - first_triangle.begin() - 1);
+    return {f, uint32_t(i - first_triangle[f])};
+  }
+
+  SideRef ref(size_t i) const {
+    const auto [f, t] = frameAndTriangle(i);
+    const BtcDescriptor& d = *frames[f];
+    SideRef r;
+    r.frame = f, r.triangle = t;
+    for (int k = 0; k < 3; ++k) r.bits[k] = d.keypoints[size_t(d.triangles[t].vertex[k])].bits;
+    return r;
+  }
+
+  SideTree buildTree() const {
+    return SideTree(
+        first_triangle.back(),
+        [&](size_t i) {
+          const SideRef r = ref(i);
+          return triangleKey(frames[r.frame]->triangles[r.triangle].sides, r.bits, config);
+        },
+        [&](size_t i) { return ref(i); });
   }
 };
 
@@ -366,18 +400,21 @@ BtcDatabase::BtcDatabase(BtcDatabase&&) noexcept = default;
 BtcDatabase& BtcDatabase::operator=(BtcDatabase&&) noexcept = default;
 
 size_t BtcDatabase::add(BtcDescriptor descriptor) {
+  return addShared(impl_->owned.emplace_back(std::move(descriptor)));
+}
+
+size_t BtcDatabase::addShared(const BtcDescriptor& descriptor) {
   const size_t frame = impl_->frames.size();
-  for (size_t t = 0; t < descriptor.triangles.size(); ++t) {
-    const Triangle& tri = descriptor.triangles[t];
-    SideEntry entry;
-    entry.sides = tri.sides, entry.frame = uint32_t(frame), entry.triangle = uint32_t(t);
-    for (int k = 0; k < 3; ++k) entry.bits[k] = descriptor.keypoints[size_t(tri.vertex[k])].bits;
-    entry.key = triangleKey(tri.sides, entry.bits, impl_->config);
-    impl_->pending.push_back(entry);
-  }
-  impl_->frames.push_back(std::move(descriptor));
+  impl_->frames.push_back(&descriptor);
+  impl_->first_triangle.push_back(impl_->first_triangle.back() +
+                                  uint32_t(descriptor.triangles.size()));
   impl_->tree_current.store(false, std::memory_order_release);
   return frame;
+}
+
+void BtcDatabase::reserve(size_t frames) {
+  impl_->frames.reserve(frames);
+  impl_->first_triangle.reserve(frames + 1);
 }
 
 void BtcDatabase::prepare() const {
@@ -388,7 +425,7 @@ size_t BtcDatabase::size() const {
   return impl_->frames.size();
 }
 const BtcDescriptor& BtcDatabase::descriptor(size_t frame) const {
-  return impl_->frames[frame];
+  return *impl_->frames[frame];
 }
 
 namespace {
@@ -440,7 +477,7 @@ std::vector<BtcCandidate> votedCandidates(const std::vector<TriangleSearch>& sea
   std::unordered_map<size_t, BtcCandidate> by_frame;
   for (size_t i = begin; i < end; ++i)
     for (size_t j = 0; j < count[i]; ++j) {
-      const SideEntry& ref = tree.entries()[similar[i * k + j]];
+      const SideRef& ref = tree.entries()[similar[i * k + j]];
       auto& cand = by_frame[ref.frame];
       cand.frame = ref.frame;
       ++cand.votes;
@@ -503,7 +540,7 @@ std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
           tree.nearest(s.key, radius, float(c.side_tolerance_m), int(k), accepted[s.query], near);
           uint32_t count = 0;
           for (const auto& n : near) {
-            const SideEntry& ref = tree.entries()[n.entry];
+            const SideRef& ref = tree.entries()[n.entry];
             const double similarity = (dice(s.bits[0], ref.bits[0]) + dice(s.bits[1], ref.bits[1]) +
                                        dice(s.bits[2], ref.bits[2])) /
                                       3.0;
@@ -524,7 +561,7 @@ std::vector<std::vector<BtcCandidate>> BtcDatabase::queryBatch(
 
 BtcMatch BtcDatabase::verify(const BtcDescriptor& q, const BtcCandidate& cand) const {
   const auto& c = impl_->config;
-  const auto& db = impl_->frames[cand.frame];
+  const auto& db = *impl_->frames[cand.frame];
   auto vertices = [&](const TrianglePair& pair, std::vector<Eigen::Vector3d>& src,
                       std::vector<Eigen::Vector3d>& dst) {
     const Triangle& qt = q.triangles[pair.query_triangle];

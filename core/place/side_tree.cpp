@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <iterator>
 
 namespace umf::place {
 namespace {
@@ -29,20 +30,47 @@ struct BoundedNearest {
 
 }  // namespace
 
-SideTree::SideTree(std::vector<SideEntry> entries) : entries_(std::move(entries)) {
-  if (entries_.empty()) return;
-  nodes_.reserve(2 * entries_.size() / kLeafSize + 2);
-  build(0, uint32_t(entries_.size()));
-  blocks_.resize(size_t(kBlockDims) * entries_.size());
+SideTree::SideTree(const std::vector<SideEntry>& entries)
+    : SideTree(
+          entries.size(), [&](size_t i) { return entries[i].key; },
+          [&](size_t i) {
+            SideRef r;
+            std::copy(std::begin(entries[i].bits), std::end(entries[i].bits), r.bits);
+            r.frame = entries[i].frame, r.triangle = entries[i].triangle;
+            return r;
+          }) {}
+
+// The keys and an index order first (28 bytes an entry), the tree built by reordering the
+// indices; the keys go into the leaf blocks and are dropped, then the refs are taken in the
+// tree's order (the order and blocks, 32 bytes, with the refs' 32).
+SideTree::SideTree(size_t count, const std::function<TriangleKey(size_t)>& key,
+                   const std::function<SideRef(size_t)>& ref) {
+  if (count == 0) return;
+  std::vector<uint32_t> order(count);
+  {
+    std::vector<TriangleKey> keys(count);
+    for (size_t i = 0; i < count; ++i) keys[i] = key(i), order[i] = uint32_t(i);
+    nodes_.reserve(2 * count / kLeafSize + 2);
+    build(keys, order, 0, uint32_t(count));
+    blocks_.resize(size_t(kBlockDims) * count);
+    forEachLeafEntry([&](float* block, uint32_t count_in_leaf, uint32_t j, uint32_t entry) {
+      for (int d = 0; d < kKeyDims; ++d) block[d * count_in_leaf + j] = keys[order[entry]][d];
+    });
+  }
+  refs_.resize(count);
+  for (size_t i = 0; i < count; ++i) refs_[i] = ref(order[i]);
+  forEachLeafEntry([&](float* block, uint32_t count_in_leaf, uint32_t j, uint32_t entry) {
+    block[kKeyDims * count_in_leaf + j] = std::bit_cast<float>(refs_[entry].frame);
+  });
+}
+
+template <class Visit>
+void SideTree::forEachLeafEntry(Visit visit) {
   for (const Node& node : nodes_) {
     if (node.axis >= 0) continue;
     const uint32_t count = node.end - node.begin;
     float* block = blocks_.data() + size_t(kBlockDims) * node.begin;
-    for (uint32_t j = 0; j < count; ++j) {
-      const SideEntry& e = entries_[node.begin + j];
-      for (int d = 0; d < kKeyDims; ++d) block[d * count + j] = e.key[d];
-      block[kKeyDims * count + j] = std::bit_cast<float>(e.frame);
-    }
+    for (uint32_t j = 0; j < count; ++j) visit(block, count, j, node.begin + j);
   }
 }
 
@@ -56,22 +84,22 @@ uint32_t SideTree::cellOf(const TriangleKey& key) const {
   return index;
 }
 
-uint32_t SideTree::build(uint32_t begin, uint32_t end) {
+uint32_t SideTree::build(const std::vector<TriangleKey>& keys, std::vector<uint32_t>& order,
+                         uint32_t begin, uint32_t end) {
   const auto index = uint32_t(nodes_.size());
   nodes_.push_back({-1, 0.0f, begin, end});
   if (end - begin <= kLeafSize) return index;
-  TriangleKey lo = entries_[begin].key, hi = lo;
+  TriangleKey lo = keys[order[begin]], hi = lo;
   for (uint32_t i = begin + 1; i < end; ++i)
-    lo = lo.cwiseMin(entries_[i].key), hi = hi.cwiseMax(entries_[i].key);
+    lo = lo.cwiseMin(keys[order[i]]), hi = hi.cwiseMax(keys[order[i]]);
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(
-      entries_.begin() + begin, entries_.begin() + mid, entries_.begin() + end,
-      [axis](const SideEntry& a, const SideEntry& b) { return a.key[axis] < b.key[axis]; });
-  const float split = entries_[mid].key[axis];
-  const uint32_t left = build(begin, mid);
-  const uint32_t right = build(mid, end);
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                   [&](uint32_t a, uint32_t b) { return keys[a][axis] < keys[b][axis]; });
+  const float split = keys[order[mid]][axis];
+  const uint32_t left = build(keys, order, begin, mid);
+  const uint32_t right = build(keys, order, mid, end);
   nodes_[index] = {axis, split, left, right};
   return index;
 }

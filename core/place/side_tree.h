@@ -14,13 +14,20 @@ namespace umf::place {
 /// scaled by a weight (the similarity gate's proxy; see BtcConfig::height_key_weight).
 using TriangleKey = Eigen::Matrix<float, 6, 1>;
 
+/// A triangle as it goes into the tree.
 struct SideEntry {
-  TriangleKey key = TriangleKey::Zero();
-  Eigen::Vector3f sides;
+  TriangleKey key = TriangleKey::Zero();  ///< its first three coordinates are the sides
   uint32_t frame = 0, triangle = 0;
+  uint64_t bits[3] = {0, 0, 0};  ///< the vertices' occupancy bits
+};
+
+/// A triangle as the tree keeps it: what a search's caller reads of a neighbour. Its key lives
+/// only in the tree's leaf blocks (at survey scale 10⁷ entries: 32 bytes instead of 56).
+struct SideRef {
   /// The vertices' occupancy bits, kept inline: the similarity gate then needs no access to
   /// the frame's keypoints (a cache miss per neighbour otherwise).
   uint64_t bits[3] = {0, 0, 0};
+  uint32_t frame = 0, triangle = 0;
 };
 
 struct SideNeighbour {
@@ -31,7 +38,11 @@ struct SideNeighbour {
 class SideTree {
  public:
   SideTree() = default;
-  explicit SideTree(std::vector<SideEntry> entries);
+  explicit SideTree(const std::vector<SideEntry>& entries);
+  /// Over `count` entries given by `key(i)` and `ref(i)`, each asked for once: the tree keeps
+  /// no copy of its input, and at its peak holds about 64 bytes per entry (10⁷ at survey scale).
+  SideTree(size_t count, const std::function<TriangleKey(size_t)>& key,
+           const std::function<SideRef(size_t)>& ref);
 
   /// The `k` entries nearest to `key` within `radius` whose sides (the key's first three
   /// coordinates) are within `side_radius` of the key's and whose frame passes `accept`,
@@ -50,8 +61,8 @@ class SideTree {
   /// have close indices): searches made in this order reuse the cells still in the cache.
   uint32_t cellOf(const TriangleKey& key) const;
 
-  const std::vector<SideEntry>& entries() const { return entries_; }
-  size_t size() const { return entries_.size(); }
+  const std::vector<SideRef>& entries() const { return refs_; }
+  size_t size() const { return refs_.size(); }
 
  private:
   struct Node {
@@ -59,15 +70,20 @@ class SideTree {
     float split = 0.0f;
     uint32_t begin = 0, end = 0;  ///< leaf: entry range; inner: children indices
   };
-  uint32_t build(uint32_t begin, uint32_t end);
+  /// The subtree over order[begin, end), which it sorts into the tree's order.
+  uint32_t build(const std::vector<TriangleKey>& keys, std::vector<uint32_t>& order, uint32_t begin,
+                 uint32_t end);
+  /// visit(leaf block, entries in the leaf, index in the leaf, entry index) for every entry.
+  template <class Visit>
+  void forEachLeafEntry(Visit visit);
   template <class Accept>
   void search(const TriangleKey& key, float radius, float side_radius, int k, const Accept& accept,
               std::vector<SideNeighbour>& out) const;
 
-  std::vector<SideEntry> entries_;
+  std::vector<SideRef> refs_;  ///< the entries in the tree's order, without their keys
   static constexpr int kKeyDims = TriangleKey::RowsAtCompileTime;
   static constexpr int kSideDims = 3;  ///< the sorted sides lead the key
-  /// entries_' keys and frames leaf by leaf, one row per key axis and a last row of frames
+  /// The entries' keys and frames leaf by leaf, one row per key axis and a last row of frames
   /// (their bits), so that a leaf scan reads one contiguous block: a leaf [b, e) holds axis d
   /// of entry b + j at 7 b + d (e − b) + j.
   static constexpr int kBlockDims = kKeyDims + 1;

@@ -138,6 +138,37 @@ class TestPlace : public QObject {
     QVERIFY2(pairs > 100, qPrintable(QString::number(pairs)));  // the queries found something
   }
 
+  // The tree owns its entries; one rebuilt after more adds (its entries put back in frame
+  // order) answers exactly as one built from all the frames at once.
+  void databaseGrownAfterAQueryAnswersAsOneBuiltAtOnce() {
+    std::vector<place::BtcDescriptor> frames;
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Vector2f centre(-30.0f + 12.0f * float(i), 5.0f * float(i % 2));
+      frames.push_back(place::extractBtc(
+          submap(scene_, centre, 40.0f, pose(25.0f * float(i), {centre.x(), centre.y(), 0.0f})),
+          {}));
+    }
+    const auto query = place::extractBtc(
+        submap(scene_, {0.0f, 3.0f}, 40.0f, pose(-15.0f, {6.0f, -1.0f, 0.0f})), {});
+    place::BtcDatabase at_once, grown;
+    for (const auto& f : frames) at_once.add(f);
+    for (size_t i = 0; i < 3; ++i) grown.add(frames[i]);
+    const auto early = grown.query(query, [](size_t) { return true; });
+    for (size_t i = 3; i < frames.size(); ++i) grown.add(frames[i]);
+    const auto a = at_once.query(query, [](size_t) { return true; });
+    const auto b = grown.query(query, [](size_t) { return true; });
+    QVERIFY(!a.empty());
+    for (const auto& c : early) QVERIFY(c.frame < 3);
+    QCOMPARE(b.size(), a.size());
+    for (size_t c = 0; c < a.size(); ++c) {
+      QCOMPARE(b[c].frame, a[c].frame);
+      QCOMPARE(b[c].votes, a[c].votes);
+      QCOMPARE(b[c].pairs.size(), a[c].pairs.size());
+      for (size_t p = 0; p < a[c].pairs.size(); ++p)
+        QCOMPARE(b[c].pairs[p].db_triangle, a[c].pairs[p].db_triangle);
+    }
+  }
+
   // Grids merged (the keyframe pass's segments into submaps) hold what one grid of all the
   // points holds: the same voxels in the same order, the same centroids to rounding.
   void mergedVoxelGridsEqualOneGridOfAllPoints() {
