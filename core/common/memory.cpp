@@ -28,10 +28,8 @@ double currentRssMb() {
   return statusFieldMb("VmRSS:");
 }
 
-double releaseFreeMemory() {
-  const double before = currentRssMb();
+void releaseFreeMemory() {
   malloc_trim(0);
-  return before - currentRssMb();
 }
 
 }  // namespace umf

@@ -11,7 +11,7 @@ double currentRssMb();
 
 /// Gives the heap's free pages back to the system (glibc's malloc_trim). After a pass whose
 /// large transient buffers were freed among long-lived ones, their pages otherwise stay
-/// resident; returns the resident MB released.
-double releaseFreeMemory();
+/// resident.
+void releaseFreeMemory();
 
 }  // namespace umf

@@ -40,6 +40,8 @@ struct Keyframe {
   Eigen::Isometry3d T_odom_body = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_odom_submap = Eigen::Isometry3d::Identity();  ///< translation only
   std::vector<Eigen::Vector3f> cloud;  ///< submap points in the submap frame
+  /// Empty once a pipeline run's scene graph is resolved (StagedRun drops it: nothing later
+  /// reads it).
   place::BtcDescriptor descriptor;
 };
 

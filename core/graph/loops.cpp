@@ -133,7 +133,6 @@ LoopDetection detectLoops(const KeyframeSet& set, const place::BtcConfig& btc, c
   StageClock database_clock;
   place::BtcDatabase db(btc);
   size_t triangles = 0;
-  db.reserve(set.keyframes.size());
   for (const auto& kf : set.keyframes)
     db.addShared(kf.descriptor), triangles += kf.descriptor.triangles.size();  // set outlives db
   db.prepare();

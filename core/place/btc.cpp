@@ -412,11 +412,6 @@ size_t BtcDatabase::addShared(const BtcDescriptor& descriptor) {
   return frame;
 }
 
-void BtcDatabase::reserve(size_t frames) {
-  impl_->frames.reserve(frames);
-  impl_->first_triangle.reserve(frames + 1);
-}
-
 void BtcDatabase::prepare() const {
   impl_->currentTree();
 }

@@ -143,8 +143,6 @@ class BtcDatabase {
   /// Adds a descriptor the database does not copy (a survey's descriptors take gigabytes):
   /// it must outlive the database, unchanged.
   size_t addShared(const BtcDescriptor& descriptor);
-  /// Room for this many frames in all.
-  void reserve(size_t frames);
   size_t size() const;
   /// Builds the search tree now (else the first query does): timing and concurrency are then
   /// the queries' own.
