@@ -14,6 +14,7 @@ import sys
 
 METRICS = [
     ("offset_error_ms", "clock-offset error, ms (all sessions)"),
+    ("offset_error_rtk_stage_ms", "the same, of the RTK stage's offset (before the coarse graph)"),
     ("offset_error_unflagged_ms", "clock-offset error, ms (unflagged)"),
     ("rtk_fit_m", "RTK self-check misfit on fixed epochs, m"),
     ("session_ate_m", "session ATE, m (all)"),
@@ -44,7 +45,9 @@ def proving_ground(path):
     print("| metric | n | worst | p95 | median |")
     print("|---|---|---|---|---|")
     for key, label in METRICS:
-        m = summary.get(key, {})
+        if key not in summary:  # runs before the coarse graph corrected offsets lack it
+            continue
+        m = summary[key]
         print(f"| {label} | {m.get('n', 0)} | {number(m.get('worst'))} | "
               f"{number(m.get('p95'))} | {number(m.get('median'))} |")
     print()

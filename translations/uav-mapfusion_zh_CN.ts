@@ -2120,6 +2120,14 @@ Range %1 … %2; changing it redoes the %3 onwards.</source>
         <source>ok, suspect, rtk_rejected (left out of the georeference and the optimisation), rtk_bias_corrected (a constant offset taken off) or rtk_forced; check a rejected session to keep its RTK anyway</source>
         <translation>ok（正常）、suspect（可疑）、rtk_rejected（不参与地理配准和优化）、rtk_bias_corrected（已扣除常量偏移）或 rtk_forced（强制保留）；勾选被拒绝的架次可仍保留其 RTK</translation>
     </message>
+    <message>
+        <source>clock offset of the RTK stage</source>
+        <translation>RTK 阶段的时钟偏移</translation>
+    </message>
+    <message>
+        <source>RTK stage %1 s, corrected by the coarse graph by %2 ms</source>
+        <translation>RTK 阶段 %1 s，粗优化图修正 %2 ms</translation>
+    </message>
 </context>
 <context>
     <name>umf::widgets::GraphView</name>

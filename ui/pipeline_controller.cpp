@@ -179,7 +179,12 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   snap->poses = r.poses;
   snap->warnings = r.warnings;
   snap->stage_timings = r.stage_timings;
-  for (const auto& a : r.rtk) snap->time_offsets_s.push_back(a.ok ? a.offset_s : 0.0);
+  for (size_t s = 0; s < r.rtk.size(); ++s) {
+    snap->time_offsets_s.push_back(r.rtk[s].ok ? r.finalClockOffset(int(s)) : 0.0);
+    const auto correction = r.clock_corrections_by_coarse.find(int(s));
+    snap->clock_corrections_s.push_back(
+        correction != r.clock_corrections_by_coarse.end() ? correction->second : std::nan(""));
+  }
   for (size_t s = 0; s < r.rtk.size(); ++s) {
     snap->rtk_status.push_back(pipeline::rtkStatus(r, int(s)));
     snap->rtk_rejected_by_check.push_back(r.rtk[s].ok && r.rtk[s].rejected);

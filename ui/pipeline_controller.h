@@ -71,8 +71,11 @@ struct RunSnapshot {
   std::vector<eval::PairOverlap> overlap_unoptimised;
   MetricRow metrics;
   std::vector<std::string> warnings;
-  StageTimings stage_timings;           ///< every stage and sub-stage run so far
-  std::vector<double> time_offsets_s;   ///< per session: t_rtk + offset = t_odometry
+  StageTimings stage_timings;  ///< every stage and sub-stage run so far
+  /// Per session: t_rtk + offset = t_odometry, the offset the map uses (the RTK stage's plus
+  /// the coarse graph's correction), and that correction (NaN where it made none).
+  std::vector<double> time_offsets_s;
+  std::vector<double> clock_corrections_s;
   std::vector<std::string> rtk_status;  ///< per session: pipeline::rtkStatus
   /// Per session: the messages of the self-check flags that concern it (empty: none).
   std::vector<std::vector<std::string>> session_flags;

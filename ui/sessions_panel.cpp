@@ -2,6 +2,7 @@
 
 #include <QEvent>
 #include <QHeaderView>
+#include <cmath>
 
 #include "ui/pipeline_controller.h"
 #include "widgets/point_cloud_viewport.h"
@@ -144,9 +145,30 @@ void SessionsPanel::setRun(const RunSnapshot& snapshot, const std::vector<Trajec
       status->setData(Qt::CheckStateRole, QVariant());
     showFlags(r, s < snapshot.session_flags.size() ? snapshot.session_flags[s]
                                                    : std::vector<std::string>{});
+    showOffset(r, snapshot);
   }
   resizeColumnsToContents();
   filling_ = false;
+}
+
+// After the RTK stage the offset the map uses; the coarse graph's correction in the tooltip.
+void SessionsPanel::showOffset(int row, const RunSnapshot& snapshot) {
+  const size_t s = size_t(row);
+  if (snapshot.reached < pipeline::Stage::Rtk || s >= snapshot.time_offsets_s.size() ||
+      s >= snapshot.rtk_status.size() || snapshot.rtk_status[s] == "none")
+    return;
+  auto* cell = item(row, Offset);
+  cell->setText(QString::number(snapshot.time_offsets_s[s], 'f', 4));
+  const double correction =
+      s < snapshot.clock_corrections_s.size() ? snapshot.clock_corrections_s[s] : std::nan("");
+  const QString note = std::isnan(correction)
+                           ? tr("clock offset of the RTK stage")
+                           : tr("RTK stage %1 s, corrected by the coarse graph by %2 ms")
+                                 .arg(snapshot.time_offsets_s[s] - correction, 0, 'f', 4)
+                                 .arg(1e3 * correction, 0, 'f', 1);
+  // The row's flag reasons (showFlags) stay below the note.
+  const QString flags = cell->toolTip();
+  cell->setToolTip(flags.isEmpty() ? note : note + '\n' + flags);
 }
 
 // A flagged session's row turns red, its reasons in the tooltip and the warnings column.

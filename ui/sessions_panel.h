@@ -57,6 +57,7 @@ class SessionsPanel : public QTableWidget {
  private:
   void retranslateHeader();
   void showFlags(int row, const std::vector<std::string>& messages);
+  void showOffset(int row, const RunSnapshot& snapshot);
   std::vector<int> ids_;
   bool filling_ = false;
   widgets::Retranslator texts_{&staticMetaObject};

@@ -91,16 +91,73 @@ std::vector<double> rtkCorrelationCounts(const Track& track, const CoarseConfig&
   return counts;
 }
 
+namespace {
+
+// Where the track's clock correction is estimated: RTK in the graph, an offset with a σ.
+bool estimatesClock(const Track& track, const CoarseConfig& c) {
+  return c.use_rtk && c.estimate_clock_correction && track.clock_sigma_s > 0.0 &&
+         !track.rtk.empty();
+}
+
+void addClockCorrections(ceres::Problem& problem, const Problem& in, const CoarseConfig& c,
+                         Parameters& x, TypedBlocks& blocks) {
+  x.clock.clear(), x.clock_estimated.clear();
+  for (const auto& track : in.tracks) {
+    x.clock.push_back(track.clock_correction_s);
+    x.clock_estimated.push_back(estimatesClock(track, c));
+  }
+  for (size_t t = 0; t < in.tracks.size(); ++t) {
+    problem.AddParameterBlock(&x.clock[t], 1);
+    if (!x.clock_estimated[t]) {
+      problem.SetParameterBlockConstant(&x.clock[t]);
+      continue;
+    }
+    const double sigma = std::max(c.min_clock_sigma_s, in.tracks[t].clock_sigma_s);
+    blocks["clock"].push_back(problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<ClockPriorCost, 1, 1>(new ClockPriorCost{1.0 / sigma}),
+        nullptr, &x.clock[t]));
+    problem.SetParameterLowerBound(&x.clock[t], 0, -c.max_clock_correction_s);
+    problem.SetParameterUpperBound(&x.clock[t], 0, c.max_clock_correction_s);
+  }
+}
+
+void addRtk(ceres::Problem& problem, const Track& track, const CoarseConfig& c, bool estimated,
+            std::vector<PoseBlock>& poses, double* correction, TypedBlocks& blocks) {
+  const Trajectory& odom = *track.odometry;
+  size_t k = 0;
+  const std::vector<double> counts = rtkCorrelationCounts(track, c);
+  for (size_t i = 0; i < track.rtk.size(); ++i) {
+    const RtkObservation& obs = track.rtk[i];
+    while (k + 1 < track.keyframe_scans.size() && track.keyframe_scans[k + 1] <= obs.scan) ++k;
+    const Eigen::Isometry3d T_k_s =
+        odom[track.keyframe_scans[k]].T_world_body.inverse() * odom[obs.scan].T_world_body;
+    Eigen::Matrix3d covariance = obs.covariance;
+    if (estimated)  // the correction's prior carries the offset's σ once, not per scan
+      covariance.diagonal() =
+          (covariance.diagonal() - obs.timing_variance).cwiseMax(0.05 * covariance.diagonal());
+    auto* f = new RtkCost{T_k_s * c.lever_arm, obs.mean, obs.velocity,
+                          sqrtInformation((counts[i] * covariance).inverse())};
+    blocks["rtk"].push_back(problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<RtkCost, 3, 7, 1>(f), new ceres::HuberLoss(c.rtk_huber),
+        poses[track.keyframes[k]].data(), correction));
+  }
+}
+
+}  // namespace
+
 void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
                          const std::vector<Eigen::Isometry3d>& initial, const CoarseConfig& c,
-                         std::vector<PoseBlock>& poses, TypedBlocks& blocks) {
+                         Parameters& x, TypedBlocks& blocks) {
+  auto& poses = x.poses;
   poses.clear();
   for (const auto& T : initial) poses.push_back(toBlock(T));
   for (auto& p : poses)
     problem.AddParameterBlock(
         p.data(), 7,
         new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>());
-  for (const auto& track : in.tracks) {
+  addClockCorrections(problem, in, c, x, blocks);
+  for (size_t t = 0; t < in.tracks.size(); ++t) {
+    const Track& track = in.tracks[t];
     const Trajectory& odom = *track.odometry;
     for (size_t k = 0; k + 1 < track.keyframes.size(); ++k) {
       const Eigen::Isometry3d step = odom[track.keyframe_scans[k]].T_world_body.inverse() *
@@ -120,20 +177,7 @@ void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
                 new GravityCost{up_in_body, 1.0 / c.odometry.sigma_gravity_rad}),
             nullptr, poses[track.keyframes[k]].data()));
       }
-    if (!c.use_rtk) continue;
-    size_t k = 0;
-    const std::vector<double> counts = rtkCorrelationCounts(track, c);
-    for (size_t i = 0; i < track.rtk.size(); ++i) {
-      const RtkObservation& obs = track.rtk[i];
-      while (k + 1 < track.keyframe_scans.size() && track.keyframe_scans[k + 1] <= obs.scan) ++k;
-      const Eigen::Isometry3d T_k_s =
-          odom[track.keyframe_scans[k]].T_world_body.inverse() * odom[obs.scan].T_world_body;
-      auto* f = new RtkCost{T_k_s * c.lever_arm, obs.mean,
-                            sqrtInformation((counts[i] * obs.covariance).inverse())};
-      blocks["rtk"].push_back(problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<RtkCost, 3, 7>(f), new ceres::HuberLoss(c.rtk_huber),
-          poses[track.keyframes[k]].data()));
-    }
+    if (c.use_rtk) addRtk(problem, track, c, x.clock_estimated[t], poses, &x.clock[t], blocks);
   }
   bool any_fixed = false;
   for (const auto& track : in.tracks)
@@ -145,8 +189,9 @@ void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
     problem.SetParameterBlockConstant(poses[0].data());
 }
 
-void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& c,
-              std::vector<PoseBlock>& poses, TypedBlocks& blocks) {
+void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& c, Parameters& x,
+              TypedBlocks& blocks) {
+  auto& poses = x.poses;
   for (const auto& loop : in.loops)
     blocks["loop"].push_back(problem.AddResidualBlock(
         relativeCost(loop.T_a_b, c.loop_information_scale * loop.information),
@@ -190,10 +235,9 @@ class ProgressCallback : public ceres::IterationCallback {
 };
 }  // namespace
 
-void solveInto(ceres::Problem& problem, const TypedBlocks& blocks,
-               const std::vector<PoseBlock>& poses, int max_iterations, ProgressSink& progress,
-               const std::string& message, std::chrono::steady_clock::time_point started,
-               StepResult& out) {
+void solveInto(ceres::Problem& problem, const TypedBlocks& blocks, const Parameters& x,
+               int max_iterations, ProgressSink& progress, const std::string& message,
+               std::chrono::steady_clock::time_point started, StepResult& out) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -212,7 +256,9 @@ void solveInto(ceres::Problem& problem, const TypedBlocks& blocks,
   evaluateTypes(problem, blocks, out.factors, true);
   out.cost_after = summary.final_cost;
   out.iterations = int(summary.iterations.size());
-  for (size_t i = 0; i < poses.size(); ++i) out.keyframe_poses[i] = fromBlock(poses[i]);
+  for (size_t i = 0; i < x.poses.size(); ++i) out.keyframe_poses[i] = fromBlock(x.poses[i]);
+  out.clock_corrections_s = x.clock;
+  out.clock_estimated = x.clock_estimated;
   out.ok = summary.IsSolutionUsable();
   out.message = summary.BriefReport();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -230,14 +276,20 @@ StepResult optimizeCoarse(const Problem& in, const CoarseConfig& c, ProgressSink
     return out;
   }
   ceres::Problem problem;
-  std::vector<PoseBlock> poses;
+  Parameters x;
   TypedBlocks blocks;
-  addPosesOdometryRtk(problem, in, in.keyframe_poses, c, poses, blocks);
-  addLoops(problem, in, c, poses, blocks);
+  addPosesOdometryRtk(problem, in, in.keyframe_poses, c, x, blocks);
+  addLoops(problem, in, c, x, blocks);
   evaluateTypes(problem, blocks, out.factors, false);
   problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
-  solveInto(problem, blocks, poses, c.max_iterations, progress, "coarse pose graph", t0, out);
+  solveInto(problem, blocks, x, c.max_iterations, progress, "coarse pose graph", t0, out);
   return out;
+}
+
+void applyClockCorrections(const StepResult& step, Problem& problem) {
+  if (!step.ok) return;
+  for (size_t t = 0; t < problem.tracks.size() && t < step.clock_corrections_s.size(); ++t)
+    if (step.clock_estimated[t]) problem.tracks[t].clock_correction_s = step.clock_corrections_s[t];
 }
 
 Trajectory correctedScanPoses(const Track& track, const std::vector<Eigen::Isometry3d>& kf_poses) {

@@ -57,19 +57,33 @@ struct GravityCost {
 };
 
 /// RTK position factor: the antenna of a scan, placed from its keyframe through the odometry
-/// in between (T_k_s) and the lever arm, against the GP mean.
+/// in between (T_k_s) and the lever arm, against the GP mean moved by the session's clock
+/// correction δ (a block of its own, constant when not estimated): mean − δ·v.
 struct RtkCost {
   Eigen::Vector3d antenna_in_keyframe;  ///< T_k_s · lever arm
   Eigen::Vector3d mean;
+  Eigen::Vector3d velocity;
   Eigen::Matrix3d sqrt_information;
 
   template <typename T>
-  bool operator()(const T* k, T* residual) const {
+  bool operator()(const T* k, const T* correction, T* residual) const {
     const Eigen::Map<const Eigen::Quaternion<T>> q(k);
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(k + 4);
     const Eigen::Matrix<T, 3, 1> antenna = q * antenna_in_keyframe.template cast<T>() + p;
+    const Eigen::Matrix<T, 3, 1> moved =
+        mean.template cast<T>() - correction[0] * velocity.template cast<T>();
     Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
-    out = sqrt_information.template cast<T>() * (antenna - mean.template cast<T>());
+    out = sqrt_information.template cast<T>() * (antenna - moved);
+    return true;
+  }
+};
+
+/// Zero-mean prior on a session's clock correction, whitened by its σ.
+struct ClockPriorCost {
+  double inverse_sigma;
+  template <typename T>
+  bool operator()(const T* correction, T* residual) const {
+    residual[0] = T(inverse_sigma) * correction[0];
     return true;
   }
 };
@@ -82,12 +96,20 @@ Eigen::MatrixXd sqrtInformation(const Eigen::MatrixXd& information);
 /// Residual blocks by factor type, for the per-type statistics.
 using TypedBlocks = std::map<std::string, std::vector<ceres::ResidualBlockId>>;
 
-/// Adds the pose blocks (product manifold), odometry and RTK factors, and the gauge.
+/// The parameters of a graph: a pose block per keyframe, a clock correction per track.
+struct Parameters {
+  std::vector<PoseBlock> poses;
+  std::vector<double> clock;
+  std::vector<bool> clock_estimated;
+};
+
+/// Adds the pose blocks (product manifold), odometry and RTK factors, the clock corrections
+/// (with their priors where estimated) and the gauge.
 void addPosesOdometryRtk(ceres::Problem& problem, const Problem& in,
                          const std::vector<Eigen::Isometry3d>& initial, const CoarseConfig& config,
-                         std::vector<PoseBlock>& poses, TypedBlocks& blocks);
+                         Parameters& parameters, TypedBlocks& blocks);
 void addLoops(ceres::Problem& problem, const Problem& in, const CoarseConfig& config,
-              std::vector<PoseBlock>& poses, TypedBlocks& blocks);
+              Parameters& parameters, TypedBlocks& blocks);
 
 /// Cost and whitened RMS of each factor type at the current parameter values.
 void evaluateTypes(ceres::Problem& problem, const TypedBlocks& blocks,
@@ -95,10 +117,9 @@ void evaluateTypes(ceres::Problem& problem, const TypedBlocks& blocks,
 
 /// Runs the solver with progress and cancellation and fills `out`: on cancel the poses it
 /// already holds are kept and `cancelled` is set; else the after-statistics, costs, solved
-/// poses and the time since `started`.
-void solveInto(ceres::Problem& problem, const TypedBlocks& blocks,
-               const std::vector<PoseBlock>& poses, int max_iterations, ProgressSink& progress,
-               const std::string& message, std::chrono::steady_clock::time_point started,
-               StepResult& out);
+/// poses and clock corrections and the time since `started`.
+void solveInto(ceres::Problem& problem, const TypedBlocks& blocks, const Parameters& parameters,
+               int max_iterations, ProgressSink& progress, const std::string& message,
+               std::chrono::steady_clock::time_point started, StepResult& out);
 
 }  // namespace umf::optim::detail

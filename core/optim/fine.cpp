@@ -238,10 +238,11 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
   out.mean_thickness_m = thick_n > 0 ? thick_sum / thick_n : 0.0;
 
   ceres::Problem problem;
-  std::vector<PoseBlock> poses;
+  Parameters x;
   TypedBlocks blocks;
-  addPosesOdometryRtk(problem, in, start, graph, poses, blocks);
-  addLoops(problem, in, graph, poses, blocks);
+  addPosesOdometryRtk(problem, in, start, graph, x, blocks);
+  addLoops(problem, in, graph, x, blocks);
+  auto& poses = x.poses;
   for (size_t f = 0; f < frames.size(); ++f) {
     // Associations of this frame: points within `association_m` of their leaf's cluster.
     struct Assoc {
@@ -292,7 +293,7 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
   evaluateTypes(problem, blocks, out.factors, false);
   problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
   ProgressSink solve_progress = progress.child(0.1, 1.0);
-  solveInto(problem, blocks, poses, c.solver_iterations, solve_progress, "fine: planes", t0, out);
+  solveInto(problem, blocks, x, c.solver_iterations, solve_progress, "fine: planes", t0, out);
   return out;
 }
 

@@ -15,7 +15,9 @@
 //   per scan, attached to the keyframe before it through the odometry in between; the
 //   covariance multiplied by the number of factors sharing one correlated receiver error
 //   (CoarseConfig::rtk_wander_correlation_s), so a float episode weighs as the few independent
-//   measurements it holds, not as hundreds;
+//   measurements it holds, not as hundreds; where the RTK stage's clock offset is uncertain,
+//   a per-session correction δ of it is estimated with the poses (the mean moved by −δ·v,
+//   the offset's σ then carried once by δ's prior instead of by every factor);
 // - planes (fine): σ_k = sqrt(mean over the frame's planar points of h(π)²), h(π) = sqrt(λ3) of
 //   the plane cluster; the frame factor counted once per plane cluster the frame touches
 //   (FineConfig::per_cluster).
@@ -35,6 +37,14 @@ struct RtkObservation {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
   /// Float, single or DGNSS solution: its error wanders over seconds instead of being white.
   bool wandering = false;
+  /// The RTK's velocity in W at the scan: a clock-offset error δ moves the mean by δ·v.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  /// The part of `covariance` that is the clock offset's own σ_Δt² v vᵀ (per axis). When the
+  /// graph estimates the offset's correction, the factor leaves it out: the correction's prior
+  /// carries it once for the whole session instead of once per scan.
+  Eigen::Vector3d timing_variance = Eigen::Vector3d::Zero();
+  /// The mean where a clock correction δ (s, added to the RTK stage's offset) puts it.
+  Eigen::Vector3d meanAt(double correction_s) const { return mean - correction_s * velocity; }
 };
 
 struct Track {  ///< one session of the scene
@@ -44,6 +54,11 @@ struct Track {  ///< one session of the scene
   std::vector<size_t> keyframes;         ///< problem-wide keyframe index of each
   std::vector<RtkObservation> rtk;
   bool fixed = false;  ///< the user holds this session: its keyframe poses stay constant
+  /// The RTK stage's clock-offset σ: when > 0 (and CoarseConfig::estimate_clock_correction),
+  /// the coarse graph estimates a correction to that offset, with a zero-mean prior of this σ.
+  double clock_sigma_s = 0.0;
+  /// The correction applied to the RTK means (the coarse graph's, for the fine stage).
+  double clock_correction_s = 0.0;
 };
 
 struct LoopConstraint {
@@ -99,6 +114,13 @@ struct CoarseConfig {
   double rtk_wander_correlation_s = 5.0;
   Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  ///< antenna in the body frame
   int max_iterations = 50;
+  /// Estimate each session's clock-offset correction with the poses. The RTK stage fits the
+  /// offset against the raw odometry, whose drift biases it (tens of ms); in the graph the
+  /// loops and the odometry's local shape hold the poses, and a wrong offset shows as the RTK
+  /// displaced along the track, opposite ways on opposite strips.
+  bool estimate_clock_correction = true;
+  double min_clock_sigma_s = 0.005;      ///< floor of the correction's prior σ
+  double max_clock_correction_s = 0.25;  ///< bound: δ·v must stay a small, linear shift
 };
 
 struct FactorStatistics {
@@ -113,6 +135,9 @@ struct StepResult {
   std::string message;
   std::vector<Eigen::Isometry3d> keyframe_poses;  ///< T_W_body after the step
   std::vector<FactorStatistics> factors;
+  /// Per track: the clock correction after the step (s) and whether it was estimated.
+  std::vector<double> clock_corrections_s;
+  std::vector<bool> clock_estimated;
   double cost_before = 0.0, cost_after = 0.0, seconds = 0.0;
   int iterations = 0;
   // Fine stage only.
@@ -124,6 +149,10 @@ struct StepResult {
 /// RTK, else the first keyframe held constant. On cancel the input poses are returned.
 StepResult optimizeCoarse(const Problem& problem, const CoarseConfig& config,
                           ProgressSink& progress = nullProgress());
+
+/// Writes a solve's clock corrections into the problem's tracks (where it estimated them), so
+/// that later solves and checks of the problem place the RTK where the solve did.
+void applyClockCorrections(const StepResult& step, Problem& problem);
 
 /// Scan poses in W: each keyframe's correction (new pose · old odometry pose⁻¹) interpolated
 /// between keyframes in time and applied to the odometry.

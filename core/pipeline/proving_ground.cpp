@@ -83,6 +83,9 @@ json evaluateSurvey(const std::vector<io::Session>& sessions, double relief_m,
     row["sessions"].push_back(
         {{"name", sessions[s].info.name},
          {"offset_error_ms",
+          a.ok && gt ? 1000 * std::abs(run->finalClockOffset(int(s)) - gt->rtk_time_offset_s)
+                     : std::nan("")},
+         {"offset_error_rtk_stage_ms",
           a.ok && gt ? 1000 * std::abs(a.offset_s - gt->rtk_time_offset_s) : std::nan("")},
          {"rtk_fit_m", a.ok ? a.check.fixed_rmse_m : std::nan("")},
          {"rtk_to_scene_rmse_m", a.ok ? a.residual_rmse_m : std::nan("")},
@@ -124,7 +127,8 @@ json evaluateSurvey(const std::vector<io::Session>& sessions, double relief_m,
 
 // The table the issue asks for: worst / p95 / median of each metric, and the target counts.
 json summariseSurveys(const json& surveys) {
-  std::vector<double> offset, offset_unflagged, ate_session, ate_unflagged, ate_fixed, awd, fit;
+  std::vector<double> offset_rtk_stage, offset, offset_unflagged, ate_session, ate_unflagged,
+      ate_fixed, awd, fit;
   size_t unflagged_over = 0, worse_unflagged = 0, pairs = 0, connected = 0, flat_pairs = 0,
          flat_connected = 0, awd_over = 0, surveys_ok = 0;
   for (const auto& row : surveys) {
@@ -137,6 +141,8 @@ json summariseSurveys(const json& surveys) {
         offset.push_back(s["offset_error_ms"]);
         if (!flagged) offset_unflagged.push_back(s["offset_error_ms"]);
       }
+      if (s.contains("offset_error_rtk_stage_ms") && s["offset_error_rtk_stage_ms"].is_number())
+        offset_rtk_stage.push_back(s["offset_error_rtk_stage_ms"]);
       if (s["rtk_fit_m"].is_number()) fit.push_back(s["rtk_fit_m"]);
       ate_session.push_back(s["ate_m"]);
       if (!flagged) {
@@ -158,6 +164,7 @@ json summariseSurveys(const json& surveys) {
   }
   return {{"surveys", surveys_ok},
           {"offset_error_ms", summary(offset)},
+          {"offset_error_rtk_stage_ms", summary(offset_rtk_stage)},
           {"offset_error_unflagged_ms", summary(offset_unflagged)},
           {"rtk_fit_m", summary(fit)},
           {"session_ate_m", summary(ate_session)},

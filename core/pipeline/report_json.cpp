@@ -175,6 +175,13 @@ std::string reportJson(const std::vector<io::Session>& sessions, const RunResult
       e["time_offset_dtw_s"] = a.offset_dtw_s;
       e["time_offset_refined_s"] = a.offset_refined_s;
       e["time_offset_sigma_s"] = a.offset_sigma_s;
+      // The coarse graph's correction of that offset (null where it did not estimate one) and
+      // the offset the delivered map uses.
+      const auto correction = r.clock_corrections_by_coarse.find(int(s));
+      e["time_offset_graph_correction_s"] = correction != r.clock_corrections_by_coarse.end()
+                                                ? nlohmann::json(correction->second)
+                                                : nlohmann::json(nullptr);
+      e["time_offset_final_s"] = r.finalClockOffset(int(s));
       e["clock_search"] = clockEvidenceJson(a.clock);
       e["rtk_check"] = selfCheckJson(a.check);
       e["gp"] = {{"length_s", a.gp.hyper.length_s},

@@ -128,7 +128,8 @@ void StagedRun::resetTo(Stage stage) {
   eraseTimingsAfter(r, stage);
   std::erase_if(r.flags, [&](const Flag& f) { return f.stage > stage; });
   if (stage <= Stage::Rtk)
-    r.rtk_dropped_by_coarse.clear(), r.rtk_bias_by_coarse.clear(), r.unheld_spans.clear();
+    r.rtk_dropped_by_coarse.clear(), r.rtk_bias_by_coarse.clear(), r.unheld_spans.clear(),
+        r.clock_corrections_by_coarse.clear();
   if (stage == Stage::SceneGraph) {
     // The scene graph's root-frame poses, no RTK, no georeference.
     r.rtk.assign(sessions.size(), {});
@@ -438,7 +439,7 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
       if (const auto fault = options_.injected_clock_error_s.find(int(s));
           fault != options_.injected_clock_error_s.end() && r.rtk[s].ok)
         r.rtk[s] = withClockError({sessions[s].info.name, root_poses[s], sessions[s].rtk}, frame,
-                                  rc, r.rtk[s].offset_s + fault->second);
+                                  rc, r.rtk[s].offset_s + fault->second, r.rtk[s].offset_sigma_s);
       if (!r.rtk[s].ok) r.warnings.push_back(r.rtk[s].message);
       raiseRtkFlags(int(s));
     }
@@ -469,6 +470,12 @@ Expected<void> StagedRun::runRtk(ProgressSink& progress) {
   return {};
 }
 
+double RunResult::finalClockOffset(int s) const {
+  const auto correction = clock_corrections_by_coarse.find(s);
+  return rtk[size_t(s)].offset_s +
+         (correction != clock_corrections_by_coarse.end() ? correction->second : 0.0);
+}
+
 std::vector<const Flag*> RunResult::flagsOf(int s) const {
   std::vector<const Flag*> out;
   for (const auto& f : flags)
@@ -491,7 +498,8 @@ void StagedRun::raiseRtkFlags(int s) {
   const double max_along_m = options_.rtk.clock.max_along_track_sigma_m;
   const double speed = rtk::speedQuantile((*sessions_)[size_t(s)].poses, 0.9);
   const double along_m = a.offset_sigma_s * speed;
-  if (!a.rejected && (a.offset_sigma_s > max_sigma_s || along_m > max_along_m)) {
+  a.offset_uncertain = !a.rejected && (a.offset_sigma_s > max_sigma_s || along_m > max_along_m);
+  if (a.offset_uncertain) {
     char text[320];
     std::snprintf(text, sizeof text,
                   "%s: clock offset uncertain: σ %.0f ms (limit %.0f ms) from %zu RTK-fixed "
@@ -531,9 +539,10 @@ int StagedRun::coarseRtkOutlier(size_t k, const optim::Problem& problem,
     if (c.rtk_factors == 0 || c.inter_loops < 3) continue;
     r.rtk_dropped_by_coarse.push_back(c.session);
     std::vector<size_t> keyframes;
-    const auto without = sceneProblem(*sessions_, r, r.scenes[k], options_.use_rtk,
-                                      options_.fixed_sessions, keyframes);
+    auto without = sceneProblem(*sessions_, r, r.scenes[k], options_.use_rtk,
+                                options_.fixed_sessions, keyframes);
     const auto solved = optim::optimizeCoarse(without, coarseConfig(k), progress);
+    optim::applyClockCorrections(solved, without);
     r.rtk_dropped_by_coarse.pop_back();
     if (!solved.ok) continue;
     const double e = worstLoopError(sessionConsistency(without, solved.keyframe_poses, lever));
@@ -585,6 +594,25 @@ void StagedRun::checkHeldSpans(size_t k) {
   }
 }
 
+void StagedRun::recordClockCorrections(size_t k, const optim::Problem& problem) {
+  const auto& step = result_.scenes[k].coarse;
+  const double bound = options_.coarse.max_clock_correction_s;
+  for (size_t t = 0; t < problem.tracks.size() && t < step.clock_estimated.size(); ++t) {
+    if (!step.clock_estimated[t]) continue;
+    const int s = problem.tracks[t].session;
+    const double correction = problem.tracks[t].clock_correction_s;
+    result_.clock_corrections_by_coarse[s] = correction;
+    if (std::abs(correction) < 0.95 * bound) continue;
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "%s: the coarse graph moved the clock offset by %.0f ms, to its bound of "
+                  "%.0f ms: the RTK stage's offset is further off than the graph can correct",
+                  (*sessions_)[size_t(s)].info.name.c_str(), 1e3 * correction, 1e3 * bound);
+    raiseFlag(
+        {"clock_offset_uncertain", s, -1, 1e3 * std::abs(correction), "ms", text, Stage::Coarse});
+  }
+}
+
 optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
   optim::CoarseConfig cc = options_.coarse;
   cc.use_rtk = options_.use_rtk && result_.scenes[scene].georeferenced;
@@ -593,6 +621,7 @@ optim::CoarseConfig StagedRun::coarseConfig(size_t scene) const {
 
 optim::CoarseConfig StagedRun::fineGraphConfig(size_t scene) const {
   optim::CoarseConfig graph = coarseConfig(scene);
+  graph.estimate_clock_correction = false;  // held at the coarse graph's
   graph.rtk_fixed_correlation_s = options_.fine.rtk_fixed_correlation_s;
   return graph;
 }
@@ -614,6 +643,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
     auto sub = progress.child(double(k) / double(r.scenes.size()),
                               double(k + 1) / double(r.scenes.size()));
     scene.coarse = optim::optimizeCoarse(state->problems.back(), coarseConfig(k), sub);
+    optim::applyClockCorrections(scene.coarse, state->problems.back());
     // A session whose RTK pulls against its loops is solved again without its RTK, one at a
     // time, while the loops tie it to sessions whose RTK agrees.
     for (size_t round = 1; round < scene.sessions.size() && scene.coarse.ok; ++round) {
@@ -624,6 +654,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
         state->problems.back() = sceneProblem(*sessions_, r, scene, options_.use_rtk,
                                               options_.fixed_sessions, scene.keyframes);
         scene.coarse = optim::optimizeCoarse(state->problems.back(), coarseConfig(k), sub);
+        optim::applyClockCorrections(scene.coarse, state->problems.back());
       };
       r.rtk_dropped_by_coarse.push_back(outlier);
       solve();
@@ -653,6 +684,7 @@ Expected<void> StagedRun::runCoarse(ProgressSink& progress) {
         raiseFlag({"rtk_bias_corrected", outlier, -1, bias.norm(), "m", text, Stage::Coarse});
       }
     }
+    if (scene.coarse.ok) recordClockCorrections(k, state->problems.back());
     if (scene.coarse.ok)
       scene.consistency = sessionConsistency(state->problems.back(), scene.coarse.keyframe_poses,
                                              options_.coarse.lever_arm);

@@ -134,6 +134,12 @@ struct RunResult {
   std::vector<int> rtk_dropped_by_coarse;
   /// Sessions whose RTK the coarse stage found offset by a constant (ENU, m) and corrected.
   std::map<int, Eigen::Vector3d> rtk_bias_by_coarse;
+  /// Sessions whose clock offset the coarse graph corrected: the correction (s), added to the
+  /// RTK stage's offset (rtk[s].offset_s) and applied to its RTK in the fine stage.
+  std::map<int, double> clock_corrections_by_coarse;
+  /// The clock offset a session's RTK is finally used at: the RTK stage's plus the coarse
+  /// graph's correction.
+  double finalClockOffset(int s) const;
   /// Per session after the coarse solve: the stretches held by no fixed RTK and no loop, with
   /// the error its odometry may have there (empty before the coarse stage or without RTK).
   std::vector<std::vector<eval::UnheldSpan>> unheld_spans;
@@ -214,6 +220,9 @@ class StagedRun {
                        ProgressSink& progress);
   /// After scene k's coarse solve: its sessions' unheld spans, flagged above the limit.
   void checkHeldSpans(size_t k);
+  /// The coarse graph's clock corrections of scene k's sessions into the result; a correction
+  /// at its bound is a clock_offset_uncertain flag (the offset is further off than it can fix).
+  void recordClockCorrections(size_t k, const optim::Problem& problem);
   optim::CoarseConfig coarseConfig(size_t scene) const;
   bool reusableOwnRtk(size_t session, const rtk::TimeAlignmentConfig& config) const;
   /// The fine stage's odometry, loop and RTK factors: the coarse graph's, with the fine

@@ -70,7 +70,8 @@ Expected<void> writeRunOutputs(const std::vector<io::Session>& sessions, RunResu
   if (output.write_map) {
     const std::vector<MapGroup> groups = mapGroups(r, sessions.size());
     std::vector<double> offsets;  // the RTK clock offsets give the LAS its GPS time
-    for (const auto& a : r.rtk) offsets.push_back(a.ok ? a.offset_s : 0.0);
+    for (size_t s = 0; s < r.rtk.size(); ++s)
+      offsets.push_back(r.rtk[s].ok ? r.finalClockOffset(int(s)) : 0.0);
     for (size_t g = 0; g < groups.size(); ++g) {
       const auto inputs = exporter::mapInputs(sessions, r.poses, offsets, groups[g].sessions);
       exporter::MapExportOptions mo = output.map;

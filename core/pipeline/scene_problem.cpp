@@ -80,12 +80,20 @@ optim::Problem sceneProblem(const std::vector<io::Session>& sessions, const RunR
         bias != r.rtk_bias_by_coarse.end() ? bias->second : Eigen::Vector3d::Zero();
     // Inside a dropout the GP only interpolates between the fixes on either side, and its
     // predictions there are one correlated guess, not measurements; the odometry bridges it.
-    if (rtkUsedByCoarse(r, scene, use_rtk, s))
+    if (rtkUsedByCoarse(r, scene, use_rtk, s)) {
+      const auto velocity = rtk::predictionVelocities(a.predictions);
+      const double sigma2 = a.offset_sigma_s * a.offset_sigma_s;
       for (size_t i = 0; i < a.predictions.size(); ++i)
         if (a.predictions[i].valid && !a.predictions[i].in_gap)
           track.rtk.push_back({i, a.predictions[i].mean - shift,
                                a.predictions[i].variance.asDiagonal(),
-                               a.predictions[i].fix != io::FixType::RtkFixed});
+                               a.predictions[i].fix != io::FixType::RtkFixed, velocity[i],
+                               sigma2 * velocity[i].cwiseAbs2()});
+      // Only an uncertain offset is corrected in the graph: there the odometry's shape, which
+      // decides the correction, biases it by a few ms (3–8 ms on the presets, whose RTK-stage
+      // offsets are 0–4 ms off), which is worth it only against a larger σ.
+      if (a.offset_uncertain) track.clock_sigma_s = a.offset_sigma_s;
+    }
     problem.tracks.push_back(std::move(track));
   }
   for (const auto& loop : r.scene_graph.loops) {
@@ -155,8 +163,10 @@ Eigen::Isometry3d startWindowFrameChange(const Trajectory& odometry, const Traje
 }
 
 rtk::SessionRtkResult withClockError(const rtk::SessionRtkInput& input, const io::EnuFrame& frame,
-                                     rtk::TimeAlignmentConfig config, double offset_s) {
+                                     rtk::TimeAlignmentConfig config, double offset_s,
+                                     double sigma_s) {
   config.estimate_offset = false, config.nominal_offset_s = offset_s;
+  config.nominal_offset_sigma_s = sigma_s;
   auto result = rtk::alignSessionRtk(input, frame, config);
   result.rejected = result.ok && result.check.suspect;
   if (result.rejected)
@@ -196,7 +206,8 @@ std::vector<SessionConsistency> sessionConsistency(const optim::Problem& p,
     const Trajectory scans = optim::correctedScanPoses(track, poses);
     double sum = 0.0;
     for (const auto& obs : track.rtk) {
-      const Eigen::Vector3d r = scans[obs.scan].T_world_body * lever_arm - obs.mean;
+      const Eigen::Vector3d r =
+          scans[obs.scan].T_world_body * lever_arm - obs.meanAt(track.clock_correction_s);
       sum += r.dot(obs.covariance.ldlt().solve(r)) / 3.0;
     }
     out[t].rtk_factors = track.rtk.size();

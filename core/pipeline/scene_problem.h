@@ -33,9 +33,11 @@ Eigen::Isometry3d startWindowFrameChange(const Trajectory& odometry, const Traje
                                          const Eigen::Isometry3d& rigid);
 
 /// The RTK alignment at a given (wrong) clock offset, judged by the self-check as if the
-/// estimator had returned it (the fault injection of the robustness benchmark).
+/// estimator had returned it with σ `sigma_s` (the fault injection of the robustness
+/// benchmark): that σ is carried into the predictions as the estimator's would be.
 rtk::SessionRtkResult withClockError(const rtk::SessionRtkInput& input, const io::EnuFrame& frame,
-                                     rtk::TimeAlignmentConfig config, double offset_s);
+                                     rtk::TimeAlignmentConfig config, double offset_s,
+                                     double sigma_s);
 
 /// The scan poses of every session of the problem after a solve of its keyframes.
 void applyScenePoses(const optim::Problem& problem, const std::vector<Eigen::Isometry3d>& kf_poses,

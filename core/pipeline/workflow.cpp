@@ -126,7 +126,7 @@ Solution solutionOf(const RunResult& r, size_t session_count) {
   s.origin = r.origin, s.has_origin = r.has_origin;
   s.groups = mapGroups(r, session_count);
   for (size_t k = 0; k < session_count; ++k)
-    s.offsets_s.push_back(k < r.rtk.size() && r.rtk[k].ok ? r.rtk[k].offset_s : 0.0);
+    s.offsets_s.push_back(k < r.rtk.size() && r.rtk[k].ok ? r.finalClockOffset(int(k)) : 0.0);
   s.poses = r.poses;
   return s;
 }

@@ -286,14 +286,15 @@ std::string sessionsSection(const json& r, const json* figures) {
     rows += row({xmlEscaped(textAt(s, "name")), number(numberAt(s, "id"), "%.0f"),
                  number(numberAt(s, "scans"), "%.0f"), fixSharesText(s),
                  xmlEscaped(textAt(s, "rtk_status", "none")),
-                 number(numberAt(s, "time_offset_s"), "%.4f"),
+                 number(numberAt(s, "time_offset_final_s", numberAt(s, "time_offset_s")), "%.4f"),
                  number(1e3 * numberAt(s, "time_offset_sigma_s"), "%.1f"),
+                 number(1e3 * numberAt(s, "time_offset_graph_correction_s"), "%+.1f"),
                  cm(numberAt(s, "rtk_to_scene_rmse_m"))});
-  std::string out =
-      "<h2>Sessions and RTK</h2>\n" +
-      table({"session", "id", "scans", "RTK epochs: fixed / float / single (%)", "RTK status",
-             "clock offset (s)", "offset σ (ms)", "RTK-to-scene RMSE (cm)"},
-            rows);
+  std::string out = "<h2>Sessions and RTK</h2>\n" +
+                    table({"session", "id", "scans", "RTK epochs: fixed / float / single (%)",
+                           "RTK status", "clock offset (s)", "offset σ (ms)",
+                           "coarse-graph correction (ms)", "RTK-to-scene RMSE (cm)"},
+                          rows);
   if (!figures) return out + kNoFigures;
   for (const auto& series : arrayAt(*figures, "rtk")) out += rtkFigure(series);
   return out;

@@ -119,8 +119,7 @@ GpConfig gpConfigFor(const GpConfig& config, const std::vector<io::RtkSample>& r
   return out;
 }
 
-void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s) {
-  if (sigma_s <= 0.0 || predictions.size() < 2) return;
+std::vector<Eigen::Vector3d> predictionVelocities(const std::vector<GpPrediction>& predictions) {
   std::vector<Eigen::Vector3d> velocity(predictions.size(), Eigen::Vector3d::Zero());
   for (size_t i = 0; i < predictions.size(); ++i) {
     const size_t a = i > 0 ? i - 1 : i, b = std::min(i + 1, predictions.size() - 1);
@@ -128,6 +127,12 @@ void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s) {
     if (dt > 0.0 && predictions[a].valid && predictions[b].valid)
       velocity[i] = (predictions[b].mean - predictions[a].mean) / dt;
   }
+  return velocity;
+}
+
+void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s) {
+  if (sigma_s <= 0.0 || predictions.size() < 2) return;
+  const std::vector<Eigen::Vector3d> velocity = predictionVelocities(predictions);
   for (size_t i = 0; i < predictions.size(); ++i)
     predictions[i].variance += sigma_s * sigma_s * velocity[i].cwiseAbs2();
 }
@@ -148,7 +153,7 @@ double speedQuantile(const Trajectory& poses, double q) {
 }
 
 double offsetSigma(const TimeAlignmentConfig& c) {
-  if (!c.estimate_offset) return 0.0;
+  if (!c.estimate_offset) return c.nominal_offset_sigma_s;
   return c.refine ? c.refined_offset_sigma_s : c.dtw_offset_sigma_s;
 }
 

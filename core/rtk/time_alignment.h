@@ -30,9 +30,10 @@ struct TimeAlignmentConfig {
   double dtw_window_s = 8.0;
   DtwConfig dtw;
   GpConfig gp;
-  bool estimate_offset = true;    ///< false: RTK used with its raw timestamps …
-  double nominal_offset_s = 0.0;  ///< … plus this known offset (GPS−UTC leap seconds)
-  bool refine = true;             ///< sub-sample refinement of the DTW offset
+  bool estimate_offset = true;          ///< false: RTK used with its raw timestamps …
+  double nominal_offset_s = 0.0;        ///< … plus this known offset (GPS−UTC leap seconds)
+  double nominal_offset_sigma_s = 0.0;  ///< σ of that given offset (0: exact)
+  bool refine = true;                   ///< sub-sample refinement of the DTW offset
   double refine_half_range_s = 0.12;
   double refine_window_s = 8.0;  ///< seconds of motion the refinement compares
   double hover_lead_s = 3.0;     ///< samples before the motion start in the refinement / SVD
@@ -76,12 +77,18 @@ struct SessionRtkResult {
   /// coarse graph (loops attach the session to the others) unless the user forces it in.
   bool rejected = false;
   bool forced = false;  ///< the user kept a rejected session's RTK (set by the pipeline)
+  /// Its σ_Δt or σ_Δt × speed over the configured limits (set by the pipeline, which flags it
+  /// clock_offset_uncertain): the coarse graph then corrects the offset with the poses.
+  bool offset_uncertain = false;
   /// Whether the georeference and the factor graphs may use this session's RTK.
   bool usable() const { return ok && (!rejected || forced); }
 };
 
-/// Adds σ_Δt² v_a² per axis to each prediction's variance, v from the neighbouring
-/// predictions' means (central differences; predictions ordered by time).
+/// The RTK's velocity at each prediction: central differences of the neighbouring
+/// predictions' means (predictions ordered by time; zero where a neighbour is not valid).
+std::vector<Eigen::Vector3d> predictionVelocities(const std::vector<GpPrediction>& predictions);
+
+/// Adds σ_Δt² v_a² per axis to each prediction's variance, v from predictionVelocities.
 void addTimingVariance(std::vector<GpPrediction>& predictions, double sigma_s);
 
 /// The GP configuration for a receiver's log: a query counts as in a gap when it is farther

@@ -3,6 +3,7 @@
 // gets a check box to keep that RTK (the decision goes to the project as one undo step).
 #include <QSignalSpy>
 #include <QtTest>
+#include <cmath>
 
 #include "support/screenshot.h"
 #include "ui/overlay_lines.h"
@@ -77,6 +78,30 @@ class TestSessionsPanel : public QObject {
     QVERIFY(test::near(rowColor(1), red, 30));
     QVERIFY(test::near(rowColor(3), red, 30));
     QVERIFY(!test::near(rowColor(0), red, 30));
+  }
+
+  // After a run the Offset column shows the offset the map uses; where the coarse graph
+  // corrected it, the tooltip gives the RTK stage's offset and the correction.
+  void theOffsetColumnShowsTheCorrectedOffset() {
+    ui::SessionsPanel panel;
+    panel.setSessions(summaries());
+    QCOMPARE(panel.item(1, ui::SessionsPanel::Offset)->text(), QStringLiteral("18.3000"));
+    ui::RunSnapshot snap;
+    snap.reached = pipeline::Stage::Coarse;
+    snap.session_ids = {1, 2, 3, 4};
+    snap.graph.scene_of_session = {0, 0, 0, 0};
+    snap.rtk_status = {"ok", "ok", "ok", "none"};
+    snap.rtk_rejected_by_check = {false, false, false, false};
+    snap.session_flags.assign(4, {});
+    snap.time_offsets_s = {18.3, 18.3125, 18.3, 0.0};
+    snap.clock_corrections_s = {std::nan(""), 0.0125, std::nan(""), std::nan("")};
+    panel.setRun(snap, {});
+    const auto* corrected = panel.item(1, ui::SessionsPanel::Offset);
+    QCOMPARE(corrected->text(), QStringLiteral("18.3125"));
+    QVERIFY2(corrected->toolTip().contains("18.3000") && corrected->toolTip().contains("12.5 ms"),
+             qPrintable(corrected->toolTip()));
+    QVERIFY(!panel.item(0, ui::SessionsPanel::Offset)->toolTip().contains("corrected"));
+    QCOMPARE(panel.item(3, ui::SessionsPanel::Offset)->text(), QStringLiteral("18.3000"));
   }
 
   // A weakly held stretch is drawn orange over its session's trajectory in the viewport, and

@@ -73,6 +73,84 @@ double floatEpisodeError(const Scenario& s, const optim::CoarseConfig& config) {
   return std::sqrt(sum2 / double(kFloatTo - kFloatFrom));
 }
 
+// A lawn-mower flight: 60 m strips 20 m apart, flown back and forth at 8 m/s, joined by
+// half-circle turns; position and heading at time t.
+struct Mower {
+  static constexpr double kStrip = 60.0, kRadius = 10.0;
+  static double period() { return (kStrip + M_PI * kRadius) / kSpeed; }
+  static Eigen::Isometry3d pose(double t) {
+    const double leg = kStrip / kSpeed;
+    const int k = int(std::floor(t / period()));
+    const double u = t - k * period();
+    const double y0 = 2.0 * kRadius * k, dir = (k % 2 == 0) ? 1.0 : -1.0;
+    const double x_start = dir > 0 ? 0.0 : kStrip;
+    Eigen::Vector3d p;
+    double yaw;
+    if (u < leg) {
+      p = {x_start + dir * kSpeed * u, y0, 50.0}, yaw = dir > 0 ? 0.0 : M_PI;
+    } else {  // the turn about (x_end, y0 + R), counter-clockwise at the east end
+      const double a = (u - leg) * kSpeed / kRadius;  // angle travelled
+      const double x_end = x_start + dir * kStrip;
+      p = {x_end + dir * kRadius * std::sin(a), y0 + kRadius - kRadius * std::cos(a), 50.0};
+      yaw = (dir > 0 ? 0.0 : M_PI) + dir * a;
+    }
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = p;
+    return T;
+  }
+};
+
+// The mower flown for `seconds`, odometry 0.3 % long with a yaw drift of 0.5°/min, RTK fixed
+// at 2 cm but timed `clock_error_s` late: each scan gets the position of t + clock_error_s.
+Scenario makeMowerScenario(double clock_error_s, double seconds) {
+  Scenario s;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const size_t scans = size_t(seconds * kRate);
+  const Eigen::Vector3d start = Mower::pose(0.0).translation();
+  for (size_t i = 0; i < scans; ++i) {
+    const double t = double(i) / kRate;
+    const Eigen::Isometry3d truth = Mower::pose(t);
+    const Eigen::AngleAxisd drift(0.5 * M_PI / 180.0 * t / 60.0, Eigen::Vector3d::UnitZ());
+    StampedPose p;
+    p.t_s = t;
+    p.T_world_body.linear() = drift * truth.linear();
+    p.T_world_body.translation() = start + drift * (kOdometryScale * (truth.translation() - start));
+    s.odometry.push_back(p);
+  }
+  optim::Track track;
+  track.odometry = &s.odometry;
+  for (size_t i = 0; i < scans; i += 10) {
+    track.keyframe_scans.push_back(i);
+    track.keyframes.push_back(s.problem.keyframe_poses.size());
+    s.problem.keyframe_poses.push_back(s.odometry[i].T_world_body);
+  }
+  for (size_t i = 0; i < scans; ++i) {
+    const double t = double(i) / kRate;
+    optim::RtkObservation obs;
+    obs.scan = i;
+    obs.mean = Mower::pose(t + clock_error_s).translation() +
+               0.02 * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    obs.velocity =
+        (Mower::pose(t + 0.05).translation() - Mower::pose(t - 0.05).translation()) / 0.1;
+    obs.covariance = 0.02 * 0.02 * Eigen::Matrix3d::Identity();
+    track.rtk.push_back(obs);
+  }
+  track.clock_sigma_s = 0.03;
+  s.problem.tracks.push_back(std::move(track));
+  return s;
+}
+
+double trackError(const Scenario& s, const optim::StepResult& result) {
+  const Trajectory poses = optim::correctedScanPoses(s.problem.tracks[0], result.keyframe_poses);
+  double sum2 = 0.0;
+  for (size_t i = 0; i < poses.size(); ++i)
+    sum2 += (poses[i].T_world_body.translation() - Mower::pose(poses[i].t_s).translation())
+                .squaredNorm();
+  return std::sqrt(sum2 / double(poses.size()));
+}
+
 }  // namespace
 
 class TestCoarse : public QObject {
@@ -139,6 +217,40 @@ class TestCoarse : public QObject {
           with_gravity, without);
     QVERIFY(without > 0.05);
     QVERIFY(with_gravity < 0.3 * without);
+  }
+  // RTK timed 40 ms late moves every strip 0.32 m along its direction of flight, opposite
+  // ways on the outbound and return strips; the odometry holds the strips' spacing through
+  // the turns, so the graph sees the shift as a clock error and takes it out.
+  void coarseGraphCorrectsTheClockOffset() {
+    const double error_s = 0.04, seconds = 120.0;
+    const Scenario s = makeMowerScenario(error_s, seconds);
+    optim::CoarseConfig estimating, held;
+    held.estimate_clock_correction = false;
+    const auto corrected = optim::optimizeCoarse(s.problem, estimating);
+    const auto uncorrected = optim::optimizeCoarse(s.problem, held);
+    QVERIFY(corrected.ok && uncorrected.ok);
+    QCOMPARE(corrected.clock_estimated.size(), size_t(1));
+    QVERIFY(corrected.clock_estimated[0]);
+    QVERIFY(!uncorrected.clock_estimated[0]);
+    const double correction = corrected.clock_corrections_s[0];
+    const double e_corrected = trackError(s, corrected);
+    const double e_held = trackError(s, uncorrected);
+    qInfo("clock correction %.1f ms (error %.0f ms); track RMS %.3f m corrected, %.3f m held",
+          1e3 * correction, 1e3 * error_s, e_corrected, e_held);
+    QVERIFY(std::abs(correction - error_s) < 0.004);
+    QCOMPARE(uncorrected.clock_corrections_s[0], 0.0);
+    QVERIFY(e_corrected < 0.05);
+    QVERIFY(e_held > 2.0 * e_corrected);
+  }
+
+  // On a correctly timed RTK the correction stays near zero and the track as good.
+  void correctClockIsLeftAlone() {
+    const Scenario s = makeMowerScenario(0.0, 120.0);
+    const auto result = optim::optimizeCoarse(s.problem, optim::CoarseConfig{});
+    QVERIFY(result.ok);
+    qInfo("clock correction on a right clock: %.2f ms", 1e3 * result.clock_corrections_s[0]);
+    QVERIFY(std::abs(result.clock_corrections_s[0]) < 0.003);
+    QVERIFY(trackError(s, result) < 0.05);
   }
 };
 

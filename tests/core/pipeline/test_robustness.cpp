@@ -17,6 +17,8 @@
 
 using namespace umf;
 
+constexpr double kInjectedClockErrorS = 0.02;
+
 class TestRobustness : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
@@ -182,6 +184,31 @@ class TestRobustness : public QObject {
                   .startsWith(QString::fromStdString(sessions_[size_t(s)].info.name)));
       QVERIFY(o.run.rtk[size_t(s)].usable());  // weighted by its σ, not left out
     }
+  }
+
+  // Session 1's offset pushed by a few tens of ms (less than the self-check rejects) and every
+  // offset declared uncertain: the coarse graph corrects it with the poses, so that the map
+  // uses an offset nearer the truth than the RTK stage's, and the session ends as near the
+  // truth as on the clean run.
+  void theCoarseGraphCorrectsAnUncertainOffset() {
+    pipeline::RunOptions options;
+    options.rtk.clock.max_offset_sigma_s = 0.001;
+    options.injected_clock_error_s[1] = kInjectedClockErrorS;
+    const auto o = runWith(sessions_, options);
+    const auto& a = o.run.rtk[1];
+    qInfo("session 1: usable %d, uncertain %d, check ratio %.1f", a.usable(), a.offset_uncertain,
+          a.check.ratio);
+    QVERIFY(a.usable() && a.offset_uncertain);
+    QVERIFY(o.run.clock_corrections_by_coarse.count(1));
+    const double before = std::abs(a.offset_s - truth_[1].rtk_time_offset_s);
+    const double after = std::abs(o.run.finalClockOffset(1) - truth_[1].rtk_time_offset_s);
+    qInfo(
+        "session 1: offset %.1f ms off after the RTK stage, %.1f ms after the coarse graph; "
+        "ATE %.3f m (clean %.3f m)",
+        1e3 * before, 1e3 * after, o.ate_m[1], clean_ate_[1]);
+    QVERIFY(before > 0.8 * kInjectedClockErrorS);
+    QVERIFY(after < 0.4 * before);
+    QVERIFY(o.ate_m[1] < 1.5 * clean_ate_[1] + 0.01);
   }
 
   // Session 2's RTK falls back to float (metres of wander, σ 0.3 m) from 40 % of its flight on,

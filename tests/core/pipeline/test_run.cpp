@@ -163,6 +163,10 @@ class TestRun : public QObject {
       QVERIFY(r->rtk[s].ok);
       const double err = std::abs(r->rtk[s].offset_s - truth_[s].rtk_time_offset_s);
       QVERIFY2(err < 0.025, qPrintable(QString("%1: %2 ms").arg(s).arg(err * 1000)));
+      // A certain offset is the one the map uses: the coarse graph corrects uncertain ones only.
+      QVERIFY(!r->rtk[s].offset_uncertain);
+      QVERIFY(!r->clock_corrections_by_coarse.count(int(s)));
+      QCOMPARE(r->finalClockOffset(int(s)), r->rtk[s].offset_s);
     }
     const auto truth = truthIn(r->origin);
     const auto raw = eval::trajectoryError(r->initial_poses, truth);
@@ -192,6 +196,9 @@ class TestRun : public QObject {
     QCOMPARE(j["sessions"].size(), sessions_.size());
     QVERIFY(std::abs(j["sessions"][0]["time_offset_s"].get<double>() -
                      truth_[0].rtk_time_offset_s) < 0.025);
+    const auto& first = j["sessions"][0];
+    QVERIFY(first["time_offset_graph_correction_s"].is_null());
+    QCOMPARE(first["time_offset_final_s"].get<double>(), first["time_offset_s"].get<double>());
     QCOMPARE(j["loops"][0]["T_a_b"].size(), size_t(16));
     QVERIFY(j["timings_s"].contains("coarse") && j["timings_s"].contains("fine"));
     checkStageTimings(j["stage_timings"], *r, sessions_);

@@ -30,6 +30,8 @@ nlohmann::json sampleReport(size_t checkpoints) {
          {"scans", 600},
          {"rtk_status", "ok"},
          {"time_offset_s", 18.3409},
+         {"time_offset_graph_correction_s", -0.0043},
+         {"time_offset_final_s", 18.3366},
          {"time_offset_sigma_s", 0.0021},
          {"rtk_to_scene_rmse_m", 0.0467},
          {"rtk_fixes",
@@ -119,7 +121,7 @@ class TestAccuracyReport : public QObject {
     for (const char* expected :
          {"2.8</td>", "4.8</td>", "5.5</td>", "2.3</td>", "1.2</td>", "meets 5.0 cm",
           "does not meet</b> 4.0 cm", "clock_offset_uncertain", "fine.max_iterations", "EPSG:32650",
-          "18.3409", "2 loops accepted, 2 rejected",
+          "18.3366</td>", "-4.3</td>", "2 loops accepted, 2 rejected",
           "0 loops added, 1 accepted (RANSAC cannot overrule them), 1 rejected", "1200: 96 / 3 / 1",
           "Map sharpness", "<td>36.1</td>"})
       QVERIFY2(text.contains(expected), expected);
