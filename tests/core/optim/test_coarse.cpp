@@ -25,6 +25,15 @@ struct Scenario {
   optim::Problem problem;
 };
 
+// Every `stride`-th scan of the scenario's odometry a keyframe of `track`, at its odometry pose.
+void addKeyframes(Scenario& s, optim::Track& track, size_t stride) {
+  for (size_t i = 0; i < s.odometry.size(); i += stride) {
+    track.keyframe_scans.push_back(i);
+    track.keyframes.push_back(s.problem.keyframe_poses.size());
+    s.problem.keyframe_poses.push_back(s.odometry[i].T_world_body);
+  }
+}
+
 // Odometry that drifts 0.3 % in scale; RTK fixed at 2 cm except a float episode that sits on a
 // smooth bias of up to 0.9 m while it reports 0.25 m (as receivers do).
 Scenario makeScenario() {
@@ -39,11 +48,7 @@ Scenario makeScenario() {
   }
   optim::Track track;
   track.odometry = &s.odometry;
-  for (size_t i = 0; i < kScans; i += 20) {
-    track.keyframe_scans.push_back(i);
-    track.keyframes.push_back(s.problem.keyframe_poses.size());
-    s.problem.keyframe_poses.push_back(s.odometry[i].T_world_body);
-  }
+  addKeyframes(s, track, 20);
   for (size_t i = 0; i < kScans; ++i) {
     const bool wandering = i >= kFloatFrom && i < kFloatTo;
     const double sigma = wandering ? 0.25 : 0.02;
@@ -121,11 +126,7 @@ Scenario makeMowerScenario(double clock_error_s, double seconds) {
   }
   optim::Track track;
   track.odometry = &s.odometry;
-  for (size_t i = 0; i < scans; i += 10) {
-    track.keyframe_scans.push_back(i);
-    track.keyframes.push_back(s.problem.keyframe_poses.size());
-    s.problem.keyframe_poses.push_back(s.odometry[i].T_world_body);
-  }
+  addKeyframes(s, track, 10);
   for (size_t i = 0; i < scans; ++i) {
     const double t = double(i) / kRate;
     optim::RtkObservation obs;
