@@ -1,10 +1,13 @@
 #include "optim/fine.h"
 
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_sort.h>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 #include "optim/factors.h"
@@ -48,23 +51,29 @@ struct PlaneMap {
 
 using PointRef = std::pair<uint32_t, uint32_t>;  // frame, point
 
+// The leaves one root voxel splits into, with the (frame, point, leaf) of their points; leaf
+// indices local to the root until the roots are merged in key order.
+struct RootLeaves {
+  std::vector<Leaf> leaves;
+  std::vector<std::array<uint32_t, 3>> points;
+};
+
 struct Builder {
   const std::vector<std::vector<Eigen::Vector3d>>& world;
   const FineConfig& c;
   double planarity;
-  PlaneMap& map;
 
   void split(const std::vector<PointRef>& refs, const Eigen::Vector3d& lo, double size, int depth,
-             place::VoxelKey root) {
+             place::VoxelKey root, RootLeaves& out) const {
     if (int(refs.size()) < c.min_points) return;
     Moments m;
     for (const auto& [f, i] : refs) m.add(world[f][i]);
     Eigen::Vector3d values, normal;
     m.eigen(values, normal);
     if (std::sqrt(values[0]) < planarity && values[1] > 4.0 * values[0]) {
-      const int leaf = int(map.leaves.size());
-      map.leaves.push_back({m, root, m.mean(), normal, std::sqrt(values[0])});
-      for (const auto& [f, i] : refs) map.frame_leaf[f].push_back({i, leaf});
+      const auto leaf = uint32_t(out.leaves.size());
+      out.leaves.push_back({m, root, m.mean(), normal, std::sqrt(values[0])});
+      for (const auto& [f, i] : refs) out.points.push_back({f, i, leaf});
       return;
     }
     if (depth >= c.max_depth) return;
@@ -78,7 +87,7 @@ struct Builder {
     }
     for (int o = 0; o < 8; ++o)
       split(child[o], lo + half * Eigen::Vector3d(o & 1, (o >> 1) & 1, (o >> 2) & 1), half,
-            depth + 1, root);
+            depth + 1, root, out);
   }
 };
 
@@ -148,43 +157,77 @@ void growClusters(PlaneMap& map, const FineConfig& c, double planarity) {
 }
 
 std::vector<std::vector<Eigen::Vector3f>> thinnedFrames(const Problem& problem, int per_frame) {
-  std::vector<std::vector<Eigen::Vector3f>> out;
-  for (const auto& f : problem.frames) {
-    std::vector<Eigen::Vector3f> pts;
+  std::vector<std::vector<Eigen::Vector3f>> out(problem.frames.size());
+  oneapi::tbb::parallel_for(size_t(0), problem.frames.size(), [&](size_t k) {
+    const FramePoints& f = problem.frames[k];
     const size_t n = f.points ? f.points->size() : 0;
     const size_t step = std::max<size_t>(1, n / size_t(std::max(1, per_frame)));
-    pts.reserve((n + step - 1) / step);
-    for (size_t i = 0; i < n; i += step) pts.push_back(f.T_body_cloud * (*f.points)[i]);
-    out.push_back(std::move(pts));
-  }
+    out[k].reserve((n + step - 1) / step);
+    for (size_t i = 0; i < n; i += step) out[k].push_back(f.T_body_cloud * (*f.points)[i]);
+  });
   return out;
 }
 
+struct BinnedPoint {
+  place::VoxelKey root;
+  uint32_t frame, point;
+  bool operator<(const BinnedPoint& o) const {
+    return std::tie(root, frame, point) < std::tie(o.root, o.frame, o.point);
+  }
+};
+
+// Every point in W, and its root voxel: sorted, a root's points form one run in frame, point
+// order, and the runs come in key order.
+std::vector<BinnedPoint> binPoints(const std::vector<std::vector<Eigen::Vector3f>>& frames,
+                                   const std::vector<Eigen::Isometry3d>& poses, const FineConfig& c,
+                                   std::vector<std::vector<Eigen::Vector3d>>& world) {
+  world.assign(frames.size(), {});
+  std::vector<size_t> first(frames.size() + 1, 0);
+  for (size_t f = 0; f < frames.size(); ++f) first[f + 1] = first[f] + frames[f].size();
+  std::vector<BinnedPoint> binned(first.back());
+  oneapi::tbb::parallel_for(size_t(0), frames.size(), [&](size_t f) {
+    world[f].resize(frames[f].size());
+    for (size_t i = 0; i < frames[f].size(); ++i) {
+      const Eigen::Vector3d p = poses[f] * frames[f][i].cast<double>();
+      world[f][i] = p;
+      binned[first[f] + i] = {
+          place::voxelKey(place::voxelIndex(p.cast<float>(), float(c.root_voxel_m))), uint32_t(f),
+          uint32_t(i)};
+    }
+  });
+  oneapi::tbb::parallel_sort(binned.begin(), binned.end());
+  return binned;
+}
+
+// Octree split of each root voxel into plane leaves, the roots on both cores; the leaves are
+// numbered in key order, so the map does not depend on how the roots were shared out.
 PlaneMap buildPlaneMap(const std::vector<std::vector<Eigen::Vector3f>>& frames,
                        const std::vector<Eigen::Isometry3d>& poses, double planarity,
                        const FineConfig& c, std::vector<std::vector<Eigen::Vector3d>>& world) {
+  const std::vector<BinnedPoint> binned = binPoints(frames, poses, c, world);
+  std::vector<size_t> run_start;
+  for (size_t j = 0; j < binned.size(); ++j)
+    if (j == 0 || binned[j].root != binned[j - 1].root) run_start.push_back(j);
+  run_start.push_back(binned.size());
+  const size_t runs = run_start.size() - 1;
+  std::vector<RootLeaves> split(runs);
+  const Builder builder{world, c, planarity};
+  oneapi::tbb::parallel_for(size_t(0), runs, [&](size_t r) {
+    std::vector<PointRef> refs;
+    refs.reserve(run_start[r + 1] - run_start[r]);
+    for (size_t j = run_start[r]; j < run_start[r + 1]; ++j)
+      refs.push_back({binned[j].frame, binned[j].point});
+    const Eigen::Vector3d& p = world[refs[0].first][refs[0].second];
+    const Eigen::Vector3d lo = (p / c.root_voxel_m).array().floor() * c.root_voxel_m;
+    builder.split(refs, lo, c.root_voxel_m, 0, binned[run_start[r]].root, split[r]);
+  });
   PlaneMap map;
   map.frame_leaf.resize(frames.size());
-  world.assign(frames.size(), {});
-  std::unordered_map<place::VoxelKey, std::vector<PointRef>> roots;
-  for (size_t f = 0; f < frames.size(); ++f) {
-    world[f].reserve(frames[f].size());
-    for (size_t i = 0; i < frames[f].size(); ++i) {
-      const Eigen::Vector3d p = poses[f] * frames[f][i].cast<double>();
-      world[f].push_back(p);
-      roots[place::voxelKey(place::voxelIndex(p.cast<float>(), float(c.root_voxel_m)))].push_back(
-          {uint32_t(f), uint32_t(i)});
-    }
-  }
-  std::vector<place::VoxelKey> keys;
-  for (const auto& [k, refs] : roots) keys.push_back(k);
-  std::sort(keys.begin(), keys.end());
-  Builder builder{world, c, planarity, map};
-  for (auto k : keys) {
-    const auto& refs = roots[k];
-    const Eigen::Vector3d p = world[refs[0].first][refs[0].second];
-    const Eigen::Vector3d lo = (p / c.root_voxel_m).array().floor() * c.root_voxel_m;
-    builder.split(refs, lo, c.root_voxel_m, 0, k);
+  for (auto& root : split) {
+    const int base = int(map.leaves.size());
+    map.leaves.insert(map.leaves.end(), root.leaves.begin(), root.leaves.end());
+    for (const auto& [f, i, leaf] : root.points) map.frame_leaf[f].push_back({i, base + int(leaf)});
+    root = {};
   }
   growClusters(map, c, planarity);
   return map;
@@ -206,6 +249,52 @@ struct PlaneChunkCost {
     return true;
   }
 };
+
+struct PlanePoint {  // a frame's point (body frame) and the plane cluster it lies on
+  Eigen::Vector3d p, n;
+  double offset, h;
+  int cluster;
+};
+
+struct FramePlanePoints {
+  std::vector<PlanePoint> points;  ///< those that carry factors
+  double sigma = 0.0, weight = 0.0;
+};
+
+// A frame's plane factors: points within `association_m` of their leaf's cluster, thinned to
+// `factor_points_per_frame`, with the frame-level weight. Frames are independent: both cores.
+std::vector<FramePlanePoints> framePlanePoints(
+    const PlaneMap& map, const std::vector<std::vector<Eigen::Vector3f>>& frames,
+    const std::vector<std::vector<Eigen::Vector3d>>& world, const FineConfig& c) {
+  std::vector<FramePlanePoints> out(frames.size());
+  oneapi::tbb::parallel_for(size_t(0), frames.size(), [&](size_t f) {
+    std::vector<PlanePoint> assoc;
+    for (const auto& [i, leaf] : map.frame_leaf[f]) {
+      const int cl = map.cluster_of_leaf[size_t(leaf)];
+      const Eigen::Vector3d& n = map.cluster_normal[size_t(cl)];
+      const double offset = n.dot(map.cluster_centre[size_t(cl)]);
+      if (std::abs(n.dot(world[f][i]) - offset) > c.association_m) continue;
+      assoc.push_back(
+          {frames[f][i].cast<double>(), n, offset, map.cluster_thickness[size_t(cl)], cl});
+    }
+    if (assoc.size() < 10) return;
+    const size_t step = std::max<size_t>(1, assoc.size() / size_t(c.factor_points_per_frame));
+    auto& used = out[f].points;
+    for (size_t i = 0; i < assoc.size(); i += step) used.push_back(assoc[i]);
+    double h2 = 0.0;
+    for (const auto& a : used) h2 += a.h * a.h;
+    const double sigma = std::max(c.sigma_floor_m, std::sqrt(h2 / double(used.size())));
+    // Σ_i (d_i / (σ √n))² = RMSE² / σ²: the frame-level factor r_k, spread over its points,
+    // counted once per plane cluster the frame touches (×m) when per_cluster is on.
+    std::vector<int> clusters;
+    for (const auto& a : used) clusters.push_back(a.cluster);
+    std::sort(clusters.begin(), clusters.end());
+    const double m = double(std::unique(clusters.begin(), clusters.end()) - clusters.begin());
+    out[f].sigma = sigma;
+    out[f].weight = std::sqrt(c.per_cluster ? m : 1.0) / (sigma * std::sqrt(double(used.size())));
+  });
+  return out;
+}
 
 }  // namespace
 
@@ -242,52 +331,26 @@ StepResult fineIteration(const Problem& in, const std::vector<Eigen::Isometry3d>
   TypedBlocks blocks;
   addPosesOdometryRtk(problem, in, start, graph, x, blocks);
   addLoops(problem, in, graph, x, blocks);
-  auto& poses = x.poses;
+  const std::vector<FramePlanePoints> per_frame = framePlanePoints(map, frames, world, c);
   for (size_t f = 0; f < frames.size(); ++f) {
-    // Associations of this frame: points within `association_m` of their leaf's cluster.
-    struct Assoc {
-      Eigen::Vector3d p, n;
-      double offset, h;
-      int cluster;
-    };
-    std::vector<Assoc> assoc;
-    for (const auto& [i, leaf] : map.frame_leaf[f]) {
-      const int cl = map.cluster_of_leaf[size_t(leaf)];
-      const Eigen::Vector3d& n = map.cluster_normal[size_t(cl)];
-      const double offset = n.dot(map.cluster_centre[size_t(cl)]);
-      if (std::abs(n.dot(world[f][i]) - offset) > c.association_m) continue;
-      assoc.push_back(
-          {frames[f][i].cast<double>(), n, offset, map.cluster_thickness[size_t(cl)], cl});
-    }
-    if (assoc.size() < 10) continue;
-    const size_t step = std::max<size_t>(1, assoc.size() / size_t(c.factor_points_per_frame));
-    std::vector<Assoc> used;
-    for (size_t i = 0; i < assoc.size(); i += step) used.push_back(assoc[i]);
-    double h2 = 0.0;
-    for (const auto& a : used) h2 += a.h * a.h;
-    const double sigma = std::max(c.sigma_floor_m, std::sqrt(h2 / double(used.size())));
-    // Σ_i (d_i / (σ √n))² = RMSE² / σ²: the frame-level factor r_k, spread over its points,
-    // counted once per plane cluster the frame touches (×m) when per_cluster is on.
-    std::vector<int> clusters;
-    for (const auto& a : used) clusters.push_back(a.cluster);
-    std::sort(clusters.begin(), clusters.end());
-    const double m = double(std::unique(clusters.begin(), clusters.end()) - clusters.begin());
-    const double w = std::sqrt(c.per_cluster ? m : 1.0) / (sigma * std::sqrt(double(used.size())));
-    out.plane_points += used.size();
-    for (size_t s = 0; s < used.size(); s += kChunk) {
+    const FramePlanePoints& used = per_frame[f];
+    const double w = used.weight, sigma = used.sigma;
+    out.plane_points += used.points.size();
+    for (size_t s = 0; s < used.points.size(); s += kChunk) {
       auto* cost = new PlaneChunkCost;
       for (size_t i = 0; i < size_t(kChunk); ++i) {
-        if (s + i < used.size()) {
-          cost->point[i] = used[s + i].p, cost->normal[i] = used[s + i].n;
-          cost->offset[i] = used[s + i].offset, cost->weight[i] = w;
+        if (s + i < used.points.size()) {
+          const PlanePoint& a = used.points[s + i];
+          cost->point[i] = a.p, cost->normal[i] = a.n, cost->offset[i] = a.offset;
+          cost->weight[i] = w;
         } else {
-          cost->point[i].setZero(), cost->normal[i].setZero(), cost->offset[i] = 0,
-                                                               cost->weight[i] = 0;
+          cost->point[i].setZero(), cost->normal[i].setZero(), cost->offset[i] = 0;
+          cost->weight[i] = 0;
         }
       }
       blocks["plane"].push_back(problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<PlaneChunkCost, kChunk, 7>(cost),
-          new ceres::HuberLoss(c.plane_huber * w * sigma), poses[f].data()));
+          new ceres::HuberLoss(c.plane_huber * w * sigma), x.poses[f].data()));
     }
   }
   evaluateTypes(problem, blocks, out.factors, false);

@@ -2,6 +2,8 @@
 // result left the second session 8 cm high and 6 cm east. The plane factors must bring the two
 // sessions onto the same planes, every kept step must leave the map thinner, and the step
 // halving must interpolate between the poses it is given.
+#include <oneapi/tbb/global_control.h>
+
 #include <QtTest>
 #include <random>
 
@@ -145,6 +147,35 @@ class TestFine : public QObject {
     // merged: the floor one curved "plane", 1.8 m thick).
     QVERIFY(planes >= 10);
     QVERIFY(worst < 0.01);
+  }
+
+  // The plane map and the frames' factors are built on both cores; the leaves are numbered in
+  // key order, so one thread and two give the same map and the same solve to the bit.
+  void oneThreadAndTwoGiveTheSameStep() {
+    const Scene scene = makeScene({0.06, 0.0, 0.08});
+    optim::FineConfig config;
+    config.map_points_per_frame = 8000;
+    auto firstStep = [&] {
+      optim::FineStepper stepper(scene.problem, scene.problem.keyframe_poses, config,
+                                 optim::CoarseConfig{});
+      return stepper.step();
+    };
+    const auto parallel = firstStep();
+    optim::StepResult serial;
+    {
+      oneapi::tbb::global_control one(oneapi::tbb::global_control::max_allowed_parallelism, 1);
+      serial = firstStep();
+    }
+    QVERIFY(parallel.ok && serial.ok);
+    qInfo("first step: %zu planes, %zu plane points, thickness %.5f m", parallel.planes,
+          parallel.plane_points, parallel.mean_thickness_m);
+    QVERIFY(parallel.planes > 0);
+    QCOMPARE(parallel.planes, serial.planes);
+    QCOMPARE(parallel.plane_points, serial.plane_points);
+    QCOMPARE(parallel.mean_thickness_m, serial.mean_thickness_m);
+    QCOMPARE(parallel.cost_after, serial.cost_after);
+    for (size_t k = 0; k < parallel.keyframe_poses.size(); ++k)
+      QVERIFY(parallel.keyframe_poses[k].matrix() == serial.keyframe_poses[k].matrix());
   }
 
   void stepHalvingInterpolatesThePoses() {
