@@ -266,9 +266,11 @@ void solveInto(ceres::Problem& problem, const TypedBlocks& blocks, const Paramet
 
 }  // namespace detail
 
-StepResult optimizeCoarse(const Problem& in, const CoarseConfig& c, ProgressSink& progress) {
+namespace {
+
+StepResult solveCoarse(const Problem& in, const CoarseConfig& c, ProgressSink& progress,
+                       std::chrono::steady_clock::time_point t0) {
   using namespace detail;
-  const auto t0 = std::chrono::steady_clock::now();
   StepResult out;
   out.keyframe_poses = in.keyframe_poses;
   if (in.keyframe_poses.empty()) {
@@ -284,6 +286,33 @@ StepResult optimizeCoarse(const Problem& in, const CoarseConfig& c, ProgressSink
   problem.Evaluate({}, &out.cost_before, nullptr, nullptr, nullptr);
   solveInto(problem, blocks, x, c.max_iterations, progress, "coarse pose graph", t0, out);
   return out;
+}
+
+// The tracks whose estimated correction is too small to be told from the graph's own bias.
+std::vector<size_t> insignificantCorrections(const Problem& in, const StepResult& step,
+                                             const CoarseConfig& c) {
+  std::vector<size_t> tracks;
+  for (size_t t = 0; t < in.tracks.size() && t < step.clock_estimated.size(); ++t)
+    if (step.clock_estimated[t] &&
+        std::abs(step.clock_corrections_s[t] - in.tracks[t].clock_correction_s) <
+            c.min_clock_correction_s)
+      tracks.push_back(t);
+  return tracks;
+}
+
+}  // namespace
+
+StepResult optimizeCoarse(const Problem& in, const CoarseConfig& c, ProgressSink& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StepResult out = solveCoarse(in, c, progress, t0);
+  if (!out.ok || out.cancelled) return out;
+  const std::vector<size_t> held = insignificantCorrections(in, out, c);
+  if (held.empty()) return out;
+  // Solved again from the same start with those offsets held, their RTK factors weighted as
+  // if no correction had been estimated: the result is the one without the estimate.
+  Problem again = in;
+  for (size_t t : held) again.tracks[t].clock_sigma_s = 0.0;
+  return solveCoarse(again, c, progress, t0);
 }
 
 void applyClockCorrections(const StepResult& step, Problem& problem) {

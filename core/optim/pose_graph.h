@@ -121,6 +121,10 @@ struct CoarseConfig {
   bool estimate_clock_correction = true;
   double min_clock_sigma_s = 0.005;      ///< floor of the correction's prior σ
   double max_clock_correction_s = 0.25;  ///< bound: δ·v must stay a small, linear shift
+  /// A smaller correction is within the graph's own bias (the odometry's shape moves δ by
+  /// 1–8 ms on offsets that were right, measured on the presets): such a session keeps the
+  /// RTK stage's offset and the graph is solved again with it held.
+  double min_clock_correction_s = 0.005;
 };
 
 struct FactorStatistics {

@@ -244,13 +244,25 @@ class TestCoarse : public QObject {
     QVERIFY(e_held > 2.0 * e_corrected);
   }
 
-  // On a correctly timed RTK the correction stays near zero and the track as good.
+  // On a correctly timed RTK the estimate stays within the graph's own bias, so the offset
+  // is held where the RTK stage put it: the result is that of a graph that never estimated it.
   void correctClockIsLeftAlone() {
     const Scenario s = makeMowerScenario(0.0, 120.0);
+    optim::CoarseConfig no_deadband, held;
+    no_deadband.min_clock_correction_s = 0.0;
+    held.estimate_clock_correction = false;
+    const auto estimated = optim::optimizeCoarse(s.problem, no_deadband);
     const auto result = optim::optimizeCoarse(s.problem, optim::CoarseConfig{});
-    QVERIFY(result.ok);
-    qInfo("clock correction on a right clock: %.2f ms", 1e3 * result.clock_corrections_s[0]);
-    QVERIFY(std::abs(result.clock_corrections_s[0]) < 0.003);
+    const auto never = optim::optimizeCoarse(s.problem, held);
+    QVERIFY(estimated.ok && result.ok && never.ok);
+    qInfo("clock correction on a right clock: %.2f ms estimated, %.2f ms kept",
+          1e3 * estimated.clock_corrections_s[0], 1e3 * result.clock_corrections_s[0]);
+    QVERIFY(estimated.clock_estimated[0]);
+    QVERIFY(std::abs(estimated.clock_corrections_s[0]) < 0.003);
+    QVERIFY(!result.clock_estimated[0]);
+    QCOMPARE(result.clock_corrections_s[0], 0.0);
+    for (size_t k = 0; k < result.keyframe_poses.size(); ++k)
+      QVERIFY(result.keyframe_poses[k].isApprox(never.keyframe_poses[k], 1e-12));
     QVERIFY(trackError(s, result) < 0.05);
   }
 };
