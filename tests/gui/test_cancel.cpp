@@ -109,8 +109,10 @@ class TestCancel : public QObject {
           worker_latencies_s_.size(), worker_latencies_s_[worker_latencies_s_.size() / 2],
           worker_latencies_s_.back());
     // The figures (median 0.3 s, max 1 s) are bench-cancel's on an idle machine; here
-    // ctest runs another test beside this one and Mesa renders each snapshot, so the bound
-    // is looser: still ten times under the minutes Cancel used to wait.
+    // Mesa renders each snapshot (and the test runs alone: RUN_SERIAL), so the bound is
+    // looser: still ten times under the minutes Cancel used to wait.
+    QVERIFY2(worker_latencies_s_.back() <= 2.0,
+             qPrintable(QString::number(worker_latencies_s_.back())));
     QVERIFY2(worst <= 2.0, qPrintable(QString::number(worst)));
     QVERIFY2(median <= 1.0, qPrintable(QString::number(median)));
   }
