@@ -123,8 +123,8 @@
         <translation>跨架次回环须与各架次仅凭 RTK 的定位一致（误差在 %1 m 加路径长度的 %2 以内）</translation>
     </message>
     <message>
-        <source>Where the descriptor links two sessions by fewer than %1 loops, keyframes their RTK places within %2 m are proposed as loops and verified by ICP</source>
-        <translation>描述子连接两个架次的回环少于 %1 个时，RTK 定位相距 %2 m 以内的关键帧被提议为回环，并由 ICP 验证</translation>
+        <source>Where the descriptor links two sessions by fewer than %1 loops, keyframes their RTK places within %2 m (%3 m where none are that close) are proposed as loops and verified by ICP</source>
+        <translation>描述子连接两个架次的回环少于 %1 个时，RTK 定位相距 %2 m 以内（若无如此接近者则为 %3 m 以内）的关键帧被提议为回环，并由 ICP 验证</translation>
     </message>
     <message>
         <source>After the rigid placement in the root frame, a pose graph of the odometry and the accepted loops (no RTK) closes the drift where the sessions meet</source>

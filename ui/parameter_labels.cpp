@@ -61,7 +61,8 @@ const std::vector<const char*>& translatableParameterHelps() {
                         "(within %1 m plus %2 of the path)"),
       QT_TRANSLATE_NOOP("ParameterHelp",
                         "Where the descriptor links two sessions by fewer than %1 loops, keyframes "
-                        "their RTK places within %2 m are proposed as loops and verified by ICP"),
+                        "their RTK places within %2 m (%3 m where none are that close) are "
+                        "proposed as loops and verified by ICP"),
       QT_TRANSLATE_NOOP("ParameterHelp",
                         "After the rigid placement in the root frame, a pose graph of the odometry "
                         "and the accepted loops (no RTK) closes the drift where the sessions meet"),

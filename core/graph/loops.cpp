@@ -62,7 +62,9 @@ void runIcp(const KeyframeSet& set, const place::IcpTarget& target, Loop& loop,
   const bool sparse_but_consistent = icp.fitness >= c.sparse_min_fitness &&
                                      icp.rmse_m <= c.icp.max_rmse_m &&
                                      loop.plane_overlap >= c.sparse_min_plane_overlap;
-  loop.accepted = icp.accepted || sparse_but_consistent;
+  const bool proposed_and_refined =
+      loop.rtk_proposed && icp.fitness >= c.proposal_min_fitness && icp.rmse_m <= c.icp.max_rmse_m;
+  loop.accepted = icp.accepted || sparse_but_consistent || proposed_and_refined;
   if (!icp.accepted)
     loop.reason = "ICP: fitness " + std::to_string(icp.fitness).substr(0, 4) + ", RMSE " +
                   std::to_string(icp.rmse_m).substr(0, 5) + " m";
@@ -275,8 +277,10 @@ LoopDetection mergeLoopSlices(std::vector<LoopDetection> slices) {
 }
 
 Loop verifyLoop(const KeyframeSet& set, size_t kf_a, size_t kf_b,
-                const Eigen::Isometry3d& guess_T_a_b, const LoopConfig& c) {
+                const Eigen::Isometry3d& guess_T_a_b, const LoopConfig& c, bool rtk_proposed,
+                double plane_overlap) {
   Loop loop = makeLoop(set, kf_a, kf_b);
+  loop.rtk_proposed = rtk_proposed, loop.plane_overlap = plane_overlap;
   const Keyframe& a = set.keyframes[kf_a];
   const Keyframe& b = set.keyframes[kf_b];
   // T_sa_sb = T_submapA_bodyA · T_a_b · T_bodyB_submapB.

@@ -59,6 +59,11 @@ struct LoopConfig {
   /// loops in that fitness band stay below 0.6: docs/benchmarks.md, "Why the defaults").
   double sparse_min_fitness = 0.2;
   double sparse_min_plane_overlap = 0.6;
+  /// An RTK-proposed loop starts from, and is then gated against, the sessions' own RTK
+  /// placement, so ICP only has to refine it: it is verified when its RMSE passes and this
+  /// share of its points find the other submap. Strips flown 40–60 m apart share only part of
+  /// their footprints (random-2026-23: true loops at a fitness of 0.14–0.19).
+  double proposal_min_fitness = 0.12;
   double intra_tolerance_m = 3.0;      ///< odometry-consistency of intra loops: base …
   double intra_tolerance_rate = 0.02;  ///< … plus this share of the path between the keyframes
   /// Odometry aided by an IMU keeps every session's frame level, so a true loop turns one
@@ -97,9 +102,12 @@ LoopDetection detectLoops(const KeyframeSet& keyframes, const place::BtcConfig& 
 /// is kept once (by Loop::query_kf's rule), statistics and timings summed.
 LoopDetection mergeLoopSlices(std::vector<LoopDetection> slices);
 
-/// ICP between two keyframes' submaps from a guess of T_bodyA_bodyB (manual loops,
-/// re-verification); fills the loop's ICP scores, transform and information.
+/// ICP between two keyframes' submaps from a guess of T_bodyA_bodyB (manual loops, RTK
+/// proposals, re-verification); fills the loop's ICP scores, transform and information.
+/// `rtk_proposed` and `plane_overlap` are the loop's own (a re-verified loop is judged by the
+/// rules that verified it).
 Loop verifyLoop(const KeyframeSet& keyframes, size_t kf_a, size_t kf_b,
-                const Eigen::Isometry3d& guess_T_a_b, const LoopConfig& config);
+                const Eigen::Isometry3d& guess_T_a_b, const LoopConfig& config,
+                bool rtk_proposed = false, double plane_overlap = 0.0);
 
 }  // namespace umf::graph

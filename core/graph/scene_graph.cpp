@@ -32,45 +32,68 @@ std::vector<std::string> isolationWarnings(const std::vector<int>& ids,
   return out;
 }
 
-// Keyframe pairs of weakly connected session pairs that RTK places within radius_m of each
-// other, nearest first per keyframe, spread along the first session's flight.
+// For each keyframe of session i placed by RTK, the nearest of session j's within radius_m
+// (horizontally), unless that pair is tried already.
+std::vector<std::pair<size_t, size_t>> nearestPairs(
+    const KeyframeSet& set, const RtkPrior& placement, size_t i, size_t j, double radius_m,
+    const std::set<std::pair<size_t, size_t>>& tried) {
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t a : set.by_session[i]) {
+    if (!placement.T_enu_keyframe[a]) continue;
+    size_t best = SIZE_MAX;
+    double best_d = radius_m;
+    for (size_t b : set.by_session[j]) {
+      if (!placement.T_enu_keyframe[b]) continue;
+      const Eigen::Vector3d d =
+          placement.T_enu_keyframe[a]->translation() - placement.T_enu_keyframe[b]->translation();
+      if (d.head<2>().norm() < best_d) best_d = d.head<2>().norm(), best = b;
+    }
+    if (best != SIZE_MAX && !tried.count(std::minmax(a, best))) pairs.push_back({a, best});
+  }
+  return pairs;
+}
+
+}  // namespace
+
 std::vector<std::pair<size_t, size_t>> proposalPairs(const KeyframeSet& set,
                                                      const std::vector<Loop>& loops,
                                                      const RtkPrior& placement,
-                                                     const RtkProposalConfig& c) {
+                                                     const SceneGraphConfig& config) {
+  const RtkProposalConfig& c = config.proposals;
+  // A loop ICP verified but the RTK gate will reject does not connect its sessions: in a
+  // forest ICP "verifies" tree crowns hundreds of metres off (random-2026-26: 19 such loops,
+  // beside two right ones too few for RANSAC, kept any proposal from being made).
+  auto holds = [&](const Loop& l) {
+    return l.verified &&
+           !(config.graph.rtk_gate && checkAgainstRtk(set, l, placement, config.graph).rejects());
+  };
   const size_t sessions = set.by_session.size();
   std::vector<std::vector<int>> verified(sessions, std::vector<int>(sessions, 0));
   for (const auto& l : loops)
-    if (l.kind == LoopKind::Inter && l.verified)
+    if (l.kind == LoopKind::Inter && holds(l))
       ++verified[size_t(l.session_a)][size_t(l.session_b)],
           ++verified[size_t(l.session_b)][size_t(l.session_a)];
   // Keyframe pairs the descriptor already verified: a proposal there would double the loop.
   // (One it tried and ICP rejected is still proposed: the RTK guess may converge.)
   std::set<std::pair<size_t, size_t>> tried;
   for (const auto& l : loops)
-    if (l.verified) tried.insert(std::minmax(l.kf_a, l.kf_b));
+    if (holds(l)) tried.insert(std::minmax(l.kf_a, l.kf_b));
   std::vector<std::pair<size_t, size_t>> out;
   for (size_t i = 0; i < sessions; ++i)
     for (size_t j = i + 1; j < sessions; ++j) {
       if (verified[i][j] >= c.below_loops) continue;
-      std::vector<std::pair<size_t, size_t>> pair_list;
-      for (size_t a : set.by_session[i]) {
-        if (!placement.T_enu_keyframe[a]) continue;
-        size_t best = SIZE_MAX;
-        double best_d = c.radius_m;
-        for (size_t b : set.by_session[j]) {
-          if (!placement.T_enu_keyframe[b]) continue;
-          const Eigen::Vector3d d = placement.T_enu_keyframe[a]->translation() -
-                                    placement.T_enu_keyframe[b]->translation();
-          if (d.head<2>().norm() < best_d) best_d = d.head<2>().norm(), best = b;
-        }
-        if (best != SIZE_MAX && !tried.count(std::minmax(a, best))) pair_list.push_back({a, best});
-      }
+      auto pair_list = nearestPairs(set, placement, i, j, c.radius_m, tried);
+      // Parallel strips flown tens of metres apart share much of their footprints, yet no
+      // keyframes come within radius_m (random-2026-23: 44 m at 81 m height).
+      if (pair_list.empty() && c.wide_radius_m > c.radius_m)
+        pair_list = nearestPairs(set, placement, i, j, c.wide_radius_m, tried);
       const size_t n = pair_list.size(), keep = std::min(n, size_t(std::max(0, c.per_pair)));
       for (size_t k = 0; k < keep; ++k) out.push_back(pair_list[k * n / keep]);
     }
   return out;
 }
+
+namespace {
 
 std::vector<Loop> verifyProposals(const KeyframeSet& set, const RtkPrior& placement,
                                   const std::vector<std::pair<size_t, size_t>>& pairs,
@@ -83,8 +106,7 @@ std::vector<Loop> verifyProposals(const KeyframeSet& set, const RtkPrior& placem
     const auto [a, b] = pairs[k];
     const Eigen::Isometry3d guess =
         placement.T_enu_keyframe[a]->inverse() * *placement.T_enu_keyframe[b];
-    out[k] = verifyLoop(set, a, b, guess, c);
-    out[k].rtk_proposed = true;
+    out[k] = verifyLoop(set, a, b, guess, c, /*rtk_proposed=*/true);
     const size_t d = ++done;
     std::lock_guard lock(report_mutex);
     progress.report(double(d) / double(pairs.size()), "ICP on RTK-proposed loops");
@@ -203,7 +225,7 @@ Expected<void> completeSceneGraph(SceneGraphResult& r, const std::vector<io::Ses
         prior_clock.stop("scene_graph/rtk_prior", double(sessions.size()), "sessions"));
     if (c.proposals.enabled) {
       StageClock proposal_clock;
-      const auto pairs = proposalPairs(r.keyframes, r.loops, placement, c.proposals);
+      const auto pairs = proposalPairs(r.keyframes, r.loops, placement, c);
       auto proposed = verifyProposals(r.keyframes, placement, pairs, c.loops, proposal_progress);
       if (progress.cancelled()) return fail(ErrorCode::Cancelled, "scene graph cancelled");
       r.timings.push_back(

@@ -26,7 +26,10 @@ struct RtkProposalConfig {
   bool enabled = true;
   int below_loops = 4;     ///< a session pair with fewer verified descriptor loops gets proposals
   double radius_m = 12.0;  ///< horizontal distance of the two keyframes' RTK positions
-  int per_pair = 24;       ///< at most this many, spread along the first session's flight
+  /// A pair with no keyframes within radius_m gets its proposals from within this instead:
+  /// parallel strips whose footprints overlap although their tracks are far apart.
+  double wide_radius_m = 60.0;
+  int per_pair = 24;             ///< at most this many, spread along the first session's flight
   double local_window_s = 10.0;  ///< RTK placement of a keyframe: rigid fit over ± this
 };
 
@@ -80,6 +83,15 @@ Expected<SceneGraphResult> sceneGraphFrom(const std::vector<io::Session>& sessio
                                           const std::vector<LoopOverride>& overrides = {},
                                           ProgressSink& progress = nullProgress(),
                                           const rtk::OwnFrameRtk* own_rtk = nullptr);
+
+/// Keyframe pairs to propose as loops (RtkProposalConfig): for each session pair with fewer
+/// than `below_loops` verified inter loops the RTK gate would keep, the nearest keyframe of the
+/// second session to each of the first's that `placement` puts within radius_m (wide_radius_m
+/// where none is), at most per_pair spread along the first session's flight.
+std::vector<std::pair<size_t, size_t>> proposalPairs(const KeyframeSet& keyframes,
+                                                     const std::vector<Loop>& loops,
+                                                     const RtkPrior& placement,
+                                                     const SceneGraphConfig& config);
 
 /// Each session's odometry placed by its own-frame RTK (`own_rtk`, one per session): the whole
 /// flight by one rigid fit, each keyframe by a fit over the scans within `local_window_s`. A

@@ -208,34 +208,10 @@ void rejectLocallyInconsistentIntra(const KeyframeSet& set, std::vector<Loop>& l
 // Inter loops against the sessions' RTK-only placements, before RANSAC sees them.
 void rejectAgainstRtk(const KeyframeSet& set, std::vector<Loop>& loops, const RtkPrior& rtk,
                       const SessionGraphConfig& c) {
-  auto get = [](const std::vector<std::optional<Eigen::Isometry3d>>& list,
-                size_t i) -> const Eigen::Isometry3d* {
-    return i < list.size() && list[i] ? &*list[i] : nullptr;
-  };
   for (auto& l : loops) {
-    l.rtk_disagreement_m = -1.0, l.rtk_confirmed = false;
-    if (l.kind != LoopKind::Inter || !rtk.gatesWith(l.session_a) || !rtk.gatesWith(l.session_b))
-      continue;
-    const Keyframe& b = set.keyframes[l.kf_b];
-    double tolerance = 0.0;
-    const auto* kf_a = get(rtk.T_enu_keyframe, l.kf_a);
-    const auto* kf_b = get(rtk.T_enu_keyframe, l.kf_b);
-    const auto* enu_a = get(rtk.T_enu_odom, size_t(l.session_a));
-    const auto* enu_b = get(rtk.T_enu_odom, size_t(l.session_b));
-    if (kf_a && kf_b) {
-      const Eigen::Vector3d rtk_t = (kf_a->inverse() * *kf_b).translation();
-      l.rtk_disagreement_m = (l.T_a_b.translation() - rtk_t).norm();
-      tolerance = c.rtk_gate_local_m;
-    } else if (enu_a && enu_b) {
-      const Eigen::Vector3d p_b = b.T_odom_body.translation();
-      const Eigen::Vector3d via_loop = *enu_a * (impliedTransform(set, l) * p_b);
-      l.rtk_disagreement_m = (via_loop - *enu_b * p_b).norm();
-      tolerance = c.rtk_gate_m + c.rtk_gate_rate * (set.keyframes[l.kf_a].path_m + b.path_m);
-    } else {
-      continue;
-    }
-    l.rtk_confirmed = kf_a && kf_b && l.rtk_disagreement_m <= tolerance;
-    if (l.accepted && !l.forced && l.rtk_disagreement_m > tolerance) {
+    const RtkCheck check = checkAgainstRtk(set, l, rtk, c);
+    l.rtk_disagreement_m = check.disagreement_m, l.rtk_confirmed = check.confirmed;
+    if (l.accepted && !l.forced && check.disagreement_m > check.tolerance_m) {
       l.accepted = false;
       l.reason = "disagrees with the sessions' RTK placement by " +
                  std::to_string(l.rtk_disagreement_m).substr(0, 5) + " m";
@@ -244,6 +220,36 @@ void rejectAgainstRtk(const KeyframeSet& set, std::vector<Loop>& loops, const Rt
 }
 
 }  // namespace
+
+RtkCheck checkAgainstRtk(const KeyframeSet& set, const Loop& l, const RtkPrior& rtk,
+                         const SessionGraphConfig& c) {
+  RtkCheck out;
+  if (l.kind != LoopKind::Inter || !rtk.gatesWith(l.session_a) || !rtk.gatesWith(l.session_b))
+    return out;
+  auto get = [](const std::vector<std::optional<Eigen::Isometry3d>>& list,
+                size_t i) -> const Eigen::Isometry3d* {
+    return i < list.size() && list[i] ? &*list[i] : nullptr;
+  };
+  const Keyframe& b = set.keyframes[l.kf_b];
+  const auto* kf_a = get(rtk.T_enu_keyframe, l.kf_a);
+  const auto* kf_b = get(rtk.T_enu_keyframe, l.kf_b);
+  const auto* enu_a = get(rtk.T_enu_odom, size_t(l.session_a));
+  const auto* enu_b = get(rtk.T_enu_odom, size_t(l.session_b));
+  if (kf_a && kf_b) {
+    const Eigen::Vector3d rtk_t = (kf_a->inverse() * *kf_b).translation();
+    out.disagreement_m = (l.T_a_b.translation() - rtk_t).norm();
+    out.tolerance_m = c.rtk_gate_local_m;
+  } else if (enu_a && enu_b) {
+    const Eigen::Vector3d p_b = b.T_odom_body.translation();
+    const Eigen::Vector3d via_loop = *enu_a * (impliedTransform(set, l) * p_b);
+    out.disagreement_m = (via_loop - *enu_b * p_b).norm();
+    out.tolerance_m = c.rtk_gate_m + c.rtk_gate_rate * (set.keyframes[l.kf_a].path_m + b.path_m);
+  } else {
+    return out;
+  }
+  out.confirmed = kf_a && kf_b && out.disagreement_m <= out.tolerance_m;
+  return out;
+}
 
 SessionGraph buildSessionGraph(const KeyframeSet& set, std::vector<Loop>& loops,
                                const std::vector<int>& session_ids,

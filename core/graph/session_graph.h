@@ -100,6 +100,17 @@ struct SessionGraph {
   std::vector<Eigen::Isometry3d> T_root_keyframe;
 };
 
+/// An inter loop against the sessions' RTK-only placement (SessionGraphConfig::rtk_gate).
+/// disagreement_m < 0: not checked (an intra loop, a session without a gating placement).
+struct RtkCheck {
+  double disagreement_m = -1.0;
+  double tolerance_m = 0.0;
+  bool confirmed = false;  ///< both keyframes placed locally, and within the tolerance
+  bool rejects() const { return disagreement_m > tolerance_m; }
+};
+RtkCheck checkAgainstRtk(const KeyframeSet& keyframes, const Loop& loop, const RtkPrior& rtk,
+                         const SessionGraphConfig& config);
+
 /// Applies the user's overrides, runs RANSAC per session pair (marking loops), then builds
 /// the scenes. `session_ids` are the sessions' project ids (the root is the smallest).
 SessionGraph buildSessionGraph(const KeyframeSet& keyframes, std::vector<Loop>& loops,

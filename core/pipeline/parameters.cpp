@@ -101,8 +101,10 @@ std::vector<ParameterSpec> makeSpecs() {
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.graph.rtk_gate; }),
       flag("scene_graph", "rtk_proposals", "RTK-proposed loops",
            {"Where the descriptor links two sessions by fewer than %1 loops, keyframes their "
-            "RTK places within %2 m are proposed as loops and verified by ICP",
-            {shown(d.scene_graph.proposals.below_loops), shown(d.scene_graph.proposals.radius_m)}},
+            "RTK places within %2 m (%3 m where none are that close) are proposed as loops and "
+            "verified by ICP",
+            {shown(d.scene_graph.proposals.below_loops), shown(d.scene_graph.proposals.radius_m),
+             shown(d.scene_graph.proposals.wide_radius_m)}},
            S::SceneGraph, [](RunOptions& o) -> bool& { return o.scene_graph.proposals.enabled; }),
       flag("scene_graph", "refine_root_frame", "Bend sessions onto each other",
            "After the rigid placement in the root frame, a pose graph of the odometry and the "

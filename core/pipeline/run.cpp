@@ -387,10 +387,11 @@ Expected<void> StagedRun::reverifyLoops(const std::vector<size_t>& indices,
       return fail(ErrorCode::InvalidArgument, "no loop " + std::to_string(i));
     progress.report(double(k) / double(indices.size()), "ICP re-verification");
     const graph::Loop old = sg.loops[i];
-    graph::Loop fresh = graph::verifyLoop(sg.keyframes, old.kf_a, old.kf_b, old.T_a_b_guess,
-                                          options_.scene_graph.loops);
+    graph::Loop fresh =
+        graph::verifyLoop(sg.keyframes, old.kf_a, old.kf_b, old.T_a_b_guess,
+                          options_.scene_graph.loops, old.rtk_proposed, old.plane_overlap);
     fresh.votes = old.votes, fresh.consistent_pairs = old.consistent_pairs;
-    fresh.plane_overlap = old.plane_overlap, fresh.manual = old.manual;
+    fresh.manual = old.manual, fresh.query_kf = old.query_kf;
     sg.loops[i] = std::move(fresh);
   }
   reresolve();

@@ -40,7 +40,7 @@ static_assert(sizeof(void*) != 8 || sizeof(graph::KeyframeConfig) == 72,
               "KeyframeConfig changed: list the new field in keyframeConfigText");
 static_assert(sizeof(void*) != 8 || sizeof(place::BtcConfig) == 240,
               "BtcConfig changed: list the new field in keyframeConfigText or loopConfigText");
-static_assert(sizeof(void*) != 8 || sizeof(graph::LoopConfig) == 144,
+static_assert(sizeof(void*) != 8 || sizeof(graph::LoopConfig) == 152,
               "LoopConfig changed: list the new field in loopConfigText");
 static_assert(sizeof(void*) != 8 || sizeof(place::IcpConfig) == 88,
               "IcpConfig changed: list the new field in loopConfigText");
@@ -72,10 +72,10 @@ std::string loopConfigText(const place::BtcConfig& b, const graph::LoopConfig& l
     << b.verify_pairs << ',' << b.vertex_tolerance_m << ',' << b.min_consistent_pairs << ','
     << b.overlap_normal_deg << ',' << b.overlap_distance_m << ',' << b.overlap_min << '|'
     << l.intra_min_separation_s << ',' << l.loops_per_query << ',' << l.sparse_min_fitness << ','
-    << l.sparse_min_plane_overlap << ',' << l.intra_tolerance_m << ',' << l.intra_tolerance_rate
-    << ',' << l.max_tilt_deg << '|' << l.icp.max_iterations << ',' << l.icp.max_distance_start_m
-    << ',' << l.icp.max_distance_end_m << ',' << l.icp.normal_voxel_m << ','
-    << l.icp.normal_min_points << ',' << l.icp.normal_max_curvature << ','
+    << l.sparse_min_plane_overlap << ',' << l.proposal_min_fitness << ',' << l.intra_tolerance_m
+    << ',' << l.intra_tolerance_rate << ',' << l.max_tilt_deg << '|' << l.icp.max_iterations << ','
+    << l.icp.max_distance_start_m << ',' << l.icp.max_distance_end_m << ',' << l.icp.normal_voxel_m
+    << ',' << l.icp.normal_min_points << ',' << l.icp.normal_max_curvature << ','
     << l.icp.max_source_points << ',' << l.icp.min_fitness << ',' << l.icp.max_rmse_m << ','
     << l.icp.sigma_floor_m << ',' << l.icp.convergence_m;
   return t.str();

@@ -34,6 +34,7 @@ umf_add_test(test_run SOURCES pipeline/test_run.cpp LIBS umf_core nlohmann_json:
 umf_add_test(test_coarse SOURCES optim/test_coarse.cpp LIBS umf_core LABELS core)
 umf_add_test(test_session_graph SOURCES graph/test_session_graph.cpp LIBS umf_core LABELS core)
 umf_add_test(test_root_frame SOURCES graph/test_root_frame.cpp LIBS umf_core LABELS core)
+umf_add_test(test_rtk_proposals SOURCES graph/test_rtk_proposals.cpp LIBS umf_core LABELS core)
 umf_add_test(test_scene_graph_io SOURCES graph/test_scene_graph_io.cpp LIBS umf_core LABELS core TIMEOUT 600)
 umf_add_test(test_fine SOURCES optim/test_fine.cpp LIBS umf_core TBB::tbb LABELS core)
 umf_add_test(test_robustness SOURCES pipeline/test_robustness.cpp LIBS umf_core nlohmann_json::nlohmann_json LABELS "pipeline;slow" TIMEOUT 900)
