@@ -24,7 +24,9 @@ namespace umf::graph {
 /// verified, checked and RANSAC-ed like any other loop.
 struct RtkProposalConfig {
   bool enabled = true;
-  int below_loops = 4;     ///< a session pair with fewer verified descriptor loops gets proposals
+  /// A session pair with fewer verified inter loops than this (of those the RTK gate keeps)
+  /// gets proposals.
+  int below_loops = 4;
   double radius_m = 12.0;  ///< horizontal distance of the two keyframes' RTK positions
   /// A pair with no keyframes within radius_m gets its proposals from within this instead:
   /// parallel strips whose footprints overlap although their tracks are far apart.

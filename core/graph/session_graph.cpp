@@ -211,7 +211,7 @@ void rejectAgainstRtk(const KeyframeSet& set, std::vector<Loop>& loops, const Rt
   for (auto& l : loops) {
     const RtkCheck check = checkAgainstRtk(set, l, rtk, c);
     l.rtk_disagreement_m = check.disagreement_m, l.rtk_confirmed = check.confirmed;
-    if (l.accepted && !l.forced && check.disagreement_m > check.tolerance_m) {
+    if (l.accepted && !l.forced && check.rejects()) {
       l.accepted = false;
       l.reason = "disagrees with the sessions' RTK placement by " +
                  std::to_string(l.rtk_disagreement_m).substr(0, 5) + " m";
