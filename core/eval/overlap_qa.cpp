@@ -187,14 +187,19 @@ std::vector<PairOverlap> overlapQa(const std::vector<PointCloud>& sessions,
   grid.height = int(std::ceil((hi.y() - grid.y0) / c.cell_m)) + 1;
   std::vector<std::vector<float>> heights;
   std::vector<VoxelMoments> voxels;
+  std::vector<double> covered_m2;
   for (const auto& cloud : sessions) {
     heights.push_back(dsm(cloud, grid, c));
     voxels.push_back(voxelMoments(cloud, c.plane_voxel_m));
+    const auto& h = heights.back();
+    const auto cells = std::count_if(h.begin(), h.end(), [](float z) { return !std::isnan(z); });
+    covered_m2.push_back(double(cells) * grid.cell * grid.cell);
   }
   for (size_t a = 0; a < sessions.size(); ++a)
     for (size_t b = a + 1; b < sessions.size(); ++b) {
       PairOverlap pair;
       pair.session_a = int(a), pair.session_b = int(b);
+      pair.area_a_m2 = covered_m2[a], pair.area_b_m2 = covered_m2[b];
       differenceRaster(heights[a], heights[b], grid, c, pair);
       if (pair.overlap_area_m2 <= 0.0) continue;
       planeSeparation(voxels[a], voxels[b], c, pair);

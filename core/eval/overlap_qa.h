@@ -46,9 +46,10 @@ struct FlaggedRegion {
 };
 
 struct PairOverlap {
-  int session_a = 0, session_b = 0;  ///< indices into the given clouds
-  double overlap_area_m2 = 0.0;      ///< DSM cells both sessions cover
-  size_t plane_pairs = 0;            ///< voxels compared plane to plane
+  int session_a = 0, session_b = 0;         ///< indices into the given clouds
+  double overlap_area_m2 = 0.0;             ///< DSM cells both sessions cover
+  double area_a_m2 = 0.0, area_b_m2 = 0.0;  ///< DSM cells each session covers
+  size_t plane_pairs = 0;                   ///< voxels compared plane to plane
   double separation_mean_m = 0.0, separation_p95_m = 0.0;
   double dz_mean_m = 0.0, dz_abs_p95_m = 0.0;
   DifferenceRaster raster;

@@ -28,13 +28,24 @@ bool sameScene(const RunResult& r, int a, int b) {
   return false;
 }
 
+// The overlap as a share of the smaller session's covered area; 0 when not known.
+double overlapShare(const eval::PairOverlap& p) {
+  const double smaller_m2 = std::min(p.area_a_m2, p.area_b_m2);
+  return smaller_m2 > 0.0 ? p.overlap_area_m2 / smaller_m2 : 0.0;
+}
+
+// Large in area, or in the share of the smaller of the two sessions' covered areas.
+bool largeOverlap(const eval::PairOverlap& p, const OverlapCheckConfig& c) {
+  return p.overlap_area_m2 >= c.unlinked_area_m2 || overlapShare(p) >= c.unlinked_share;
+}
+
 }  // namespace
 
 std::vector<Flag> overlapFlags(const std::vector<io::Session>& sessions, const RunResult& r,
                                const std::vector<eval::PairOverlap>& overlaps,
                                const OverlapCheckConfig& c, Stage stage) {
   std::vector<Flag> flags;
-  char text[300];
+  char text[400];
   for (const auto& p : overlaps) {
     if (p.session_a < 0 || p.session_b < 0 || size_t(p.session_a) >= sessions.size() ||
         size_t(p.session_b) >= sessions.size() || p.overlap_area_m2 < c.min_area_m2)
@@ -49,16 +60,18 @@ std::vector<Flag> overlapFlags(const std::vector<io::Session>& sessions, const R
       flags.push_back(
           {"overlap_disagreement", p.session_a, p.session_b, p.dz_abs_p95_m, "m", text, stage});
     }
-    if (p.overlap_area_m2 >= c.unlinked_area_m2 && !linked(r, p.session_a, p.session_b)) {
+    if (largeOverlap(p, c) && !linked(r, p.session_a, p.session_b)) {
       // In one scene the pair is held together through other sessions' loops; otherwise only
       // RTK (or nothing) places one against the other.
       std::snprintf(text, sizeof text,
                     sameScene(r, p.session_a, p.session_b)
-                        ? "%s and %s overlap over %.0f m² but no loop directly between them was "
-                          "verified: they are joined only through other sessions"
-                        : "%s and %s overlap over %.0f m² but no loop between them was verified: "
-                          "their relative placement rests on RTK alone",
-                    a.c_str(), b.c_str(), p.overlap_area_m2);
+                        ? "%s and %s overlap over %.0f m² (%.0f %% of the smaller) but no loop "
+                          "directly between them was verified: they are joined only through "
+                          "other sessions"
+                        : "%s and %s overlap over %.0f m² (%.0f %% of the smaller) but no loop "
+                          "between them was verified: their relative placement rests on RTK "
+                          "alone",
+                    a.c_str(), b.c_str(), p.overlap_area_m2, 100.0 * overlapShare(p));
       flags.push_back(
           {"overlap_without_loop", p.session_a, p.session_b, p.overlap_area_m2, "m²", text, stage});
     }

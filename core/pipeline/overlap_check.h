@@ -1,7 +1,8 @@
 #pragma once
 // The map's own check where sessions overlap: a pair whose surfaces disagree by more than a
 // threshold (95 % of the DSM height differences), and a pair that overlaps over a large area
-// without one accepted loop between them, become flags of the run.
+// (in m², or as a share of the smaller session's covered area) without one accepted loop
+// between them, become flags of the run.
 #include <vector>
 
 #include "eval/overlap_qa.h"
@@ -13,7 +14,11 @@ namespace umf::pipeline {
 struct OverlapCheckConfig {
   double max_dz_p95_m = 0.5;          ///< RunOptions::overlap_warning_m
   double min_area_m2 = 2000.0;        ///< smaller overlaps are not judged
-  double unlinked_area_m2 = 10000.0;  ///< a pair this large with no loop is a warning
+  double unlinked_area_m2 = 10000.0;  ///< a pair this large with no loop is a warning …
+  /// … and so is one that shares this much of the smaller session's covered area: two 90 s
+  /// flights on the proving ground sharing 16 % of their DSM (5 800–7 700 m²) had no loop
+  /// and no warning (random-2026-9, -12, -13 at f627f07).
+  double unlinked_share = 0.15;
 };
 
 /// Flags (stage `stage`) for the pairs of `overlaps` (indices into the run's sessions).

@@ -36,6 +36,8 @@ std::string fullReportJson(const std::vector<io::Session>& sessions, const RunRe
       overlap.push_back({{"session_a", sessions[size_t(p.session_a)].info.name},
                          {"session_b", sessions[size_t(p.session_b)].info.name},
                          {"area_m2", p.overlap_area_m2},
+                         {"area_a_m2", p.area_a_m2},
+                         {"area_b_m2", p.area_b_m2},
                          {"dz_mean_m", p.dz_mean_m},
                          {"dz_abs_p95_m", p.dz_abs_p95_m},
                          {"separation_mean_m", p.separation_mean_m},

@@ -193,6 +193,32 @@ class TestClockSearch : public QObject {
     QCOMPARE(flags[1].other_session, 2);
     QVERIFY(QString::fromStdString(flags[1].message).contains("20000 m²"));
   }
+
+  // Below the area threshold, a pair without a loop is still a warning when it shares a large
+  // part of the smaller session's covered area; a small share of large flights is not.
+  void overlapShareWithoutLoopIsFlagged() {
+    std::vector<io::Session> sessions(3);
+    for (int s = 0; s < 3; ++s) sessions[size_t(s)].info.name = "flight-0" + std::to_string(s + 1);
+    pipeline::RunResult run;
+    std::vector<eval::PairOverlap> pairs(2);
+    pairs[0].session_a = 0, pairs[0].session_b = 1, pairs[0].overlap_area_m2 = 5800;
+    pairs[0].area_a_m2 = 38268, pairs[0].area_b_m2 = 35796;  // 16 % of the smaller
+    pairs[1].session_a = 0, pairs[1].session_b = 2, pairs[1].overlap_area_m2 = 5800;
+    pairs[1].area_a_m2 = 38268, pairs[1].area_b_m2 = 90000;  // 15.2 % of the smaller …
+    pipeline::OverlapCheckConfig config;
+    config.unlinked_share = 0.155;  // … under a stricter share
+    const auto flags =
+        pipeline::overlapFlags(sessions, run, pairs, config, pipeline::Stage::Export);
+    QCOMPARE(flags.size(), size_t(1));
+    QCOMPARE(flags[0].code, std::string("overlap_without_loop"));
+    QCOMPARE(flags[0].session, 0);
+    QCOMPARE(flags[0].other_session, 1);
+    QCOMPARE(flags[0].figure, 5800.0);
+    QVERIFY(QString::fromStdString(flags[0].message).contains("(16 % of the smaller)"));
+    // The default share (15 %) takes the second pair too.
+    QCOMPARE(pipeline::overlapFlags(sessions, run, pairs, {}, pipeline::Stage::Export).size(),
+             size_t(2));
+  }
 };
 
 QTEST_APPLESS_MAIN(TestClockSearch)
