@@ -99,6 +99,10 @@
         <source>disagreement with the RTK-only placement %1 m&lt;br&gt;</source>
         <translation>与仅 RTK 定位的偏差 %1 m&lt;br&gt;</translation>
     </message>
+    <message>
+        <source>ICP translation σ %1 m (best direction) to %2 m (worst)&lt;br&gt;</source>
+        <translation>ICP 平移 σ：%1 m（最佳方向）至 %2 m（最差方向）&lt;br&gt;</translation>
+    </message>
 </context>
 <context>
     <name>ParameterHelp</name>

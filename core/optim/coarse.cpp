@@ -1,5 +1,6 @@
 #include <ceres/product_manifold.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,18 @@ bool Problem::has_rtk() const {
   for (const auto& t : tracks)
     if (!t.rtk.empty()) return true;
   return false;
+}
+
+Eigen::MatrixXd regularisedInformation(const Eigen::MatrixXd& information) {
+  const Eigen::MatrixXd sym = 0.5 * (information + information.transpose());
+  const double floor = 1e-6 * std::max(1e-12, sym.diagonal().maxCoeff());
+  return sym + floor * Eigen::MatrixXd::Identity(sym.rows(), sym.cols());
+}
+
+Eigen::Vector3d translationSigmas(const Matrix6d& information) {
+  const Matrix6d covariance = Matrix6d(regularisedInformation(information)).inverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance.topLeftCorner<3, 3>());
+  return solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
 }
 
 namespace detail {
@@ -31,12 +44,7 @@ Eigen::Isometry3d fromBlock(const PoseBlock& b) {
 }
 
 Eigen::MatrixXd sqrtInformation(const Eigen::MatrixXd& information) {
-  // A flat-ground ICP leaves directions nearly unconstrained: a small floor keeps the factor
-  // positive definite without inventing information (1e-6 of the largest eigenvalue).
-  const Eigen::MatrixXd sym = 0.5 * (information + information.transpose());
-  const double floor = 1e-6 * std::max(1e-12, sym.diagonal().maxCoeff());
-  const Eigen::MatrixXd reg = sym + floor * Eigen::MatrixXd::Identity(sym.rows(), sym.cols());
-  Eigen::LLT<Eigen::MatrixXd> llt(reg);
+  Eigen::LLT<Eigen::MatrixXd> llt(regularisedInformation(information));
   return llt.matrixU();
 }
 

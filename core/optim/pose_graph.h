@@ -158,6 +158,18 @@ StepResult optimizeCoarse(const Problem& problem, const CoarseConfig& config,
 /// that later solves and checks of the problem place the RTK where the solve did.
 void applyClockCorrections(const StepResult& step, Problem& problem);
 
+/// A relative factor's information as the graphs use it: made symmetric and, where nearly
+/// singular (a flat-ground ICP leaves directions unconstrained), positive definite with a small
+/// floor (1e-6 of its largest diagonal) that keeps the factor solvable without inventing
+/// information.
+Eigen::MatrixXd regularisedInformation(const Eigen::MatrixXd& information);
+
+/// The standard deviations of a relative pose's translation along its best, middle and worst
+/// constrained directions (ascending), from its [translation; rotation] information as the
+/// graphs regularise it: the rotation marginalised out, so a flat-ground loop shows its
+/// horizontal slack however its frame is turned.
+Eigen::Vector3d translationSigmas(const Matrix6d& information);
+
 /// Scan poses in W: each keyframe's correction (new pose · old odometry pose⁻¹) interpolated
 /// between keyframes in time and applied to the odometry.
 Trajectory correctedScanPoses(const Track& track,

@@ -62,16 +62,18 @@ std::vector<Flag> overlapFlags(const std::vector<io::Session>& sessions, const R
     }
     if (largeOverlap(p, c) && !linked(r, p.session_a, p.session_b)) {
       // In one scene the pair is held together through other sessions' loops; otherwise only
-      // RTK (or nothing) places one against the other.
+      // RTK (or nothing) places one against the other. The share is left out when the
+      // sessions' covered areas are not known.
+      char share[48] = "";
+      if (overlapShare(p) > 0.0)
+        std::snprintf(share, sizeof share, " (%.0f %% of the smaller)", 100.0 * overlapShare(p));
       std::snprintf(text, sizeof text,
                     sameScene(r, p.session_a, p.session_b)
-                        ? "%s and %s overlap over %.0f m² (%.0f %% of the smaller) but no loop "
-                          "directly between them was verified: they are joined only through "
-                          "other sessions"
-                        : "%s and %s overlap over %.0f m² (%.0f %% of the smaller) but no loop "
-                          "between them was verified: their relative placement rests on RTK "
-                          "alone",
-                    a.c_str(), b.c_str(), p.overlap_area_m2, 100.0 * overlapShare(p));
+                        ? "%s and %s overlap over %.0f m²%s but no loop directly between them "
+                          "was verified: they are joined only through other sessions"
+                        : "%s and %s overlap over %.0f m²%s but no loop between them was "
+                          "verified: their relative placement rests on RTK alone",
+                    a.c_str(), b.c_str(), p.overlap_area_m2, share);
       flags.push_back(
           {"overlap_without_loop", p.session_a, p.session_b, p.overlap_area_m2, "m²", text, stage});
     }

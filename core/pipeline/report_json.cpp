@@ -5,6 +5,7 @@
 #include "common/memory.h"
 #include "common/versions.h"
 #include "eval/checkpoint_json.h"
+#include "optim/pose_graph.h"
 #include "pipeline/parameters.h"
 #include "pipeline/report_parts.h"
 #include "pipeline/rtk_json.h"
@@ -111,6 +112,18 @@ std::string rtkStatus(const RunResult& r, int s) {
   return a.check.suspect ? "suspect" : "ok";
 }
 
+namespace {
+
+// The loop's ICP translation σ along its best, middle and worst constrained directions; null
+// for a loop without an information matrix (never measured by ICP).
+nlohmann::json translationSigmasJson(const Matrix6d& information) {
+  if (!(information.diagonal().maxCoeff() > 0.0)) return nullptr;
+  const Eigen::Vector3d sigma = optim::translationSigmas(information);
+  return {sigma.x(), sigma.y(), sigma.z()};
+}
+
+}  // namespace
+
 nlohmann::json loopScoresJson(const graph::Loop& l) {
   return {{"kind", l.kind == graph::LoopKind::Inter ? "inter" : "intra"},
           {"accepted", l.accepted},
@@ -128,7 +141,8 @@ nlohmann::json loopScoresJson(const graph::Loop& l) {
           {"ransac_residual_m", l.ransac_residual_m},
           {"local_disagreement_m", l.local_disagreement_m},
           {"rtk_disagreement_m", l.rtk_disagreement_m},
-          {"tilt_deg", l.tilt_deg}};
+          {"tilt_deg", l.tilt_deg},
+          {"translation_sigma_m", translationSigmasJson(l.information)}};
 }
 
 nlohmann::json stepJson(const optim::StepResult& s) {

@@ -265,6 +265,37 @@ class TestCoarse : public QObject {
       QVERIFY(result.keyframe_poses[k].isApprox(never.keyframe_poses[k], 1e-12));
     QVERIFY(trackError(s, result) < 0.05);
   }
+
+  // A loop's translation σ per direction: a well-posed ICP gives back its axes' σ; a flat
+  // ground pins the height only, whichever way the loop's frame is turned, and leaves the two
+  // horizontal directions to the regularisation floor.
+  void translationSigmasShowFlatGroundSlack() {
+    Matrix6d diagonal = Matrix6d::Zero();
+    diagonal.diagonal() << 1 / (0.04 * 0.04), 1 / (0.01 * 0.01), 1 / (0.02 * 0.02), 1e4, 1e4, 1e4;
+    const Eigen::Vector3d axes = optim::translationSigmas(diagonal);
+    QVERIFY((axes - Eigen::Vector3d(0.01, 0.02, 0.04)).cwiseAbs().maxCoeff() < 1e-6);
+
+    // Point-to-plane rows [n; p × n] of a 21 × 21 grid on a ground plane seen from a frame
+    // pitched by 85° (the simulator's body frame): only height and tilt are observed.
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(85.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d normal = R * Eigen::Vector3d::UnitZ();
+    Matrix6d flat = Matrix6d::Zero();
+    for (int i = -10; i <= 10; ++i)
+      for (int j = -10; j <= 10; ++j) {
+        const Eigen::Vector3d p = R * Eigen::Vector3d(2.0 * i, 2.0 * j, 0.0);
+        Eigen::Matrix<double, 6, 1> row;
+        row << normal, p.cross(normal);
+        flat += row * row.transpose() / (0.05 * 0.05);
+      }
+    const Eigen::Vector3d sigma = optim::translationSigmas(flat);
+    qInfo("flat ground: translation σ %.4f, %.1f, %.1f m", sigma.x(), sigma.y(), sigma.z());
+    QVERIFY(std::abs(sigma.x() - 0.05 / std::sqrt(441.0)) < 1e-4);
+    // The horizontal σ is the floor's alone: 1e-6 of the largest diagonal (the tilt's).
+    const double floor_sigma = 1.0 / std::sqrt(1e-6 * flat.diagonal().maxCoeff());
+    QVERIFY(std::abs(sigma.y() / floor_sigma - 1.0) < 1e-3);
+    QVERIFY(std::abs(sigma.z() / floor_sigma - 1.0) < 1e-3);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestCoarse)

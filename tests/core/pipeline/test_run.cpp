@@ -200,6 +200,13 @@ class TestRun : public QObject {
     QVERIFY(first["time_offset_graph_correction_s"].is_null());
     QCOMPARE(first["time_offset_final_s"].get<double>(), first["time_offset_s"].get<double>());
     QCOMPARE(j["loops"][0]["T_a_b"].size(), size_t(16));
+    // Every ICP-measured loop gives its translation σ, best to worst constrained direction.
+    for (const auto& loop : j["loops"]) {
+      if (!loop["verified"].get<bool>()) continue;
+      const auto& sigma = loop["translation_sigma_m"];
+      QCOMPARE(sigma.size(), size_t(3));
+      QVERIFY(sigma[0].get<double>() > 0.0 && sigma[0] <= sigma[1] && sigma[1] <= sigma[2]);
+    }
     QVERIFY(j["timings_s"].contains("coarse") && j["timings_s"].contains("fine"));
     checkStageTimings(j["stage_timings"], *r, sessions_);
     checkFigures(out + "/figures.json", j);

@@ -38,6 +38,13 @@ rtk::TimedPositions lawnMower(double rate, double t0, double duration, double cl
   return line;
 }
 
+// `n` sessions named flight-01, flight-02, …, for the overlap check's messages.
+std::vector<io::Session> namedSessions(int n) {
+  std::vector<io::Session> sessions(static_cast<size_t>(n));
+  for (int s = 0; s < n; ++s) sessions[size_t(s)].info.name = "flight-0" + std::to_string(s + 1);
+  return sessions;
+}
+
 }  // namespace
 
 class TestClockSearch : public QObject {
@@ -169,8 +176,7 @@ class TestClockSearch : public QObject {
   // A pair metres apart and a large overlap without a loop become flags naming the pair; a
   // small overlap is not judged.
   void overlapFlagsNameThePair() {
-    std::vector<io::Session> sessions(3);
-    for (int s = 0; s < 3; ++s) sessions[size_t(s)].info.name = "flight-0" + std::to_string(s + 1);
+    const auto sessions = namedSessions(3);
     pipeline::RunResult run;
     graph::Loop loop;
     loop.session_a = 0, loop.session_b = 1, loop.accepted = true;
@@ -192,13 +198,14 @@ class TestClockSearch : public QObject {
     QCOMPARE(flags[1].code, std::string("overlap_without_loop"));
     QCOMPARE(flags[1].other_session, 2);
     QVERIFY(QString::fromStdString(flags[1].message).contains("20000 m²"));
+    // Hand-made overlaps carry no covered areas: the message gives no share then.
+    QVERIFY(!QString::fromStdString(flags[1].message).contains("of the smaller"));
   }
 
   // Below the area threshold, a pair without a loop is still a warning when it shares a large
   // part of the smaller session's covered area; a small share of large flights is not.
   void overlapShareWithoutLoopIsFlagged() {
-    std::vector<io::Session> sessions(3);
-    for (int s = 0; s < 3; ++s) sessions[size_t(s)].info.name = "flight-0" + std::to_string(s + 1);
+    const auto sessions = namedSessions(3);
     pipeline::RunResult run;
     std::vector<eval::PairOverlap> pairs(2);
     pairs[0].session_a = 0, pairs[0].session_b = 1, pairs[0].overlap_area_m2 = 5800;
