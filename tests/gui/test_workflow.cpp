@@ -211,6 +211,13 @@ class TestWorkflow : public QObject {
     auto* edge_loops = w().sceneGraphPanel()->edgeLoops();
     QCOMPARE(edge_loops->rowCount(), edge.loops_accepted + edge.loops_rejected);
     edge_loops->selectRow(0);
+    // The chosen loop's scores under the list, its ICP translation σ among them; the grab waits
+    // until the label's layout has taken the new text.
+    QLabel* scores = nullptr;
+    for (auto* label : w().sceneGraphPanel()->findChildren<QLabel*>())
+      if (label->text().contains(QStringLiteral("ICP translation σ"))) scores = label;
+    QVERIFY(scores != nullptr);
+    QTRY_VERIFY(scores->height() >= scores->heightForWidth(scores->width()));
     const QImage graph_png =
         test::grabAndSave(w().sceneGraphPanel(), QStringLiteral("workflow_scene_graph"));
     QVERIFY(distinctColours(graph_png, w().sceneGraphPanel()->palette().base().color()) >= 4);
