@@ -144,6 +144,7 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
   };
   const float min_r2 = float(c.min_range_m * c.min_range_m);
   int missing = 0;
+  std::vector<Eigen::Vector3f> placed;  // a scan's points in the odometry frame
   for (long i = 0; i < n && !cancelled.load(); ++i) {
     while (next_end < ends.size() && ends[next_end] <= i) {
       if (ends[next_end] > segment_begin) closeSegment(ends[next_end]);
@@ -168,8 +169,10 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
     ++out.scans_read, out.points_read += scan->points.size();
     const auto submap0 = std::chrono::steady_clock::now();
     const Eigen::Isometry3f T = s.poses[size_t(i)].T_world_body.cast<float>();
+    placed.clear();
     for (const auto& p : scan->points)
-      if (p.squaredNorm() >= min_r2) segment.add(T * p);
+      if (p.squaredNorm() >= min_r2) placed.push_back(T * p);
+    segment.add(placed);
     out.submap_s += secondsSince(submap0);
   }
   if (!cancelled.load() && n > segment_begin) closeSegment(n);

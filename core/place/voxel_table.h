@@ -26,6 +26,34 @@ class VoxelTable {
     return values_[index_[slot]];
   }
 
+  /// Calls `fn(value_of(keys[i]), i)` for each i in order, a value default-constructed on
+  /// first use: the same as operator[] in a loop, but the slots of later keys are fetched
+  /// while earlier ones are combined. Merging a segment's ~10⁵ voxels into a submap's table
+  /// several megabytes large waits on memory at every key otherwise.
+  template <class Fn>
+  void updateEach(const std::vector<VoxelKey>& keys, Fn&& fn) {
+    reserve(values_.size() + keys.size());  // no growth inside the loop
+    const size_t mask = slots_.size() - 1, n = keys.size();
+    constexpr size_t kSlotsAhead = 16, kValuesAhead = 8;
+    for (size_t i = 0; i < n; ++i) {
+      if (i + kSlotsAhead < n) {
+        const size_t slot = mix(keys[i + kSlotsAhead]) & mask;
+        __builtin_prefetch(&slots_[slot]);
+        __builtin_prefetch(&index_[slot]);
+      }
+      if (i + kValuesAhead < n) {  // its slot is in the cache by now
+        const size_t slot = probe(keys[i + kValuesAhead]);
+        if (slots_[slot] != kEmpty) __builtin_prefetch(&values_[index_[slot]]);
+      }
+      const size_t slot = probe(keys[i]);
+      if (slots_[slot] == kEmpty) {
+        slots_[slot] = keys[i], index_[slot] = uint32_t(values_.size());
+        keys_.push_back(keys[i]), values_.emplace_back();
+      }
+      fn(values_[index_[slot]], i);
+    }
+  }
+
   const Value* find(VoxelKey key) const {
     if (slots_.empty()) return nullptr;
     const size_t slot = probe(key);

@@ -195,6 +195,32 @@ class TestPlace : public QObject {
     QVERIFY((at_zero[0] - (expected[0] + origin.cast<float>())).norm() < 1e-5f);
   }
 
+  // A scan added at once (runs of points in one voxel, voxels fetched ahead) gives the sums
+  // that adding its points one by one gives, to the bit, and the same voxel order.
+  void pointsAddedAtOnceGiveTheSumsOfOneByOne() {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> u(-30.0f, 30.0f);
+    std::bernoulli_distribution repeat(0.4);
+    place::VoxelAccumulator one_by_one(0.25f), at_once(0.25f);
+    for (int scan = 0; scan < 5; ++scan) {
+      std::vector<Eigen::Vector3f> points;
+      for (int i = 0; i < 20000; ++i) {
+        // Scans run along their lines: consecutive points often share a voxel.
+        if (!points.empty() && repeat(rng))
+          points.push_back(points.back() + Eigen::Vector3f(0.01f, 0.0f, 0.0f));
+        else
+          points.emplace_back(u(rng), u(rng), 0.1f * u(rng));
+      }
+      for (const auto& p : points) one_by_one.add(p);
+      at_once.add(points);
+    }
+    at_once.add(std::vector<Eigen::Vector3f>{});  // nothing to add is no change
+    const auto expected = one_by_one.centroids(), got = at_once.centroids();
+    QCOMPARE(got.size(), expected.size());
+    QVERIFY(got.size() > 50000);
+    for (size_t i = 0; i < got.size(); ++i) QVERIFY(got[i] == expected[i]);
+  }
+
   void sideTreeFindsTheBruteForceNearestAndSkipsRejectedFrames() {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(0.0f, 20.0f);
