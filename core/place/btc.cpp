@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <mutex>
 #include <set>
 #include <unordered_map>
@@ -45,9 +46,11 @@ Eigen::Vector3f orientNormal(Eigen::Vector3f n) {
 
 std::vector<PlaneVoxel> planeVoxels(const std::vector<Eigen::Vector3f>& points,
                                     const BtcConfig& c) {
+  std::vector<VoxelKey> keys(points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    keys[i] = voxelKey(voxelIndex(points[i], float(c.plane_voxel_m)));
   VoxelTable<Moments> voxels;
-  for (const auto& p : points)
-    voxels[voxelKey(voxelIndex(p, float(c.plane_voxel_m)))].add(p.cast<double>());
+  voxels.updateEach(keys, [&](Moments& m, size_t i) { m.add(points[i].cast<double>()); });
   std::vector<std::pair<VoxelKey, PlaneVoxel>> planes;
   for (size_t v = 0; v < voxels.size(); ++v) {
     const VoxelKey key = voxels.keys()[v];
@@ -129,11 +132,10 @@ class GroundModel {
  public:
   GroundModel(const std::vector<Eigen::Vector3f>& points, const BtcConfig& c)
       : cell_(float(c.ground_cell_m)) {
+    std::vector<VoxelKey> keys(points.size());
+    for (size_t i = 0; i < points.size(); ++i) keys[i] = key(points[i]);
     VoxelTable<Lowest> lowest;
-    for (const auto& p : points) {
-      float& z = lowest[key(p)].z;
-      z = std::min(z, p.z());
-    }
+    lowest.updateEach(keys, [&](Lowest& l, size_t i) { l.z = std::min(l.z, points[i].z()); });
     const int w = c.ground_window_cells;
     for (size_t v = 0; v < lowest.size(); ++v) {
       const VoxelKey k = lowest.keys()[v];
@@ -146,11 +148,15 @@ class GroundModel {
         }
     }
   }
-  bool height(const Eigen::Vector3f& p, float& h) const {
-    const Lowest* g = ground_.find(key(p));
-    if (!g) return false;
-    h = p.z() - g->z;
-    return true;
+  /// Each point's height above the ground, NaN where the model has no ground.
+  std::vector<float> heights(const std::vector<Eigen::Vector3f>& points) const {
+    std::vector<VoxelKey> keys(points.size());
+    for (size_t i = 0; i < points.size(); ++i) keys[i] = key(points[i]);
+    std::vector<float> out(points.size());
+    ground_.findEach(keys, [&](const Lowest* g, size_t i) {
+      out[i] = g ? points[i].z() - g->z : std::numeric_limits<float>::quiet_NaN();
+    });
+    return out;
   }
 
  private:
@@ -171,27 +177,37 @@ struct Cell {
   int i = 0, j = 0;
 };
 
-// Occupancy cells of one projection plane; `height(p, h)` gives a point's height above it.
-template <class HeightFn>
+// Occupancy cells of one projection plane, from each point's height above it (NaN: none).
 std::vector<Cell> occupancyCells(const std::vector<Eigen::Vector3f>& points,
-                                 const ProjectionPlane& plane, HeightFn height,
+                                 const std::vector<float>& heights, const ProjectionPlane& plane,
                                  const BtcConfig& c) {
-  VoxelTable<Cell> cells;
   const float cell = float(c.image_cell_m), bin = float(c.height_bin_m);
   const int bins = std::min(64, int(std::ceil((c.height_max_m - c.height_min_m) / bin)));
-  for (const auto& p : points) {
-    float h = 0.0f;
-    if (!height(p, h) || h < c.height_min_m) continue;
+  struct Binned {
+    uint32_t point;
+    int bin, i, j;
+  };
+  std::vector<Binned> binned;
+  std::vector<VoxelKey> keys;
+  for (uint32_t k = 0; k < points.size(); ++k) {
+    const float h = heights[k];
+    if (!(h >= c.height_min_m)) continue;  // NaN too
     const int b = int((h - float(c.height_min_m)) / bin);
     if (b >= bins) continue;
+    const Eigen::Vector3f& p = points[k];
     const int i = int(std::floor(plane.u.dot(p) / cell)),
               j = int(std::floor(plane.v.dot(p) / cell));
-    Cell& cl = cells[voxelKey(i, j, 0)];
-    cl.bits |= uint64_t(1) << b;
-    cl.sum += p;
-    ++cl.n;
-    cl.i = i, cl.j = j;
+    binned.push_back({k, b, i, j});
+    keys.push_back(voxelKey(i, j, 0));
   }
+  VoxelTable<Cell> cells;
+  cells.updateEach(keys, [&](Cell& cl, size_t k) {
+    const Binned& e = binned[k];
+    cl.bits |= uint64_t(1) << e.bin;
+    cl.sum += points[e.point];
+    ++cl.n;
+    cl.i = e.i, cl.j = e.j;
+  });
   std::vector<Cell> out = std::move(cells.values());
   std::sort(out.begin(), out.end(),
             [](const Cell& a, const Cell& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
@@ -314,22 +330,17 @@ BtcDescriptor extractBtc(const std::vector<Eigen::Vector3f>& points, const BtcCo
     const GroundModel ground(points, c);
     ProjectionPlane horizontal{Eigen::Vector3f::UnitZ(), Eigen::Vector3f::UnitX(),
                                Eigen::Vector3f::UnitY(), 0.0f};
-    const auto cells = occupancyCells(
-        points, horizontal, [&](const Eigen::Vector3f& p, float& h) { return ground.height(p, h); },
-        c);
+    const auto cells = occupancyCells(points, ground.heights(points), horizontal, c);
     candidates = patchKeypoints(cells, 0, c);
     d.projection_planes = 1;
   } else {
     const auto planes = largestPlanes(d.planes, c);
     for (size_t k = 0; k < planes.size(); ++k) {
       const auto& plane = planes[k];
-      const auto cells = occupancyCells(
-          points, plane,
-          [&](const Eigen::Vector3f& p, float& h) {
-            h = plane.normal.dot(p) - plane.offset;
-            return true;
-          },
-          c);
+      std::vector<float> heights(points.size());
+      for (size_t i = 0; i < points.size(); ++i)
+        heights[i] = plane.normal.dot(points[i]) - plane.offset;
+      const auto cells = occupancyCells(points, heights, plane, c);
       const auto kp = patchKeypoints(cells, int(k), c);
       candidates.insert(candidates.end(), kp.begin(), kp.end());
     }

@@ -65,6 +65,7 @@ void VoxelAccumulator::add(const std::vector<Eigen::Vector3f>& points) {
 void VoxelAccumulator::merge(const VoxelAccumulator& other) {
   const auto& keys = other.impl_->voxels.keys();
   const auto& sums = other.impl_->voxels.values();
+  impl_->voxels.reserve(impl_->voxels.size() + keys.size());  // at most that many
   impl_->voxels.updateEach(keys, [&](Impl::Sum& mine, size_t i) {
     mine.sum += sums[i].sum;
     mine.count += sums[i].count;
@@ -92,7 +93,7 @@ std::vector<Eigen::Vector3f> VoxelAccumulator::centroids(const Eigen::Vector3d& 
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
                                              float voxel_m) {
   VoxelAccumulator grid(voxel_m);
-  for (const auto& p : points) grid.add(p);
+  grid.add(points);
   return grid.centroids();
 }
 

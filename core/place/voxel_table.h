@@ -28,29 +28,35 @@ class VoxelTable {
 
   /// Calls `fn(value_of(keys[i]), i)` for each i in order, a value default-constructed on
   /// first use: the same as operator[] in a loop, but the slots of later keys are fetched
-  /// while earlier ones are combined. Merging a segment's ~10⁵ voxels into a submap's table
-  /// several megabytes large waits on memory at every key otherwise.
+  /// while earlier ones are combined. A lookup in a table larger than the cache (a submap's
+  /// voxels, several megabytes) waits on memory otherwise. Keys may repeat.
   template <class Fn>
   void updateEach(const std::vector<VoxelKey>& keys, Fn&& fn) {
-    reserve(values_.size() + keys.size());  // no growth inside the loop
-    const size_t mask = slots_.size() - 1, n = keys.size();
-    constexpr size_t kSlotsAhead = 16, kValuesAhead = 8;
+    const size_t n = keys.size();
     for (size_t i = 0; i < n; ++i) {
-      if (i + kSlotsAhead < n) {
-        const size_t slot = mix(keys[i + kSlotsAhead]) & mask;
-        __builtin_prefetch(&slots_[slot]);
-        __builtin_prefetch(&index_[slot]);
-      }
-      if (i + kValuesAhead < n) {  // its slot is in the cache by now
-        const size_t slot = probe(keys[i + kValuesAhead]);
-        if (slots_[slot] != kEmpty) __builtin_prefetch(&values_[index_[slot]]);
-      }
+      if (2 * (values_.size() + 1) > slots_.size()) grow(values_.size() + 1);
+      prefetchAhead(keys, i);
       const size_t slot = probe(keys[i]);
       if (slots_[slot] == kEmpty) {
         slots_[slot] = keys[i], index_[slot] = uint32_t(values_.size());
         keys_.push_back(keys[i]), values_.emplace_back();
       }
       fn(values_[index_[slot]], i);
+    }
+  }
+
+  /// Calls `fn(value_of(keys[i]) or nullptr, i)` for each i in order, fetching ahead as
+  /// updateEach does.
+  template <class Fn>
+  void findEach(const std::vector<VoxelKey>& keys, Fn&& fn) const {
+    for (size_t i = 0; i < keys.size(); ++i) {
+      if (slots_.empty()) {
+        fn(static_cast<const Value*>(nullptr), i);
+        continue;
+      }
+      prefetchAhead(keys, i);
+      const size_t slot = probe(keys[i]);
+      fn(slots_[slot] == kEmpty ? nullptr : &values_[index_[slot]], i);
     }
   }
 
@@ -89,6 +95,22 @@ class VoxelTable {
     x ^= x >> 27;
     x *= 0x94d049bb133111ebULL;
     return x ^ (x >> 31);
+  }
+
+  // The slot of keys[i + 16] and the value of keys[i + 8] (whose slot is cached by now)
+  // towards the cache. Only a hint: a later insertion may still move things.
+  void prefetchAhead(const std::vector<VoxelKey>& keys, size_t i) const {
+    constexpr size_t kSlotsAhead = 16, kValuesAhead = 8;
+    const size_t mask = slots_.size() - 1;
+    if (i + kSlotsAhead < keys.size()) {
+      const size_t slot = mix(keys[i + kSlotsAhead]) & mask;
+      __builtin_prefetch(&slots_[slot]);
+      __builtin_prefetch(&index_[slot]);
+    }
+    if (i + kValuesAhead < keys.size()) {
+      const size_t slot = probe(keys[i + kValuesAhead]);
+      if (slots_[slot] != kEmpty) __builtin_prefetch(&values_[index_[slot]]);
+    }
   }
 
   size_t probe(VoxelKey key) const {
