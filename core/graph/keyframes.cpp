@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <mutex>
 
 #include "place/voxel_grid.h"
@@ -90,10 +91,10 @@ std::vector<long> segmentEnds(const std::vector<size_t>& chosen, long half, long
 
 // One pass over a session's scans. A scan lies in the submaps of the keyframes within ±N
 // scans (about four on a survey); rather than adding its points to each of them, the points of
-// a segment of scans go into one voxel grid in the odometry frame, which is then merged into
-// the grids of the submaps holding that segment: a point costs one lookup in a small grid, and
-// a submap's grid one lookup per voxel of each of its segments. A submap is finished as soon
-// as its last segment is in; its centroids are then taken into its own frame.
+// a segment of scans go into one voxel grid in the odometry frame, kept sorted by voxel key
+// once the segment is closed. A submap is finished as soon as its last segment is closed: its
+// segments' sorted voxels are merged in a sequential pass each (the grid merged from them,
+// without a lookup in a table larger than the cache), and the centroids taken into its frame.
 SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const KeyframeConfig& c,
                                   const place::BtcConfig& btc, const std::atomic<bool>& cancelled,
                                   const std::function<void()>& scan_done) {
@@ -106,8 +107,6 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
         (s.poses[i].T_world_body.translation() - s.poses[i - 1].T_world_body.translation()).norm();
   const long n = long(s.poses.size()), half = submapHalfScans(s, c);
   const float voxel_m = float(c.descriptor_voxel_m);
-  std::vector<place::VoxelAccumulator> acc;
-  acc.reserve(chosen.size());
   for (size_t k = 0; k < chosen.size(); ++k) {
     Keyframe kf;
     kf.session = session_index, kf.scan = chosen[k], kf.t_s = s.poses[chosen[k]].t_s;
@@ -115,13 +114,23 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
     kf.T_odom_body = s.poses[chosen[k]].T_world_body;
     kf.T_odom_submap.translation() = kf.T_odom_body.translation();
     out.keyframes.push_back(std::move(kf));
-    acc.emplace_back(voxel_m);
   }
+  // The closed segments some open submap still holds, oldest first, sorted by voxel key.
+  struct Segment {
+    long begin, end;  // scans [begin, end)
+    place::SortedVoxels voxels;
+  };
+  std::deque<Segment> closed;
   size_t first_open = 0;  // keyframes before this one are finished
   auto finish = [&](size_t k) {
+    const auto merge0 = std::chrono::steady_clock::now();
+    const long from = long(chosen[k]) - half, to = long(chosen[k]) + half;
+    std::vector<const place::SortedVoxels*> parts;
+    for (const auto& segment : closed)
+      if (from <= segment.begin && to >= segment.end - 1) parts.push_back(&segment.voxels);
+    auto dense = place::mergedCentroids(parts, out.keyframes[k].T_odom_submap.translation());
+    out.submap_s += secondsSince(merge0);
     const auto t0 = std::chrono::steady_clock::now();
-    auto dense = acc[k].centroids(out.keyframes[k].T_odom_submap.translation());
-    acc[k] = place::VoxelAccumulator(voxel_m);  // free it
     out.keyframes[k].descriptor = place::extractBtc(dense, btc);
     out.keyframes[k].cloud = place::voxelDownsample(dense, float(c.cloud_voxel_m));
     out.descriptor_s += secondsSince(t0);
@@ -134,12 +143,16 @@ SessionKeyframes sessionKeyframes(const io::Session& s, int session_index, const
   // completes finished.
   auto closeSegment = [&](long end) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (size_t k = first_open; k < chosen.size() && long(chosen[k]) - half <= segment_begin; ++k)
-      if (long(chosen[k]) + half >= end - 1) acc[k].merge(segment);
+    if (segment.voxels() > 0) closed.push_back({segment_begin, end, segment.sorted()});
     segment.clear();
     out.submap_s += secondsSince(t0);
     while (first_open < chosen.size() && long(chosen[first_open]) + half < end)
       finish(first_open++);
+    // Submaps start in scan order: one that starts after a segment's first scan is the last
+    // to need it.
+    while (!closed.empty() &&
+           (first_open == chosen.size() || long(chosen[first_open]) - half > closed.front().begin))
+      closed.pop_front();
     segment_begin = end;
   };
   const float min_r2 = float(c.min_range_m * c.min_range_m);

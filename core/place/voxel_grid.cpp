@@ -90,6 +90,99 @@ std::vector<Eigen::Vector3f> VoxelAccumulator::centroids(const Eigen::Vector3d& 
   return out;
 }
 
+std::vector<uint32_t> sortedOrder(const std::vector<uint64_t>& keys) {
+  constexpr int kBits = 11, kDigits = 6;  // 66 bits
+  constexpr size_t kBuckets = size_t(1) << kBits;
+  const size_t n = keys.size();
+  std::vector<uint32_t> order(n), next(n);
+  for (uint32_t i = 0; i < n; ++i) order[i] = i;
+  if (n < 2) return order;
+  std::vector<uint32_t> counts(kDigits * kBuckets, 0);
+  for (const uint64_t key : keys)
+    for (int d = 0; d < kDigits; ++d)
+      ++counts[size_t(d) * kBuckets + ((key >> (d * kBits)) & (kBuckets - 1))];
+  for (int d = 0; d < kDigits; ++d) {
+    uint32_t* count = &counts[size_t(d) * kBuckets];
+    const uint64_t first_digit = (keys[0] >> (d * kBits)) & (kBuckets - 1);
+    if (count[first_digit] == n) continue;  // every key has this digit
+    uint32_t start = 0;
+    for (size_t b = 0; b < kBuckets; ++b) {
+      const uint32_t c = count[b];
+      count[b] = start, start += c;
+    }
+    for (const uint32_t i : order) next[count[(keys[i] >> (d * kBits)) & (kBuckets - 1)]++] = i;
+    order.swap(next);
+  }
+  return order;
+}
+
+SortedVoxels VoxelAccumulator::sorted() const {
+  const auto& keys = impl_->voxels.keys();
+  const auto& sums = impl_->voxels.values();
+  SortedVoxels out;
+  out.order = sortedOrder(keys);
+  const size_t n = keys.size();
+  out.keys.resize(n + 1), out.sums.resize(n + 1), out.counts.resize(n + 1);
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t v = out.order[i];
+    out.keys[i] = keys[v], out.sums[i] = sums[v].sum, out.counts[i] = sums[v].count;
+  }
+  out.keys[n] = ~VoxelKey(0), out.sums[n].setZero(), out.counts[n] = 0;  // the sentinel
+  out.order.push_back(0);
+  return out;
+}
+
+std::vector<Eigen::Vector3f> mergedCentroids(const std::vector<const SortedVoxels*>& parts,
+                                             const Eigen::Vector3d& origin) {
+  // One pass over all parts at once: the smallest key at the parts' heads is the next voxel,
+  // summed over the parts holding it in their order, as merging them in turn sums it (a part
+  // that does not hold it adds +0.0, which changes no sum: a sum of points started at +0.0
+  // is never -0.0). Its place in the merged grid's insertion order: the first part holding
+  // it, then its index in that part's own order. Without branches: which parts hold the
+  // voxel follows no pattern a branch predictor could learn.
+  constexpr VoxelKey kDone = ~VoxelKey(0);
+  const size_t m = parts.size();
+  std::vector<uint32_t> head(m, 0);
+  std::vector<VoxelKey> heads(m);
+  size_t bound = 0;
+  for (size_t p = 0; p < m; ++p) heads[p] = parts[p]->keys[0], bound += parts[p]->size();
+  // Kept per thread: a submap's merge fills megabytes, and fresh pages for each would cost
+  // as much as the merge.
+  thread_local std::vector<Eigen::Vector3d> sums;
+  thread_local std::vector<uint32_t> counts;
+  thread_local std::vector<uint64_t> rank;
+  sums.clear(), counts.clear(), rank.clear();
+  sums.reserve(bound), counts.reserve(bound), rank.reserve(bound);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  while (m > 0) {
+    VoxelKey key = heads[0];
+    for (size_t p = 1; p < m; ++p) key = std::min(key, heads[p]);
+    if (key == kDone) break;
+    Eigen::Vector3d sum = zero;
+    uint32_t count = 0;
+    uint64_t first = kDone;
+    for (size_t p = 0; p < m; ++p) {
+      const SortedVoxels& part = *parts[p];
+      const uint32_t at = head[p];
+      const bool holds = heads[p] == key;
+      sum += holds ? part.sums[at] : zero;
+      count += holds ? part.counts[at] : 0;
+      const uint64_t mine = uint64_t(p) << 32 | part.order[at];
+      first = holds && first == kDone ? mine : first;
+      head[p] = at + uint32_t(holds);
+      heads[p] = part.keys[head[p]];  // the sentinel after the last voxel
+    }
+    sums.push_back(sum), counts.push_back(count), rank.push_back(first);
+  }
+  const auto order = sortedOrder(rank);
+  std::vector<Eigen::Vector3f> out(order.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    const uint32_t v = order[i];
+    out[i] = (sums[v] / double(counts[v]) - origin).cast<float>();
+  }
+  return out;
+}
+
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
                                              float voxel_m) {
   VoxelAccumulator grid(voxel_m);

@@ -24,6 +24,21 @@ inline VoxelKey voxelKey(const Eigen::Vector3i& i) {
   return voxelKey(i.x(), i.y(), i.z());
 }
 
+/// A grid's voxels sorted by key: each one's sums, and its place in the grid's insertion order.
+/// The arrays end with one more entry, a sentinel (key ~0, above every voxel key; zero sums),
+/// so that a merge reads past a part's last voxel without a test.
+struct SortedVoxels {
+  std::vector<VoxelKey> keys{~VoxelKey(0)};
+  std::vector<Eigen::Vector3d> sums{Eigen::Vector3d::Zero()};
+  std::vector<uint32_t> counts{0};
+  std::vector<uint32_t> order{0};  ///< index in the grid's insertion order
+  size_t size() const { return keys.size() - 1; }
+};
+
+/// The permutation that sorts `keys` ascending, stable (LSD radix sort; digits that all keys
+/// share are skipped, so keys from a small region sort in a few passes).
+std::vector<uint32_t> sortedOrder(const std::vector<uint64_t>& keys);
+
 /// Accumulates points into voxels and returns one centroid per occupied voxel.
 class VoxelAccumulator {
  public:
@@ -46,11 +61,19 @@ class VoxelAccumulator {
   /// less `origin`.
   std::vector<Eigen::Vector3f> centroids(
       const Eigen::Vector3d& origin = Eigen::Vector3d::Zero()) const;
+  SortedVoxels sorted() const;
 
  private:
   struct Impl;
   Impl* impl_;
 };
+
+/// What `centroids(origin)` gives on an empty grid into which the grids of `parts` have been
+/// merged in turn, to the bit and in the same order, by merging sorted runs: no hash lookups
+/// in a table larger than the cache. The keyframe pass builds each submap so from the
+/// segments of scans it holds.
+std::vector<Eigen::Vector3f> mergedCentroids(const std::vector<const SortedVoxels*>& parts,
+                                             const Eigen::Vector3d& origin);
 
 /// Centroid of each occupied voxel.
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,

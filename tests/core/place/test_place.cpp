@@ -221,6 +221,52 @@ class TestPlace : public QObject {
     for (size_t i = 0; i < got.size(); ++i) QVERIFY(got[i] == expected[i]);
   }
 
+  // The keyframe pass builds a submap from its segments' sorted voxels: the same centroids,
+  // to the bit and in the same order, as merging the segments' grids into one in turn.
+  void sortedSegmentsMergeAsGridsMerge() {
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<float> u(-15.0f, 15.0f);
+    std::vector<place::VoxelAccumulator> segments;
+    for (int part = 0; part < 7; ++part) {
+      place::VoxelAccumulator segment(0.25f);
+      // Overlapping windows, one of them empty, one small: parts hold some voxels in common.
+      const int points = part == 3 ? 0 : (part == 5 ? 30 : 6000);
+      std::vector<Eigen::Vector3f> scan;
+      for (int i = 0; i < points; ++i)
+        scan.emplace_back(u(rng) + float(part), u(rng) - 2.0f * float(part), 0.1f * u(rng));
+      segment.add(scan);
+      segments.push_back(std::move(segment));
+    }
+    const Eigen::Vector3d origin(1.5, -0.5, 0.25);
+    place::VoxelAccumulator merged(0.25f);
+    std::vector<place::SortedVoxels> sorted;
+    for (const auto& segment : segments) merged.merge(segment), sorted.push_back(segment.sorted());
+    std::vector<const place::SortedVoxels*> parts;
+    for (const auto& part : sorted) parts.push_back(&part);
+    for (const auto& part : sorted)
+      for (size_t i = 1; i < part.size(); ++i) QVERIFY(part.keys[i - 1] < part.keys[i]);
+    const auto expected = merged.centroids(origin);
+    const auto got = place::mergedCentroids(parts, origin);
+    QCOMPARE(got.size(), expected.size());
+    QVERIFY(got.size() > 10000);
+    for (size_t i = 0; i < got.size(); ++i) QVERIFY(got[i] == expected[i]);
+    QVERIFY(place::mergedCentroids({}, origin).empty());
+  }
+
+  void radixOrderSortsStably() {
+    std::mt19937_64 rng(17);
+    std::vector<uint64_t> keys(5000);
+    for (auto& k : keys) k = rng() % 3 == 0 ? 42 : (rng() >> 1) % 100000;  // many ties
+    keys[7] = ~uint64_t(0) >> 1;                                           // the top digit too
+    const auto order = place::sortedOrder(keys);
+    std::vector<uint32_t> expected(keys.size());
+    for (uint32_t i = 0; i < expected.size(); ++i) expected[i] = i;
+    std::stable_sort(expected.begin(), expected.end(),
+                     [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
+    QVERIFY(order == expected);
+    QVERIFY(place::sortedOrder({}).empty());
+  }
+
   void sideTreeFindsTheBruteForceNearestAndSkipsRejectedFrames() {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(0.0f, 20.0f);
