@@ -159,44 +159,71 @@ bool LasWriter::representable(const Eigen::Vector3d& xyz) const {
   return true;
 }
 
-Expected<void> LasWriter::encode(const LasPoint& p) {
-  if (!p.xyz.allFinite())
-    return fail(ErrorCode::NonFinite, "point " + std::to_string(count_) + " is not finite", path_);
+bool LasWriter::encode(const LasPoint& p, LasChunk& chunk) const {
+  if (!p.xyz.allFinite()) {
+    chunk.error = fail(ErrorCode::NonFinite, "is not finite", path_).value();
+    return false;
+  }
   int32_t q[3];
   for (int k = 0; k < 3; ++k) {
     const double steps = std::round((p.xyz[k] - options_.offset[k]) / options_.scale);
-    if (std::abs(steps) > 2147483647.0)
-      return fail(ErrorCode::BadValue, "coordinate outside the int32 range of scale/offset", path_);
+    if (std::abs(steps) > 2147483647.0) {
+      chunk.error = fail(ErrorCode::BadValue,
+                         "has a coordinate outside the int32 range of scale/offset", path_)
+                        .value();
+      return false;
+    }
     q[k] = int32_t(steps);
     // Header bounds from the quantised coordinates, as readers will see them.
     const double stored = options_.offset[k] + q[k] * options_.scale;
-    min_[k] = std::min(min_[k], stored);
-    max_[k] = std::max(max_[k], stored);
+    chunk.min[k] = std::min(chunk.min[k], stored);
+    chunk.max[k] = std::max(chunk.max[k], stored);
   }
-  for (int32_t v : q) put<int32_t>(buffer_, v);
-  put<uint16_t>(buffer_, p.intensity);
-  buffer_.push_back(uint8_t(1 | (1 << 4)));          // return 1 of 1
-  buffer_.push_back(uint8_t(p.overlap ? 0x08 : 0));  // classification flags: overlap bit
-  buffer_.push_back(p.classification);
-  buffer_.push_back(0);      // user data
-  put<int16_t>(buffer_, 0);  // scan angle
-  put<uint16_t>(buffer_, p.source_id);
-  put<double>(buffer_, p.gps_time);
-  put<uint16_t>(buffer_, p.red);
-  put<uint16_t>(buffer_, p.green);
-  put<uint16_t>(buffer_, p.blue);
-  if (options_.residual_extra_bytes) put<float>(buffer_, p.residual);
-  ++count_;
-  ++by_return_[0];
-  return {};
+  auto& buffer = chunk.bytes;
+  for (int32_t v : q) put<int32_t>(buffer, v);
+  put<uint16_t>(buffer, p.intensity);
+  buffer.push_back(uint8_t(1 | (1 << 4)));          // return 1 of 1
+  buffer.push_back(uint8_t(p.overlap ? 0x08 : 0));  // classification flags: overlap bit
+  buffer.push_back(p.classification);
+  buffer.push_back(0);      // user data
+  put<int16_t>(buffer, 0);  // scan angle
+  put<uint16_t>(buffer, p.source_id);
+  put<double>(buffer, p.gps_time);
+  put<uint16_t>(buffer, p.red);
+  put<uint16_t>(buffer, p.green);
+  put<uint16_t>(buffer, p.blue);
+  if (options_.residual_extra_bytes) put<float>(buffer, p.residual);
+  ++chunk.count;
+  return true;
 }
 
-Expected<void> LasWriter::flush(uint64_t points_before) {
-  if (buffer_.empty()) return {};  // nothing encoded (an empty part): fwrite takes no null
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+LasChunk LasWriter::encodeChunk(std::span<const LasPoint> points) const {
+  LasChunk chunk;
+  chunk.bytes.reserve(points.size() * record_length_);
+  for (const auto& p : points)
+    if (!encode(p, chunk)) {
+      chunk.error_index = chunk.count;
+      break;
+    }
+  return chunk;
+}
+
+Expected<void> LasWriter::append(const LasChunk& chunk) {
+  if (!file_) return fail(ErrorCode::WriteFailed, "writer is closed", path_);
+  // A scan's points cost one fwrite, not one each (the empty chunk of an empty part none:
+  // fwrite takes no null).
+  if (!chunk.bytes.empty() &&
+      std::fwrite(chunk.bytes.data(), 1, chunk.bytes.size(), file_) != chunk.bytes.size())
     return fail(ErrorCode::WriteFailed,
-                "write error after " + std::to_string(points_before) + " points (disk full?)",
-                path_);
+                "write error after " + std::to_string(count_) + " points (disk full?)", path_);
+  const uint64_t before = count_;
+  count_ += chunk.count, by_return_[0] += chunk.count;
+  min_ = min_.cwiseMin(chunk.min), max_ = max_.cwiseMax(chunk.max);
+  if (chunk.error) {
+    Error e = *chunk.error;
+    e.message = "point " + std::to_string(before + chunk.error_index) + " " + e.message;
+    return tl::unexpected(e);
+  }
   return {};
 }
 
@@ -205,17 +232,7 @@ Expected<void> LasWriter::write(const LasPoint& p) {
 }
 
 Expected<void> LasWriter::write(std::span<const LasPoint> points) {
-  if (!file_) return fail(ErrorCode::WriteFailed, "writer is closed", path_);
-  // Encoded together and written with one call: a scan's points cost one fwrite, not one each.
-  const uint64_t before = count_;
-  buffer_.clear();
-  buffer_.reserve(points.size() * record_length_);
-  for (const auto& p : points)
-    if (auto ok = encode(p); !ok) {
-      if (auto written = flush(before); !written) return written;
-      return ok;
-    }
-  return flush(before);
+  return append(encodeChunk(points));
 }
 
 Expected<void> LasWriter::close() {

@@ -3,9 +3,11 @@
 // disk as they come, and the header (counts, bounds) is completed on close(). A reader for
 // uncompressed LAS 1.2–1.4 (formats 0–10) is here too, for round trips and real data.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,6 +44,19 @@ struct LasOptions {
   bool adjusted_standard_time = true;
 };
 
+/// Points encoded apart from the file (LasWriter::encodeChunk, any thread) and what the
+/// header needs of them; LasWriter::append writes them in the file's order.
+struct LasChunk {
+  std::vector<uint8_t> bytes;
+  uint64_t count = 0;
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(INFINITY);
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(-INFINITY);
+  /// A bad point stops the chunk: the bytes hold the points before it, this names it (its
+  /// number counted from the chunk's first point, which append() makes the file's).
+  std::optional<Error> error;
+  uint64_t error_index = 0;
+};
+
 class LasWriter {
  public:
   static Expected<std::unique_ptr<LasWriter>> open(const std::string& path,
@@ -51,6 +66,11 @@ class LasWriter {
   /// Points encoded into one buffer and written with one call; on a bad point, the points
   /// before it are written and the error names it.
   Expected<void> write(std::span<const LasPoint> points);
+  /// The points' records, as write() would put them in the file; const, so scans can be
+  /// encoded on several threads while one appends.
+  LasChunk encodeChunk(std::span<const LasPoint> points) const;
+  /// Writes an encoded chunk after the points so far (then its error, if it has one).
+  Expected<void> append(const LasChunk& chunk);
   /// Writes the final header (counts, bounds from the quantised coordinates) and closes.
   Expected<void> close();
   uint64_t count() const { return count_; }
@@ -61,8 +81,8 @@ class LasWriter {
  private:
   LasWriter() = default;
   Expected<void> writeHeader();
-  Expected<void> encode(const LasPoint& point);  ///< appends to buffer_
-  Expected<void> flush(uint64_t points_before);  ///< writes buffer_
+  /// Appends the point's record to the chunk; false (and the chunk's error) on a bad point.
+  bool encode(const LasPoint& point, LasChunk& chunk) const;
   std::string path_;
   LasOptions options_;
   std::unique_ptr<AtomicFile> atomic_;  ///< the temporary, renamed over path_ by close()
@@ -72,7 +92,6 @@ class LasWriter {
   uint64_t count_ = 0;
   uint64_t by_return_[15] = {};
   Eigen::Vector3d min_, max_;
-  std::vector<uint8_t> buffer_;
 };
 
 /// Converts Unix UTC seconds to Adjusted Standard GPS time (leap seconds from io::toGpsTime).

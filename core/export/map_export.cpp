@@ -1,6 +1,9 @@
 #include "export/map_export.h"
 
+#include <oneapi/tbb/parallel_pipeline.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -22,39 +25,152 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Visits every exported scan of `input`: visit(scan, its points placed in the output CRS, their
-// indices in the scan, scan time). Reading and placing are timed into `result`.
-template <class Visit>
-Expected<void> forEachScan(const SessionMapInput& input, const CrsConverter& crs,
-                           const MapExportOptions& options, ProgressSink& progress,
-                           double progress_from, double progress_span, MapExportResult& result,
-                           Visit visit) {
+// One scan's share of a session's export, made on any thread: its points placed in the output
+// CRS, encoded for the LAS, kept for the PLY, with what the result counts of them.
+struct ScanPart {
+  size_t scan = 0;
+  Expected<void> status;  ///< the scan's read error, if any
+  LasChunk las;
+  std::vector<PlyPoint> ply;
+  uint64_t points = 0, dropped = 0, without_time = 0;
+  double read_s = 0.0, place_s = 0.0, las_s = 0.0;
+};
+
+ScanPart exportScan(const SessionMapInput& input, size_t i, const CrsConverter& crs,
+                    const MapExportOptions& options, const Sink& sink) {
+  ScanPart part;
+  const auto& session = *input.session;
+  const auto read0 = std::chrono::steady_clock::now();
+  auto scan = io::loadScan(session, i);
+  part.read_s = secondsSince(read0);
+  if (!scan) {
+    part.status = tl::unexpected(scan.error());
+    return part;
+  }
+  const auto place0 = std::chrono::steady_clock::now();
+  const Eigen::Isometry3d& T = input.poses_enu[i].T_world_body;  // once per scan
+  const double min_r2 = options.min_range_m * options.min_range_m;
+  std::vector<Eigen::Vector3d> placed;
+  std::vector<size_t> index;
+  placed.reserve(scan->size()), index.reserve(scan->size());
+  for (size_t k = 0; k < scan->size(); ++k) {
+    const Eigen::Vector3d body = scan->points[k].cast<double>();
+    if (body.squaredNorm() < min_r2) continue;
+    placed.push_back(T * body), index.push_back(k);
+  }
+  crs.convert(placed);
+  // The scan's time stamps its points (the scans carry no per-point times).
+  const bool adjusted = sink.las && sink.las->adjustedStandardTime();
+  double gps_time =
+      lasTimeOf(session.rtk_time_base, input.poses_enu[i].t_s, input.time_offset_s, adjusted);
+  const bool timed = std::isfinite(gps_time);
+  if (!timed) gps_time = 0.0;
+  const uint16_t source_id = uint16_t(std::max(1, session.info.id));
+  std::vector<LasPoint> las_points;
+  for (size_t m = 0; m < placed.size(); ++m) {
+    const Eigen::Vector3d& p = placed[m];
+    if (p.allFinite() && !options.tiles.contains(p)) continue;  // another part's
+    if (!p.allFinite() && options.tiles.part != 0) continue;    // dropped by part 0
+    if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
+      ++part.dropped;
+      continue;
+    }
+    const size_t k = index[m];
+    const float intensity = scan->hasIntensity() ? scan->intensity[k] : 0.f;
+    const uint32_t rgb = scan->hasRgb() ? scan->rgb[k] : 0u;
+    if (sink.las) {
+      LasPoint& lp = las_points.emplace_back();
+      lp.xyz = p;
+      lp.intensity = uint16_t(std::clamp(intensity * 256.f, 0.f, 65535.f));
+      lp.red = uint16_t(((rgb >> 16) & 0xff) * 257), lp.green = uint16_t(((rgb >> 8) & 0xff) * 257);
+      lp.blue = uint16_t((rgb & 0xff) * 257);
+      lp.source_id = source_id;
+      lp.gps_time = gps_time;
+      part.without_time += timed ? 0 : 1;
+    }
+    if (sink.ply) part.ply.push_back({p, rgb, intensity});
+    ++part.points;
+  }
+  part.place_s = secondsSince(place0);
+  if (sink.las) {
+    const auto las0 = std::chrono::steady_clock::now();
+    part.las = sink.las->encodeChunk(las_points);
+    part.las_s = secondsSince(las0);
+  }
+  return part;
+}
+
+// Exports every scan of `input` into the sink: the scans are read, placed and encoded on all
+// cores, a few at a time, and written one after the other in scan order, so the files hold
+// the bytes a one-thread export writes. Writing alone keeps a core busy (the kernel copies
+// every byte into the page cache), so the rest must not wait for it.
+Expected<void> exportSession(const SessionMapInput& input, const CrsConverter& crs,
+                             const MapExportOptions& options, Sink& sink, ProgressSink& progress,
+                             double progress_from, double progress_span, MapExportResult& result,
+                             uint64_t& without_time) {
   const auto& session = *input.session;
   const size_t n = std::min(session.scan_paths.size(), input.poses_enu.size());
-  std::vector<Eigen::Vector3d> placed;
-  std::vector<size_t> index_in_scan;
-  const double min_r2 = options.min_range_m * options.min_range_m;
-  for (size_t i = 0; i < n; i += size_t(std::max(1, options.scan_stride))) {
-    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "export cancelled", session.folder);
-    if (session.scan_paths[i].empty()) continue;
-    const auto read0 = std::chrono::steady_clock::now();
-    auto scan = io::loadScan(session, i);
-    result.read_s += secondsSince(read0);
-    if (!scan) return tl::unexpected(scan.error());
-    const auto place0 = std::chrono::steady_clock::now();
-    const Eigen::Isometry3d& T = input.poses_enu[i].T_world_body;  // once per scan
-    placed.clear(), index_in_scan.clear();
-    for (size_t k = 0; k < scan->size(); ++k) {
-      const Eigen::Vector3d body = scan->points[k].cast<double>();
-      if (body.squaredNorm() < min_r2) continue;
-      placed.push_back(T * body), index_in_scan.push_back(k);
-    }
-    crs.convert(placed);
-    result.place_s += secondsSince(place0);
-    if (auto ok = visit(*scan, placed, index_in_scan, input.poses_enu[i].t_s); !ok) return ok;
-    progress.report(progress_from + progress_span * double(i + 1) / double(n),
-                    "exporting " + session.info.name);
-  }
+  const size_t stride = size_t(std::max(1, options.scan_stride));
+  size_t next = 0;                  // the input stage's
+  std::atomic<bool> failed{false};  // set by the output stage, read by the input stage
+  bool cancelled = false;
+  Expected<void> status;
+  using Part = std::shared_ptr<ScanPart>;  // the pipeline passes its items by copy
+  constexpr size_t kScansInFlight = 8;     // a few megabytes each
+  oneapi::tbb::parallel_pipeline(
+      kScansInFlight,
+      oneapi::tbb::make_filter<void, size_t>(oneapi::tbb::filter_mode::serial_in_order,
+                                             [&](oneapi::tbb::flow_control& flow) -> size_t {
+                                               while (next < n && session.scan_paths[next].empty())
+                                                 next += stride;
+                                               if (next < n && progress.cancelled())
+                                                 cancelled = true;
+                                               if (next >= n || cancelled || failed.load()) {
+                                                 flow.stop();
+                                                 return 0;
+                                               }
+                                               const size_t i = next;
+                                               next += stride;
+                                               return i;
+                                             }) &
+          oneapi::tbb::make_filter<size_t, Part>(oneapi::tbb::filter_mode::parallel,
+                                                 [&](size_t i) {
+                                                   auto part = std::make_shared<ScanPart>(
+                                                       exportScan(input, i, crs, options, sink));
+                                                   part->scan = i;
+                                                   return part;
+                                                 }) &
+          oneapi::tbb::make_filter<Part, void>(
+              oneapi::tbb::filter_mode::serial_in_order, [&](const Part& part) {
+                if (failed.load()) return;  // a scan after the one that failed
+                auto written = [&]() -> Expected<void> {
+                  if (!part->status) return part->status;
+                  result.read_s += part->read_s, result.place_s += part->place_s;
+                  result.points += part->points, result.points_dropped += part->dropped;
+                  without_time += part->without_time;
+                  if (sink.las) {
+                    const auto las0 = std::chrono::steady_clock::now();
+                    auto ok = sink.las->append(part->las);
+                    result.las_s += part->las_s + secondsSince(las0);
+                    if (!ok) return ok;
+                  }
+                  if (sink.ply) {
+                    const auto ply0 = std::chrono::steady_clock::now();
+                    auto ok = sink.ply->write(part->ply);
+                    result.ply_s += secondsSince(ply0);
+                    if (!ok) return ok;
+                  }
+                  return {};
+                }();
+                if (!written) {
+                  status = written, failed.store(true);
+                  return;
+                }
+                progress.report(progress_from + progress_span * double(part->scan + 1) / double(n),
+                                "exporting " + session.info.name);
+              }));
+  if (!status) return status;
+  if (cancelled) return fail(ErrorCode::Cancelled, "export cancelled", session.folder);
   return {};
 }
 
@@ -156,60 +272,12 @@ Expected<MapExportResult> exportMap(const std::vector<SessionMapInput>& inputs,
       sink.ply = std::move(*w);
     }
     for (const auto* in : group) {
-      const uint16_t source_id = uint16_t(std::max(1, in->session->info.id));
       const bool adjusted = sink.las && sink.las->adjustedStandardTime();
       uint64_t without_time = 0;
-      std::vector<LasPoint> las_points;
-      std::vector<PlyPoint> ply_points;
-      auto ok = forEachScan(
-          *in, crs, options, progress, done / passes, 1.0 / passes, result,
-          [&](const PointCloud& scan, const std::vector<Eigen::Vector3d>& placed,
-              const std::vector<size_t>& index, double t) -> Expected<void> {
-            // The scan's time stamps its points (the scans carry no per-point times).
-            double gps_time = lasTimeOf(in->session->rtk_time_base, t, in->time_offset_s, adjusted);
-            const bool timed = std::isfinite(gps_time);
-            if (!timed) gps_time = 0.0;
-            las_points.clear(), ply_points.clear();
-            const auto encode0 = std::chrono::steady_clock::now();
-            for (size_t m = 0; m < placed.size(); ++m) {
-              const Eigen::Vector3d& p = placed[m];
-              if (p.allFinite() && !options.tiles.contains(p)) continue;  // another part's
-              if (!p.allFinite() && options.tiles.part != 0) continue;    // dropped by part 0
-              if (!p.allFinite() || (sink.las && !sink.las->representable(p))) {
-                ++result.points_dropped;
-                continue;
-              }
-              const size_t k = index[m];
-              const float intensity = scan.hasIntensity() ? scan.intensity[k] : 0.f;
-              const uint32_t rgb = scan.hasRgb() ? scan.rgb[k] : 0u;
-              if (sink.las) {
-                LasPoint& lp = las_points.emplace_back();
-                lp.xyz = p;
-                lp.intensity = uint16_t(std::clamp(intensity * 256.f, 0.f, 65535.f));
-                lp.red = uint16_t(((rgb >> 16) & 0xff) * 257),
-                lp.green = uint16_t(((rgb >> 8) & 0xff) * 257);
-                lp.blue = uint16_t((rgb & 0xff) * 257);
-                lp.source_id = source_id;
-                lp.gps_time = gps_time;
-                without_time += timed ? 0 : 1;
-              }
-              if (sink.ply) ply_points.push_back({p, rgb, intensity});
-              ++result.points;
-            }
-            result.place_s += secondsSince(encode0);
-            if (sink.las) {
-              const auto las0 = std::chrono::steady_clock::now();
-              if (auto w = sink.las->write(las_points); !w) return w;
-              result.las_s += secondsSince(las0);
-            }
-            if (sink.ply) {
-              const auto ply0 = std::chrono::steady_clock::now();
-              if (auto w = sink.ply->write(ply_points); !w) return w;
-              result.ply_s += secondsSince(ply0);
-            }
-            return {};
-          });
-      if (!ok) return tl::unexpected(ok.error());
+      if (auto ok = exportSession(*in, crs, options, sink, progress, done / passes, 1.0 / passes,
+                                  result, without_time);
+          !ok)
+        return tl::unexpected(ok.error());
       if (without_time)
         result.time_warnings.push_back(
             in->session->info.name + ": " + std::to_string(without_time) +

@@ -67,6 +67,31 @@ class TestExport : public QObject {
     }
   }
 
+  // Chunks encoded apart (the export's threads) and appended in order: a bad point is named by
+  // its number in the file, and the points before it are written.
+  void lasChunksNameABadPointByItsPlaceInTheFile() {
+    auto writer = LasWriter::open(dir() + "/chunks.las", {});
+    QVERIFY(writer);
+    std::vector<LasPoint> first(3), second(4);
+    for (size_t i = 0; i < first.size(); ++i) first[i].xyz = {double(i), 1.0, 2.0};
+    for (size_t i = 0; i < second.size(); ++i) second[i].xyz = {10.0 + double(i), 1.0, 2.0};
+    second[2].xyz.y() = NAN;
+    const LasChunk a = (*writer)->encodeChunk(first), b = (*writer)->encodeChunk(second);
+    QVERIFY(!a.error && b.error);
+    QCOMPARE(b.count, uint64_t(2));
+    QVERIFY((*writer)->append(a));
+    const auto failed = (*writer)->append(b);
+    QVERIFY(!failed);
+    QCOMPARE(failed.error().code, ErrorCode::NonFinite);
+    QCOMPARE(QString::fromStdString(failed.error().message), QString("point 5 is not finite"));
+    QCOMPARE((*writer)->count(), uint64_t(5));
+    QVERIFY((*writer)->close());
+    const auto back = readLas(dir() + "/chunks.las");
+    QVERIFY(back);
+    QCOMPARE(back->points.size(), size_t(5));
+    QCOMPARE(back->header.max.x(), 11.0);
+  }
+
   void lasRejectsNonFiniteAndOutOfRange() {
     auto writer = LasWriter::open(dir() + "/bad.las", {});
     QVERIFY(writer);
