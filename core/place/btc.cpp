@@ -19,6 +19,7 @@
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include "common/rigid_align.h"
 #include "place/side_tree.h"
@@ -369,7 +370,9 @@ struct BtcDatabase::Impl {
     if (!tree_current.load(std::memory_order_acquire)) {
       std::lock_guard lock(tree_mutex);
       if (!tree_current.load(std::memory_order_relaxed)) {
-        tree = buildTree();
+        // The build runs on all cores; isolated, so that this thread, holding the lock, does
+        // not take up another query's task meanwhile (which would wait on the lock for ever).
+        oneapi::tbb::this_task_arena::isolate([&] { tree = buildTree(); });
         tree_current.store(true, std::memory_order_release);
       }
     }

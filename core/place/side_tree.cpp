@@ -1,5 +1,8 @@
 #include "place/side_tree.h"
 
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <bit>
 #include <iterator>
@@ -49,19 +52,31 @@ SideTree::SideTree(size_t count, const std::function<TriangleKey(size_t)>& key,
   std::vector<uint32_t> order(count);
   {
     std::vector<TriangleKey> keys(count);
-    for (size_t i = 0; i < count; ++i) keys[i] = key(i), order[i] = uint32_t(i);
-    nodes_.reserve(2 * count / kLeafSize + 2);
-    build(keys, order, 0, uint32_t(count));
+    oneapi::tbb::parallel_for(size_t(0), count,
+                              [&](size_t i) { keys[i] = key(i), order[i] = uint32_t(i); });
+    std::unordered_map<uint32_t, uint32_t> sizes;
+    nodes_.resize(nodesFor(uint32_t(count), sizes));
+    build(keys, order, 0, uint32_t(count), 0, sizes);
     blocks_.resize(size_t(kBlockDims) * count);
     forEachLeafEntry([&](float* block, uint32_t count_in_leaf, uint32_t j, uint32_t entry) {
       for (int d = 0; d < kKeyDims; ++d) block[d * count_in_leaf + j] = keys[order[entry]][d];
     });
   }
   refs_.resize(count);
-  for (size_t i = 0; i < count; ++i) refs_[i] = ref(order[i]);
+  oneapi::tbb::parallel_for(size_t(0), count, [&](size_t i) { refs_[i] = ref(order[i]); });
   forEachLeafEntry([&](float* block, uint32_t count_in_leaf, uint32_t j, uint32_t entry) {
     block[kKeyDims * count_in_leaf + j] = std::bit_cast<float>(refs_[entry].frame);
   });
+}
+
+// The nodes of a subtree over n entries: a leaf, or a node and the subtrees over its halves.
+// Halves differ by at most one entry, so a tree has two sizes per level: `known` keeps them.
+uint32_t SideTree::nodesFor(uint32_t n, std::unordered_map<uint32_t, uint32_t>& known) {
+  if (n <= kLeafSize) return 1;
+  if (const auto it = known.find(n); it != known.end()) return it->second;
+  const uint32_t nodes = 1 + nodesFor(n / 2, known) + nodesFor(n - n / 2, known);
+  known[n] = nodes;
+  return nodes;
 }
 
 template <class Visit>
@@ -84,11 +99,17 @@ uint32_t SideTree::cellOf(const TriangleKey& key) const {
   return index;
 }
 
-uint32_t SideTree::build(const std::vector<TriangleKey>& keys, std::vector<uint32_t>& order,
-                         uint32_t begin, uint32_t end) {
-  const auto index = uint32_t(nodes_.size());
-  nodes_.push_back({-1, 0.0f, begin, end});
-  if (end - begin <= kLeafSize) return index;
+// The subtree over order[begin, end) into nodes_[index, index + nodesFor(end - begin)), in
+// depth-first order: its left subtree right after it, then its right one. The two halves of a
+// large subtree are built on both cores; the slots are set out beforehand, so the tree is the
+// one a serial build makes.
+void SideTree::build(const std::vector<TriangleKey>& keys, std::vector<uint32_t>& order,
+                     uint32_t begin, uint32_t end, uint32_t index,
+                     const std::unordered_map<uint32_t, uint32_t>& sizes) {
+  if (end - begin <= kLeafSize) {
+    nodes_[index] = {-1, 0.0f, begin, end};
+    return;
+  }
   TriangleKey lo = keys[order[begin]], hi = lo;
   for (uint32_t i = begin + 1; i < end; ++i)
     lo = lo.cwiseMin(keys[order[i]]), hi = hi.cwiseMax(keys[order[i]]);
@@ -98,10 +119,17 @@ uint32_t SideTree::build(const std::vector<TriangleKey>& keys, std::vector<uint3
   std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                    [&](uint32_t a, uint32_t b) { return keys[a][axis] < keys[b][axis]; });
   const float split = keys[order[mid]][axis];
-  const uint32_t left = build(keys, order, begin, mid);
-  const uint32_t right = build(keys, order, mid, end);
+  const uint32_t left_size = mid - begin;
+  const uint32_t left = index + 1;
+  const uint32_t right =
+      left + (left_size <= kLeafSize ? 1 : sizes.at(left_size));  // nodesFor(left_size)
   nodes_[index] = {axis, split, left, right};
-  return index;
+  auto buildLeft = [&] { build(keys, order, begin, mid, left, sizes); };
+  auto buildRight = [&] { build(keys, order, mid, end, right, sizes); };
+  if (end - begin > 65536)
+    oneapi::tbb::parallel_invoke(buildLeft, buildRight);
+  else
+    buildLeft(), buildRight();
 }
 
 void SideTree::nearest(const TriangleKey& key, float radius, float side_radius, int k,

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <unordered_map>
 #include <vector>
 
 namespace umf::place {
@@ -70,9 +71,11 @@ class SideTree {
     float split = 0.0f;
     uint32_t begin = 0, end = 0;  ///< leaf: entry range; inner: children indices
   };
-  /// The subtree over order[begin, end), which it sorts into the tree's order.
-  uint32_t build(const std::vector<TriangleKey>& keys, std::vector<uint32_t>& order, uint32_t begin,
-                 uint32_t end);
+  /// The subtree over order[begin, end), which it sorts into the tree's order, into the nodes
+  /// from `index` on; `sizes` holds nodesFor() of every subtree size above a leaf's.
+  void build(const std::vector<TriangleKey>& keys, std::vector<uint32_t>& order, uint32_t begin,
+             uint32_t end, uint32_t index, const std::unordered_map<uint32_t, uint32_t>& sizes);
+  static uint32_t nodesFor(uint32_t entries, std::unordered_map<uint32_t, uint32_t>& known);
   /// visit(leaf block, entries in the leaf, index in the leaf, entry index) for every entry.
   template <class Visit>
   void forEachLeafEntry(Visit visit);
