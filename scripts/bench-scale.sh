@@ -78,11 +78,13 @@ for e in r["stage_timings"]:
     print(f"{name:48s} {e['wall_s']:9.2f} {cpu:>9s} {ratio:>8s} {rate}")
 read_part = t.get("export/read_scans", {}).get("wall_s", 0.0)
 las_part = t.get("export/las", {}).get("wall_s", 0.0)
+export_wall = t.get("export", {}).get("wall_s", 0.0)
 print(f"floors: cat of the {int(scan_bytes) / 1e9:.2f} GB of scans {float(cat_s):.2f} s "
       f"(the export's read {read_part:.2f} s: {read_part / max(float(cat_s), 1e-9):.1f}x); "
       f"dd of the {int(las_bytes) / 1e9:.2f} GB LAS {float(dd_s):.2f} s "
-      f"(the LAS writer {las_part:.2f} s: "
-      f"{100 * float(dd_s) / max(las_part, 1e-9):.0f} % of the floor's speed)")
+      f"(the LAS encoding and writes {las_part:.2f} thread-s; the whole export, read to "
+      f"fsync, {export_wall:.2f} s wall: {100 * float(dd_s) / max(export_wall, 1e-9):.0f} % "
+      f"of the floor's speed)")
 print()
 EOF
   [ "$keep" = 1 ] || rm -rf "$out/map.las"
