@@ -62,17 +62,6 @@ void VoxelAccumulator::add(const std::vector<Eigen::Vector3f>& points) {
   impl_->last_key = ~VoxelKey(0), impl_->last = nullptr;  // the table may have moved
 }
 
-void VoxelAccumulator::merge(const VoxelAccumulator& other) {
-  const auto& keys = other.impl_->voxels.keys();
-  const auto& sums = other.impl_->voxels.values();
-  impl_->voxels.reserve(impl_->voxels.size() + keys.size());  // at most that many
-  impl_->voxels.updateEach(keys, [&](Impl::Sum& mine, size_t i) {
-    mine.sum += sums[i].sum;
-    mine.count += sums[i].count;
-  });
-  impl_->last_key = ~VoxelKey(0), impl_->last = nullptr;  // the table may have moved
-}
-
 void VoxelAccumulator::clear() {
   impl_->voxels.clear();
   impl_->last_key = ~VoxelKey(0), impl_->last = nullptr;

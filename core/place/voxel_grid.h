@@ -51,9 +51,6 @@ class VoxelAccumulator {
   /// The same as adding each point in turn (the same sums to the bit), with the voxels of
   /// later points fetched from memory while earlier ones are summed.
   void add(const std::vector<Eigen::Vector3f>& points);
-  /// Adds every voxel's sum and count of `other`, which must have the same voxel size: the
-  /// result is that of adding other's points here (up to the sums' rounding).
-  void merge(const VoxelAccumulator& other);
   size_t voxels() const;
   /// Empties it, keeping its table's room: the keyframe pass refills one grid per segment.
   void clear();

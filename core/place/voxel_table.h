@@ -66,12 +66,6 @@ class VoxelTable {
     return slots_[slot] == kEmpty ? nullptr : &values_[index_[slot]];
   }
 
-  /// Slots for `count` values, so that a merge of a known size rehashes once, not at every
-  /// doubling on the way.
-  void reserve(size_t count) {
-    if (2 * count > slots_.size()) grow(count);
-  }
-
   /// Empties the table and keeps its slots.
   void clear() {
     std::fill(slots_.begin(), slots_.end(), kEmpty);

@@ -1,5 +1,6 @@
 #include <Eigen/Eigenvalues>
 #include <QtTest>
+#include <map>
 #include <random>
 
 #include "place/btc.h"
@@ -174,20 +175,23 @@ class TestPlace : public QObject {
   void mergedVoxelGridsEqualOneGridOfAllPoints() {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-20.0f, 20.0f);
-    place::VoxelAccumulator whole(0.5f), merged(0.5f);
+    place::VoxelAccumulator whole(0.5f);
     place::VoxelAccumulator segment(0.5f);  // cleared and refilled, as the keyframe pass does
+    std::vector<place::SortedVoxels> sorted;
     for (int part = 0; part < 3; ++part) {
       for (int i = 0; i < 4000; ++i) {
         const Eigen::Vector3f p(u(rng), u(rng), 0.1f * u(rng));
         whole.add(p), segment.add(p);
       }
-      merged.merge(segment);
+      sorted.push_back(segment.sorted());
       QVERIFY(segment.voxels() > 1000);
       segment.clear();
       QCOMPARE(segment.voxels(), size_t(0));
     }
+    std::vector<const place::SortedVoxels*> parts;
+    for (const auto& part : sorted) parts.push_back(&part);
     const Eigen::Vector3d origin(3.0, -2.0, 1.0);
-    const auto expected = whole.centroids(origin), got = merged.centroids(origin);
+    const auto expected = whole.centroids(origin), got = place::mergedCentroids(parts, origin);
     QCOMPARE(got.size(), expected.size());
     QVERIFY(got.size() > 1000 && got.size() < 12000);  // voxels hold several points
     for (size_t i = 0; i < got.size(); ++i) QVERIFY((got[i] - expected[i]).norm() < 1e-5f);
@@ -221,6 +225,34 @@ class TestPlace : public QObject {
     for (size_t i = 0; i < got.size(); ++i) QVERIFY(got[i] == expected[i]);
   }
 
+  // What merging grids into one in turn gives, written plainly: each voxel's sums added part
+  // after part, the voxels in the order the merged grid first met them (the first part that
+  // holds one, then its place in that part's own insertion order).
+  static std::vector<Eigen::Vector3f> foldedCentroids(const std::vector<place::SortedVoxels>& parts,
+                                                      const Eigen::Vector3d& origin) {
+    struct Voxel {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      uint64_t count = 0;
+      std::pair<size_t, uint32_t> first_seen;
+    };
+    std::map<place::VoxelKey, Voxel> voxels;
+    for (size_t p = 0; p < parts.size(); ++p)
+      for (size_t i = 0; i < parts[p].size(); ++i) {
+        auto [it, inserted] = voxels.try_emplace(parts[p].keys[i]);
+        if (inserted) it->second.first_seen = {p, parts[p].order[i]};
+        it->second.sum += parts[p].sums[i];
+        it->second.count += parts[p].counts[i];
+      }
+    std::vector<const Voxel*> in_order;
+    for (const auto& [key, voxel] : voxels) in_order.push_back(&voxel);
+    std::sort(in_order.begin(), in_order.end(),
+              [](const Voxel* a, const Voxel* b) { return a->first_seen < b->first_seen; });
+    std::vector<Eigen::Vector3f> out;
+    for (const Voxel* v : in_order)
+      out.push_back((v->sum / double(v->count) - origin).cast<float>());
+    return out;
+  }
+
   // The keyframe pass builds a submap from its segments' sorted voxels: the same centroids,
   // to the bit and in the same order, as merging the segments' grids into one in turn.
   void sortedSegmentsMergeAsGridsMerge() {
@@ -238,14 +270,13 @@ class TestPlace : public QObject {
       segments.push_back(std::move(segment));
     }
     const Eigen::Vector3d origin(1.5, -0.5, 0.25);
-    place::VoxelAccumulator merged(0.25f);
     std::vector<place::SortedVoxels> sorted;
-    for (const auto& segment : segments) merged.merge(segment), sorted.push_back(segment.sorted());
+    for (const auto& segment : segments) sorted.push_back(segment.sorted());
     std::vector<const place::SortedVoxels*> parts;
     for (const auto& part : sorted) parts.push_back(&part);
     for (const auto& part : sorted)
       for (size_t i = 1; i < part.size(); ++i) QVERIFY(part.keys[i - 1] < part.keys[i]);
-    const auto expected = merged.centroids(origin);
+    const auto expected = foldedCentroids(sorted, origin);
     const auto got = place::mergedCentroids(parts, origin);
     QCOMPARE(got.size(), expected.size());
     QVERIFY(got.size() > 10000);
