@@ -80,12 +80,10 @@ QString loopScores(const RunSnapshot& s, size_t i) {
               .arg(l.icp_fitness, 0, 'f', 2)
               .arg(l.icp_rmse_m, 0, 'f', 3)
               .arg((l.T_a_b.translation() - l.T_a_b_guess.translation()).norm(), 0, 'f', 2);
-  if (l.information.diagonal().maxCoeff() > 0.0) {
-    const Eigen::Vector3d sigma = optim::translationSigmas(l.information);
+  if (const std::optional<Eigen::Vector3d> sigma = optim::translationSigmas(l.information))
     text += LoopText::tr("ICP translation σ %1 m (best direction) to %2 m (worst)<br>")
-                .arg(sigma.x(), 0, 'g', 2)
-                .arg(sigma.z(), 0, 'g', 2);
-  }
+                .arg(sigma->x(), 0, 'g', 2)
+                .arg(sigma->z(), 0, 'g', 2);
   text += LoopText::tr("transform: %1 m, %2°<br>").arg(t.norm(), 0, 'f', 2).arg(angle, 0, 'f', 1);
   if (l.kind == graph::LoopKind::Intra)
     text +=

@@ -22,7 +22,8 @@ Eigen::MatrixXd regularisedInformation(const Eigen::MatrixXd& information) {
   return sym + floor * Eigen::MatrixXd::Identity(sym.rows(), sym.cols());
 }
 
-Eigen::Vector3d translationSigmas(const Matrix6d& information) {
+std::optional<Eigen::Vector3d> translationSigmas(const Matrix6d& information) {
+  if (!(information.diagonal().maxCoeff() > 0.0)) return std::nullopt;  // never measured
   const Matrix6d covariance = Matrix6d(regularisedInformation(information)).inverse();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance.topLeftCorner<3, 3>());
   return solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();

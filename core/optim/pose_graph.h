@@ -22,6 +22,7 @@
 //   the plane cluster; the frame factor counted once per plane cluster the frame touches
 //   (FineConfig::per_cluster).
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -167,8 +168,9 @@ Eigen::MatrixXd regularisedInformation(const Eigen::MatrixXd& information);
 /// The standard deviations of a relative pose's translation along its best, middle and worst
 /// constrained directions (ascending), from its [translation; rotation] information as the
 /// graphs regularise it: the rotation marginalised out, so a flat-ground loop shows its
-/// horizontal slack however its frame is turned.
-Eigen::Vector3d translationSigmas(const Matrix6d& information);
+/// horizontal slack however its frame is turned. Empty for a loop without an information
+/// matrix (never measured by ICP).
+std::optional<Eigen::Vector3d> translationSigmas(const Matrix6d& information);
 
 /// Scan poses in W: each keyframe's correction (new pose · old odometry pose⁻¹) interpolated
 /// between keyframes in time and applied to the odometry.

@@ -117,9 +117,9 @@ namespace {
 // The loop's ICP translation σ along its best, middle and worst constrained directions; null
 // for a loop without an information matrix (never measured by ICP).
 nlohmann::json translationSigmasJson(const Matrix6d& information) {
-  if (!(information.diagonal().maxCoeff() > 0.0)) return nullptr;
-  const Eigen::Vector3d sigma = optim::translationSigmas(information);
-  return {sigma.x(), sigma.y(), sigma.z()};
+  const std::optional<Eigen::Vector3d> sigma = optim::translationSigmas(information);
+  if (!sigma) return nullptr;
+  return {sigma->x(), sigma->y(), sigma->z()};
 }
 
 }  // namespace

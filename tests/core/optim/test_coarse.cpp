@@ -272,7 +272,7 @@ class TestCoarse : public QObject {
   void translationSigmasShowFlatGroundSlack() {
     Matrix6d diagonal = Matrix6d::Zero();
     diagonal.diagonal() << 1 / (0.04 * 0.04), 1 / (0.01 * 0.01), 1 / (0.02 * 0.02), 1e4, 1e4, 1e4;
-    const Eigen::Vector3d axes = optim::translationSigmas(diagonal);
+    const Eigen::Vector3d axes = optim::translationSigmas(diagonal).value();
     QVERIFY((axes - Eigen::Vector3d(0.01, 0.02, 0.04)).cwiseAbs().maxCoeff() < 1e-6);
 
     // Point-to-plane rows [n; p × n] of a 21 × 21 grid on a ground plane seen from a frame
@@ -288,7 +288,8 @@ class TestCoarse : public QObject {
         row << normal, p.cross(normal);
         flat += row * row.transpose() / (0.05 * 0.05);
       }
-    const Eigen::Vector3d sigma = optim::translationSigmas(flat);
+    const Eigen::Vector3d sigma = optim::translationSigmas(flat).value();
+    QVERIFY(!optim::translationSigmas(Matrix6d::Zero()));  // an unmeasured loop has none
     qInfo("flat ground: translation σ %.4f, %.1f, %.1f m", sigma.x(), sigma.y(), sigma.z());
     QVERIFY(std::abs(sigma.x() - 0.05 / std::sqrt(441.0)) < 1e-4);
     // The horizontal σ is the floor's alone: 1e-6 of the largest diagonal (the tilt's).
