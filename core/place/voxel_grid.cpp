@@ -1,6 +1,7 @@
 #include "place/voxel_grid.h"
 
 #include <algorithm>
+#include <bit>
 #include <utility>
 
 #include "place/voxel_table.h"
@@ -108,66 +109,68 @@ std::vector<uint32_t> sortedOrder(const std::vector<uint64_t>& keys) {
 SortedVoxels VoxelAccumulator::sorted() const {
   const auto& keys = impl_->voxels.keys();
   const auto& sums = impl_->voxels.values();
+  const std::vector<uint32_t> order = sortedOrder(keys);
   SortedVoxels out;
-  out.order = sortedOrder(keys);
-  const size_t n = keys.size();
-  out.keys.resize(n + 1), out.sums.resize(n + 1), out.counts.resize(n + 1);
-  for (size_t i = 0; i < n; ++i) {
-    const uint32_t v = out.order[i];
-    out.keys[i] = keys[v], out.sums[i] = sums[v].sum, out.counts[i] = sums[v].count;
+  out.voxels.resize(keys.size() + 1);  // the last one stays the sentinel
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const uint32_t v = order[i];
+    out.voxels[i] = {keys[v], sums[v].sum, sums[v].count, v};
   }
-  out.keys[n] = ~VoxelKey(0), out.sums[n].setZero(), out.counts[n] = 0;  // the sentinel
-  out.order.push_back(0);
   return out;
 }
 
 std::vector<Eigen::Vector3f> mergedCentroids(const std::vector<const SortedVoxels*>& parts,
                                              const Eigen::Vector3d& origin) {
   // One pass over all parts at once: the smallest key at the parts' heads is the next voxel,
-  // summed over the parts holding it in their order, as merging them in turn sums it (a part
-  // that does not hold it adds +0.0, which changes no sum: a sum of points started at +0.0
-  // is never -0.0). Its place in the merged grid's insertion order: the first part holding
-  // it, then its index in that part's own order. Without branches: which parts hold the
-  // voxel follows no pattern a branch predictor could learn.
+  // summed over the parts holding it in their order, as merging them in turn sums it. Its
+  // place in the merged grid's insertion order: the first part holding it, then its index in
+  // that part's own order. A voxel is in 1.5 of about 8 parts on a survey, so the parts
+  // holding it are found as a bit mask by comparisons without branches (which parts hold a
+  // voxel follows no pattern a branch predictor could learn), and only those are read.
   constexpr VoxelKey kDone = ~VoxelKey(0);
+  constexpr size_t kWord = 64;  // parts per mask
   const size_t m = parts.size();
   std::vector<uint32_t> head(m, 0);
   std::vector<VoxelKey> heads(m);
   size_t bound = 0;
-  for (size_t p = 0; p < m; ++p) heads[p] = parts[p]->keys[0], bound += parts[p]->size();
+  for (size_t p = 0; p < m; ++p) heads[p] = parts[p]->voxels[0].key, bound += parts[p]->size();
   // Kept per thread: a submap's merge fills megabytes, and fresh pages for each would cost
   // as much as the merge.
-  thread_local std::vector<Eigen::Vector3d> sums;
-  thread_local std::vector<uint32_t> counts;
+  struct Merged {
+    Eigen::Vector3d sum;
+    uint32_t count;
+  };
+  thread_local std::vector<Merged> merged;
   thread_local std::vector<uint64_t> rank;
-  sums.clear(), counts.clear(), rank.clear();
-  sums.reserve(bound), counts.reserve(bound), rank.reserve(bound);
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  merged.clear(), rank.clear();
+  merged.reserve(bound), rank.reserve(bound);
   while (m > 0) {
     VoxelKey key = heads[0];
     for (size_t p = 1; p < m; ++p) key = std::min(key, heads[p]);
     if (key == kDone) break;
-    Eigen::Vector3d sum = zero;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     uint32_t count = 0;
     uint64_t first = kDone;
-    for (size_t p = 0; p < m; ++p) {
-      const SortedVoxels& part = *parts[p];
-      const uint32_t at = head[p];
-      const bool holds = heads[p] == key;
-      sum += holds ? part.sums[at] : zero;
-      count += holds ? part.counts[at] : 0;
-      const uint64_t mine = uint64_t(p) << 32 | part.order[at];
-      first = holds && first == kDone ? mine : first;
-      head[p] = at + uint32_t(holds);
-      heads[p] = part.keys[head[p]];  // the sentinel after the last voxel
+    for (size_t word = 0; word < m; word += kWord) {
+      const size_t width = std::min(kWord, m - word);
+      uint64_t holders = 0;
+      for (size_t b = 0; b < width; ++b) holders |= uint64_t(heads[word + b] == key) << b;
+      for (; holders; holders &= holders - 1) {
+        const size_t p = word + size_t(std::countr_zero(holders));
+        const SortedVoxels::Voxel* voxel = &parts[p]->voxels[head[p]++];
+        sum += voxel->sum;
+        count += voxel->count;
+        if (first == kDone) first = uint64_t(p) << 32 | voxel->order;
+        heads[p] = voxel[1].key;  // the sentinel after the last voxel
+      }
     }
-    sums.push_back(sum), counts.push_back(count), rank.push_back(first);
+    merged.push_back({sum, count}), rank.push_back(first);
   }
   const auto order = sortedOrder(rank);
   std::vector<Eigen::Vector3f> out(order.size());
   for (size_t i = 0; i < order.size(); ++i) {
-    const uint32_t v = order[i];
-    out[i] = (sums[v] / double(counts[v]) - origin).cast<float>();
+    const Merged& voxel = merged[order[i]];
+    out[i] = (voxel.sum / double(voxel.count) - origin).cast<float>();
   }
   return out;
 }

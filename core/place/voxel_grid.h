@@ -25,14 +25,18 @@ inline VoxelKey voxelKey(const Eigen::Vector3i& i) {
 }
 
 /// A grid's voxels sorted by key: each one's sums, and its place in the grid's insertion order.
-/// The arrays end with one more entry, a sentinel (key ~0, above every voxel key; zero sums),
-/// so that a merge reads past a part's last voxel without a test.
+/// The voxels end with one more, a sentinel (key ~0, above every voxel key; zero sums), so that
+/// a merge reads past a part's last voxel without a test. One array of whole voxels: a merge
+/// reads each part as one stream.
 struct SortedVoxels {
-  std::vector<VoxelKey> keys{~VoxelKey(0)};
-  std::vector<Eigen::Vector3d> sums{Eigen::Vector3d::Zero()};
-  std::vector<uint32_t> counts{0};
-  std::vector<uint32_t> order{0};  ///< index in the grid's insertion order
-  size_t size() const { return keys.size() - 1; }
+  struct Voxel {
+    VoxelKey key = ~VoxelKey(0);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    uint32_t count = 0;
+    uint32_t order = 0;  ///< index in the grid's insertion order
+  };
+  std::vector<Voxel> voxels{Voxel{}};
+  size_t size() const { return voxels.size() - 1; }
 };
 
 /// The permutation that sorts `keys` ascending, stable (LSD radix sort; digits that all keys

@@ -5,6 +5,7 @@
 // Run: build/release/tests/bench/bench_place --benchmark_min_time=0.3
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 
 #include "place/btc.h"
@@ -83,6 +84,68 @@ void BM_SubmapVoxelAdds(benchmark::State& state) {
   state.counters["adds_per_s"] = benchmark::Counter(double(added), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SubmapVoxelAdds)->Unit(benchmark::kMillisecond);
+
+// A submap merged from the sorted voxels of its segments of scans, as the keyframe pass builds
+// it: eight segments whose footprints move along a 120 m wide strip, each overlapping the next
+// by half, so that a voxel lies in about 1.5 of them (as on a survey), ~2.5·10⁵ voxels merged.
+// Voxels merged per second.
+void BM_SubmapMerge(benchmark::State& state) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> along(0.0f, 22.5f), across(0.0f, 120.0f),
+      ground(-0.2f, 0.2f);
+  std::vector<umf::place::SortedVoxels> segments;
+  for (int part = 0; part < 8; ++part) {
+    umf::place::VoxelAccumulator grid(0.25f);
+    std::vector<Eigen::Vector3f> points(130'000);
+    for (auto& p : points) p = {15.0f * float(part) + along(rng), across(rng), ground(rng)};
+    grid.add(points);
+    segments.push_back(grid.sorted());
+  }
+  std::vector<const umf::place::SortedVoxels*> parts;
+  for (const auto& segment : segments) parts.push_back(&segment);
+  size_t merged = 0;
+  for (auto _ : state) {
+    const auto centroids = umf::place::mergedCentroids(parts, Eigen::Vector3d(60.0, 60.0, 0.0));
+    merged += centroids.size();
+    benchmark::DoNotOptimize(centroids.data());
+  }
+  state.counters["voxels_per_s"] = benchmark::Counter(double(merged), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SubmapMerge)->Unit(benchmark::kMillisecond);
+
+// A descriptor extracted from a submap like a survey's: ~2.5·10⁵ centroids of rolling ground
+// with a few buildings standing on it. Keyframes per second.
+void BM_BtcExtraction(benchmark::State& state) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> xy(-60.0f, 60.0f), unit(0.0f, 1.0f);
+  std::vector<Eigen::Vector3f> submap;
+  for (int i = 0; i < 230'000; ++i) {
+    const float x = xy(rng), y = xy(rng);
+    submap.emplace_back(x, y, 2.0f * std::sin(0.05f * x) * std::cos(0.04f * y));
+  }
+  for (int b = 0; b < 12; ++b) {  // 12 buildings, 10 m square, 6 to 15 m tall: their walls
+    const Eigen::Vector2f corner(xy(rng) * 0.8f, xy(rng) * 0.8f);
+    const float height = 6.0f + 9.0f * unit(rng);
+    for (int i = 0; i < 2'000; ++i) {
+      const float s = 10.0f * unit(rng), z = height * unit(rng);
+      const int wall = i % 4;
+      const Eigen::Vector2f offset = wall == 0   ? Eigen::Vector2f(s, 0.0f)
+                                     : wall == 1 ? Eigen::Vector2f(s, 10.0f)
+                                     : wall == 2 ? Eigen::Vector2f(0.0f, s)
+                                                 : Eigen::Vector2f(10.0f, s);
+      submap.emplace_back(corner.x() + offset.x(), corner.y() + offset.y(), z);
+    }
+  }
+  const umf::place::BtcConfig config;
+  size_t triangles = 0;
+  for (auto _ : state) {
+    const auto descriptor = umf::place::extractBtc(submap, config);
+    triangles = descriptor.triangles.size();
+    benchmark::DoNotOptimize(descriptor.keypoints.data());
+  }
+  state.counters["triangles"] = double(triangles);
+}
+BENCHMARK(BM_BtcExtraction)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -238,10 +238,11 @@ class TestPlace : public QObject {
     std::map<place::VoxelKey, Voxel> voxels;
     for (size_t p = 0; p < parts.size(); ++p)
       for (size_t i = 0; i < parts[p].size(); ++i) {
-        auto [it, inserted] = voxels.try_emplace(parts[p].keys[i]);
-        if (inserted) it->second.first_seen = {p, parts[p].order[i]};
-        it->second.sum += parts[p].sums[i];
-        it->second.count += parts[p].counts[i];
+        const place::SortedVoxels::Voxel& voxel = parts[p].voxels[i];
+        auto [it, inserted] = voxels.try_emplace(voxel.key);
+        if (inserted) it->second.first_seen = {p, voxel.order};
+        it->second.sum += voxel.sum;
+        it->second.count += voxel.count;
       }
     std::vector<const Voxel*> in_order;
     for (const auto& [key, voxel] : voxels) in_order.push_back(&voxel);
@@ -275,7 +276,7 @@ class TestPlace : public QObject {
     std::vector<const place::SortedVoxels*> parts;
     for (const auto& part : sorted) parts.push_back(&part);
     for (const auto& part : sorted)
-      for (size_t i = 1; i < part.size(); ++i) QVERIFY(part.keys[i - 1] < part.keys[i]);
+      for (size_t i = 1; i < part.size(); ++i) QVERIFY(part.voxels[i - 1].key < part.voxels[i].key);
     const auto expected = foldedCentroids(sorted, origin);
     const auto got = place::mergedCentroids(parts, origin);
     QCOMPARE(got.size(), expected.size());
