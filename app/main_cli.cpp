@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli_commands.h"
+#include "common/memory.h"
 #include "common/versions.h"
 
 namespace {
@@ -31,6 +32,7 @@ int dispatch(int argc, char** argv) {
 // The exception barrier: core reports expected failures as values, and whatever slips through
 // (a library that throws, std::bad_alloc) becomes one line and exit status 1, never terminate.
 int main(int argc, char** argv) {
+  umf::keepFreedMemoryForReuse();
   try {
     return dispatch(argc, argv);
   } catch (const std::exception& e) {

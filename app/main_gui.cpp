@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "common/memory.h"
 #include "common/versions.h"
 #include "ui/language.h"
 #include "ui/main_window.h"
@@ -25,6 +26,7 @@ int runApplication(int argc, char** argv);
 // The exception barrier of the desktop application: the engine worker catches what its jobs
 // throw; what escapes start-up or the event loop ends with one line and status 1.
 int main(int argc, char** argv) {
+  umf::keepFreedMemoryForReuse();
   try {
     return runApplication(argc, argv);
   } catch (const std::exception& e) {

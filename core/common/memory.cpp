@@ -32,4 +32,12 @@ void releaseFreeMemory() {
   malloc_trim(0);
 }
 
+void keepFreedMemoryForReuse() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest; fixed, no longer adjusted
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
+}
+
 }  // namespace umf

@@ -14,4 +14,12 @@ double currentRssMb();
 /// resident.
 void releaseFreeMemory();
 
+/// Makes the heap keep the pages it frees (no trimming, no separate mappings below 32 MiB) until
+/// releaseFreeMemory. Every pass reads scans into buffers of a few hundred kB, frees them and
+/// allocates the next: by default each such free gives the pages back and the next allocation
+/// faults them in again, which on the virtual machines measured cost as much system time as the
+/// work (checkpoint evaluation of the survey 7.0 → 2.7 s; docs/benchmarks.md). Called first in
+/// main(); a no-op where the allocator is not glibc's.
+void keepFreedMemoryForReuse();
+
 }  // namespace umf

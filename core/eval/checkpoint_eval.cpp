@@ -1,5 +1,7 @@
 #include "eval/checkpoint_eval.h"
 
+#include <oneapi/tbb/parallel_for.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -143,6 +145,37 @@ int64_t cellKey(double x, double y, double cell) {
   return (int64_t(std::floor(x / cell)) << 32) ^ (int64_t(std::floor(y / cell)) & 0xffffffff);
 }
 
+// A map point near a checkpoint: within its search disk and vertical window.
+struct NearbyPoint {
+  uint32_t checkpoint;
+  Eigen::Vector3d p;  ///< project ENU
+};
+
+// The points of one scan, placed by `T`, near each checkpoint (each in every 2-D cell its disk
+// touches, `by_cell`), in the scan's point order.
+std::vector<NearbyPoint> pointsNearCheckpoints(
+    const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T,
+    const std::unordered_map<int64_t, std::vector<uint32_t>>& by_cell, double cell,
+    const std::vector<Eigen::Vector3d>& enu, const std::vector<io::Checkpoint>& checkpoints,
+    const CheckpointConfig& config) {
+  std::vector<NearbyPoint> out;
+  for (const auto& body : points) {
+    if (body.squaredNorm() < 1.0) continue;  // the platform itself
+    const Eigen::Vector3d p = T * body.cast<double>();
+    const auto hit = by_cell.find(cellKey(p.x(), p.y(), cell));
+    if (hit == by_cell.end()) continue;
+    for (uint32_t k : hit->second) {
+      const Eigen::Vector3d d = p - enu[k];
+      const bool ground = checkpoints[k].kind == io::CheckpointKind::Ground;
+      const double radius = ground ? config.ground_radius_m : config.corner_radius_m;
+      if (d.head<2>().squaredNorm() <= radius * radius &&
+          std::abs(d.z()) <= config.vertical_window_m)
+        out.push_back({k, p});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 CheckpointResidual checkpointResidual(const io::Checkpoint& checkpoint, const Eigen::Vector3d& enu,
@@ -212,45 +245,49 @@ Expected<CheckpointReport> evaluateCheckpoints(const std::vector<io::Session>& s
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         by_cell[cellKey(enu[k].x() + dx * cell, enu[k].y() + dy * cell, cell)].push_back(k);
-  // Reservoir samples: every point near a checkpoint has the same chance to be kept, whatever
-  // the session or scan it comes from.
-  std::vector<std::vector<Eigen::Vector3d>> nearby(enu.size());
-  std::vector<uint64_t> seen(enu.size(), 0);
-  std::mt19937_64 rng(20231);
-  size_t total_scans = 0, done = 0;
-  for (const auto& p : poses_enu) total_scans += p.size();
+  // The scans to read, in session and scan order.
+  std::vector<std::pair<size_t, size_t>> scans;
   const size_t stride = size_t(std::max(1, config.scan_stride));
   for (size_t s = 0; s < sessions.size(); ++s) {
     const size_t n = std::min(sessions[s].scan_paths.size(), poses_enu[s].size());
-    for (size_t i = 0; i < n; i += stride, done += stride) {
-      if (progress.cancelled())
-        return fail(ErrorCode::Cancelled, "checkpoint evaluation cancelled");
-      if (sessions[s].scan_paths[i].empty()) continue;
+    for (size_t i = 0; i < n; i += stride)
+      if (!sessions[s].scan_paths[i].empty()) scans.emplace_back(s, i);
+  }
+  // Scans are read and searched on all cores a batch at a time; their hits are then taken in
+  // scan order, so that the reservoirs are those of one pass in that order. Reservoir samples:
+  // every point near a checkpoint has the same chance to be kept, whatever the session or scan
+  // it comes from.
+  std::vector<std::vector<Eigen::Vector3d>> nearby(enu.size());
+  std::vector<uint64_t> seen(enu.size(), 0);
+  std::mt19937_64 rng(20231);
+  constexpr size_t kBatch = 32;
+  std::vector<Expected<std::vector<NearbyPoint>>> batch(kBatch);
+  for (size_t first = 0; first < scans.size(); first += kBatch) {
+    if (progress.cancelled()) return fail(ErrorCode::Cancelled, "checkpoint evaluation cancelled");
+    const size_t count = std::min(kBatch, scans.size() - first);
+    oneapi::tbb::parallel_for(size_t(0), count, [&](size_t b) {
+      const auto [s, i] = scans[first + b];
       auto scan = io::loadScan(sessions[s], i);
-      if (!scan) return tl::unexpected(scan.error());
-      const Eigen::Isometry3d& T = poses_enu[s][i].T_world_body;
-      for (const auto& body : scan->points) {
-        if (body.squaredNorm() < 1.0) continue;  // the platform itself
-        const Eigen::Vector3d p = T * body.cast<double>();
-        const auto hit = by_cell.find(cellKey(p.x(), p.y(), cell));
-        if (hit == by_cell.end()) continue;
-        for (uint32_t k : hit->second) {
-          const Eigen::Vector3d d = p - enu[k];
-          const bool ground = checkpoints[k].kind == io::CheckpointKind::Ground;
-          const double radius = ground ? config.ground_radius_m : config.corner_radius_m;
-          if (d.head<2>().squaredNorm() > radius * radius ||
-              std::abs(d.z()) > config.vertical_window_m)
-            continue;
-          const uint64_t index = seen[k]++;
-          if (nearby[k].size() < config.max_points)
-            nearby[k].push_back(p);
-          else if (const uint64_t j = rng() % (index + 1); j < config.max_points)
-            nearby[k][j] = p;
-        }
+      if (!scan)
+        batch[b] = tl::unexpected(scan.error());
+      else
+        batch[b] = pointsNearCheckpoints(scan->points, poses_enu[s][i].T_world_body, by_cell, cell,
+                                         enu, checkpoints, config);
+    });
+    for (size_t b = 0; b < count; ++b) {
+      if (!batch[b]) return tl::unexpected(batch[b].error());
+      for (const NearbyPoint& hit : *batch[b]) {
+        const uint64_t index = seen[hit.checkpoint]++;
+        auto& kept = nearby[hit.checkpoint];
+        if (kept.size() < config.max_points)
+          kept.push_back(hit.p);
+        else if (const uint64_t j = rng() % (index + 1); j < config.max_points)
+          kept[j] = hit.p;
       }
-      progress.report(double(done) / double(std::max<size_t>(1, total_scans)),
-                      "checkpoints: " + sessions[s].info.name);
     }
+    const size_t done = first + count;
+    progress.report(double(done) / double(scans.size()),
+                    "checkpoints: " + sessions[scans[done - 1].first].info.name);
   }
   CheckpointReport report;
   for (size_t k = 0; k < checkpoints.size(); ++k)

@@ -16,6 +16,7 @@
 #include <QtTest>
 #include <memory>
 
+#include "common/memory.h"
 #include "ui/engine_controller.h"
 #include "ui/loops_panel.h"
 #include "ui/main_window.h"
@@ -126,6 +127,7 @@ BENCHMARK(BM_RejectLoopResolves)->UseManualTime()->Unit(benchmark::kSecond)->Ite
 }  // namespace
 
 int main(int argc, char** argv) {
+  umf::keepFreedMemoryForReuse();  // as the application does
   umf::widgets::setDefaultSurfaceFormatForVtk();
   QApplication app(argc, argv);
   QStandardPaths::setTestModeEnabled(true);  // settings of its own, no dialogs
