@@ -1,7 +1,6 @@
 #include "optim/fine.h"
 
 #include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/parallel_sort.h>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
@@ -171,9 +170,6 @@ std::vector<std::vector<Eigen::Vector3f>> thinnedFrames(const Problem& problem, 
 struct BinnedPoint {
   place::VoxelKey root;
   uint32_t frame, point;
-  bool operator<(const BinnedPoint& o) const {
-    return std::tie(root, frame, point) < std::tie(o.root, o.frame, o.point);
-  }
 };
 
 // Every point in W, and its root voxel: sorted, a root's points form one run in frame, point
@@ -185,18 +181,24 @@ std::vector<BinnedPoint> binPoints(const std::vector<std::vector<Eigen::Vector3f
   std::vector<size_t> first(frames.size() + 1, 0);
   for (size_t f = 0; f < frames.size(); ++f) first[f + 1] = first[f] + frames[f].size();
   std::vector<BinnedPoint> binned(first.back());
+  std::vector<uint64_t> roots(first.back());
   oneapi::tbb::parallel_for(size_t(0), frames.size(), [&](size_t f) {
     world[f].resize(frames[f].size());
     for (size_t i = 0; i < frames[f].size(); ++i) {
       const Eigen::Vector3d p = poses[f] * frames[f][i].cast<double>();
       world[f][i] = p;
-      binned[first[f] + i] = {
-          place::voxelKey(place::voxelIndex(p.cast<float>(), float(c.root_voxel_m))), uint32_t(f),
-          uint32_t(i)};
+      const size_t j = first[f] + i;
+      roots[j] = place::voxelKey(place::voxelIndex(p.cast<float>(), float(c.root_voxel_m)));
+      binned[j] = {roots[j], uint32_t(f), uint32_t(i)};
     }
   });
-  oneapi::tbb::parallel_sort(binned.begin(), binned.end());
-  return binned;
+  // The points are in frame, point order already: a stable sort by root alone (a radix sort,
+  // a few passes) gives the (root, frame, point) order.
+  const std::vector<uint32_t> order = place::sortedOrder(roots);
+  std::vector<BinnedPoint> sorted(order.size());
+  oneapi::tbb::parallel_for(size_t(0), order.size(),
+                            [&](size_t j) { sorted[j] = binned[order[j]]; });
+  return sorted;
 }
 
 // Octree split of each root voxel into plane leaves, the roots on both cores; the leaves are
