@@ -42,15 +42,6 @@ std::vector<Trajectory> loadTruth(const pipeline::Workspace& ws) {
   return truth;
 }
 
-std::vector<PointCloud> sessionClouds(const std::vector<io::Session>& sessions,
-                                      const std::vector<Trajectory>& poses,
-                                      const pipeline::PreviewConfig& config) {
-  std::vector<PointCloud> clouds;
-  for (size_t s = 0; s < sessions.size(); ++s)
-    clouds.push_back(pipeline::sessionPreview(sessions[s], poses[s], config));
-  return clouds;
-}
-
 double worstOverlap(const std::vector<eval::PairOverlap>& pairs) {
   double worst = NAN;
   for (const auto& p : pairs)
@@ -226,7 +217,8 @@ std::shared_ptr<RunSnapshot> makeSnapshot(const pipeline::StagedRun& run,
   } else {
     progress.report(0.2, "map preview");
     pipeline::PreviewConfig preview;
-    const auto clouds = sessionClouds(sessions, r.poses, preview);
+    ProgressSink preview_progress = progress.child(0.2, 0.6);
+    const auto clouds = pipeline::sessionPreviews(sessions, r.poses, preview, preview_progress);
     for (const auto& c : clouds) snap->cloud.append(c);
     progress.report(0.6, "overlap QA");
     // 2 m DSM cells: the preview keeps every 10th scan at 0.5 m voxels.

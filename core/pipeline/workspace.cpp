@@ -1,5 +1,7 @@
 #include "pipeline/workspace.h"
 
+#include <oneapi/tbb/parallel_for.h>
+
 #include <cmath>
 #include <filesystem>
 
@@ -58,6 +60,18 @@ PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
     progress.report(double(i) / double(n), "preview of " + session.info.name);
   }
   return out;
+}
+
+std::vector<PointCloud> sessionPreviews(const std::vector<io::Session>& sessions,
+                                        const std::vector<Trajectory>& poses,
+                                        const PreviewConfig& config, ProgressSink& progress) {
+  std::vector<PointCloud> clouds(std::min(sessions.size(), poses.size()));
+  ProgressSink silent = progress.silentChild();  // reports from several threads would race
+  oneapi::tbb::parallel_for(size_t(0), clouds.size(), [&](size_t s) {
+    clouds[s] = sessionPreview(sessions[s], poses[s], config, silent);
+  });
+  progress.report(1.0, "previews of the sessions");
+  return clouds;
 }
 
 std::string projectCacheDir(const std::string& project_path) {
@@ -128,11 +142,10 @@ Expected<Workspace> openWorkspace(const project::Project& project, const std::st
     w.summaries.push_back(summarise(w.sessions[k], r));
     w.poses_enu.push_back(std::move(enu));
   }
-  for (size_t k = 0; k < w.sessions.size(); ++k) {
-    progress.report(0.6 + 0.4 * double(k) / double(w.sessions.size()),
-                    "preview of " + w.sessions[k].info.name);
-    w.preview.append(sessionPreview(w.sessions[k], w.poses_enu[k], preview));
-  }
+  progress.report(0.6, "previews of the sessions");
+  ProgressSink previews = progress.child(0.6, 1.0);
+  for (const auto& cloud : sessionPreviews(w.sessions, w.poses_enu, preview, previews))
+    w.preview.append(cloud);
   progress.report(1.0, "project open");
   return w;
 }

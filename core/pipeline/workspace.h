@@ -66,6 +66,13 @@ Expected<Workspace> openWorkspace(const project::Project& project, const std::st
 PointCloud sessionPreview(const io::Session& session, const Trajectory& poses,
                           const PreviewConfig& config, ProgressSink& progress = nullProgress());
 
+/// sessionPreview of every session (poses[s] for session s), the sessions on all cores; Cancel
+/// leaves the previews cut short. Reports once, when all are done.
+std::vector<PointCloud> sessionPreviews(const std::vector<io::Session>& sessions,
+                                        const std::vector<Trajectory>& poses,
+                                        const PreviewConfig& config,
+                                        ProgressSink& progress = nullProgress());
+
 /// Simulates the `demo` preset into `folder` (unless it is already there) and writes its
 /// project file; returns the project file's path.
 Expected<std::string> ensureDemoProject(const std::string& folder,

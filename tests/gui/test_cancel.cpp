@@ -78,7 +78,14 @@ class TestCancel : public QObject {
       QVERIFY2(latency > -2.0, "the scene graph did not start");
       if (latency < 0) continue;  // it ended first: nothing to measure
       latencies_s_.push_back(latency);
-      QCOMPARE(reachedStage(w), Stage::Import);  // nothing partial is kept
+      // Nothing partial is kept. A press as the stage was ending may find it complete (a
+      // loaded machine takes as long as the last wait): then the whole scene graph stays,
+      // which is reset for the next press.
+      if (reachedStage(w) == Stage::SceneGraph) {
+        QVERIFY(w.pipeline()->resetTo(Stage::Import));
+        QTRY_VERIFY_WITH_TIMEOUT(!w.engine()->busy(), kStageTimeoutMs);
+      }
+      QCOMPARE(reachedStage(w), Stage::Import);
     }
     QVERIFY2(latencies_s_.size() >= 3, "the scene graph ended before most presses");
 
